@@ -1,0 +1,499 @@
+//! Baker–Campbell–Hausdorff (CBH) series, exactly, to any degree.
+//!
+//! `log(e^{X_{s_1}} ⋯ e^{X_{s_r}})` for a sequence of generators (`bch(m, ..)` is the sequence
+//! `g1, …, gm`; [`symmetric_bch`] is `log(e^{X/2} e^Y e^{X/2})`), computed in two stages:
+//!
+//! 1. **Word coefficients.** For a word `w` of length n, `⟨log(e^{X_{s_1}}⋯), w⟩ =
+//!    Σ_k (−1)^{k+1}/k · ⟨(e^{X_{s_1}}⋯ − 1)^k, w⟩`, and the k-th power sums over the ways to cut
+//!    `w` into k non-empty blocks, each block `b` weighted by its coefficient in
+//!    `e^{X_{s_1}}⋯e^{X_{s_r}}` (a sum of `1/Π p_i!`). With `R_k[j] = j! · (weight of the
+//!    k-block cuttings of the prefix of length j)` every quantity is an integer:
+//!    `R_k[j] = Σ_i R_{k−1}[i] · C(j, i) · W(w[i..j])`, `W(b) = |b|! · coeff(b)` a sum of
+//!    multinomials. This is the nilpotent-matrix method (the entries of `(M_w − 1)^k` for the
+//!    (n+1)×(n+1) unipotent matrix of `w`) organised as a prefix recursion: Lyndon words are
+//!    visited in lexicographic order, so consecutive words share prefixes and only the new
+//!    columns are computed. One common denominator `n! · lcm(1..n)` per degree.
+//! 2. **Lyndon coordinates.** `P_u = u + (larger words)` for the standard bracketing `P_u` of a
+//!    Lyndon word, so in each multidegree class the Lyndon coordinates solve the unit-triangular
+//!    system `c_w = h_w − Σ_{u<w} c_u ⟨P_u, w⟩`. The integers `⟨P_u, w⟩` are evaluated for all
+//!    `u` at once on a flat, hash-consed tape of nodes `(u, offset)` using
+//!    `⟨[P_a,P_b], v⟩ = ⟨P_a, v'⟩⟨P_b, v''⟩ − ⟨P_b, ·⟩⟨P_a, ·⟩` over the two splits of `v`.
+//!    Classes are independent and run in parallel.
+//!
+//! All arithmetic is integer: checked `i128`, rerun in big integers on overflow, so results are
+//! exact at any degree. Hall-basis coordinates are obtained from Lyndon ones by rewriting
+//! ([`crate::lie`]).
+//!
+//! ```
+//! use lie_core::{bch, BasisKind, Rational};
+//! let z = bch::bch(2, 4, BasisKind::Lyndon).unwrap();
+//! assert_eq!(z.coeff_of("[g1,[[g1,g2],g2]]").unwrap(), Rational::new(1, 24));
+//! let s = bch::symmetric_bch(6, BasisKind::Lyndon).unwrap();
+//! assert_eq!(s.nonzero_per_degree()[1], 0); // no even-degree terms
+//! ```
+
+use crate::assoc::Series;
+use crate::basis::{check_size, Basis, BasisKind, Elem, DEFAULT_MEMORY_LIMIT};
+use crate::exact_int::ExactInt;
+use crate::lie::{apply_table, LieAlgebra, LieElement};
+use crate::rational::Rational;
+use crate::tree::Tree;
+use crate::word::{Letter, Word};
+use crate::LieError;
+use num_bigint::BigInt;
+use num_integer::Integer;
+use num_traits::One;
+use rayon::prelude::*;
+use std::collections::HashMap;
+
+/// Progress observer: `(stage, done, total)`.
+pub type Progress<'a> = &'a (dyn Fn(&str, u64, u64) + Sync);
+
+/// A Lie series in a basis: dense exact coefficients over the basis elements.
+#[derive(Clone, Debug)]
+pub struct LieSeries {
+    basis: Basis,
+    coeffs: Vec<Rational>,
+}
+
+impl LieSeries {
+    /// The basis.
+    pub fn basis(&self) -> &Basis {
+        &self.basis
+    }
+    /// Coefficient of basis element `e`.
+    pub fn coeff(&self, e: Elem) -> &Rational {
+        &self.coeffs[e]
+    }
+    /// Coefficient of a basis element given as text, e.g. `"[g1,[g1,g2]]"`; an error if it is not
+    /// a basis element.
+    pub fn coeff_of(&self, bracket: &str) -> Result<Rational, LieError> {
+        let t: Tree = bracket.parse()?;
+        let e = self
+            .basis
+            .index_of(&t)
+            .ok_or_else(|| LieError::Parse(format!("{bracket} is not an element of the {} basis", self.basis.kind())))?;
+        Ok(self.coeffs[e].clone())
+    }
+    /// Nonzero terms as (element index, coefficient), in basis order.
+    pub fn nonzero(&self) -> impl Iterator<Item = (Elem, &Rational)> + '_ {
+        self.coeffs.iter().enumerate().filter(|(_, c)| !c.is_zero())
+    }
+    /// Nonzero terms as (bracket tree, coefficient).
+    pub fn terms(&self) -> impl Iterator<Item = (Tree, &Rational)> + '_ {
+        self.nonzero().map(|(e, c)| (self.basis.tree(e), c))
+    }
+    /// Number of nonzero coefficients of each degree `1..=k` (index 0 is degree 1).
+    pub fn nonzero_per_degree(&self) -> Vec<usize> {
+        (1..=self.basis.degree())
+            .map(|d| self.basis.of_degree(d).filter(|&e| !self.coeffs[e].is_zero()).count())
+            .collect()
+    }
+    /// Least common denominator of the coefficients of each degree (index 0 is degree 1).
+    pub fn denominators_per_degree(&self) -> Vec<BigInt> {
+        (1..=self.basis.degree())
+            .map(|d| crate::rational::lcm_of_denominators(self.basis.of_degree(d).map(|e| &self.coeffs[e])))
+            .collect()
+    }
+    /// As a sparse Lie element.
+    pub fn to_element(&self) -> LieElement {
+        let mut x = LieElement::zero();
+        for (e, c) in self.nonzero() {
+            x.add_term(e, c);
+        }
+        x
+    }
+}
+
+/// `log(e^{g1} e^{g2} ⋯ e^{gm})` to degree `k` in the chosen basis (BCH for m = 2).
+pub fn bch(m: usize, k: usize, kind: BasisKind) -> Result<LieSeries, LieError> {
+    bch_with_progress(m, k, kind, None)
+}
+
+/// [`bch`] reporting progress.
+pub fn bch_with_progress(m: usize, k: usize, kind: BasisKind, progress: Option<Progress>) -> Result<LieSeries, LieError> {
+    if m == 0 {
+        return Err(LieError::NoGenerators);
+    }
+    let seq: Vec<Letter> = (0..m.min(255)).map(|l| l as Letter).collect();
+    log_of_exponentials(&seq, m, k, kind, progress)
+}
+
+/// The symmetric BCH series `log(e^{g1/2} e^{g2} e^{g1/2})` (no even-degree terms).
+pub fn symmetric_bch(k: usize, kind: BasisKind) -> Result<LieSeries, LieError> {
+    let mut z = log_of_exponentials(&[0, 1, 0], 2, k, kind, None)?;
+    // log(e^{A} e^{Y} e^{A}) with A = X/2: a term with p letters g1 scales by 2^{-p}.
+    for e in z.basis.iter() {
+        if !z.coeffs[e].is_zero() {
+            let p = z.basis.word(e).iter().filter(|&&l| l == 0).count() as i32;
+            let scale = Rational::new(1, 2).pow(p).unwrap_or_default();
+            z.coeffs[e] = &z.coeffs[e] * &scale;
+        }
+    }
+    Ok(z)
+}
+
+/// `log(e^{g_{s_1}} ⋯ e^{g_{s_r}})` for the letter sequence `seq` over `m` generators.
+pub fn log_of_exponentials(
+    seq: &[Letter],
+    m: usize,
+    k: usize,
+    kind: BasisKind,
+    progress: Option<Progress>,
+) -> Result<LieSeries, LieError> {
+    check_size(m, k, 96, DEFAULT_MEMORY_LIMIT)?;
+    if seq.is_empty() || seq.iter().any(|&l| l as usize >= m) {
+        return Err(LieError::Dimension(format!("factor sequence {seq:?} must name generators below {m}")));
+    }
+    if k > 62 {
+        return Err(LieError::TooLarge {
+            what: format!("BCH to degree {k}"),
+            elements: crate::basis::truncated_dimension(m, k).unwrap_or(u128::MAX),
+            bytes: u128::MAX,
+            limit: DEFAULT_MEMORY_LIMIT,
+        });
+    }
+    let lyndon = Basis::new(BasisKind::Lyndon, m, k)?;
+    let coeffs = match lyndon_coefficients::<i128>(seq, &lyndon, progress) {
+        Some(c) => c,
+        None => lyndon_coefficients::<BigInt>(seq, &lyndon, progress).expect("big integers do not overflow"),
+    };
+    let series = LieSeries { basis: lyndon, coeffs };
+    match kind {
+        BasisKind::Lyndon => Ok(series),
+        BasisKind::Hall => lyndon_to_hall(&series, progress),
+    }
+}
+
+/// Rewrite a Lyndon-basis series into the Philip Hall basis.
+pub fn lyndon_to_hall(series: &LieSeries, progress: Option<Progress>) -> Result<LieSeries, LieError> {
+    let b = &series.basis;
+    let mut hall = LieAlgebra::with(BasisKind::Hall, b.generators(), b.degree())?;
+    if let Some(p) = progress {
+        p("rewriting into the Hall basis", 0, 1);
+    }
+    let table = hall.conversion_table(b)?;
+    let x = apply_table(&table, &series.to_element());
+    let mut coeffs = vec![Rational::zero(); hall.basis().len()];
+    for (e, c) in x.iter() {
+        coeffs[e] = c.clone();
+    }
+    if let Some(p) = progress {
+        p("rewriting into the Hall basis", 1, 1);
+    }
+    Ok(LieSeries { basis: hall.basis().clone(), coeffs })
+}
+
+/// The group law of the free nilpotent group: `log(e^{Φ_1} ⋯ e^{Φ_s})` for Lie elements `Φ_i`
+/// of `alg`, truncated at the algebra's degree, computed in the truncated associative algebra.
+pub fn log_product(alg: &mut LieAlgebra, factors: &[LieElement]) -> Result<LieElement, LieError> {
+    let k = alg.basis().degree();
+    let mut prod = Series::one(k);
+    for f in factors {
+        prod = &prod * &Series::from_lie(alg, f, k).exp()?;
+    }
+    prod.log()?.to_lie(alg)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Stage 1: word coefficients.
+
+fn binomials(n: usize) -> Vec<Vec<u128>> {
+    let mut c = vec![vec![0u128; n + 1]; n + 1];
+    for i in 0..=n {
+        c[i][0] = 1;
+        for j in 1..=i {
+            c[i][j] = c[i - 1][j - 1].saturating_add(if j < i { c[i - 1][j] } else { 0 });
+        }
+    }
+    c
+}
+
+/// `W(b) = |b|! · coeff(b, e^{X_{s_0}} ⋯ e^{X_{s_{r-1}}})`, a sum over the ways to split `b`
+/// into runs `X_{s_f}^{p_f}` of multinomials `|b|! / Π p_f!`.
+fn block_weight<T: ExactInt>(seq: &[Letter], b: &[Letter], binom: &[Vec<u128>]) -> Option<T> {
+    if b.is_empty() {
+        return T::from_u128(1);
+    }
+    let Some((&first, rest)) = seq.split_first() else {
+        return Some(T::zero());
+    };
+    let run = b.iter().take_while(|&&l| l == first).count();
+    let mut total = T::zero();
+    for p in 0..=run {
+        let w = block_weight::<T>(rest, &b[p..], binom)?;
+        if !w.is_zero() {
+            total = total.add(&w.mul(&T::from_u128(binom[b.len()][p])?)?)?;
+        }
+    }
+    Some(total)
+}
+
+/// Integers `h_w · n! · lcm(1..n)` for every element of the Lyndon basis, `n = |w|`.
+fn word_numerators<T: ExactInt>(seq: &[Letter], basis: &Basis) -> Option<Vec<T>> {
+    let k = basis.degree();
+    let words = basis.lyndon_words();
+    let binom = binomials(k);
+    let lcms: Vec<BigInt> = (0..=k).scan(BigInt::one(), |acc, n| {
+        if n > 0 {
+            *acc = acc.lcm(&BigInt::from(n));
+        }
+        Some(acc.clone())
+    }).collect();
+    let mut order: Vec<Elem> = basis.iter().collect();
+    order.sort_by(|&a, &b| words[a].cmp(&words[b]));
+    // rows[j][kk] = R_kk[j] for the current word's prefix of length j.
+    let mut rows: Vec<Vec<T>> = (0..=k).map(|j| vec![T::zero(); j + 1]).collect();
+    rows[0][0] = T::from_u128(1)?;
+    let mut prev: &[Letter] = &[];
+    let mut out = vec![T::zero(); basis.len()];
+    for &e in &order {
+        let w = &words[e];
+        let common = prev.iter().zip(w.iter()).take_while(|(a, b)| a == b).count();
+        for j in common + 1..=w.len() {
+            let mut row = vec![T::zero(); j + 1];
+            for i in (0..j).rev() {
+                let wt = block_weight::<T>(seq, &w[i..j], &binom)?;
+                if wt.is_zero() {
+                    break; // a longer block that contains a non-admissible suffix is not admissible
+                }
+                let coef = wt.mul(&T::from_u128(binom[j][i])?)?;
+                for kk in 1..=i + 1 {
+                    let src = &rows[i][kk - 1];
+                    if !src.is_zero() {
+                        row[kk] = row[kk].add(&src.mul(&coef)?)?;
+                    }
+                }
+            }
+            rows[j] = row;
+        }
+        let n = w.len();
+        let mut num = T::zero();
+        for kk in 1..=n {
+            let r = &rows[n][kk];
+            if r.is_zero() {
+                continue;
+            }
+            let l_over_k = i64::try_from(&lcms[n] / kk).ok()?;
+            let term = r.mul_i64(l_over_k)?;
+            num = if kk % 2 == 1 { num.add(&term)? } else { num.sub(&term)? };
+        }
+        out[e] = num;
+        prev = w;
+    }
+    Some(out)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Stage 2: the unit-triangular Lyndon system, one multidegree class at a time.
+
+#[derive(Clone, Copy)]
+enum Op {
+    Leaf { letter: Letter, offset: u8 },
+    Node { a11: u32, a22: u32, a12: u32, a21: u32 },
+}
+
+/// A straight-line program computing `⟨P_u, w[offset..offset+|u|]⟩` for hash-consed `(u, offset)`.
+struct Tape<'a> {
+    basis: &'a Basis,
+    ops: Vec<Op>,
+    index: HashMap<(Elem, u8), u32>,
+}
+
+impl<'a> Tape<'a> {
+    fn new(basis: &'a Basis) -> Self {
+        Tape { basis, ops: Vec::new(), index: HashMap::new() }
+    }
+
+    fn node(&mut self, u: Elem, offset: u8) -> u32 {
+        if let Some(&id) = self.index.get(&(u, offset)) {
+            return id;
+        }
+        let node = self.basis.node(u);
+        let op = match (node.letter, node.children) {
+            (Some(letter), _) => Op::Leaf { letter, offset },
+            (None, Some((a, b))) => {
+                let (da, db) = (self.basis.degree_of(a) as u8, self.basis.degree_of(b) as u8);
+                let a11 = self.node(a, offset);
+                let a22 = self.node(b, offset + da);
+                let a12 = self.node(b, offset);
+                let a21 = self.node(a, offset + db);
+                Op::Node { a11, a22, a12, a21 }
+            }
+            _ => unreachable!("node is a letter or a bracket"),
+        };
+        let id = self.ops.len() as u32;
+        self.ops.push(op);
+        self.index.insert((u, offset), id);
+        id
+    }
+
+    /// Evaluate ops `0..=stop` on word `w`. Values are bounded by `2^{|u|-1}`, so `i64` is exact
+    /// for degree ≤ 62 (enforced by the caller).
+    fn run(&self, w: &[Letter], stop: usize, vals: &mut [i64]) {
+        for (p, op) in self.ops[..=stop].iter().enumerate() {
+            vals[p] = match *op {
+                Op::Leaf { letter, offset } => (w[offset as usize] == letter) as i64,
+                Op::Node { a11, a22, a12, a21 } => {
+                    vals[a11 as usize] * vals[a22 as usize] - vals[a12 as usize] * vals[a21 as usize]
+                }
+            };
+        }
+    }
+}
+
+fn solve_class<T: ExactInt>(basis: &Basis, class: &[Elem], h: &[T]) -> Option<Vec<(Elem, T)>> {
+    let words = basis.lyndon_words();
+    let mut tape = Tape::new(basis);
+    let roots: Vec<u32> = class.iter().map(|&u| tape.node(u, 0)).collect();
+    let mut vals = vec![0i64; tape.ops.len()];
+    let mut c: Vec<T> = Vec::with_capacity(class.len());
+    let mut stop = 0usize;
+    for (x, &w) in class.iter().enumerate() {
+        let mut cx = h[w].clone();
+        if x > 0 {
+            tape.run(&words[w], stop, &mut vals);
+            for y in 0..x {
+                let d = vals[roots[y] as usize];
+                if d != 0 && !c[y].is_zero() {
+                    cx = cx.sub(&c[y].mul_i64(d)?)?;
+                }
+            }
+        }
+        c.push(cx);
+        stop = stop.max(roots[x] as usize);
+    }
+    Some(class.iter().copied().zip(c).collect())
+}
+
+fn lyndon_coefficients<T: ExactInt>(seq: &[Letter], basis: &Basis, progress: Option<Progress>) -> Option<Vec<Rational>> {
+    let m = basis.generators();
+    let k = basis.degree();
+    if let Some(p) = progress {
+        p("word coefficients", 0, k as u64);
+    }
+    let h = word_numerators::<T>(seq, basis)?;
+    // classes by (degree, content), each in lexicographic (= basis) order
+    let mut classes: Vec<Vec<Elem>> = Vec::new();
+    for d in 1..=k {
+        let mut by_content: HashMap<Vec<u32>, usize> = HashMap::new();
+        for e in basis.of_degree(d) {
+            let key = crate::word::content(&basis.lyndon_words()[e], m);
+            let slot = *by_content.entry(key).or_insert_with(|| {
+                classes.push(Vec::new());
+                classes.len() - 1
+            });
+            classes[slot].push(e);
+        }
+    }
+    // biggest classes first for load balance
+    classes.sort_by_key(|c| std::cmp::Reverse(c.len()));
+    let total = classes.len() as u64;
+    let done = std::sync::atomic::AtomicU64::new(0);
+    let solved: Option<Vec<Vec<(Elem, T)>>> = classes
+        .par_iter()
+        .map(|class| {
+            let r = solve_class(basis, class, &h);
+            if let Some(p) = progress {
+                let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                p("Lyndon coordinates", n, total);
+            }
+            r
+        })
+        .collect();
+    let mut coeffs = vec![Rational::zero(); basis.len()];
+    let denominators: Vec<BigInt> = (0..=k)
+        .map(|n| {
+            let (mut f, mut l) = (BigInt::one(), BigInt::one());
+            for i in 1..=n {
+                f *= i;
+                l = l.lcm(&BigInt::from(i));
+            }
+            f * l
+        })
+        .collect();
+    for (e, num) in solved?.into_iter().flatten() {
+        if !num.is_zero() {
+            coeffs[e] = Rational::from_bigints(num.to_big(), denominators[basis.degree_of(e)].clone());
+        }
+    }
+    Some(coeffs)
+}
+
+/// Word coefficient `⟨log(e^{g_{s_1}}⋯), w⟩` for one word (the stage-1 recursion on its own);
+/// useful for spot checks of single coefficients at very high degree.
+pub fn word_coefficient(seq: &[Letter], w: &[Letter]) -> Rational {
+    let n = w.len();
+    if n == 0 {
+        return Rational::zero();
+    }
+    let binom = binomials(n);
+    let mut rows: Vec<Vec<BigInt>> = vec![vec![BigInt::one()]];
+    for j in 1..=n {
+        let mut row = vec![BigInt::from(0); j + 1];
+        for i in (0..j).rev() {
+            let wt = block_weight::<BigInt>(seq, &w[i..j], &binom).expect("big integers");
+            if num_traits::Zero::is_zero(&wt) {
+                break;
+            }
+            let coef = wt * BigInt::from(binom[j][i]);
+            for kk in 1..=i + 1 {
+                row[kk] += &rows[i][kk - 1] * &coef;
+            }
+        }
+        rows.push(row);
+    }
+    let mut f = BigInt::one();
+    for i in 2..=n {
+        f *= i;
+    }
+    (1..=n)
+        .map(|kk| {
+            let sign = if kk % 2 == 1 { 1 } else { -1 };
+            Rational::from_bigints(&rows[n][kk] * sign, &f * kk)
+        })
+        .sum()
+}
+
+/// Words as used above (re-exported for tests and benches).
+pub type BchWord = Word;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn brute(seq: &[Letter], m: usize, k: usize, kind: BasisKind) -> LieElement {
+        let mut alg = LieAlgebra::with(kind, m, k).unwrap();
+        let mut prod = Series::one(k);
+        for &l in seq {
+            prod = &prod * &Series::generator(l, k).exp().unwrap();
+        }
+        prod.log().unwrap().to_lie(&mut alg).unwrap()
+    }
+
+    #[test]
+    fn fast_matches_brute_force() {
+        for (seq, m, k) in [(vec![0u8, 1], 2, 8), (vec![0, 1, 2], 3, 5), (vec![0, 1, 0], 2, 7), (vec![1, 0, 1, 1], 2, 6)] {
+            for kind in [BasisKind::Lyndon, BasisKind::Hall] {
+                let fast = log_of_exponentials(&seq, m, k, kind, None).unwrap().to_element();
+                assert_eq!(fast, brute(&seq, m, k, kind), "{seq:?} {kind} k={k}");
+            }
+        }
+    }
+
+    #[test]
+    fn bignum_path_agrees_with_i128_path() {
+        let b = Basis::new(BasisKind::Lyndon, 2, 9).unwrap();
+        let small = lyndon_coefficients::<i128>(&[0, 1], &b, None).unwrap();
+        let big = lyndon_coefficients::<BigInt>(&[0, 1], &b, None).unwrap();
+        assert_eq!(small, big);
+    }
+
+    #[test]
+    fn single_word_coefficient() {
+        // coefficient of XY in log(e^X e^Y) is 1/2, of YX is -1/2
+        assert_eq!(word_coefficient(&[0, 1], &[0, 1]), Rational::new(1, 2));
+        assert_eq!(word_coefficient(&[0, 1], &[1, 0]), Rational::new(-1, 2));
+        assert_eq!(word_coefficient(&[0, 1], &[0, 0, 1]), Rational::new(1, 12));
+    }
+}

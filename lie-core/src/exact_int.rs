@@ -1,0 +1,76 @@
+//! Integers for the exact fast paths: checked `i128` first, `BigInt` when that overflows.
+//! An operation that would overflow returns `None`; the caller then reruns with `BigInt`.
+
+use num_bigint::BigInt;
+use num_traits::{ToPrimitive, Zero};
+
+pub(crate) trait ExactInt: Clone + Send + Sync + std::fmt::Debug {
+    fn zero() -> Self;
+    fn from_u128(x: u128) -> Option<Self>;
+    fn is_zero(&self) -> bool;
+    fn add(&self, o: &Self) -> Option<Self>;
+    fn sub(&self, o: &Self) -> Option<Self>;
+    fn mul(&self, o: &Self) -> Option<Self>;
+    fn mul_i64(&self, k: i64) -> Option<Self>;
+    fn to_big(&self) -> BigInt;
+}
+
+impl ExactInt for i128 {
+    fn zero() -> Self {
+        0
+    }
+    fn from_u128(x: u128) -> Option<Self> {
+        i128::try_from(x).ok()
+    }
+    fn is_zero(&self) -> bool {
+        *self == 0
+    }
+    fn add(&self, o: &Self) -> Option<Self> {
+        self.checked_add(*o)
+    }
+    fn sub(&self, o: &Self) -> Option<Self> {
+        self.checked_sub(*o)
+    }
+    fn mul(&self, o: &Self) -> Option<Self> {
+        self.checked_mul(*o)
+    }
+    fn mul_i64(&self, k: i64) -> Option<Self> {
+        self.checked_mul(k as i128)
+    }
+    fn to_big(&self) -> BigInt {
+        BigInt::from(*self)
+    }
+}
+
+impl ExactInt for BigInt {
+    fn zero() -> Self {
+        Zero::zero()
+    }
+    fn from_u128(x: u128) -> Option<Self> {
+        Some(BigInt::from(x))
+    }
+    fn is_zero(&self) -> bool {
+        Zero::is_zero(self)
+    }
+    fn add(&self, o: &Self) -> Option<Self> {
+        Some(self + o)
+    }
+    fn sub(&self, o: &Self) -> Option<Self> {
+        Some(self - o)
+    }
+    fn mul(&self, o: &Self) -> Option<Self> {
+        Some(self * o)
+    }
+    fn mul_i64(&self, k: i64) -> Option<Self> {
+        Some(self * k)
+    }
+    fn to_big(&self) -> BigInt {
+        self.clone()
+    }
+}
+
+/// Whether a big integer would fit the fast path (used in tests).
+#[allow(dead_code)]
+pub(crate) fn fits_i128(x: &BigInt) -> bool {
+    x.to_i128().is_some()
+}

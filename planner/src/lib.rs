@@ -1,0 +1,6 @@
+//! # planner
+//!
+//! Numerical Lafferriere–Sussmann planning (planned: issues 5 and 6) and the `strata`
+//! command-line program, whose algebra commands (`hall`, `bch`) are in [`cli`].
+
+pub mod cli;
