@@ -32,7 +32,10 @@ pub struct Series {
 impl Series {
     /// Zero, truncated at `degree`.
     pub fn zero(degree: usize) -> Self {
-        Series { degree, terms: HashMap::new() }
+        Series {
+            degree,
+            terms: HashMap::new(),
+        }
     }
     /// The unit `1`.
     pub fn one(degree: usize) -> Self {
@@ -96,14 +99,24 @@ impl Series {
     }
     /// The part of degree exactly `d`.
     pub fn homogeneous(&self, d: usize) -> Series {
-        let terms = self.terms.iter().filter(|(w, _)| w.len() == d).map(|(w, c)| (w.clone(), c.clone())).collect();
-        Series { degree: self.degree, terms }
+        let terms = self
+            .terms
+            .iter()
+            .filter(|(w, _)| w.len() == d)
+            .map(|(w, c)| (w.clone(), c.clone()))
+            .collect();
+        Series {
+            degree: self.degree,
+            terms,
+        }
     }
 
     /// `exp(self) = Σ selfⁿ/n!`; requires a zero constant term.
     pub fn exp(&self) -> Result<Series, LieError> {
         if !self.constant().is_zero() {
-            return Err(LieError::NotLie("exp needs a series without constant term".into()));
+            return Err(LieError::NotLie(
+                "exp needs a series without constant term".into(),
+            ));
         }
         let mut result = Series::one(self.degree);
         let mut term = Series::one(self.degree);
@@ -117,7 +130,9 @@ impl Series {
     /// `log(self) = Σ (−1)^{n+1} (self − 1)ⁿ / n`; requires constant term 1.
     pub fn log(&self) -> Result<Series, LieError> {
         if !self.constant().is_one() {
-            return Err(LieError::NotLie("log needs a series with constant term 1".into()));
+            return Err(LieError::NotLie(
+                "log needs a series with constant term 1".into(),
+            ));
         }
         let x = self - &Series::one(self.degree);
         let mut result = Series::zero(self.degree);
@@ -191,7 +206,12 @@ impl Series {
 }
 
 /// Expand one basis element into words (memoised in `cache`).
-fn expand_basis(alg: &LieAlgebra, e: Elem, degree: usize, cache: &mut HashMap<Elem, Series>) -> Series {
+fn expand_basis(
+    alg: &LieAlgebra,
+    e: Elem,
+    degree: usize,
+    cache: &mut HashMap<Elem, Series>,
+) -> Series {
     if let Some(s) = cache.get(&e) {
         return s.clone();
     }
@@ -199,7 +219,10 @@ fn expand_basis(alg: &LieAlgebra, e: Elem, degree: usize, cache: &mut HashMap<El
     let s = match (node.letter, node.children) {
         (Some(l), _) => Series::generator(l, degree),
         (None, Some((a, b))) => {
-            let (pa, pb) = (expand_basis(alg, a, degree, cache), expand_basis(alg, b, degree, cache));
+            let (pa, pb) = (
+                expand_basis(alg, a, degree, cache),
+                expand_basis(alg, b, degree, cache),
+            );
             &(&pa * &pb) - &(&pb * &pa)
         }
         _ => unreachable!("node is a letter or a bracket"),
@@ -277,7 +300,9 @@ mod tests {
     #[test]
     fn lie_projection_round_trip_and_rejects_non_lie() {
         let mut alg = LieAlgebra::with(BasisKind::Hall, 2, 5).unwrap();
-        let t = alg.from_tree(&"[g2,[g1,[g1,g2]]]".parse().unwrap()).unwrap();
+        let t = alg
+            .from_tree(&"[g2,[g1,[g1,g2]]]".parse().unwrap())
+            .unwrap();
         let s = Series::from_lie(&alg, &t, 5);
         assert_eq!(s.to_lie(&mut alg).unwrap(), t);
         let not_lie = Series::monomial(vec![0, 1], Rational::one(), 5);

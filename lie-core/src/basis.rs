@@ -85,7 +85,7 @@ pub fn witt_dimension(m: usize, n: usize) -> Option<u128> {
     }
     let mut sum: i128 = 0;
     for d in 1..=n {
-        if n % d == 0 {
+        if n.is_multiple_of(d) {
             let mu = mobius(d);
             if mu != 0 {
                 let p = (m as i128).checked_pow((n / d) as u32)?;
@@ -100,9 +100,9 @@ fn mobius(mut n: usize) -> i32 {
     let mut result = 1;
     let mut p = 2;
     while p * p <= n {
-        if n % p == 0 {
+        if n.is_multiple_of(p) {
             n /= p;
-            if n % p == 0 {
+            if n.is_multiple_of(p) {
                 return 0;
             }
             result = -result;
@@ -121,7 +121,12 @@ pub fn truncated_dimension(m: usize, k: usize) -> Option<u128> {
 }
 
 /// Refuse work whose size would exhaust memory. `bytes_per_element` is the caller's estimate.
-pub fn check_size(m: usize, k: usize, bytes_per_element: u128, limit_bytes: u128) -> Result<(), LieError> {
+pub fn check_size(
+    m: usize,
+    k: usize,
+    bytes_per_element: u128,
+    limit_bytes: u128,
+) -> Result<(), LieError> {
     if m == 0 {
         return Err(LieError::NoGenerators);
     }
@@ -168,7 +173,11 @@ impl Basis {
             words: Vec::new(),
         };
         for l in 0..m {
-            b.nodes.push(Node { letter: Some(l as Letter), children: None, degree: 1 });
+            b.nodes.push(Node {
+                letter: Some(l as Letter),
+                children: None,
+                degree: 1,
+            });
         }
         b.degree_start[1] = 0;
         b.degree_start[2] = m;
@@ -177,7 +186,11 @@ impl Basis {
 
     fn push_bracket(&mut self, a: Elem, b: Elem, degree: usize) {
         let id = self.nodes.len();
-        self.nodes.push(Node { letter: None, children: Some((a, b)), degree });
+        self.nodes.push(Node {
+            letter: None,
+            children: Some((a, b)),
+            degree,
+        });
         self.by_children.insert((a, b), id);
     }
 
@@ -328,7 +341,10 @@ mod tests {
 
     #[test]
     fn witt_reference_values() {
-        let m2 = [2, 1, 2, 3, 6, 9, 18, 30, 56, 99, 186, 335, 630, 1161, 2182, 4080, 7710, 14532, 27594, 52377];
+        let m2 = [
+            2, 1, 2, 3, 6, 9, 18, 30, 56, 99, 186, 335, 630, 1161, 2182, 4080, 7710, 14532, 27594,
+            52377,
+        ];
         for (i, &w) in m2.iter().enumerate() {
             assert_eq!(witt_dimension(2, i + 1), Some(w));
         }
@@ -345,7 +361,11 @@ mod tests {
             for kind in [BasisKind::Hall, BasisKind::Lyndon] {
                 let b = Basis::new(kind, m, k).unwrap();
                 for d in 1..=k {
-                    assert_eq!(b.of_degree(d).len() as u128, witt_dimension(m, d).unwrap(), "{kind} m={m} d={d}");
+                    assert_eq!(
+                        b.of_degree(d).len() as u128,
+                        witt_dimension(m, d).unwrap(),
+                        "{kind} m={m} d={d}"
+                    );
                 }
             }
         }
@@ -356,8 +376,20 @@ mod tests {
         let b = Basis::new(BasisKind::Hall, 3, 3).unwrap();
         let names: Vec<String> = b.iter().map(|e| b.tree(e).to_string()).collect();
         let want = [
-            "g1", "g2", "g3", "[g1,g2]", "[g1,g3]", "[g2,g3]", "[g1,[g1,g2]]", "[g1,[g1,g3]]", "[g2,[g1,g2]]",
-            "[g2,[g1,g3]]", "[g2,[g2,g3]]", "[g3,[g1,g2]]", "[g3,[g1,g3]]", "[g3,[g2,g3]]",
+            "g1",
+            "g2",
+            "g3",
+            "[g1,g2]",
+            "[g1,g3]",
+            "[g2,g3]",
+            "[g1,[g1,g2]]",
+            "[g1,[g1,g3]]",
+            "[g2,[g1,g2]]",
+            "[g2,[g1,g3]]",
+            "[g2,[g2,g3]]",
+            "[g3,[g1,g2]]",
+            "[g3,[g1,g3]]",
+            "[g3,[g2,g3]]",
         ];
         assert_eq!(names, want);
         assert_eq!(b.index_of(&"[g1,[g2,g3]]".parse().unwrap()), None);
@@ -365,9 +397,18 @@ mod tests {
 
     #[test]
     fn errors() {
-        assert!(matches!(Basis::new(BasisKind::Hall, 0, 3), Err(LieError::NoGenerators)));
-        assert!(matches!(Basis::new(BasisKind::Hall, 2, 0), Err(LieError::ZeroDegree)));
-        assert!(matches!(Basis::new(BasisKind::Lyndon, 2, 60), Err(LieError::TooLarge { .. })));
+        assert!(matches!(
+            Basis::new(BasisKind::Hall, 0, 3),
+            Err(LieError::NoGenerators)
+        ));
+        assert!(matches!(
+            Basis::new(BasisKind::Hall, 2, 0),
+            Err(LieError::ZeroDegree)
+        ));
+        assert!(matches!(
+            Basis::new(BasisKind::Lyndon, 2, 60),
+            Err(LieError::TooLarge { .. })
+        ));
         assert!("nope".parse::<BasisKind>().is_err());
     }
 }

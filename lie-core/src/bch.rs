@@ -69,10 +69,12 @@ impl LieSeries {
     /// a basis element.
     pub fn coeff_of(&self, bracket: &str) -> Result<Rational, LieError> {
         let t: Tree = bracket.parse()?;
-        let e = self
-            .basis
-            .index_of(&t)
-            .ok_or_else(|| LieError::Parse(format!("{bracket} is not an element of the {} basis", self.basis.kind())))?;
+        let e = self.basis.index_of(&t).ok_or_else(|| {
+            LieError::Parse(format!(
+                "{bracket} is not an element of the {} basis",
+                self.basis.kind()
+            ))
+        })?;
         Ok(self.coeffs[e].clone())
     }
     /// Nonzero terms as (element index, coefficient), in basis order.
@@ -86,13 +88,22 @@ impl LieSeries {
     /// Number of nonzero coefficients of each degree `1..=k` (index 0 is degree 1).
     pub fn nonzero_per_degree(&self) -> Vec<usize> {
         (1..=self.basis.degree())
-            .map(|d| self.basis.of_degree(d).filter(|&e| !self.coeffs[e].is_zero()).count())
+            .map(|d| {
+                self.basis
+                    .of_degree(d)
+                    .filter(|&e| !self.coeffs[e].is_zero())
+                    .count()
+            })
             .collect()
     }
     /// Least common denominator of the coefficients of each degree (index 0 is degree 1).
     pub fn denominators_per_degree(&self) -> Vec<BigInt> {
         (1..=self.basis.degree())
-            .map(|d| crate::rational::lcm_of_denominators(self.basis.of_degree(d).map(|e| &self.coeffs[e])))
+            .map(|d| {
+                crate::rational::lcm_of_denominators(
+                    self.basis.of_degree(d).map(|e| &self.coeffs[e]),
+                )
+            })
             .collect()
     }
     /// As a sparse Lie element.
@@ -111,7 +122,12 @@ pub fn bch(m: usize, k: usize, kind: BasisKind) -> Result<LieSeries, LieError> {
 }
 
 /// [`bch`] reporting progress.
-pub fn bch_with_progress(m: usize, k: usize, kind: BasisKind, progress: Option<Progress>) -> Result<LieSeries, LieError> {
+pub fn bch_with_progress(
+    m: usize,
+    k: usize,
+    kind: BasisKind,
+    progress: Option<Progress>,
+) -> Result<LieSeries, LieError> {
     if m == 0 {
         return Err(LieError::NoGenerators);
     }
@@ -143,7 +159,9 @@ pub fn log_of_exponentials(
 ) -> Result<LieSeries, LieError> {
     check_size(m, k, 96, DEFAULT_MEMORY_LIMIT)?;
     if seq.is_empty() || seq.iter().any(|&l| l as usize >= m) {
-        return Err(LieError::Dimension(format!("factor sequence {seq:?} must name generators below {m}")));
+        return Err(LieError::Dimension(format!(
+            "factor sequence {seq:?} must name generators below {m}"
+        )));
     }
     if k > 62 {
         return Err(LieError::TooLarge {
@@ -156,9 +174,13 @@ pub fn log_of_exponentials(
     let lyndon = Basis::new(BasisKind::Lyndon, m, k)?;
     let coeffs = match lyndon_coefficients::<i128>(seq, &lyndon, progress) {
         Some(c) => c,
-        None => lyndon_coefficients::<BigInt>(seq, &lyndon, progress).expect("big integers do not overflow"),
+        None => lyndon_coefficients::<BigInt>(seq, &lyndon, progress)
+            .expect("big integers do not overflow"),
     };
-    let series = LieSeries { basis: lyndon, coeffs };
+    let series = LieSeries {
+        basis: lyndon,
+        coeffs,
+    };
     match kind {
         BasisKind::Lyndon => Ok(series),
         BasisKind::Hall => lyndon_to_hall(&series, progress),
@@ -166,7 +188,10 @@ pub fn log_of_exponentials(
 }
 
 /// Rewrite a Lyndon-basis series into the Philip Hall basis.
-pub fn lyndon_to_hall(series: &LieSeries, progress: Option<Progress>) -> Result<LieSeries, LieError> {
+pub fn lyndon_to_hall(
+    series: &LieSeries,
+    progress: Option<Progress>,
+) -> Result<LieSeries, LieError> {
     let b = &series.basis;
     let mut hall = LieAlgebra::with(BasisKind::Hall, b.generators(), b.degree())?;
     if let Some(p) = progress {
@@ -181,7 +206,10 @@ pub fn lyndon_to_hall(series: &LieSeries, progress: Option<Progress>) -> Result<
     if let Some(p) = progress {
         p("rewriting into the Hall basis", 1, 1);
     }
-    Ok(LieSeries { basis: hall.basis().clone(), coeffs })
+    Ok(LieSeries {
+        basis: hall.basis().clone(),
+        coeffs,
+    })
 }
 
 /// The group law of the free nilpotent group: `log(e^{Φ_1} ⋯ e^{Φ_s})` for Lie elements `Φ_i`
@@ -234,12 +262,14 @@ fn word_numerators<T: ExactInt>(seq: &[Letter], basis: &Basis) -> Option<Vec<T>>
     let k = basis.degree();
     let words = basis.lyndon_words();
     let binom = binomials(k);
-    let lcms: Vec<BigInt> = (0..=k).scan(BigInt::one(), |acc, n| {
-        if n > 0 {
-            *acc = acc.lcm(&BigInt::from(n));
-        }
-        Some(acc.clone())
-    }).collect();
+    let lcms: Vec<BigInt> = (0..=k)
+        .scan(BigInt::one(), |acc, n| {
+            if n > 0 {
+                *acc = acc.lcm(&BigInt::from(n));
+            }
+            Some(acc.clone())
+        })
+        .collect();
     let mut order: Vec<Elem> = basis.iter().collect();
     order.sort_by(|&a, &b| words[a].cmp(&words[b]));
     // rows[j][kk] = R_kk[j] for the current word's prefix of length j.
@@ -249,7 +279,11 @@ fn word_numerators<T: ExactInt>(seq: &[Letter], basis: &Basis) -> Option<Vec<T>>
     let mut out = vec![T::zero(); basis.len()];
     for &e in &order {
         let w = &words[e];
-        let common = prev.iter().zip(w.iter()).take_while(|(a, b)| a == b).count();
+        let common = prev
+            .iter()
+            .zip(w.iter())
+            .take_while(|(a, b)| a == b)
+            .count();
         for j in common + 1..=w.len() {
             let mut row = vec![T::zero(); j + 1];
             for i in (0..j).rev() {
@@ -269,14 +303,17 @@ fn word_numerators<T: ExactInt>(seq: &[Letter], basis: &Basis) -> Option<Vec<T>>
         }
         let n = w.len();
         let mut num = T::zero();
-        for kk in 1..=n {
-            let r = &rows[n][kk];
+        for (kk, r) in rows[n].iter().enumerate().skip(1) {
             if r.is_zero() {
                 continue;
             }
             let l_over_k = i64::try_from(&lcms[n] / kk).ok()?;
             let term = r.mul_i64(l_over_k)?;
-            num = if kk % 2 == 1 { num.add(&term)? } else { num.sub(&term)? };
+            num = if kk % 2 == 1 {
+                num.add(&term)?
+            } else {
+                num.sub(&term)?
+            };
         }
         out[e] = num;
         prev = w;
@@ -289,8 +326,16 @@ fn word_numerators<T: ExactInt>(seq: &[Letter], basis: &Basis) -> Option<Vec<T>>
 
 #[derive(Clone, Copy)]
 enum Op {
-    Leaf { letter: Letter, offset: u8 },
-    Node { a11: u32, a22: u32, a12: u32, a21: u32 },
+    Leaf {
+        letter: Letter,
+        offset: u8,
+    },
+    Node {
+        a11: u32,
+        a22: u32,
+        a12: u32,
+        a21: u32,
+    },
 }
 
 /// A straight-line program computing `⟨P_u, w[offset..offset+|u|]⟩` for hash-consed `(u, offset)`.
@@ -302,7 +347,11 @@ struct Tape<'a> {
 
 impl<'a> Tape<'a> {
     fn new(basis: &'a Basis) -> Self {
-        Tape { basis, ops: Vec::new(), index: HashMap::new() }
+        Tape {
+            basis,
+            ops: Vec::new(),
+            index: HashMap::new(),
+        }
     }
 
     fn node(&mut self, u: Elem, offset: u8) -> u32 {
@@ -335,7 +384,8 @@ impl<'a> Tape<'a> {
             vals[p] = match *op {
                 Op::Leaf { letter, offset } => (w[offset as usize] == letter) as i64,
                 Op::Node { a11, a22, a12, a21 } => {
-                    vals[a11 as usize] * vals[a22 as usize] - vals[a12 as usize] * vals[a21 as usize]
+                    vals[a11 as usize] * vals[a22 as usize]
+                        - vals[a12 as usize] * vals[a21 as usize]
                 }
             };
         }
@@ -366,7 +416,11 @@ fn solve_class<T: ExactInt>(basis: &Basis, class: &[Elem], h: &[T]) -> Option<Ve
     Some(class.iter().copied().zip(c).collect())
 }
 
-fn lyndon_coefficients<T: ExactInt>(seq: &[Letter], basis: &Basis, progress: Option<Progress>) -> Option<Vec<Rational>> {
+fn lyndon_coefficients<T: ExactInt>(
+    seq: &[Letter],
+    basis: &Basis,
+    progress: Option<Progress>,
+) -> Option<Vec<Rational>> {
     let m = basis.generators();
     let k = basis.degree();
     if let Some(p) = progress {
@@ -414,7 +468,8 @@ fn lyndon_coefficients<T: ExactInt>(seq: &[Letter], basis: &Basis, progress: Opt
         .collect();
     for (e, num) in solved?.into_iter().flatten() {
         if !num.is_zero() {
-            coeffs[e] = Rational::from_bigints(num.to_big(), denominators[basis.degree_of(e)].clone());
+            coeffs[e] =
+                Rational::from_bigints(num.to_big(), denominators[basis.degree_of(e)].clone());
         }
     }
     Some(coeffs)
@@ -473,9 +528,16 @@ mod tests {
 
     #[test]
     fn fast_matches_brute_force() {
-        for (seq, m, k) in [(vec![0u8, 1], 2, 8), (vec![0, 1, 2], 3, 5), (vec![0, 1, 0], 2, 7), (vec![1, 0, 1, 1], 2, 6)] {
+        for (seq, m, k) in [
+            (vec![0u8, 1], 2, 8),
+            (vec![0, 1, 2], 3, 5),
+            (vec![0, 1, 0], 2, 7),
+            (vec![1, 0, 1, 1], 2, 6),
+        ] {
             for kind in [BasisKind::Lyndon, BasisKind::Hall] {
-                let fast = log_of_exponentials(&seq, m, k, kind, None).unwrap().to_element();
+                let fast = log_of_exponentials(&seq, m, k, kind, None)
+                    .unwrap()
+                    .to_element();
                 assert_eq!(fast, brute(&seq, m, k, kind), "{seq:?} {kind} k={k}");
             }
         }

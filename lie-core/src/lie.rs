@@ -118,7 +118,10 @@ pub struct LieAlgebra {
 impl LieAlgebra {
     /// The algebra of `basis` (free nilpotent of the basis' step).
     pub fn new(basis: Basis) -> Self {
-        LieAlgebra { basis, memo: HashMap::new() }
+        LieAlgebra {
+            basis,
+            memo: HashMap::new(),
+        }
     }
 
     /// Shortcut for `LieAlgebra::new(Basis::new(kind, m, k)?)`.
@@ -133,7 +136,10 @@ impl LieAlgebra {
 
     /// Degree of a homogeneous element's terms (highest term degree; 0 for zero).
     pub fn max_degree(&self, x: &LieElement) -> usize {
-        x.iter().map(|(e, _)| self.basis.degree_of(e)).max().unwrap_or(0)
+        x.iter()
+            .map(|(e, _)| self.basis.degree_of(e))
+            .max()
+            .unwrap_or(0)
     }
 
     /// `[a, b]` for basis elements, rewritten into the basis (memoised).
@@ -177,7 +183,12 @@ impl LieAlgebra {
                 out.add_scaled(&self.bracket_right(bl, &right), &Rational::one());
                 out
             }
-            _ => LieElement::basis(self.basis.find(a, b).expect("Hall-basic bracket within degree"), Rational::one()),
+            _ => LieElement::basis(
+                self.basis
+                    .find(a, b)
+                    .expect("Hall-basic bracket within degree"),
+                Rational::one(),
+            ),
         }
     }
 
@@ -191,7 +202,12 @@ impl LieAlgebra {
                 out.add_scaled(&self.bracket_right(y, &xb), &Rational::int(-1));
                 out
             }
-            _ => LieElement::basis(self.basis.find(a, b).expect("standard bracketing within degree"), Rational::one()),
+            _ => LieElement::basis(
+                self.basis
+                    .find(a, b)
+                    .expect("standard bracketing within degree"),
+                Rational::one(),
+            ),
         }
     }
 
@@ -282,12 +298,20 @@ impl LieAlgebra {
 
     /// Human text: `1/2 [g1,g2] - 1/12 [g2,[g1,g2]]` (coefficient 1 omitted).
     pub fn to_string(&self, x: &LieElement) -> String {
-        format_terms(x.iter().map(|(e, c)| (self.basis.tree(e).to_string(), c.clone())), false)
+        format_terms(
+            x.iter()
+                .map(|(e, c)| (self.basis.tree(e).to_string(), c.clone())),
+            false,
+        )
     }
 
     /// LaTeX text.
     pub fn to_latex(&self, x: &LieElement) -> String {
-        format_terms(x.iter().map(|(e, c)| (self.basis.tree(e).to_latex(), c.clone())), true)
+        format_terms(
+            x.iter()
+                .map(|(e, c)| (self.basis.tree(e).to_latex(), c.clone())),
+            true,
+        )
     }
 }
 
@@ -348,7 +372,8 @@ mod tests {
                         let bc = alg.bracket(&eb, &ec);
                         let ca = alg.bracket(&ec, &ea);
                         let ab = alg.bracket(&ea, &eb);
-                        let j = &(&alg.bracket(&ea, &bc) + &alg.bracket(&eb, &ca)) + &alg.bracket(&ec, &ab);
+                        let j = &(&alg.bracket(&ea, &bc) + &alg.bracket(&eb, &ca))
+                            + &alg.bracket(&ec, &ab);
                         assert!(j.is_zero(), "{kind}: Jacobi fails for {a},{b},{c}");
                     }
                 }

@@ -92,7 +92,10 @@ impl Rational {
         }
         match (i64::try_from(n), i64::try_from(d)) {
             (Ok(n), Ok(d)) => Rational(Repr::Small(n, d)),
-            _ => Rational(Repr::Big(Box::new(BigRational::new_raw(n.into(), d.into())))),
+            _ => Rational(Repr::Big(Box::new(BigRational::new_raw(
+                n.into(),
+                d.into(),
+            )))),
         }
     }
 
@@ -268,12 +271,13 @@ impl From<BigInt> for Rational {
 
 impl fmt::Display for Rational {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match &self.0 {
-            Repr::Small(n, 1) => write!(f, "{n}"),
-            Repr::Small(n, d) => write!(f, "{n}/{d}"),
-            Repr::Big(b) if b.is_integer() => write!(f, "{}", b.numer()),
-            Repr::Big(b) => write!(f, "{}/{}", b.numer(), b.denom()),
-        }
+        let s = match &self.0 {
+            Repr::Small(n, 1) => n.to_string(),
+            Repr::Small(n, d) => format!("{n}/{d}"),
+            Repr::Big(b) if b.is_integer() => b.numer().to_string(),
+            Repr::Big(b) => format!("{}/{}", b.numer(), b.denom()),
+        };
+        f.pad(&s)
     }
 }
 
@@ -378,15 +382,15 @@ impl Mul for &Rational {
     fn mul(self, o: &Rational) -> Rational {
         match (&self.0, &o.0) {
             (Repr::Small(0, _), _) | (_, Repr::Small(0, _)) => Rational::zero(),
-            (Repr::Small(a, b), Repr::Small(c, d)) => Rational::from_i128(
-                (*a as i128) * (*c as i128),
-                (*b as i128) * (*d as i128),
-            ),
+            (Repr::Small(a, b), Repr::Small(c, d)) => {
+                Rational::from_i128((*a as i128) * (*c as i128), (*b as i128) * (*d as i128))
+            }
             _ => Rational::from_big(self.to_big() * o.to_big()),
         }
     }
 }
 
+#[allow(clippy::suspicious_arithmetic_impl)]
 impl Div for &Rational {
     type Output = Rational;
     /// Panics on division by zero (callers check; see [`Rational::recip`]).

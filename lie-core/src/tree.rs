@@ -122,7 +122,11 @@ fn parse(b: &[u8], pos: &mut usize, src: &str) -> Result<Tree, LieError> {
             let digits = std::str::from_utf8(&b[start..*pos]).unwrap_or("");
             match digits.parse::<usize>() {
                 Ok(k) if (1..=256).contains(&k) => Ok(Tree::Gen((k - 1) as Letter)),
-                _ => Err(parse_err(src, start, "expected a generator number 1..=256 after 'g'")),
+                _ => Err(parse_err(
+                    src,
+                    start,
+                    "expected a generator number 1..=256 after 'g'",
+                )),
             }
         }
         _ => Err(parse_err(src, *pos, "expected a generator gK or '['")),

@@ -1,1 +1,309 @@
+//! The `strata` command line: argument types and the commands' output, kept apart from
+//! `main.rs` so that every format is unit-tested.
+//!
+//! ```
+//! use planner::cli::{hall_output, Format};
+//! use lie_core::BasisKind;
+//! let out = hall_output(2, 2, BasisKind::Hall, Format::Json).unwrap();
+//! assert!(out.starts_with(r#"{"basis":"hall","generators":2,"degree":2,"elements":[{"index":1,"bracket":"g1","degree":1}"#));
+//! ```
 
+use clap::{Parser, Subcommand, ValueEnum};
+use lie_core::bch::{self, LieSeries, Progress};
+use lie_core::lie::format_terms;
+use lie_core::{Basis, BasisKind, LieError};
+use serde_json::json;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Output format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// Human-readable text.
+    Text,
+    /// LaTeX.
+    Latex,
+    /// JSON of DESIGN.md §4.
+    Json,
+}
+
+/// Basis choice on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum BasisArg {
+    /// Classical Philip Hall basis.
+    Hall,
+    /// Lyndon basis.
+    Lyndon,
+}
+
+impl From<BasisArg> for BasisKind {
+    fn from(b: BasisArg) -> Self {
+        match b {
+            BasisArg::Hall => BasisKind::Hall,
+            BasisArg::Lyndon => BasisKind::Lyndon,
+        }
+    }
+}
+
+/// strata: Lie-bracket motion planning for stratified systems.
+#[derive(Parser, Debug)]
+#[command(name = "strata", version, about)]
+pub struct Cli {
+    /// The command.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Options shared by the algebra commands.
+#[derive(clap::Args, Debug, Clone)]
+pub struct AlgebraArgs {
+    /// Number of generators m.
+    #[arg(short = 'm', long, default_value_t = 2)]
+    pub generators: usize,
+    /// Truncation degree k.
+    #[arg(short = 'k', long)]
+    pub degree: usize,
+    /// Basis.
+    #[arg(short, long, value_enum, default_value_t = BasisArg::Hall)]
+    pub basis: BasisArg,
+    /// Output format.
+    #[arg(short, long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+    /// Write to this file (atomically) instead of standard output.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Never show a progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Commands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// List a Philip Hall or Lyndon basis of the free Lie algebra.
+    Hall(AlgebraArgs),
+    /// The BCH series log(e^{g1} ⋯ e^{gm}) (or the symmetric one) in a basis, exactly.
+    Bch {
+        /// Shared options.
+        #[command(flatten)]
+        args: AlgebraArgs,
+        /// log(e^{g1/2} e^{g2} e^{g1/2}) instead (two generators).
+        #[arg(long)]
+        symmetric: bool,
+    },
+}
+
+/// Output of `strata hall`.
+pub fn hall_output(
+    m: usize,
+    k: usize,
+    kind: BasisKind,
+    format: Format,
+) -> Result<String, LieError> {
+    let basis = Basis::new(kind, m, k)?;
+    Ok(match format {
+        Format::Json => {
+            let elements: Vec<_> = basis
+                .iter()
+                .map(|e| json!({"index": e + 1, "bracket": basis.tree(e).to_string(), "degree": basis.degree_of(e)}))
+                .collect();
+            json!({"basis": kind.to_string(), "generators": m, "degree": k, "elements": elements})
+                .to_string()
+        }
+        Format::Text => {
+            let mut s = format!(
+                "# {kind} basis, {m} generators, degree ≤ {k}: {} elements\n",
+                basis.len()
+            );
+            for d in 1..=k {
+                s.push_str(&format!(
+                    "# degree {d}: {} elements\n",
+                    basis.of_degree(d).len()
+                ));
+                for e in basis.of_degree(d) {
+                    s.push_str(&format!("{:>6}  {}\n", e + 1, basis.tree(e)));
+                }
+            }
+            s
+        }
+        Format::Latex => {
+            let mut s = String::from("\\begin{align*}\n");
+            for e in basis.iter() {
+                s.push_str(&format!(
+                    "B_{{{}}} &= {} \\\\\n",
+                    e + 1,
+                    basis.tree(e).to_latex()
+                ));
+            }
+            s.push_str("\\end{align*}\n");
+            s
+        }
+    })
+}
+
+/// Compute the series asked for by `strata bch`.
+pub fn bch_series(
+    m: usize,
+    k: usize,
+    kind: BasisKind,
+    symmetric: bool,
+    progress: Option<Progress>,
+) -> Result<LieSeries, LieError> {
+    if symmetric {
+        if m != 2 {
+            return Err(LieError::Dimension(format!(
+                "--symmetric needs exactly 2 generators (got {m})"
+            )));
+        }
+        if k == 0 {
+            return Err(LieError::ZeroDegree);
+        }
+        bch::symmetric_bch(k, kind)
+    } else {
+        bch::bch_with_progress(m, k, kind, progress)
+    }
+}
+
+/// Render a series in a format.
+pub fn bch_render(z: &LieSeries, symmetric: bool, format: Format) -> String {
+    let b = z.basis();
+    let (m, k, kind) = (b.generators(), b.degree(), b.kind());
+    match format {
+        Format::Json => {
+            let terms: Vec<_> = z
+                .nonzero()
+                .map(|(e, c)| json!({"bracket": b.tree(e).to_string(), "degree": b.degree_of(e), "coeff": c.to_string()}))
+                .collect();
+            let mut v =
+                json!({"basis": kind.to_string(), "generators": m, "degree": k, "terms": terms});
+            if symmetric {
+                v["symmetric"] = json!(true);
+            }
+            v.to_string()
+        }
+        Format::Text => {
+            let what = if symmetric {
+                "log(e^{g1/2} e^{g2} e^{g1/2})".to_string()
+            } else {
+                format!(
+                    "log({})",
+                    (1..=m)
+                        .map(|i| format!("e^{{g{i}}}"))
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                )
+            };
+            let counts = z.nonzero_per_degree();
+            let mut s = format!(
+                "# {what} to degree {k}, {kind} basis: {} nonzero terms\n",
+                counts.iter().sum::<usize>()
+            );
+            for d in 1..=k {
+                s.push_str(&format!("# degree {d}: {} nonzero\n", counts[d - 1]));
+                for e in b.of_degree(d) {
+                    let c = z.coeff(e);
+                    if !c.is_zero() {
+                        s.push_str(&format!("{c:>12}  {}\n", b.tree(e)));
+                    }
+                }
+            }
+            s
+        }
+        Format::Latex => {
+            let body = format_terms(
+                z.nonzero().map(|(e, c)| (b.tree(e).to_latex(), c.clone())),
+                true,
+            );
+            format!("\\log(\\cdots) = {body}\n")
+        }
+    }
+}
+
+/// Write `text` to `path` atomically (temporary file in the same directory, then rename), or to
+/// standard output when `path` is `None`.
+pub fn write_output(path: Option<&Path>, text: &str) -> std::io::Result<()> {
+    match path {
+        None => {
+            let mut out = std::io::stdout().lock();
+            out.write_all(text.as_bytes())?;
+            if !text.ends_with('\n') {
+                out.write_all(b"\n")?;
+            }
+            out.flush()
+        }
+        Some(p) => {
+            let dir = p
+                .parent()
+                .filter(|d| !d.as_os_str().is_empty())
+                .unwrap_or(Path::new("."));
+            let name = p
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "out".into());
+            let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
+            {
+                let mut f = std::fs::File::create(&tmp)?;
+                f.write_all(text.as_bytes())?;
+                if !text.ends_with('\n') {
+                    f.write_all(b"\n")?;
+                }
+                f.sync_all()?;
+            }
+            std::fs::rename(&tmp, p).inspect_err(|_| {
+                let _ = std::fs::remove_file(&tmp);
+            })
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hall_formats() {
+        let text = hall_output(3, 3, BasisKind::Hall, Format::Text).unwrap();
+        assert!(text.contains("    14  [g3,[g2,g3]]"));
+        let latex = hall_output(2, 2, BasisKind::Lyndon, Format::Latex).unwrap();
+        assert!(latex.contains("B_{3} &= [X_{1},X_{2}]"));
+        let v: serde_json::Value =
+            serde_json::from_str(&hall_output(2, 3, BasisKind::Lyndon, Format::Json).unwrap())
+                .unwrap();
+        assert_eq!(v["elements"][4]["bracket"], "[[g1,g2],g2]");
+    }
+
+    #[test]
+    fn bch_json_matches_design() {
+        let z = bch_series(2, 3, BasisKind::Hall, false, None).unwrap();
+        let v: serde_json::Value =
+            serde_json::from_str(&bch_render(&z, false, Format::Json)).unwrap();
+        assert_eq!(
+            v["terms"][2],
+            json!({"bracket": "[g1,g2]", "degree": 2, "coeff": "1/2"})
+        );
+        assert_eq!(v["terms"][4]["coeff"], "-1/12");
+    }
+
+    #[test]
+    fn bad_input_is_an_error() {
+        assert!(bch_series(2, 0, BasisKind::Hall, false, None).is_err());
+        assert!(bch_series(0, 3, BasisKind::Hall, false, None).is_err());
+        assert!(bch_series(3, 3, BasisKind::Hall, true, None).is_err());
+        assert!(matches!(
+            bch_series(2, 40, BasisKind::Lyndon, false, None),
+            Err(LieError::TooLarge { .. })
+        ));
+    }
+
+    #[test]
+    fn atomic_write() {
+        let dir = std::env::temp_dir().join(format!("strata-cli-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("out.json");
+        write_output(Some(&p), "{}").unwrap();
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "{}\n");
+        let leftovers: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
+        assert_eq!(leftovers.len(), 1);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

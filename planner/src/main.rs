@@ -1,1 +1,67 @@
-fn main() {}
+//! `strata`: the command-line front door. See `strata --help` and the README.
+
+use clap::Parser;
+use indicatif::{ProgressBar, ProgressStyle};
+use planner::cli::{bch_render, bch_series, hall_output, write_output, Cli, Command};
+use std::io::IsTerminal;
+use std::process::ExitCode;
+use std::sync::Mutex;
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(msg) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<(), String> {
+    match cli.command {
+        Command::Hall(a) => {
+            let text = hall_output(a.generators, a.degree, a.basis.into(), a.format)
+                .map_err(|e| e.to_string())?;
+            write_output(a.output.as_deref(), &text).map_err(|e| format!("writing output: {e}"))
+        }
+        Command::Bch { args: a, symmetric } => {
+            let show = !a.quiet && std::io::stderr().is_terminal() && a.degree >= 14;
+            let bar = Mutex::new(None::<(String, ProgressBar)>);
+            let progress = |stage: &str, done: u64, total: u64| {
+                if !show {
+                    return;
+                }
+                let mut guard = bar.lock().unwrap_or_else(|e| e.into_inner());
+                if guard.as_ref().map(|(s, _)| s != stage).unwrap_or(true) {
+                    if let Some((_, old)) = guard.take() {
+                        old.finish_and_clear();
+                    }
+                    let pb = ProgressBar::new(total);
+                    pb.set_style(
+                        ProgressStyle::with_template("{msg:>30} [{bar:40}] {pos}/{len} {elapsed}")
+                            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+                    );
+                    pb.set_message(stage.to_string());
+                    *guard = Some((stage.to_string(), pb));
+                }
+                if let Some((_, pb)) = guard.as_ref() {
+                    pb.set_position(done);
+                }
+            };
+            let z = bch_series(
+                a.generators,
+                a.degree,
+                a.basis.into(),
+                symmetric,
+                Some(&progress),
+            )
+            .map_err(|e| e.to_string())?;
+            if let Some((_, pb)) = bar.lock().unwrap_or_else(|e| e.into_inner()).take() {
+                pb.finish_and_clear();
+            }
+            let text = bch_render(&z, symmetric, a.format);
+            write_output(a.output.as_deref(), &text).map_err(|e| format!("writing output: {e}"))
+        }
+    }
+}
