@@ -257,19 +257,61 @@ fn block_weight<T: ExactInt>(seq: &[Letter], b: &[Letter], binom: &[Vec<u128>]) 
     Some(total)
 }
 
+/// Block weights `W(w[i..j])` for `i = j-1, j-2, …` down to the first non-admissible block.
+fn block_weights<T: ExactInt>(seq: &[Letter], w: &[Letter], j: usize, binom: &[Vec<u128>], out: &mut Vec<T>) -> Option<()> {
+    out.clear();
+    let increasing = seq.windows(2).all(|p| p[0] < p[1]);
+    if !increasing {
+        for i in (0..j).rev() {
+            let wt = block_weight::<T>(seq, &w[i..j], binom)?;
+            if wt.is_zero() {
+                break; // a block with a non-admissible suffix is not admissible
+            }
+            out.push(wt);
+        }
+        return Some(());
+    }
+    // Strictly increasing factor letters: admissible blocks are non-decreasing words over seq,
+    // weighted by the multinomial |b|! / Π (run lengths)!, updated as the block grows left.
+    if !seq.contains(&w[j - 1]) {
+        return Some(());
+    }
+    let mut wt = T::from_u128(1)?;
+    let mut first_run = 1u64;
+    out.push(wt.clone());
+    for i in (0..j - 1).rev() {
+        let (c, next) = (w[i], w[i + 1]);
+        let len = (j - i) as u64;
+        if c == next {
+            first_run += 1;
+            wt = wt.mul_i64(len as i64)?.div_exact(first_run);
+        } else if c < next && seq.contains(&c) {
+            first_run = 1;
+            wt = wt.mul_i64(len as i64)?;
+        } else {
+            break;
+        }
+        out.push(wt.clone());
+    }
+    Some(())
+}
+
 /// Integers `h_w · n! · lcm(1..n)` for every element of the Lyndon basis, `n = |w|`.
 fn word_numerators<T: ExactInt>(seq: &[Letter], basis: &Basis) -> Option<Vec<T>> {
     let k = basis.degree();
     let words = basis.lyndon_words();
     let binom = binomials(k);
-    let lcms: Vec<BigInt> = (0..=k)
-        .scan(BigInt::one(), |acc, n| {
-            if n > 0 {
-                *acc = acc.lcm(&BigInt::from(n));
-            }
-            Some(acc.clone())
-        })
-        .collect();
+    let binom_t: Vec<Vec<T>> = binom
+        .iter()
+        .map(|row| row.iter().map(|&b| T::from_u128(b)).collect::<Option<Vec<T>>>())
+        .collect::<Option<_>>()?;
+    // lcm(1..n) / kk, as T
+    let mut lcm = 1u128;
+    let mut l_over_k: Vec<Vec<T>> = vec![vec![]];
+    for n in 1..=k as u128 {
+        lcm = lcm / gcd_u128(lcm, n) * n;
+        l_over_k.push((0..=n).map(|kk| if kk == 0 { Some(T::zero()) } else { T::from_u128(lcm / kk) }).collect::<Option<_>>()?);
+    }
     let mut order: Vec<Elem> = basis.iter().collect();
     order.sort_by(|&a, &b| words[a].cmp(&words[b]));
     // rows[j][kk] = R_kk[j] for the current word's prefix of length j.
@@ -277,29 +319,24 @@ fn word_numerators<T: ExactInt>(seq: &[Letter], basis: &Basis) -> Option<Vec<T>>
     rows[0][0] = T::from_u128(1)?;
     let mut prev: &[Letter] = &[];
     let mut out = vec![T::zero(); basis.len()];
+    let mut weights: Vec<T> = Vec::with_capacity(k);
     for &e in &order {
         let w = &words[e];
-        let common = prev
-            .iter()
-            .zip(w.iter())
-            .take_while(|(a, b)| a == b)
-            .count();
+        let common = prev.iter().zip(w.iter()).take_while(|(a, b)| a == b).count();
         for j in common + 1..=w.len() {
-            let mut row = vec![T::zero(); j + 1];
-            for i in (0..j).rev() {
-                let wt = block_weight::<T>(seq, &w[i..j], &binom)?;
-                if wt.is_zero() {
-                    break; // a longer block that contains a non-admissible suffix is not admissible
-                }
-                let coef = wt.mul(&T::from_u128(binom[j][i])?)?;
-                for kk in 1..=i + 1 {
-                    let src = &rows[i][kk - 1];
+            block_weights(seq, w, j, &binom, &mut weights)?;
+            let (done, rest) = rows.split_at_mut(j);
+            let row = &mut rest[0];
+            row.iter_mut().for_each(|r| *r = T::zero());
+            for (step, wt) in weights.iter().enumerate() {
+                let i = j - 1 - step;
+                let coef = wt.mul(&binom_t[j][i])?;
+                for (kk, src) in done[i].iter().enumerate() {
                     if !src.is_zero() {
-                        row[kk] = row[kk].add(&src.mul(&coef)?)?;
+                        row[kk + 1] = row[kk + 1].add(&src.mul(&coef)?)?;
                     }
                 }
             }
-            rows[j] = row;
         }
         let n = w.len();
         let mut num = T::zero();
@@ -307,18 +344,20 @@ fn word_numerators<T: ExactInt>(seq: &[Letter], basis: &Basis) -> Option<Vec<T>>
             if r.is_zero() {
                 continue;
             }
-            let l_over_k = i64::try_from(&lcms[n] / kk).ok()?;
-            let term = r.mul_i64(l_over_k)?;
-            num = if kk % 2 == 1 {
-                num.add(&term)?
-            } else {
-                num.sub(&term)?
-            };
+            let term = r.mul(&l_over_k[n][kk])?;
+            num = if kk % 2 == 1 { num.add(&term)? } else { num.sub(&term)? };
         }
         out[e] = num;
         prev = w;
     }
     Some(out)
+}
+
+fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
+    while b != 0 {
+        (a, b) = (b, a % b);
+    }
+    a
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -377,41 +416,123 @@ impl<'a> Tape<'a> {
         id
     }
 
-    /// Evaluate ops `0..=stop` on word `w`. Values are bounded by `2^{|u|-1}`, so `i64` is exact
-    /// for degree ≤ 62 (enforced by the caller).
-    fn run(&self, w: &[Letter], stop: usize, vals: &mut [i64]) {
+    /// Evaluate ops `0..=stop` on `LANES` words at once (one lane per word; lanes vectorise).
+    /// Values are bounded by `2^{|u|-1}` and each product by `2^{|u|-2}`, so `i32` lanes are
+    /// exact for degree ≤ 31 and `i64` lanes for degree ≤ 62 (the caller picks).
+    #[inline(always)]
+    fn run<V: Lane>(&self, words: &[&[Letter]; LANES], stop: usize, vals: &mut [[V; LANES]]) {
         for (p, op) in self.ops[..=stop].iter().enumerate() {
             vals[p] = match *op {
-                Op::Leaf { letter, offset } => (w[offset as usize] == letter) as i64,
+                Op::Leaf { letter, offset } => {
+                    std::array::from_fn(|l| V::from(u8::from(words[l][offset as usize] == letter)))
+                }
                 Op::Node { a11, a22, a12, a21 } => {
-                    vals[a11 as usize] * vals[a22 as usize]
-                        - vals[a12 as usize] * vals[a21 as usize]
+                    let (x11, x22) = (vals[a11 as usize], vals[a22 as usize]);
+                    let (x12, x21) = (vals[a12 as usize], vals[a21 as usize]);
+                    std::array::from_fn(|l| x11[l] * x22[l] - x12[l] * x21[l])
                 }
             };
         }
     }
 }
 
+/// Number of target words evaluated together on a tape.
+const LANES: usize = 8;
+
+/// Integer lane type for tape values.
+trait Lane: Copy + Default + From<u8> + Into<i64> + std::ops::Mul<Output = Self> + std::ops::Sub<Output = Self> {}
+impl Lane for i32 {}
+impl Lane for i64 {}
+
 fn solve_class<T: ExactInt>(basis: &Basis, class: &[Elem], h: &[T]) -> Option<Vec<(Elem, T)>> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2 (checked just above).
+        return unsafe { solve_class_avx2(basis, class, h) };
+    }
+    solve_class_portable(basis, class, h)
+}
+
+/// The same code compiled with AVX2 enabled, so the tape's lanes become 256-bit vectors.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn solve_class_avx2<T: ExactInt>(basis: &Basis, class: &[Elem], h: &[T]) -> Option<Vec<(Elem, T)>> {
+    solve_class_portable(basis, class, h)
+}
+
+#[inline(always)]
+fn solve_class_portable<T: ExactInt>(basis: &Basis, class: &[Elem], h: &[T]) -> Option<Vec<(Elem, T)>> {
+    if basis.degree_of(class[0]) <= 31 {
+        solve_class_with::<T, i32>(basis, class, h)
+    } else {
+        solve_class_with::<T, i64>(basis, class, h)
+    }
+}
+
+/// Peel the leading letter: `P_u = ad_a^{k} P_{u'}` with `u = a^k u'` and `P_{u'}` not of the
+/// form `[a, ·]`. Returns `(k, u')`.
+fn peel_leading(basis: &Basis, mut u: Elem) -> (usize, Elem) {
+    let a = basis.lyndon_words()[u][0];
+    let mut k = 0;
+    while let Some((left, right)) = basis.node(u).children {
+        if basis.node(left).letter != Some(a) {
+            break;
+        }
+        k += 1;
+        u = right;
+    }
+    (k, u)
+}
+
+#[inline(always)]
+fn solve_class_with<T: ExactInt, V: Lane>(basis: &Basis, class: &[Elem], h: &[T]) -> Option<Vec<(Elem, T)>> {
     let words = basis.lyndon_words();
     let mut tape = Tape::new(basis);
-    let roots: Vec<u32> = class.iter().map(|&u| tape.node(u, 0)).collect();
-    let mut vals = vec![0i64; tape.ops.len()];
+    // A Lyndon word w of length ≥ 2 ends with a letter other than its first letter a, so of
+    // ad_a^k Q = Σ_i ±C(k,i) a^i Q a^{k-i} only a^k Q meets w:
+    // ⟨P_u, w⟩ = [w starts with a^k] · ⟨P_{u'}, w[k..]⟩ for u = a^k u'.
+    let peeled: Vec<(usize, Elem)> = class.iter().map(|&u| peel_leading(basis, u)).collect();
+    let roots: Vec<u32> = peeled.iter().map(|&(k, u)| tape.node(u, k as u8)).collect();
+    let leading: Vec<usize> = class
+        .iter()
+        .map(|&w| {
+            let w = &words[w];
+            w.iter().take_while(|&&l| l == w[0]).count()
+        })
+        .collect();
+    let mut vals = vec![[V::default(); LANES]; tape.ops.len()];
     let mut c: Vec<T> = Vec::with_capacity(class.len());
-    let mut stop = 0usize;
-    for (x, &w) in class.iter().enumerate() {
-        let mut cx = h[w].clone();
-        if x > 0 {
-            tape.run(&words[w], stop, &mut vals);
-            for y in 0..x {
-                let d = vals[roots[y] as usize];
-                if d != 0 && !c[y].is_zero() {
-                    cx = cx.sub(&c[y].mul_i64(d)?)?;
+    // nz[l] = the nonzero (y, ⟨P_{u_y}, w_{x0+l}⟩), y < x0+l, for the batch's targets
+    let mut nz: Vec<Vec<(u32, i64)>> = vec![Vec::new(); LANES];
+    for x0 in (0..class.len()).step_by(LANES) {
+        let batch = LANES.min(class.len() - x0);
+        let need = x0 + batch - 1; // entries y < need are read
+        nz.iter_mut().for_each(Vec::clear);
+        if need >= 1 {
+            let stop = roots[..need].iter().copied().max().unwrap_or(0) as usize;
+            let targets: [&[Letter]; LANES] = std::array::from_fn(|l| &words[class[x0 + l.min(batch - 1)]][..]);
+            tape.run(&targets, stop, &mut vals);
+            for y in 0..need {
+                let v = &vals[roots[y] as usize];
+                let ky = peeled[y].0;
+                for (l, list) in nz.iter_mut().enumerate().take(batch) {
+                    let d: i64 = v[l].into();
+                    if d != 0 && y < x0 + l && ky <= leading[x0 + l] {
+                        list.push((y as u32, d));
+                    }
                 }
             }
         }
-        c.push(cx);
-        stop = stop.max(roots[x] as usize);
+        for (l, list) in nz.iter().enumerate().take(batch) {
+            let mut cx = h[class[x0 + l]].clone();
+            for &(y, d) in list {
+                let cy = &c[y as usize];
+                if !cy.is_zero() {
+                    cx = cx.sub(&cy.mul_i64(d)?)?;
+                }
+            }
+            c.push(cx);
+        }
     }
     Some(class.iter().copied().zip(c).collect())
 }
@@ -426,7 +547,13 @@ fn lyndon_coefficients<T: ExactInt>(
     if let Some(p) = progress {
         p("word coefficients", 0, k as u64);
     }
-    let h = word_numerators::<T>(seq, basis)?;
+    let stats = std::env::var_os("STRATA_BCH_STATS").is_some();
+    let t0 = std::time::Instant::now();
+    let h = word_numerators::<T>(seq, basis);
+    if stats {
+        eprintln!("word coefficients: {:?} ({})", t0.elapsed(), if h.is_some() { "ok" } else { "overflow" });
+    }
+    let h = h?;
     // classes by (degree, content), each in lexicographic (= basis) order
     let mut classes: Vec<Vec<Elem>> = Vec::new();
     for d in 1..=k {
@@ -446,8 +573,13 @@ fn lyndon_coefficients<T: ExactInt>(
     let done = std::sync::atomic::AtomicU64::new(0);
     let solved: Option<Vec<Vec<(Elem, T)>>> = classes
         .par_iter()
+        .with_max_len(1)
         .map(|class| {
+            let tc = std::time::Instant::now();
             let r = solve_class(basis, class, &h);
+            if stats && class.len() > 2000 {
+                eprintln!("class of {} words: {:?} on thread {:?} at {:?}", class.len(), tc.elapsed(), rayon::current_thread_index(), t0.elapsed());
+            }
             if let Some(p) = progress {
                 let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                 p("Lyndon coordinates", n, total);
@@ -455,6 +587,9 @@ fn lyndon_coefficients<T: ExactInt>(
             r
         })
         .collect();
+    if stats {
+        eprintln!("after Lyndon solve: {:?} ({})", t0.elapsed(), if solved.is_some() { "ok" } else { "overflow" });
+    }
     let mut coeffs = vec![Rational::zero(); basis.len()];
     let denominators: Vec<BigInt> = (0..=k)
         .map(|n| {
@@ -466,11 +601,16 @@ fn lyndon_coefficients<T: ExactInt>(
             f * l
         })
         .collect();
+    let small_dens: Vec<Option<i128>> = denominators.iter().map(num_traits::ToPrimitive::to_i128).collect();
     for (e, num) in solved?.into_iter().flatten() {
-        if !num.is_zero() {
-            coeffs[e] =
-                Rational::from_bigints(num.to_big(), denominators[basis.degree_of(e)].clone());
+        if num.is_zero() {
+            continue;
         }
+        let n = basis.degree_of(e);
+        coeffs[e] = match (num.to_i128(), small_dens[n]) {
+            (Some(p), Some(q)) => Rational::from_i128_pair(p, q),
+            _ => Rational::from_bigints(num.to_big(), denominators[n].clone()),
+        };
     }
     Some(coeffs)
 }

@@ -2,7 +2,7 @@
 //! An operation that would overflow returns `None`; the caller then reruns with `BigInt`.
 
 use num_bigint::BigInt;
-use num_traits::{ToPrimitive, Zero};
+use num_traits::Zero;
 
 pub(crate) trait ExactInt: Clone + Send + Sync + std::fmt::Debug {
     fn zero() -> Self;
@@ -12,7 +12,10 @@ pub(crate) trait ExactInt: Clone + Send + Sync + std::fmt::Debug {
     fn sub(&self, o: &Self) -> Option<Self>;
     fn mul(&self, o: &Self) -> Option<Self>;
     fn mul_i64(&self, k: i64) -> Option<Self>;
+    /// Exact division by a positive integer known to divide `self`.
+    fn div_exact(&self, k: u64) -> Self;
     fn to_big(&self) -> BigInt;
+    fn to_i128(&self) -> Option<i128>;
 }
 
 impl ExactInt for i128 {
@@ -37,8 +40,14 @@ impl ExactInt for i128 {
     fn mul_i64(&self, k: i64) -> Option<Self> {
         self.checked_mul(k as i128)
     }
+    fn div_exact(&self, k: u64) -> Self {
+        self / k as i128
+    }
     fn to_big(&self) -> BigInt {
         BigInt::from(*self)
+    }
+    fn to_i128(&self) -> Option<i128> {
+        Some(*self)
     }
 }
 
@@ -64,13 +73,14 @@ impl ExactInt for BigInt {
     fn mul_i64(&self, k: i64) -> Option<Self> {
         Some(self * k)
     }
+    fn div_exact(&self, k: u64) -> Self {
+        self / k
+    }
     fn to_big(&self) -> BigInt {
         self.clone()
     }
+    fn to_i128(&self) -> Option<i128> {
+        num_traits::ToPrimitive::to_i128(self)
+    }
 }
 
-/// Whether a big integer would fit the fast path (used in tests).
-#[allow(dead_code)]
-pub(crate) fn fits_i128(x: &BigInt) -> bool {
-    x.to_i128().is_some()
-}

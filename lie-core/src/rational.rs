@@ -67,6 +67,12 @@ impl Rational {
         Rational(Repr::Small(n, 1))
     }
 
+    /// `num / den` from `i128`s (`den != 0`), reduced.
+    pub fn from_i128_pair(num: i128, den: i128) -> Self {
+        assert!(den != 0, "Rational::from_i128_pair: zero denominator");
+        Self::from_i128(num, den)
+    }
+
     /// Reduce `num / den` computed in `i128`, demoting to the small representation when it fits.
     fn from_i128(num: i128, den: i128) -> Self {
         debug_assert!(den != 0);
