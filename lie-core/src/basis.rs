@@ -13,10 +13,10 @@
 //! assert_eq!(lyndon.tree(4).to_string(), "[[g1,g2],g2]");
 //! ```
 
+use crate::fxhash::FxHashMap;
 use crate::tree::Tree;
-use crate::word::{lyndon_words, standard_factorization, Letter, Word};
+use crate::word::{lyndon_words, Letter, Word};
 use crate::LieError;
-use std::collections::HashMap;
 use std::fmt;
 use std::str::FromStr;
 
@@ -72,7 +72,7 @@ pub struct Basis {
     nodes: Vec<Node>,
     /// `degree_start[d]` = index of the first element of degree `d` (`d` in `1..=degree+1`).
     degree_start: Vec<usize>,
-    by_children: HashMap<(Elem, Elem), Elem>,
+    by_children: FxHashMap<(Elem, Elem), Elem>,
     /// Foliage words (Lyndon basis only: its order is lexicographic on them).
     words: Vec<Word>,
 }
@@ -169,7 +169,7 @@ impl Basis {
             degree: k,
             nodes: Vec::new(),
             degree_start: vec![0; k + 2],
-            by_children: HashMap::new(),
+            by_children: FxHashMap::default(),
             words: Vec::new(),
         };
         for l in 0..m {
@@ -225,25 +225,36 @@ impl Basis {
 
     fn lyndon(m: usize, k: usize) -> Self {
         let mut basis = Self::empty(BasisKind::Lyndon, m, k);
+        // Duval's order is lexicographic; a stable sort by length gives (degree, lex).
         let mut words = lyndon_words(m, k);
-        words.sort_by(|a, b| a.len().cmp(&b.len()).then_with(|| a.cmp(b)));
-        let mut index: HashMap<Word, Elem> = HashMap::with_capacity(words.len());
-        basis.words = Vec::with_capacity(words.len());
-        for (i, w) in words.iter().enumerate() {
-            index.insert(w.clone(), i);
+        words.sort_by_key(|w| w.len());
+        let mut start = vec![0usize; k + 2];
+        for d in 1..=k + 1 {
+            start[d] = start[d - 1]
+                + words
+                    .iter()
+                    .skip(start[d - 1])
+                    .take_while(|w| w.len() < d)
+                    .count();
         }
-        for w in &words {
-            if w.len() >= 2 {
-                let s = standard_factorization(w).expect("generated words are Lyndon");
-                let (a, b) = (index[&w[..s]], index[&w[s..]]);
-                basis.push_bracket(a, b, w.len());
-                basis.degree_start[w.len() + 1] = basis.nodes.len();
-            }
+        let find = |w: &[Letter]| -> Elem {
+            let block = &words[start[w.len()]..start[w.len() + 1]];
+            start[w.len()]
+                + block
+                    .binary_search_by(|x| x[..].cmp(w))
+                    .expect("factors of Lyndon words are Lyndon")
+        };
+        let mut pairs = Vec::with_capacity(words.len());
+        for w in words.iter().skip(m) {
+            // the right standard factor is the lexicographically smallest proper suffix
+            let s = (2..w.len()).fold(1, |best, i| if w[i..] < w[best..] { i } else { best });
+            pairs.push((find(&w[..s]), find(&w[s..]), w.len()));
         }
-        for d in 2..=k {
-            // degrees with no element (m == 1) keep an empty range
-            basis.degree_start[d + 1] = basis.degree_start[d + 1].max(basis.degree_start[d]);
+        for (a, b, d) in pairs {
+            basis.push_bracket(a, b, d);
         }
+        basis.degree_start = start;
+        basis.degree_start[1] = 0;
         basis.words = words;
         basis
     }

@@ -258,7 +258,13 @@ fn block_weight<T: ExactInt>(seq: &[Letter], b: &[Letter], binom: &[Vec<u128>]) 
 }
 
 /// Block weights `W(w[i..j])` for `i = j-1, j-2, …` down to the first non-admissible block.
-fn block_weights<T: ExactInt>(seq: &[Letter], w: &[Letter], j: usize, binom: &[Vec<u128>], out: &mut Vec<T>) -> Option<()> {
+fn block_weights<T: ExactInt>(
+    seq: &[Letter],
+    w: &[Letter],
+    j: usize,
+    binom: &[Vec<u128>],
+    out: &mut Vec<T>,
+) -> Option<()> {
     out.clear();
     let increasing = seq.windows(2).all(|p| p[0] < p[1]);
     if !increasing {
@@ -303,14 +309,28 @@ fn word_numerators<T: ExactInt>(seq: &[Letter], basis: &Basis) -> Option<Vec<T>>
     let binom = binomials(k);
     let binom_t: Vec<Vec<T>> = binom
         .iter()
-        .map(|row| row.iter().map(|&b| T::from_u128(b)).collect::<Option<Vec<T>>>())
+        .map(|row| {
+            row.iter()
+                .map(|&b| T::from_u128(b))
+                .collect::<Option<Vec<T>>>()
+        })
         .collect::<Option<_>>()?;
     // lcm(1..n) / kk, as T
     let mut lcm = 1u128;
     let mut l_over_k: Vec<Vec<T>> = vec![vec![]];
     for n in 1..=k as u128 {
         lcm = lcm / gcd_u128(lcm, n) * n;
-        l_over_k.push((0..=n).map(|kk| if kk == 0 { Some(T::zero()) } else { T::from_u128(lcm / kk) }).collect::<Option<_>>()?);
+        l_over_k.push(
+            (0..=n)
+                .map(|kk| {
+                    if kk == 0 {
+                        Some(T::zero())
+                    } else {
+                        T::from_u128(lcm / kk)
+                    }
+                })
+                .collect::<Option<_>>()?,
+        );
     }
     let mut order: Vec<Elem> = basis.iter().collect();
     order.sort_by(|&a, &b| words[a].cmp(&words[b]));
@@ -322,7 +342,11 @@ fn word_numerators<T: ExactInt>(seq: &[Letter], basis: &Basis) -> Option<Vec<T>>
     let mut weights: Vec<T> = Vec::with_capacity(k);
     for &e in &order {
         let w = &words[e];
-        let common = prev.iter().zip(w.iter()).take_while(|(a, b)| a == b).count();
+        let common = prev
+            .iter()
+            .zip(w.iter())
+            .take_while(|(a, b)| a == b)
+            .count();
         for j in common + 1..=w.len() {
             block_weights(seq, w, j, &binom, &mut weights)?;
             let (done, rest) = rows.split_at_mut(j);
@@ -345,7 +369,11 @@ fn word_numerators<T: ExactInt>(seq: &[Letter], basis: &Basis) -> Option<Vec<T>>
                 continue;
             }
             let term = r.mul(&l_over_k[n][kk])?;
-            num = if kk % 2 == 1 { num.add(&term)? } else { num.sub(&term)? };
+            num = if kk % 2 == 1 {
+                num.add(&term)?
+            } else {
+                num.sub(&term)?
+            };
         }
         out[e] = num;
         prev = w;
@@ -381,7 +409,7 @@ enum Op {
 struct Tape<'a> {
     basis: &'a Basis,
     ops: Vec<Op>,
-    index: HashMap<(Elem, u8), u32>,
+    index: crate::fxhash::FxHashMap<(Elem, u8), u32>,
 }
 
 impl<'a> Tape<'a> {
@@ -389,7 +417,7 @@ impl<'a> Tape<'a> {
         Tape {
             basis,
             ops: Vec::new(),
-            index: HashMap::new(),
+            index: Default::default(),
         }
     }
 
@@ -440,7 +468,10 @@ impl<'a> Tape<'a> {
 const LANES: usize = 8;
 
 /// Integer lane type for tape values.
-trait Lane: Copy + Default + From<u8> + Into<i64> + std::ops::Mul<Output = Self> + std::ops::Sub<Output = Self> {}
+trait Lane:
+    Copy + Default + From<u8> + Into<i64> + std::ops::Mul<Output = Self> + std::ops::Sub<Output = Self>
+{
+}
 impl Lane for i32 {}
 impl Lane for i64 {}
 
@@ -456,12 +487,20 @@ fn solve_class<T: ExactInt>(basis: &Basis, class: &[Elem], h: &[T]) -> Option<Ve
 /// The same code compiled with AVX2 enabled, so the tape's lanes become 256-bit vectors.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-unsafe fn solve_class_avx2<T: ExactInt>(basis: &Basis, class: &[Elem], h: &[T]) -> Option<Vec<(Elem, T)>> {
+unsafe fn solve_class_avx2<T: ExactInt>(
+    basis: &Basis,
+    class: &[Elem],
+    h: &[T],
+) -> Option<Vec<(Elem, T)>> {
     solve_class_portable(basis, class, h)
 }
 
 #[inline(always)]
-fn solve_class_portable<T: ExactInt>(basis: &Basis, class: &[Elem], h: &[T]) -> Option<Vec<(Elem, T)>> {
+fn solve_class_portable<T: ExactInt>(
+    basis: &Basis,
+    class: &[Elem],
+    h: &[T],
+) -> Option<Vec<(Elem, T)>> {
     if basis.degree_of(class[0]) <= 31 {
         solve_class_with::<T, i32>(basis, class, h)
     } else {
@@ -485,7 +524,11 @@ fn peel_leading(basis: &Basis, mut u: Elem) -> (usize, Elem) {
 }
 
 #[inline(always)]
-fn solve_class_with<T: ExactInt, V: Lane>(basis: &Basis, class: &[Elem], h: &[T]) -> Option<Vec<(Elem, T)>> {
+fn solve_class_with<T: ExactInt, V: Lane>(
+    basis: &Basis,
+    class: &[Elem],
+    h: &[T],
+) -> Option<Vec<(Elem, T)>> {
     let words = basis.lyndon_words();
     let mut tape = Tape::new(basis);
     // A Lyndon word w of length ≥ 2 ends with a letter other than its first letter a, so of
@@ -500,8 +543,30 @@ fn solve_class_with<T: ExactInt, V: Lane>(basis: &Basis, class: &[Elem], h: &[T]
             w.iter().take_while(|&&l| l == w[0]).count()
         })
         .collect();
+    // Lower degrees ride along (the chain of Hofstätter's method): for u = g1^k u', the words
+    // u_i = g1^{k-i} u' (i ≤ k) are Lyndon, and for a pair u < w in this class
+    // ⟨P_{u_i}, w_i⟩ = ⟨P_u, w⟩ for i ≤ min(k_u, k_w). Every Lyndon word of lower degree
+    // except g1 is such a u_i for exactly one word of top degree, so only top-degree classes
+    // are solved. Chains peel the letter g1 only (classes without g1 have no lower words).
+    let chains: Vec<Vec<Elem>> = class
+        .iter()
+        .map(|&u| {
+            let mut chain = vec![u];
+            if words[u][0] == 0 {
+                let mut e = u;
+                while let Some((left, right)) = basis.node(e).children {
+                    if basis.node(left).letter != Some(0) {
+                        break;
+                    }
+                    chain.push(right);
+                    e = right;
+                }
+            }
+            chain
+        })
+        .collect();
     let mut vals = vec![[V::default(); LANES]; tape.ops.len()];
-    let mut c: Vec<T> = Vec::with_capacity(class.len());
+    let mut c: Vec<Vec<T>> = Vec::with_capacity(class.len());
     // nz[l] = the nonzero (y, ⟨P_{u_y}, w_{x0+l}⟩), y < x0+l, for the batch's targets
     let mut nz: Vec<Vec<(u32, i64)>> = vec![Vec::new(); LANES];
     for x0 in (0..class.len()).step_by(LANES) {
@@ -510,7 +575,8 @@ fn solve_class_with<T: ExactInt, V: Lane>(basis: &Basis, class: &[Elem], h: &[T]
         nz.iter_mut().for_each(Vec::clear);
         if need >= 1 {
             let stop = roots[..need].iter().copied().max().unwrap_or(0) as usize;
-            let targets: [&[Letter]; LANES] = std::array::from_fn(|l| &words[class[x0 + l.min(batch - 1)]][..]);
+            let targets: [&[Letter]; LANES] =
+                std::array::from_fn(|l| &words[class[x0 + l.min(batch - 1)]][..]);
             tape.run(&targets, stop, &mut vals);
             for y in 0..need {
                 let v = &vals[roots[y] as usize];
@@ -524,17 +590,24 @@ fn solve_class_with<T: ExactInt, V: Lane>(basis: &Basis, class: &[Elem], h: &[T]
             }
         }
         for (l, list) in nz.iter().enumerate().take(batch) {
-            let mut cx = h[class[x0 + l]].clone();
+            let mut cx: Vec<T> = chains[x0 + l].iter().map(|&e| h[e].clone()).collect();
             for &(y, d) in list {
-                let cy = &c[y as usize];
-                if !cy.is_zero() {
-                    cx = cx.sub(&cy.mul_i64(d)?)?;
+                for (ci, cyi) in cx.iter_mut().zip(&c[y as usize]) {
+                    if !cyi.is_zero() {
+                        *ci = ci.sub(&cyi.mul_i64(d)?)?;
+                    }
                 }
             }
             c.push(cx);
         }
     }
-    Some(class.iter().copied().zip(c).collect())
+    Some(
+        chains
+            .into_iter()
+            .zip(c)
+            .flat_map(|(es, cs)| es.into_iter().zip(cs))
+            .collect(),
+    )
 }
 
 fn lyndon_coefficients<T: ExactInt>(
@@ -551,21 +624,27 @@ fn lyndon_coefficients<T: ExactInt>(
     let t0 = std::time::Instant::now();
     let h = word_numerators::<T>(seq, basis);
     if stats {
-        eprintln!("word coefficients: {:?} ({})", t0.elapsed(), if h.is_some() { "ok" } else { "overflow" });
+        eprintln!(
+            "word coefficients: {:?} ({})",
+            t0.elapsed(),
+            if h.is_some() { "ok" } else { "overflow" }
+        );
     }
     let h = h?;
-    // classes by (degree, content), each in lexicographic (= basis) order
+    // classes of top degree by content, each in lexicographic (= basis) order; the lower
+    // degrees are solved along their chains (see `solve_class_with`), except g1 itself
     let mut classes: Vec<Vec<Elem>> = Vec::new();
-    for d in 1..=k {
-        let mut by_content: HashMap<Vec<u32>, usize> = HashMap::new();
-        for e in basis.of_degree(d) {
-            let key = crate::word::content(&basis.lyndon_words()[e], m);
-            let slot = *by_content.entry(key).or_insert_with(|| {
-                classes.push(Vec::new());
-                classes.len() - 1
-            });
-            classes[slot].push(e);
-        }
+    let mut by_content: HashMap<Vec<u32>, usize> = HashMap::new();
+    for e in basis.of_degree(k) {
+        let key = crate::word::content(&basis.lyndon_words()[e], m);
+        let slot = *by_content.entry(key).or_insert_with(|| {
+            classes.push(Vec::new());
+            classes.len() - 1
+        });
+        classes[slot].push(e);
+    }
+    if k > 1 {
+        classes.push(vec![0]);
     }
     // biggest classes first for load balance
     classes.sort_by_key(|c| std::cmp::Reverse(c.len()));
@@ -578,7 +657,13 @@ fn lyndon_coefficients<T: ExactInt>(
             let tc = std::time::Instant::now();
             let r = solve_class(basis, class, &h);
             if stats && class.len() > 2000 {
-                eprintln!("class of {} words: {:?} on thread {:?} at {:?}", class.len(), tc.elapsed(), rayon::current_thread_index(), t0.elapsed());
+                eprintln!(
+                    "class of {} words: {:?} on thread {:?} at {:?}",
+                    class.len(),
+                    tc.elapsed(),
+                    rayon::current_thread_index(),
+                    t0.elapsed()
+                );
             }
             if let Some(p) = progress {
                 let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
@@ -588,7 +673,11 @@ fn lyndon_coefficients<T: ExactInt>(
         })
         .collect();
     if stats {
-        eprintln!("after Lyndon solve: {:?} ({})", t0.elapsed(), if solved.is_some() { "ok" } else { "overflow" });
+        eprintln!(
+            "after Lyndon solve: {:?} ({})",
+            t0.elapsed(),
+            if solved.is_some() { "ok" } else { "overflow" }
+        );
     }
     let mut coeffs = vec![Rational::zero(); basis.len()];
     let denominators: Vec<BigInt> = (0..=k)
@@ -601,7 +690,10 @@ fn lyndon_coefficients<T: ExactInt>(
             f * l
         })
         .collect();
-    let small_dens: Vec<Option<i128>> = denominators.iter().map(num_traits::ToPrimitive::to_i128).collect();
+    let small_dens: Vec<Option<i128>> = denominators
+        .iter()
+        .map(num_traits::ToPrimitive::to_i128)
+        .collect();
     for (e, num) in solved?.into_iter().flatten() {
         if num.is_zero() {
             continue;

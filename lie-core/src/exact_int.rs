@@ -83,4 +83,3 @@ impl ExactInt for BigInt {
         num_traits::ToPrimitive::to_i128(self)
     }
 }
-

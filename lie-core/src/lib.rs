@@ -30,6 +30,7 @@ pub mod basis;
 pub mod bch;
 mod error;
 mod exact_int;
+mod fxhash;
 pub mod lie;
 pub mod rational;
 pub mod tree;

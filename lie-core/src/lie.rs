@@ -20,10 +20,11 @@
 //! ```
 
 use crate::basis::{Basis, BasisKind, Elem};
+use crate::fxhash::FxHashMap;
 use crate::rational::Rational;
 use crate::tree::Tree;
 use crate::LieError;
-use std::collections::{BTreeMap, HashMap};
+use std::collections::BTreeMap;
 
 /// A Lie element: sparse exact coordinates over basis indices.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
@@ -112,7 +113,7 @@ impl std::ops::Sub<&LieElement> for &LieElement {
 #[derive(Clone, Debug)]
 pub struct LieAlgebra {
     basis: Basis,
-    memo: HashMap<(Elem, Elem), LieElement>,
+    memo: FxHashMap<(Elem, Elem), LieElement>,
 }
 
 impl LieAlgebra {
@@ -120,7 +121,7 @@ impl LieAlgebra {
     pub fn new(basis: Basis) -> Self {
         LieAlgebra {
             basis,
-            memo: HashMap::new(),
+            memo: FxHashMap::default(),
         }
     }
 
