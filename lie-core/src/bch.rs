@@ -322,13 +322,7 @@ fn word_numerators<T: ExactInt>(seq: &[Letter], basis: &Basis) -> Option<Vec<T>>
         lcm = lcm / gcd_u128(lcm, n) * n;
         l_over_k.push(
             (0..=n)
-                .map(|kk| {
-                    if kk == 0 {
-                        Some(T::zero())
-                    } else {
-                        T::from_u128(lcm / kk)
-                    }
-                })
+                .map(|kk| lcm.checked_div(kk).map_or(Some(T::zero()), T::from_u128))
                 .collect::<Option<_>>()?,
         );
     }
@@ -347,6 +341,7 @@ fn word_numerators<T: ExactInt>(seq: &[Letter], basis: &Basis) -> Option<Vec<T>>
             .zip(w.iter())
             .take_while(|(a, b)| a == b)
             .count();
+        #[allow(clippy::needless_range_loop)]
         for j in common + 1..=w.len() {
             block_weights(seq, w, j, &binom, &mut weights)?;
             let (done, rest) = rows.split_at_mut(j);
