@@ -12,6 +12,8 @@
 //! | Lie elements in a basis, the bracket, basis change | [`lie`] |
 //! | truncated free associative algebra, exp, log | [`assoc`] |
 //! | BCH / CBH series and the group law | [`bch`] |
+//! | polynomials, Lie elements with polynomial coefficients | [`poly`], [`poly_lie`] |
+//! | Philip Hall coordinates: `ḣ = A(h) v`, coordinate maps | [`coords`] |
 //!
 //! Conventions (bracket sign, flow order, Hall order) are those of `DESIGN.md` §2: the bracket
 //! is the commutator `[A, B] = AB − BA`, and in a product of exponentials the leftmost factor
@@ -28,10 +30,13 @@
 pub mod assoc;
 pub mod basis;
 pub mod bch;
+pub mod coords;
 mod error;
 mod exact_int;
 mod fxhash;
 pub mod lie;
+pub mod poly;
+pub mod poly_lie;
 pub mod rational;
 pub mod tree;
 pub mod word;
