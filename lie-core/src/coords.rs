@@ -126,17 +126,29 @@ impl BackwardOde {
             if p.is_zero() {
                 continue;
             }
-            let v = if latex { format!("v_{{{}}}", j + 1) } else { format!("v{}", j + 1) };
+            let v = if latex {
+                format!("v_{{{}}}", j + 1)
+            } else {
+                format!("v{}", j + 1)
+            };
             // print each term of the polynomial times v_j
             for (mono, c) in p.terms() {
                 let mut single = Poly::zero();
                 single.add_term(mono.clone(), c);
-                let body = if latex { single.to_latex_with("h") } else { single.to_string_with("h") };
+                let body = if latex {
+                    single.to_latex_with("h")
+                } else {
+                    single.to_string_with("h")
+                };
                 let (neg, body) = match body.strip_prefix('-') {
                     Some(rest) => (true, rest.to_string()),
                     None => (false, body),
                 };
-                let term = if body == "1" { v.clone() } else { format!("{body} {v}") };
+                let term = if body == "1" {
+                    v.clone()
+                } else {
+                    format!("{body} {v}")
+                };
                 s.push_str(match (s.is_empty(), neg) {
                     (true, true) => "-",
                     (true, false) => "",
@@ -156,7 +168,9 @@ impl BackwardOde {
         for (out, row) in hdot.iter_mut().zip(&self.compiled) {
             *out = row
                 .iter()
-                .map(|t| t.coeff * v[t.v] * t.mono.iter().map(|&(x, e)| h[x].powi(e)).product::<f64>())
+                .map(|t| {
+                    t.coeff * v[t.v] * t.mono.iter().map(|&(x, e)| h[x].powi(e)).product::<f64>()
+                })
                 .sum();
         }
     }
@@ -186,7 +200,10 @@ pub struct CoordinateMaps {
 impl CoordinateMaps {
     /// Maps for `m` generators, step `k`, in the given basis.
     pub fn new(m: usize, k: usize, kind: BasisKind) -> Result<Self, LieError> {
-        Ok(CoordinateMaps { alg: LieAlgebra::with(kind, m, k)?, bch: BchProduct::new(k)? })
+        Ok(CoordinateMaps {
+            alg: LieAlgebra::with(kind, m, k)?,
+            bch: BchProduct::new(k)?,
+        })
     }
 
     /// The algebra.
@@ -195,7 +212,9 @@ impl CoordinateMaps {
     }
 
     fn vars(&self) -> Vec<PolyLie> {
-        (0..self.alg.basis().len()).map(|i| PolyLie::term(i, Poly::var(i as u32))).collect()
+        (0..self.alg.basis().len())
+            .map(|i| PolyLie::term(i, Poly::var(i as u32)))
+            .collect()
     }
 
     /// `log S` for `S` given by symbolic coordinates of `from` (`x_i` the i-th coordinate).
@@ -207,9 +226,13 @@ impl CoordinateMaps {
                 acc
             }),
             // e^{x_1 B_1} ⋯ e^{x_s B_s}: fold from the right
-            Kind::Forward => factors.iter().rev().fold(PolyLie::zero(), |acc, f| self.bch.apply(&mut self.alg, f, &acc)),
+            Kind::Forward => factors.iter().rev().fold(PolyLie::zero(), |acc, f| {
+                self.bch.apply(&mut self.alg, f, &acc)
+            }),
             // e^{x_s B_s} ⋯ e^{x_1 B_1}
-            Kind::Backward => factors.iter().fold(PolyLie::zero(), |acc, f| self.bch.apply(&mut self.alg, f, &acc)),
+            Kind::Backward => factors.iter().fold(PolyLie::zero(), |acc, f| {
+                self.bch.apply(&mut self.alg, f, &acc)
+            }),
         }
     }
 
@@ -282,7 +305,16 @@ mod tests {
         let mut maps = CoordinateMaps::new(2, 3, BasisKind::Hall).unwrap();
         let b = maps.map(Kind::Backward, Kind::FirstKind);
         let text: Vec<String> = b.iter().map(|p| p.to_string_with("h")).collect();
-        assert_eq!(text, ["h1", "h2", "-1/2 h1 h2 + h3", "-1/2 h1 h3 + 1/12 h1^2 h2 + h4", "-1/12 h1 h2^2 - 1/2 h2 h3 + h5"]);
+        assert_eq!(
+            text,
+            [
+                "h1",
+                "h2",
+                "-1/2 h1 h2 + h3",
+                "-1/2 h1 h3 + 1/12 h1^2 h2 + h4",
+                "-1/12 h1 h2^2 - 1/2 h2 h3 + h5"
+            ]
+        );
     }
 
     #[test]

@@ -14,6 +14,8 @@
 //! | BCH / CBH series and the group law | [`bch`] |
 //! | polynomials, Lie elements with polynomial coefficients | [`poly`], [`poly_lie`] |
 //! | Philip Hall coordinates: `ḣ = A(h) v`, coordinate maps | [`coords`] |
+//! | numeric truncated tensor algebra (faithful group representation) | [`tensor`] |
+//! | real piecewise-constant inputs for a group element | [`synthesis`] |
 //!
 //! Conventions (bracket sign, flow order, Hall order) are those of `DESIGN.md` §2: the bracket
 //! is the commutator `[A, B] = AB − BA`, and in a product of exponentials the leftmost factor
@@ -38,6 +40,8 @@ pub mod lie;
 pub mod poly;
 pub mod poly_lie;
 pub mod rational;
+pub mod synthesis;
+pub mod tensor;
 pub mod tree;
 pub mod word;
 

@@ -119,13 +119,25 @@ impl Poly {
     }
     /// Weighted degree of the highest term, with `weights[i]` for variable i.
     pub fn weighted_degree(&self, weights: &[usize]) -> Option<usize> {
-        self.terms.keys().map(|m| m.iter().map(|&(v, e)| weights[v as usize] * e as usize).sum()).max()
+        self.terms
+            .keys()
+            .map(|m| {
+                m.iter()
+                    .map(|&(v, e)| weights[v as usize] * e as usize)
+                    .sum()
+            })
+            .max()
     }
     /// Evaluate in floating point.
     pub fn eval_f64(&self, x: &[f64]) -> f64 {
         self.terms
             .iter()
-            .map(|(m, c)| c.to_f64() * m.iter().map(|&(v, e)| x[v as usize].powi(e as i32)).product::<f64>())
+            .map(|(m, c)| {
+                c.to_f64()
+                    * m.iter()
+                        .map(|&(v, e)| x[v as usize].powi(e as i32))
+                        .product::<f64>()
+            })
             .sum()
     }
     /// Evaluate exactly.
@@ -133,7 +145,9 @@ impl Poly {
         self.terms
             .iter()
             .map(|(m, c)| {
-                m.iter().fold(c.clone(), |acc, &(v, e)| &acc * &x[v as usize].pow(e as i32).unwrap_or_default())
+                m.iter().fold(c.clone(), |acc, &(v, e)| {
+                    &acc * &x[v as usize].pow(e as i32).unwrap_or_default()
+                })
             })
             .sum()
     }
@@ -237,10 +251,16 @@ mod tests {
         let (x, y) = (Poly::var(0), Poly::var(1));
         let p = &(&x + &y) * &(&x - &y);
         assert_eq!(p.to_string_with("h"), "h1^2 - h2^2");
-        assert_eq!(Poly::constant(Rational::new(-3, 2)).to_string_with("h"), "-3/2");
+        assert_eq!(
+            Poly::constant(Rational::new(-3, 2)).to_string_with("h"),
+            "-3/2"
+        );
         assert_eq!(p.weighted_degree(&[1, 2]), Some(4));
         let q = p.compose(&[Poly::var(1), Poly::var(0)]);
         assert_eq!(q, p.scaled(&Rational::int(-1)));
-        assert_eq!(p.eval(&[Rational::int(3), Rational::int(1)]), Rational::int(8));
+        assert_eq!(
+            p.eval(&[Rational::int(3), Rational::int(1)]),
+            Rational::int(8)
+        );
     }
 }

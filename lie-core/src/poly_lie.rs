@@ -113,7 +113,9 @@ pub struct BchProduct {
 impl BchProduct {
     /// The two-generator BCH series to degree `k` (Lyndon basis).
     pub fn new(k: usize) -> Result<Self, LieError> {
-        Ok(BchProduct { series: bch::bch(2, k, BasisKind::Lyndon)? })
+        Ok(BchProduct {
+            series: bch::bch(2, k, BasisKind::Lyndon)?,
+        })
     }
 
     /// `log(e^x e^y)` in `alg`.
@@ -128,7 +130,14 @@ impl BchProduct {
         out
     }
 
-    fn value(&self, alg: &mut LieAlgebra, e: Elem, x: &PolyLie, y: &PolyLie, memo: &mut Vec<Option<PolyLie>>) -> PolyLie {
+    fn value(
+        &self,
+        alg: &mut LieAlgebra,
+        e: Elem,
+        x: &PolyLie,
+        y: &PolyLie,
+        memo: &mut Vec<Option<PolyLie>>,
+    ) -> PolyLie {
         if let Some(v) = &memo[e] {
             return v.clone();
         }

@@ -1,0 +1,305 @@
+//! The truncated tensor algebra in floating point: a faithful representation of the free
+//! step-k nilpotent group on m generators, used for fast numeric products of exponentials,
+//! for real-input synthesis, and as the independent side of symbolic-versus-numeric tests.
+//!
+//! A tensor is the dense vector of coefficients of all words of length ≤ k (word `w` of length
+//! n at `offset[n] + Σ w_i m^{n-1-i}`).
+//!
+//! ```
+//! use lie_core::tensor::TensorAlgebra;
+//! use lie_core::BasisKind;
+//! let t = TensorAlgebra::new(2, 3, BasisKind::Hall).unwrap();
+//! // e^{a g1} e^{b g2} e^{-a g1} e^{-b g2} = exp(ab [g1,g2] + …)
+//! let (a, b) = (0.3, -0.7);
+//! let s = t.flow_product(&[(0, a), (1, b), (0, -a), (1, -b)]);
+//! let z = t.hall_coordinates(&t.log(&s));
+//! assert!((z[2] - a * b).abs() < 1e-15);
+//! ```
+
+use crate::basis::{Basis, BasisKind};
+use crate::lie::{LieAlgebra, LieElement};
+use crate::word::Letter;
+use crate::LieError;
+
+/// Dimensions and the precomputed expansions of a basis.
+#[derive(Clone, Debug)]
+pub struct TensorAlgebra {
+    m: usize,
+    k: usize,
+    offset: Vec<usize>,
+    basis: Basis,
+    /// expansion of each basis element (dense tensors)
+    expansions: Vec<Vec<f64>>,
+    /// per Lyndon element `u` (of the Lyndon basis): its word index and the list of
+    /// `(v, ⟨P_v, u⟩)` for Lyndon `v < u` of the same degree with nonzero pairing
+    lyndon_rows: Vec<(usize, Vec<(usize, f64)>)>,
+    /// Lyndon coordinates → this basis' coordinates (identity when the basis is Lyndon)
+    to_basis: Option<Vec<Vec<(usize, f64)>>>,
+}
+
+impl TensorAlgebra {
+    /// The algebra for `m` generators and step `k`, with coordinates in `kind`.
+    pub fn new(m: usize, k: usize, kind: BasisKind) -> Result<Self, LieError> {
+        crate::basis::check_size(m, k, 8, 1 << 30)?;
+        let words_total: u128 = (0..=k as u32).map(|d| (m as u128).pow(d)).sum();
+        if words_total > (1 << 24) {
+            return Err(LieError::TooLarge {
+                what: format!("tensor algebra of {m} generators to degree {k}"),
+                elements: words_total,
+                bytes: words_total * 8,
+                limit: 8 << 24,
+            });
+        }
+        let mut offset = vec![0usize; k + 2];
+        for d in 0..=k {
+            offset[d + 1] = offset[d] + m.pow(d as u32);
+        }
+        let basis = Basis::new(kind, m, k)?;
+        let lyndon = Basis::new(BasisKind::Lyndon, m, k)?;
+        let mut t = TensorAlgebra {
+            m,
+            k,
+            offset,
+            basis,
+            expansions: Vec::new(),
+            lyndon_rows: Vec::new(),
+            to_basis: None,
+        };
+        t.expansions = expansions(&t, &t.basis);
+        let lyn_exp = if kind == BasisKind::Lyndon {
+            t.expansions.clone()
+        } else {
+            expansions(&t, &lyndon)
+        };
+        for d in 1..=k {
+            for u in lyndon.of_degree(d) {
+                let wu = t.word_index(&lyndon.lyndon_words()[u]);
+                let row = lyndon.of_degree(d).take_while(|&v| v < u).filter_map(|v| {
+                    let x = lyn_exp[v][wu];
+                    (x != 0.0).then_some((v, x))
+                });
+                t.lyndon_rows.push((wu, row.collect()));
+            }
+        }
+        if kind != BasisKind::Lyndon {
+            let mut alg = LieAlgebra::new(t.basis.clone());
+            let table = alg.conversion_table(&lyndon)?;
+            t.to_basis = Some(
+                table
+                    .iter()
+                    .map(|x| x.iter().map(|(e, c)| (e, c.to_f64())).collect())
+                    .collect(),
+            );
+        }
+        Ok(t)
+    }
+
+    /// Number of generators.
+    pub fn generators(&self) -> usize {
+        self.m
+    }
+    /// Step k.
+    pub fn degree(&self) -> usize {
+        self.k
+    }
+    /// The coordinate basis.
+    pub fn basis(&self) -> &Basis {
+        &self.basis
+    }
+    /// Length of a dense tensor.
+    pub fn len(&self) -> usize {
+        self.offset[self.k + 1]
+    }
+    /// Whether the algebra is trivial (never).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// Index of a word.
+    pub fn word_index(&self, w: &[Letter]) -> usize {
+        self.offset[w.len()] + w.iter().fold(0usize, |acc, &l| acc * self.m + l as usize)
+    }
+    /// The unit.
+    pub fn one(&self) -> Vec<f64> {
+        let mut x = vec![0.0; self.len()];
+        x[0] = 1.0;
+        x
+    }
+    /// Truncated product.
+    pub fn mul(&self, a: &[f64], b: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; self.len()];
+        for da in 0..=self.k {
+            let ra = self.offset[da]..self.offset[da + 1];
+            for db in 0..=self.k - da {
+                let nb = self.m.pow(db as u32);
+                let base = self.offset[da + db];
+                for (ia, &x) in a[ra.clone()].iter().enumerate() {
+                    if x == 0.0 {
+                        continue;
+                    }
+                    let dst = &mut out[base + ia * nb..base + (ia + 1) * nb];
+                    for (o, &y) in dst.iter_mut().zip(&b[self.offset[db]..self.offset[db + 1]]) {
+                        *o += x * y;
+                    }
+                }
+            }
+        }
+        out
+    }
+    /// `x · e^{t g_l}` in place (a flow along generator `l` for time `t`, after `x`).
+    pub fn mul_exp_generator(&self, x: &mut [f64], l: Letter, t: f64) {
+        // (x e^{t g})_{w g^j} += x_w t^j / j!, processed from long words down so that updates
+        // read only unmodified shorter entries
+        for d in (1..=self.k).rev() {
+            for idx in self.offset[d]..self.offset[d + 1] {
+                let code = idx - self.offset[d];
+                // strip trailing copies of letter l: w = w' l^j
+                let mut c = code;
+                let mut coef = 1.0;
+                let mut add = 0.0;
+                for j in 1..=d {
+                    if c % self.m != l as usize {
+                        break;
+                    }
+                    c /= self.m;
+                    coef *= t / j as f64;
+                    add += coef * x[self.offset[d - j] + c];
+                }
+                x[idx] += add;
+            }
+        }
+    }
+    /// Product of flows `e^{t_1 g_{l_1}} ⋯` (leftmost first), from the unit.
+    pub fn flow_product(&self, flows: &[(Letter, f64)]) -> Vec<f64> {
+        let mut x = self.one();
+        for &(l, t) in flows {
+            self.mul_exp_generator(&mut x, l, t);
+        }
+        x
+    }
+    /// `exp(x)` for `x` without constant term.
+    pub fn exp(&self, x: &[f64]) -> Vec<f64> {
+        let mut result = self.one();
+        let mut term = self.one();
+        for n in 1..=self.k {
+            term = self.mul(&term, x);
+            term.iter_mut().for_each(|v| *v /= n as f64);
+            result.iter_mut().zip(&term).for_each(|(r, t)| *r += t);
+        }
+        result
+    }
+    /// `log(x)` for `x` with constant term 1.
+    pub fn log(&self, x: &[f64]) -> Vec<f64> {
+        let mut y = x.to_vec();
+        y[0] -= 1.0;
+        let mut result = vec![0.0; self.len()];
+        let mut power = self.one();
+        for n in 1..=self.k {
+            power = self.mul(&power, &y);
+            let c = if n % 2 == 1 { 1.0 } else { -1.0 } / n as f64;
+            result.iter_mut().zip(&power).for_each(|(r, p)| *r += c * p);
+        }
+        result
+    }
+    /// Expansion of Lie coordinates `Σ z_i B_i`.
+    pub fn from_coordinates(&self, z: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; self.len()];
+        for (zi, e) in z.iter().zip(&self.expansions) {
+            if *zi != 0.0 {
+                out.iter_mut().zip(e).for_each(|(o, x)| *o += zi * x);
+            }
+        }
+        out
+    }
+    /// Expansion of an exact Lie element.
+    pub fn from_lie(&self, x: &LieElement) -> Vec<f64> {
+        let mut z = vec![0.0; self.basis.len()];
+        for (e, c) in x.iter() {
+            z[e] = c.to_f64();
+        }
+        self.from_coordinates(&z)
+    }
+    /// Coordinates in the basis of a Lie polynomial given as a tensor (its Lyndon coordinates
+    /// by the triangular system `P_u = u + larger words`, then the exact change of basis).
+    pub fn hall_coordinates(&self, x: &[f64]) -> Vec<f64> {
+        let mut lyn = vec![0.0; self.lyndon_rows.len()];
+        for (u, (wu, row)) in self.lyndon_rows.iter().enumerate() {
+            let mut c = x[*wu];
+            for &(v, p) in row {
+                c -= lyn[v] * p;
+            }
+            lyn[u] = c;
+        }
+        match &self.to_basis {
+            None => lyn,
+            Some(table) => {
+                let mut out = vec![0.0; self.basis.len()];
+                for (c, row) in lyn.iter().zip(table) {
+                    for &(e, t) in row {
+                        out[e] += c * t;
+                    }
+                }
+                out
+            }
+        }
+    }
+    /// `e^{x_s B_s} ⋯ e^{x_1 B_1}` (backward coordinates) as a group element.
+    pub fn from_backward(&self, h: &[f64]) -> Vec<f64> {
+        let mut x = self.one();
+        for (i, hi) in h.iter().enumerate().rev() {
+            let mut z = vec![0.0; h.len()];
+            z[i] = *hi;
+            x = self.mul(&x, &self.exp(&self.from_coordinates(&z)));
+        }
+        x
+    }
+}
+
+fn expansions(t: &TensorAlgebra, basis: &Basis) -> Vec<Vec<f64>> {
+    let mut out: Vec<Vec<f64>> = Vec::with_capacity(basis.len());
+    for e in basis.iter() {
+        let node = basis.node(e);
+        let v = match (node.letter, node.children) {
+            (Some(l), _) => {
+                let mut v = vec![0.0; t.len()];
+                v[t.word_index(&[l])] = 1.0;
+                v
+            }
+            (None, Some((a, b))) => {
+                let ab = t.mul(&out[a], &out[b]);
+                let ba = t.mul(&out[b], &out[a]);
+                ab.iter().zip(&ba).map(|(x, y)| x - y).collect()
+            }
+            _ => unreachable!("node is a letter or a bracket"),
+        };
+        out.push(v);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bch;
+
+    #[test]
+    fn log_of_product_matches_exact_bch() {
+        let t = TensorAlgebra::new(2, 6, BasisKind::Hall).unwrap();
+        let z = t.hall_coordinates(&t.log(&t.flow_product(&[(0, 1.0), (1, 1.0)])));
+        let exact = bch::bch(2, 6, BasisKind::Hall).unwrap();
+        for e in t.basis().iter() {
+            assert!((z[e] - exact.coeff(e).to_f64()).abs() < 1e-14, "{e}");
+        }
+    }
+
+    #[test]
+    fn exp_log_round_trip() {
+        let t = TensorAlgebra::new(3, 4, BasisKind::Lyndon).unwrap();
+        let z: Vec<f64> = (0..t.basis().len())
+            .map(|i| (i as f64 * 0.37).sin())
+            .collect();
+        let back = t.hall_coordinates(&t.log(&t.exp(&t.from_coordinates(&z))));
+        for (a, b) in z.iter().zip(&back) {
+            assert!((a - b).abs() < 1e-12);
+        }
+    }
+}
