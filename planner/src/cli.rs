@@ -77,6 +77,26 @@ pub struct AlgebraArgs {
     pub quiet: bool,
 }
 
+/// Which coordinates a target is given in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum CoordArg {
+    /// First kind: S = exp(Σ b_i B_i).
+    First,
+    /// Backward P. Hall: S = e^{h_s B_s} ⋯ e^{h_1 B_1}.
+    Backward,
+    /// Forward P. Hall: S = e^{c_1 B_1} ⋯ e^{c_s B_s}.
+    Forward,
+}
+
+/// Synthesis method.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum MethodArg {
+    /// Nested commutator sequences with compensation (always succeeds).
+    Commutator,
+    /// Newton on a fixed alternating word (shorter; may fail to converge).
+    Newton,
+}
+
 /// Commands.
 #[derive(Subcommand, Debug)]
 pub enum Command {
@@ -91,6 +111,164 @@ pub enum Command {
         #[arg(long)]
         symmetric: bool,
     },
+    /// The backward Philip Hall coordinate ODE ḣ = A(h) v, exactly.
+    Coords(AlgebraArgs),
+    /// Piecewise-constant real inputs realising a group element given in coordinates.
+    Realize {
+        /// Shared options.
+        #[command(flatten)]
+        args: AlgebraArgs,
+        /// Target coordinates, comma-separated (one per basis element).
+        #[arg(long, allow_hyphen_values = true)]
+        target: String,
+        /// Coordinates of the target.
+        #[arg(long, value_enum, default_value_t = CoordArg::First)]
+        kind: CoordArg,
+        /// Synthesis method.
+        #[arg(long, value_enum, default_value_t = MethodArg::Commutator)]
+        method: MethodArg,
+    },
+}
+
+/// Output of `strata coords`.
+pub fn coords_output(
+    m: usize,
+    k: usize,
+    kind: BasisKind,
+    format: Format,
+) -> Result<String, LieError> {
+    let ode = lie_core::coords::backward_ode(m, k, kind)?;
+    let basis = ode.algebra().basis();
+    Ok(match format {
+        Format::Json => {
+            let names: Vec<String> = basis.iter().map(|e| basis.tree(e).to_string()).collect();
+            let rows: Vec<Vec<serde_json::Value>> = (0..ode.dim())
+                .map(|i| {
+                    ode.row(i)
+                        .iter()
+                        .enumerate()
+                        .flat_map(|(j, p)| {
+                            p.terms().map(move |(mono, c)| {
+                                let h: Vec<[u32; 2]> =
+                                    mono.iter().map(|&(v, e)| [v + 1, e]).collect();
+                                json!({"coeff": c.to_string(), "v": j + 1, "h": h})
+                            })
+                        })
+                        .collect()
+                })
+                .collect();
+            json!({"generators": m, "degree": k, "basis": names, "hdot": rows}).to_string()
+        }
+        Format::Text => {
+            let mut s = format!("# backward P. Hall coordinates, {m} generators, degree {k}, {kind} basis ({} coordinates)\n", ode.dim());
+            for i in 0..ode.dim() {
+                s.push_str(&format!(
+                    "# B{} = {}\nh{}' = {}\n",
+                    i + 1,
+                    basis.tree(i),
+                    i + 1,
+                    ode.row_string(i)
+                ));
+            }
+            s
+        }
+        Format::Latex => {
+            let mut s = String::from("\\begin{align*}\n");
+            for i in 0..ode.dim() {
+                s.push_str(&format!(
+                    "\\dot h_{{{}}} &= {} \\\\\n",
+                    i + 1,
+                    ode.row_latex(i)
+                ));
+            }
+            s.push_str("\\end{align*}\n");
+            s
+        }
+    })
+}
+
+/// Parse comma-separated finite numbers.
+pub fn parse_numbers(text: &str, what: &str) -> Result<Vec<f64>, LieError> {
+    text.split(',')
+        .enumerate()
+        .map(|(i, t)| {
+            let x: f64 = t.trim().parse().map_err(|_| {
+                LieError::Parse(format!("{what}: entry {} ({t:?}) is not a number", i + 1))
+            })?;
+            if x.is_finite() {
+                Ok(x)
+            } else {
+                Err(LieError::NonFinite(format!(
+                    "{what}: entry {} is {x}",
+                    i + 1
+                )))
+            }
+        })
+        .collect()
+}
+
+/// Output of `strata realize`.
+pub fn realize_output(
+    m: usize,
+    k: usize,
+    kind: BasisKind,
+    target: &[f64],
+    coords: CoordArg,
+    method: MethodArg,
+    format: Format,
+) -> Result<String, LieError> {
+    use lie_core::synthesis;
+    let t = lie_core::tensor::TensorAlgebra::new(m, k, kind)?;
+    let s = t.basis().len();
+    if target.len() != s {
+        return Err(LieError::Dimension(format!(
+            "--target has {} numbers but the step-{k} algebra on {m} generators has {s} coordinates",
+            target.len()
+        )));
+    }
+    let group = match coords {
+        CoordArg::First => t.exp(&t.from_coordinates(target)),
+        CoordArg::Backward => t.from_backward(target),
+        CoordArg::Forward => {
+            let mut g = t.one();
+            for (i, c) in target.iter().enumerate() {
+                let mut z = vec![0.0; s];
+                z[i] = *c;
+                g = t.mul(&g, &t.exp(&t.from_coordinates(&z)));
+            }
+            g
+        }
+    };
+    let z = t.hall_coordinates(&t.log(&group));
+    let plan = match method {
+        MethodArg::Commutator => synthesis::realize(&t, &z)?,
+        MethodArg::Newton => synthesis::realize_newton(&t, &z)?,
+    };
+    Ok(match format {
+        Format::Json => {
+            let segs: Vec<_> = plan
+                .segments
+                .iter()
+                .map(|&(l, d)| json!({"input": l as usize + 1, "duration": d}))
+                .collect();
+            json!({"generators": m, "degree": k, "basis": kind.to_string(), "target_first_kind": z,
+                   "segments": segs, "segment_count": plan.segments.len(), "total_time": plan.total_time,
+                   "residual": plan.residual})
+            .to_string()
+        }
+        _ => {
+            let mut out = format!(
+                "# {} segments, total time {:.6}, residual {:.2e}\n# input  duration\n",
+                plan.segments.len(),
+                plan.total_time,
+                plan.residual
+            );
+            for (l, d) in &plan.segments {
+                out.push_str(&format!("u{:<5} {d:+.12}\n", l + 1));
+            }
+            out
+        }
+    })
 }
 
 /// Output of `strata hall`.
@@ -293,6 +471,49 @@ mod tests {
             bch_series(2, 40, BasisKind::Lyndon, false, None),
             Err(LieError::TooLarge { .. })
         ));
+    }
+
+    #[test]
+    fn coords_json_matches_design() {
+        let v: serde_json::Value =
+            serde_json::from_str(&coords_output(2, 3, BasisKind::Hall, Format::Json).unwrap())
+                .unwrap();
+        assert_eq!(v["basis"][2], "[g1,g2]");
+        // ḣ4 = 1/2 h1^2 v2 + h1 v3 + v4
+        assert_eq!(
+            v["hdot"][3][0],
+            json!({"coeff": "1/2", "v": 2, "h": [[1, 2]]})
+        );
+        let text = coords_output(2, 3, BasisKind::Hall, Format::Text).unwrap();
+        assert!(text.contains("h5' = h1 h2 v2 + h2 v3 + v5"));
+    }
+
+    #[test]
+    fn realize_checks_its_input() {
+        assert!(parse_numbers("1, 2,x", "target").is_err());
+        assert!(parse_numbers("1,inf", "target").is_err());
+        let e = realize_output(
+            2,
+            3,
+            BasisKind::Hall,
+            &[1.0; 4],
+            CoordArg::First,
+            MethodArg::Commutator,
+            Format::Text,
+        );
+        assert!(matches!(e, Err(LieError::Dimension(_))));
+        let ok = realize_output(
+            2,
+            3,
+            BasisKind::Hall,
+            &[1.0, 2.0, 4.0, 5.0, 12.0],
+            CoordArg::Backward,
+            MethodArg::Commutator,
+            Format::Json,
+        )
+        .unwrap();
+        let v: serde_json::Value = serde_json::from_str(&ok).unwrap();
+        assert!(v["residual"].as_f64().unwrap() < 1e-12);
     }
 
     #[test]

@@ -2,7 +2,10 @@
 
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
-use planner::cli::{bch_render, bch_series, hall_output, write_output, Cli, Command};
+use planner::cli::{
+    bch_render, bch_series, coords_output, hall_output, parse_numbers, realize_output,
+    write_output, Cli, Command,
+};
 use std::io::IsTerminal;
 use std::process::ExitCode;
 use std::sync::Mutex;
@@ -61,6 +64,30 @@ fn run(cli: Cli) -> Result<(), String> {
                 pb.finish_and_clear();
             }
             let text = bch_render(&z, symmetric, a.format);
+            write_output(a.output.as_deref(), &text).map_err(|e| format!("writing output: {e}"))
+        }
+        Command::Coords(a) => {
+            let text = coords_output(a.generators, a.degree, a.basis.into(), a.format)
+                .map_err(|e| e.to_string())?;
+            write_output(a.output.as_deref(), &text).map_err(|e| format!("writing output: {e}"))
+        }
+        Command::Realize {
+            args: a,
+            target,
+            kind,
+            method,
+        } => {
+            let target = parse_numbers(&target, "--target").map_err(|e| e.to_string())?;
+            let text = realize_output(
+                a.generators,
+                a.degree,
+                a.basis.into(),
+                &target,
+                kind,
+                method,
+                a.format,
+            )
+            .map_err(|e| e.to_string())?;
             write_output(a.output.as_deref(), &text).map_err(|e| format!("writing output: {e}"))
         }
     }
