@@ -35,7 +35,7 @@
 use crate::assoc::Series;
 use crate::basis::{check_size, Basis, BasisKind, Elem, DEFAULT_MEMORY_LIMIT};
 use crate::exact_int::ExactInt;
-use crate::lie::{apply_table, LieAlgebra, LieElement};
+use crate::lie::{LieAlgebra, LieElement};
 use crate::rational::Rational;
 use crate::tree::Tree;
 use crate::word::{Letter, Word};
@@ -197,8 +197,8 @@ pub fn lyndon_to_hall(
     if let Some(p) = progress {
         p("rewriting into the Hall basis", 0, 1);
     }
-    let table = hall.conversion_table(b)?;
-    let x = apply_table(&table, &series.to_element());
+    let mut memo = crate::fxhash::FxHashMap::default();
+    let x = lyndon_series_to_hall(&mut hall, b, &series.to_element(), &mut memo);
     let mut coeffs = vec![Rational::zero(); hall.basis().len()];
     for (e, c) in x.iter() {
         coeffs[e] = c.clone();
@@ -210,6 +210,45 @@ pub fn lyndon_to_hall(
         basis: hall.basis().clone(),
         coeffs,
     })
+}
+
+/// Rewrite a Lyndon-basis element into the Hall basis, factoring out left factors:
+/// `Σ_l c_l [P_{l'}, P_{l''}] = Σ_a [hall(P_a), hall(Σ_{l' = a} c_l P_{l''})]`, so each distinct left
+/// factor costs one bracket instead of one per term.
+fn lyndon_series_to_hall(
+    hall: &mut LieAlgebra,
+    lyndon: &Basis,
+    x: &LieElement,
+    memo: &mut crate::fxhash::FxHashMap<Elem, LieElement>,
+) -> LieElement {
+    let mut out = LieElement::zero();
+    let mut by_left: std::collections::BTreeMap<Elem, LieElement> =
+        std::collections::BTreeMap::new();
+    for (e, c) in x.iter() {
+        match lyndon.node(e).children {
+            // generators are listed first, in the same order, in both bases
+            None => out.add_term(e, c),
+            Some((a, b)) => by_left.entry(a).or_default().add_term(b, c),
+        }
+    }
+    for (a, y) in by_left {
+        let ha = match memo.get(&a) {
+            Some(h) => h.clone(),
+            None => {
+                let h = lyndon_series_to_hall(
+                    hall,
+                    lyndon,
+                    &LieElement::basis(a, Rational::one()),
+                    memo,
+                );
+                memo.insert(a, h.clone());
+                h
+            }
+        };
+        let hy = lyndon_series_to_hall(hall, lyndon, &y, memo);
+        out.add_scaled(&hall.bracket(&ha, &hy), &Rational::one());
+    }
+    out
 }
 
 /// The group law of the free nilpotent group: `log(e^{Φ_1} ⋯ e^{Φ_s})` for Lie elements `Φ_i`
