@@ -53,7 +53,7 @@ impl FromStr for BasisKind {
 pub type Elem = usize;
 
 /// One basis element.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Node {
     /// `Some(letter)` for a generator.
     pub letter: Option<Letter>,
@@ -69,12 +69,33 @@ pub struct Basis {
     kind: BasisKind,
     generators: usize,
     degree: usize,
-    nodes: Vec<Node>,
+    nodes: Vec<Packed>,
     /// `degree_start[d]` = index of the first element of degree `d` (`d` in `1..=degree+1`).
     degree_start: Vec<usize>,
-    by_children: FxHashMap<(Elem, Elem), Elem>,
+    /// built on first use (the BCH fast path never needs it)
+    by_children: std::sync::OnceLock<FxHashMap<(Elem, Elem), Elem>>,
     /// Foliage words (Lyndon basis only: its order is lexicographic on them).
     words: Vec<Word>,
+}
+
+/// Compact storage of a [`Node`]: 12 bytes instead of 40 (bases reach millions of elements).
+#[derive(Clone, Copy, Debug)]
+struct Packed {
+    left: u32,
+    right: u32,
+    degree: u16,
+    /// letter + 1, or 0 for a bracket
+    letter: u8,
+}
+
+impl Packed {
+    fn unpack(self) -> Node {
+        Node {
+            letter: self.letter.checked_sub(1),
+            children: (self.letter == 0).then_some((self.left as Elem, self.right as Elem)),
+            degree: self.degree as usize,
+        }
+    }
 }
 
 /// Witt's formula: the dimension of the degree-`n` part of the free Lie algebra on `m`
@@ -153,8 +174,14 @@ impl Basis {
     /// Enumerate the basis for `m` generators up to degree `k`.
     pub fn new(kind: BasisKind, m: usize, k: usize) -> Result<Self, LieError> {
         check_size(m, k, 64, DEFAULT_MEMORY_LIMIT)?;
-        if m > 255 {
+        if m > 254 {
             return Err(LieError::TooManyGenerators(m));
+        }
+        if k > u16::MAX as usize {
+            return Err(LieError::Dimension(format!(
+                "degree {k} is above the supported {}",
+                u16::MAX
+            )));
         }
         Ok(match kind {
             BasisKind::Hall => Self::hall(m, k),
@@ -169,14 +196,15 @@ impl Basis {
             degree: k,
             nodes: Vec::new(),
             degree_start: vec![0; k + 2],
-            by_children: FxHashMap::default(),
+            by_children: std::sync::OnceLock::new(),
             words: Vec::new(),
         };
         for l in 0..m {
-            b.nodes.push(Node {
-                letter: Some(l as Letter),
-                children: None,
+            b.nodes.push(Packed {
+                left: 0,
+                right: 0,
                 degree: 1,
+                letter: l as u8 + 1,
             });
         }
         b.degree_start[1] = 0;
@@ -185,13 +213,13 @@ impl Basis {
     }
 
     fn push_bracket(&mut self, a: Elem, b: Elem, degree: usize) {
-        let id = self.nodes.len();
-        self.nodes.push(Node {
-            letter: None,
-            children: Some((a, b)),
-            degree,
+        // the size check bounds the element count far below 2^32
+        self.nodes.push(Packed {
+            left: a as u32,
+            right: b as u32,
+            degree: degree as u16,
+            letter: 0,
         });
-        self.by_children.insert((a, b), id);
     }
 
     /// DESIGN.md §2: for each A in basis order, for each B in basis order with
@@ -202,17 +230,15 @@ impl Basis {
         for d in 2..=k {
             let before = basis.nodes.len();
             for a in 0..before {
-                let da = basis.nodes[a].degree;
+                let da = basis.nodes[a].degree as usize;
                 if da >= d {
                     break;
                 }
                 let db = d - da;
                 let (lo, hi) = (basis.degree_start[db], basis.degree_start[db + 1]);
                 for b in lo.max(a + 1)..hi {
-                    let ok = match basis.nodes[b].children {
-                        None => true,
-                        Some((bl, _)) => bl <= a,
-                    };
+                    let nb = basis.nodes[b];
+                    let ok = nb.letter != 0 || nb.left as usize <= a;
                     if ok {
                         basis.push_bracket(a, b, d);
                     }
@@ -284,12 +310,12 @@ impl Basis {
         0..self.nodes.len()
     }
     /// The element's node.
-    pub fn node(&self, e: Elem) -> &Node {
-        &self.nodes[e]
+    pub fn node(&self, e: Elem) -> Node {
+        self.nodes[e].unpack()
     }
     /// Degree of an element.
     pub fn degree_of(&self, e: Elem) -> usize {
-        self.nodes[e].degree
+        self.nodes[e].degree as usize
     }
     /// Indices of the elements of degree `d`.
     pub fn of_degree(&self, d: usize) -> std::ops::Range<Elem> {
@@ -300,7 +326,15 @@ impl Basis {
     }
     /// Element `[a, b]` if it is itself a basis element.
     pub fn find(&self, a: Elem, b: Elem) -> Option<Elem> {
-        self.by_children.get(&(a, b)).copied()
+        let map = self.by_children.get_or_init(|| {
+            self.nodes
+                .iter()
+                .enumerate()
+                .filter(|(_, p)| p.letter == 0)
+                .map(|(i, p)| ((p.left as Elem, p.right as Elem), i))
+                .collect()
+        });
+        map.get(&(a, b)).copied()
     }
     /// The generator `g(l+1)`.
     pub fn generator(&self, l: Letter) -> Elem {
@@ -316,7 +350,7 @@ impl Basis {
         w
     }
     fn push_word(&self, e: Elem, w: &mut Word) {
-        match (self.nodes[e].letter, self.nodes[e].children) {
+        match (self.node(e).letter, self.node(e).children) {
             (Some(l), _) => w.push(l),
             (None, Some((a, b))) => {
                 self.push_word(a, w);
@@ -331,7 +365,7 @@ impl Basis {
     }
     /// The element as a bracket tree.
     pub fn tree(&self, e: Elem) -> Tree {
-        match (self.nodes[e].letter, self.nodes[e].children) {
+        match (self.node(e).letter, self.node(e).children) {
             (Some(l), _) => Tree::Gen(l),
             (None, Some((a, b))) => Tree::br(self.tree(a), self.tree(b)),
             _ => unreachable!("node is a letter or a bracket"),

@@ -32,7 +32,10 @@ pub struct Rational(Repr);
 enum Repr {
     /// Reduced, `den > 0`.
     Small(i64, i64),
-    /// Reduced, and never representable as `Small`.
+    /// Reduced, `den > 0`, fits `i128` but not `Small` (boxed: keeps `Rational` at 24 bytes
+    /// and a coefficient of a high-degree series far smaller than a `BigRational`).
+    Medium(Box<(i128, i128)>),
+    /// Reduced, and never representable as `Small` or `Medium`.
     Big(Box<BigRational>),
 }
 
@@ -80,6 +83,9 @@ impl Rational {
             return Self::zero();
         }
         let g = gcd_u128(num.unsigned_abs(), den.unsigned_abs());
+        if g > i128::MAX as u128 {
+            return Self::from_big(BigRational::new(num.into(), den.into()));
+        }
         // g >= 1 and divides both; quotients fit in i128 except for i128::MIN / 1 cases.
         let (mut n, mut d) = if g == 1 {
             (num, den)
@@ -98,10 +104,7 @@ impl Rational {
         }
         match (i64::try_from(n), i64::try_from(d)) {
             (Ok(n), Ok(d)) => Rational(Repr::Small(n, d)),
-            _ => Rational(Repr::Big(Box::new(BigRational::new_raw(
-                n.into(),
-                d.into(),
-            )))),
+            _ => Rational(Repr::Medium(Box::new((n, d)))),
         }
     }
 
@@ -109,7 +112,10 @@ impl Rational {
     pub fn from_big(r: BigRational) -> Self {
         match (r.numer().to_i64(), r.denom().to_i64()) {
             (Some(n), Some(d)) => Rational(Repr::Small(n, d)),
-            _ => Rational(Repr::Big(Box::new(r))),
+            _ => match (r.numer().to_i128(), r.denom().to_i128()) {
+                (Some(n), Some(d)) => Rational(Repr::Medium(Box::new((n, d)))),
+                _ => Rational(Repr::Big(Box::new(r))),
+            },
         }
     }
 
@@ -122,6 +128,7 @@ impl Rational {
     pub fn to_big(&self) -> BigRational {
         match &self.0 {
             Repr::Small(n, d) => BigRational::new_raw((*n).into(), (*d).into()),
+            Repr::Medium(m) => BigRational::new_raw(m.0.into(), m.1.into()),
             Repr::Big(b) => (**b).clone(),
         }
     }
@@ -130,6 +137,7 @@ impl Rational {
     pub fn numer(&self) -> BigInt {
         match &self.0 {
             Repr::Small(n, _) => (*n).into(),
+            Repr::Medium(m) => m.0.into(),
             Repr::Big(b) => b.numer().clone(),
         }
     }
@@ -138,6 +146,7 @@ impl Rational {
     pub fn denom(&self) -> BigInt {
         match &self.0 {
             Repr::Small(_, d) => (*d).into(),
+            Repr::Medium(m) => m.1.into(),
             Repr::Big(b) => b.denom().clone(),
         }
     }
@@ -154,13 +163,14 @@ impl Rational {
 
     /// Whether the value is held in big integers (outside the 64-bit fast path).
     pub fn is_big(&self) -> bool {
-        matches!(self.0, Repr::Big(_))
+        !matches!(self.0, Repr::Small(..))
     }
 
     /// Whether the value is an integer.
     pub fn is_integer(&self) -> bool {
         match &self.0 {
             Repr::Small(_, d) => *d == 1,
+            Repr::Medium(m) => m.1 == 1,
             Repr::Big(b) => b.is_integer(),
         }
     }
@@ -169,6 +179,7 @@ impl Rational {
     pub fn signum(&self) -> i32 {
         match &self.0 {
             Repr::Small(n, _) => n.signum() as i32,
+            Repr::Medium(m) => m.0.signum() as i32,
             Repr::Big(b) => {
                 if b.is_negative() {
                     -1
@@ -195,6 +206,7 @@ impl Rational {
         }
         Some(match &self.0 {
             Repr::Small(n, d) => Self::from_i128(*d as i128, *n as i128),
+            Repr::Medium(m) => Self::from_i128(m.1, m.0),
             Repr::Big(b) => Self::from_big(b.recip()),
         })
     }
@@ -221,7 +233,7 @@ impl Rational {
     pub fn to_f64(&self) -> f64 {
         match &self.0 {
             Repr::Small(n, d) => *n as f64 / *d as f64,
-            Repr::Big(b) => b.to_f64().unwrap_or(f64::NAN),
+            Repr::Medium(_) | Repr::Big(_) => self.to_big().to_f64().unwrap_or(f64::NAN),
         }
     }
 
@@ -280,6 +292,8 @@ impl fmt::Display for Rational {
         let s = match &self.0 {
             Repr::Small(n, 1) => n.to_string(),
             Repr::Small(n, d) => format!("{n}/{d}"),
+            Repr::Medium(m) if m.1 == 1 => m.0.to_string(),
+            Repr::Medium(m) => format!("{}/{}", m.0, m.1),
             Repr::Big(b) if b.is_integer() => b.numer().to_string(),
             Repr::Big(b) => format!("{}/{}", b.numer(), b.denom()),
         };
@@ -338,7 +352,7 @@ impl Neg for &Rational {
     fn neg(self) -> Rational {
         match &self.0 {
             Repr::Small(n, d) => Rational::from_i128(-(*n as i128), *d as i128),
-            Repr::Big(b) => Rational::from_big(-(**b).clone()),
+            Repr::Medium(_) | Repr::Big(_) => Rational::from_big(-self.to_big()),
         }
     }
 }
