@@ -15,7 +15,7 @@
 
 use crate::fxhash::FxHashMap;
 use crate::tree::Tree;
-use crate::word::{lyndon_words, Letter, Word};
+use crate::word::{lyndon_words, Letter, Word, Words};
 use crate::LieError;
 use std::fmt;
 use std::str::FromStr;
@@ -75,7 +75,7 @@ pub struct Basis {
     /// built on first use (the BCH fast path never needs it)
     by_children: std::sync::OnceLock<FxHashMap<(Elem, Elem), Elem>>,
     /// Foliage words (Lyndon basis only: its order is lexicographic on them).
-    words: Vec<Word>,
+    words: Words,
 }
 
 /// Compact storage of a [`Node`]: 12 bytes instead of 40 (bases reach millions of elements).
@@ -197,7 +197,7 @@ impl Basis {
             nodes: Vec::new(),
             degree_start: vec![0; k + 2],
             by_children: std::sync::OnceLock::new(),
-            words: Vec::new(),
+            words: Words::default(),
         };
         for l in 0..m {
             b.nodes.push(Packed {
@@ -281,7 +281,7 @@ impl Basis {
         }
         basis.degree_start = start;
         basis.degree_start[1] = 0;
-        basis.words = words;
+        basis.words = Words::from_words(&words);
         basis
     }
 
@@ -343,7 +343,7 @@ impl Basis {
     /// Foliage (leaves left to right).
     pub fn word(&self, e: Elem) -> Word {
         if self.kind == BasisKind::Lyndon {
-            return self.words[e].clone();
+            return self.words[e].to_vec();
         }
         let mut w = Word::new();
         self.push_word(e, &mut w);
@@ -360,7 +360,7 @@ impl Basis {
         }
     }
     /// Lyndon words of the elements (empty for the Hall basis).
-    pub fn lyndon_words(&self) -> &[Word] {
+    pub fn lyndon_words(&self) -> &Words {
         &self.words
     }
     /// The element as a bracket tree.

@@ -18,6 +18,45 @@ pub type Letter = u8;
 /// A word: a sequence of letters.
 pub type Word = Vec<Letter>;
 
+/// Many words stored back to back (one allocation instead of one per word); `words[i]` is the
+/// i-th word as a slice.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Words {
+    data: Vec<Letter>,
+    start: Vec<usize>,
+}
+
+impl Words {
+    /// Pack a list of words.
+    pub fn from_words<'a>(words: impl IntoIterator<Item = &'a Word>) -> Self {
+        let mut out = Words {
+            data: Vec::new(),
+            start: vec![0],
+        };
+        for w in words {
+            out.data.extend_from_slice(w);
+            out.start.push(out.data.len());
+        }
+        out.data.shrink_to_fit();
+        out
+    }
+    /// Number of words.
+    pub fn len(&self) -> usize {
+        self.start.len().saturating_sub(1)
+    }
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+impl std::ops::Index<usize> for Words {
+    type Output = [Letter];
+    fn index(&self, i: usize) -> &[Letter] {
+        &self.data[self.start[i]..self.start[i + 1]]
+    }
+}
+
 /// Whether `w` is a (non-empty) Lyndon word.
 pub fn is_lyndon(w: &[Letter]) -> bool {
     if w.is_empty() {
