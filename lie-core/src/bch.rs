@@ -713,6 +713,8 @@ fn lyndon_coefficients<T: ExactInt>(
             if solved.is_some() { "ok" } else { "overflow" }
         );
     }
+    drop(h); // the word numerators are no longer needed: keep the peak memory down
+    drop(classes);
     let mut coeffs = vec![Rational::zero(); basis.len()];
     let denominators: Vec<BigInt> = (0..=k)
         .map(|n| {
