@@ -38,7 +38,7 @@ use crate::exact_int::ExactInt;
 use crate::lie::{LieAlgebra, LieElement};
 use crate::rational::Rational;
 use crate::tree::Tree;
-use crate::word::{Letter, Word};
+use crate::word::Letter;
 use crate::LieError;
 use num_bigint::BigInt;
 use num_integer::Integer;
@@ -654,17 +654,7 @@ fn lyndon_coefficients<T: ExactInt>(
     if let Some(p) = progress {
         p("word coefficients", 0, k as u64);
     }
-    let stats = std::env::var_os("STRATA_BCH_STATS").is_some();
-    let t0 = std::time::Instant::now();
-    let h = word_numerators::<T>(seq, basis);
-    if stats {
-        eprintln!(
-            "word coefficients: {:?} ({})",
-            t0.elapsed(),
-            if h.is_some() { "ok" } else { "overflow" }
-        );
-    }
-    let h = h?;
+    let h = word_numerators::<T>(seq, basis)?;
     // classes of top degree by content, each in lexicographic (= basis) order; the lower
     // degrees are solved along their chains (see `solve_class_with`), except g1 itself
     let mut classes: Vec<Vec<Elem>> = Vec::new();
@@ -688,17 +678,7 @@ fn lyndon_coefficients<T: ExactInt>(
         .par_iter()
         .with_max_len(1)
         .map(|class| {
-            let tc = std::time::Instant::now();
             let r = solve_class(basis, class, &h);
-            if stats && class.len() > 2000 {
-                eprintln!(
-                    "class of {} words: {:?} on thread {:?} at {:?}",
-                    class.len(),
-                    tc.elapsed(),
-                    rayon::current_thread_index(),
-                    t0.elapsed()
-                );
-            }
             if let Some(p) = progress {
                 let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                 p("Lyndon coordinates", n, total);
@@ -706,13 +686,6 @@ fn lyndon_coefficients<T: ExactInt>(
             r
         })
         .collect();
-    if stats {
-        eprintln!(
-            "after Lyndon solve: {:?} ({})",
-            t0.elapsed(),
-            if solved.is_some() { "ok" } else { "overflow" }
-        );
-    }
     drop(h); // the word numerators are no longer needed: keep the peak memory down
     drop(classes);
     let mut coeffs = vec![Rational::zero(); basis.len()];
@@ -777,9 +750,6 @@ pub fn word_coefficient(seq: &[Letter], w: &[Letter]) -> Rational {
         })
         .sum()
 }
-
-/// Words as used above (re-exported for tests and benches).
-pub type BchWord = Word;
 
 #[cfg(test)]
 mod tests {

@@ -279,16 +279,8 @@ fn rational_durations_give_exact_products() {
     let prod = &(&(&g(0, &a) * &g(1, &b)) * &g(0, &-&a)) * &g(1, &-&b);
     let z = prod.log().unwrap().to_lie(&mut alg).unwrap();
     assert_eq!(z.coeff(2), &a * &b);
-    assert_eq!(z.coeff(3), &(&a * &a) * &b.scaled_half());
-}
-
-trait Half {
-    fn scaled_half(&self) -> Rational;
-}
-impl Half for Rational {
-    fn scaled_half(&self) -> Rational {
-        self * &Rational::new(1, 2)
-    }
+    // ½ a² b [g1,[g1,g2]] (DESIGN.md §2, group commutator)
+    assert_eq!(z.coeff(3), &(&(&a * &a) * &b) * &Rational::new(1, 2));
 }
 
 #[test]
