@@ -242,15 +242,22 @@ impl TensorAlgebra {
             }
         }
     }
+    /// `e^{x B_i}` for one basis element.
+    fn exp_basis(&self, i: usize, x: f64) -> Vec<f64> {
+        let scaled: Vec<f64> = self.expansions[i].iter().map(|v| x * v).collect();
+        self.exp(&scaled)
+    }
     /// `e^{x_s B_s} ⋯ e^{x_1 B_1}` (backward coordinates) as a group element.
     pub fn from_backward(&self, h: &[f64]) -> Vec<f64> {
-        let mut x = self.one();
-        for (i, hi) in h.iter().enumerate().rev() {
-            let mut z = vec![0.0; h.len()];
-            z[i] = *hi;
-            x = self.mul(&x, &self.exp(&self.from_coordinates(&z)));
-        }
-        x
+        h.iter().enumerate().rev().fold(self.one(), |acc, (i, &x)| {
+            self.mul(&acc, &self.exp_basis(i, x))
+        })
+    }
+    /// `e^{x_1 B_1} ⋯ e^{x_s B_s}` (forward coordinates) as a group element.
+    pub fn from_forward(&self, c: &[f64]) -> Vec<f64> {
+        c.iter().enumerate().fold(self.one(), |acc, (i, &x)| {
+            self.mul(&acc, &self.exp_basis(i, x))
+        })
     }
 }
 

@@ -229,15 +229,7 @@ pub fn realize_output(
     let group = match coords {
         CoordArg::First => t.exp(&t.from_coordinates(target)),
         CoordArg::Backward => t.from_backward(target),
-        CoordArg::Forward => {
-            let mut g = t.one();
-            for (i, c) in target.iter().enumerate() {
-                let mut z = vec![0.0; s];
-                z[i] = *c;
-                g = t.mul(&g, &t.exp(&t.from_coordinates(&z)));
-            }
-            g
-        }
+        CoordArg::Forward => t.from_forward(target),
     };
     let z = t.hall_coordinates(&t.log(&group));
     let plan = match method {

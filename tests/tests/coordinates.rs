@@ -138,12 +138,7 @@ fn symbolic_ode_agrees_with_numeric_group_flow() {
             .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
         assert!(err < 1e-10, "m={m} k={k}: {err:e}");
         // the flow-order rule: e^{h_1 B_1} ⋯ e^{h_s B_s} is not the flow
-        let mut reversed = t.one();
-        for (i, hi) in h.iter().enumerate() {
-            let mut z = vec![0.0; s];
-            z[i] = *hi;
-            reversed = t.mul(&reversed, &t.exp(&t.from_coordinates(&z)));
-        }
+        let reversed = t.from_forward(&h);
         let bad = group
             .iter()
             .zip(&reversed)
@@ -300,12 +295,7 @@ fn coordinate_maps_agree_with_numeric_group() {
         .iter()
         .map(|p| p.eval_f64(&h))
         .collect();
-    let mut fwd = t.one();
-    for (i, ci) in c.iter().enumerate() {
-        let mut z = vec![0.0; c.len()];
-        z[i] = *ci;
-        fwd = t.mul(&fwd, &t.exp(&t.from_coordinates(&z)));
-    }
+    let fwd = t.from_forward(&c);
     let back = t.from_backward(&h);
     assert!(fwd.iter().zip(&back).all(|(a, b)| (a - b).abs() < 1e-13));
 }
