@@ -36,8 +36,8 @@ use crate::assoc::Series;
 use crate::basis::{check_size, Basis, BasisKind, Elem, DEFAULT_MEMORY_LIMIT};
 use crate::exact_int::ExactInt;
 use crate::lie::{LieAlgebra, LieElement};
+use crate::lie_series::Numerators;
 use crate::rational::Rational;
-use crate::tree::Tree;
 use crate::word::Letter;
 use crate::LieError;
 use num_bigint::BigInt;
@@ -49,72 +49,7 @@ use std::collections::HashMap;
 /// Progress observer: `(stage, done, total)`.
 pub type Progress<'a> = &'a (dyn Fn(&str, u64, u64) + Sync);
 
-/// A Lie series in a basis: dense exact coefficients over the basis elements.
-#[derive(Clone, Debug)]
-pub struct LieSeries {
-    basis: Basis,
-    coeffs: Vec<Rational>,
-}
-
-impl LieSeries {
-    /// The basis.
-    pub fn basis(&self) -> &Basis {
-        &self.basis
-    }
-    /// Coefficient of basis element `e`.
-    pub fn coeff(&self, e: Elem) -> &Rational {
-        &self.coeffs[e]
-    }
-    /// Coefficient of a basis element given as text, e.g. `"[g1,[g1,g2]]"`; an error if it is not
-    /// a basis element.
-    pub fn coeff_of(&self, bracket: &str) -> Result<Rational, LieError> {
-        let t: Tree = bracket.parse()?;
-        let e = self.basis.index_of(&t).ok_or_else(|| {
-            LieError::Parse(format!(
-                "{bracket} is not an element of the {} basis",
-                self.basis.kind()
-            ))
-        })?;
-        Ok(self.coeffs[e].clone())
-    }
-    /// Nonzero terms as (element index, coefficient), in basis order.
-    pub fn nonzero(&self) -> impl Iterator<Item = (Elem, &Rational)> + '_ {
-        self.coeffs.iter().enumerate().filter(|(_, c)| !c.is_zero())
-    }
-    /// Nonzero terms as (bracket tree, coefficient).
-    pub fn terms(&self) -> impl Iterator<Item = (Tree, &Rational)> + '_ {
-        self.nonzero().map(|(e, c)| (self.basis.tree(e), c))
-    }
-    /// Number of nonzero coefficients of each degree `1..=k` (index 0 is degree 1).
-    pub fn nonzero_per_degree(&self) -> Vec<usize> {
-        (1..=self.basis.degree())
-            .map(|d| {
-                self.basis
-                    .of_degree(d)
-                    .filter(|&e| !self.coeffs[e].is_zero())
-                    .count()
-            })
-            .collect()
-    }
-    /// Least common denominator of the coefficients of each degree (index 0 is degree 1).
-    pub fn denominators_per_degree(&self) -> Vec<BigInt> {
-        (1..=self.basis.degree())
-            .map(|d| {
-                crate::rational::lcm_of_denominators(
-                    self.basis.of_degree(d).map(|e| &self.coeffs[e]),
-                )
-            })
-            .collect()
-    }
-    /// As a sparse Lie element.
-    pub fn to_element(&self) -> LieElement {
-        let mut x = LieElement::zero();
-        for (e, c) in self.nonzero() {
-            x.add_term(e, c);
-        }
-        x
-    }
-}
+pub use crate::lie_series::LieSeries;
 
 /// `log(e^{g1} e^{g2} ⋯ e^{gm})` to degree `k` in the chosen basis (BCH for m = 2).
 pub fn bch(m: usize, k: usize, kind: BasisKind) -> Result<LieSeries, LieError> {
@@ -137,16 +72,16 @@ pub fn bch_with_progress(
 
 /// The symmetric BCH series `log(e^{g1/2} e^{g2} e^{g1/2})` (no even-degree terms).
 pub fn symmetric_bch(k: usize, kind: BasisKind) -> Result<LieSeries, LieError> {
-    let mut z = log_of_exponentials(&[0, 1, 0], 2, k, kind, None)?;
+    let z = log_of_exponentials(&[0, 1, 0], 2, k, kind, None)?;
     // log(e^{A} e^{Y} e^{A}) with A = X/2: a term with p letters g1 scales by 2^{-p}.
-    for e in z.basis.iter() {
-        if !z.coeffs[e].is_zero() {
-            let p = z.basis.word(e).iter().filter(|&&l| l == 0).count() as i32;
-            let scale = Rational::new(1, 2).pow(p).unwrap_or_default();
-            z.coeffs[e] = &z.coeffs[e] * &scale;
+    let mut coeffs = z.to_rationals();
+    for (e, c) in coeffs.iter_mut().enumerate() {
+        if !c.is_zero() {
+            let p = z.basis().word(e).iter().filter(|&&l| l == 0).count() as i32;
+            *c = &*c * &Rational::new(1, 2).pow(p).unwrap_or_default();
         }
     }
-    Ok(z)
+    Ok(LieSeries::from_rationals(z.basis().clone(), &coeffs))
 }
 
 /// `log(e^{g_{s_1}} ⋯ e^{g_{s_r}})` for the letter sequence `seq` over `m` generators.
@@ -172,15 +107,12 @@ pub fn log_of_exponentials(
         });
     }
     let lyndon = Basis::new(BasisKind::Lyndon, m, k)?;
-    let coeffs = match lyndon_coefficients::<i128>(seq, &lyndon, progress) {
+    let (numer, denom) = match lyndon_coefficients::<i128>(seq, &lyndon, progress) {
         Some(c) => c,
         None => lyndon_coefficients::<BigInt>(seq, &lyndon, progress)
             .expect("big integers do not overflow"),
     };
-    let series = LieSeries {
-        basis: lyndon,
-        coeffs,
-    };
+    let series = LieSeries::from_numerators(lyndon, numer, denom);
     match kind {
         BasisKind::Lyndon => Ok(series),
         BasisKind::Hall => lyndon_to_hall(&series, progress),
@@ -192,7 +124,7 @@ pub fn lyndon_to_hall(
     series: &LieSeries,
     progress: Option<Progress>,
 ) -> Result<LieSeries, LieError> {
-    let b = &series.basis;
+    let b = series.basis();
     let mut hall = LieAlgebra::with(BasisKind::Hall, b.generators(), b.degree())?;
     if let Some(p) = progress {
         p("rewriting into the Hall basis", 0, 1);
@@ -206,10 +138,7 @@ pub fn lyndon_to_hall(
     if let Some(p) = progress {
         p("rewriting into the Hall basis", 1, 1);
     }
-    Ok(LieSeries {
-        basis: hall.basis().clone(),
-        coeffs,
-    })
+    Ok(LieSeries::from_rationals(hall.basis().clone(), &coeffs))
 }
 
 /// Rewrite a Lyndon-basis element into the Hall basis, factoring out left factors:
@@ -648,7 +577,7 @@ fn lyndon_coefficients<T: ExactInt>(
     seq: &[Letter],
     basis: &Basis,
     progress: Option<Progress>,
-) -> Option<Vec<Rational>> {
+) -> Option<(Numerators, Vec<BigInt>)> {
     let m = basis.generators();
     let k = basis.degree();
     if let Some(p) = progress {
@@ -686,9 +615,12 @@ fn lyndon_coefficients<T: ExactInt>(
             r
         })
         .collect();
-    drop(h); // the word numerators are no longer needed: keep the peak memory down
     drop(classes);
-    let mut coeffs = vec![Rational::zero(); basis.len()];
+    // the solved numerators overwrite the word numerators in place (no second array)
+    let mut h = h;
+    for (e, num) in solved?.into_iter().flatten() {
+        h[e] = num;
+    }
     let denominators: Vec<BigInt> = (0..=k)
         .map(|n| {
             let (mut f, mut l) = (BigInt::one(), BigInt::one());
@@ -699,21 +631,7 @@ fn lyndon_coefficients<T: ExactInt>(
             f * l
         })
         .collect();
-    let small_dens: Vec<Option<i128>> = denominators
-        .iter()
-        .map(num_traits::ToPrimitive::to_i128)
-        .collect();
-    for (e, num) in solved?.into_iter().flatten() {
-        if num.is_zero() {
-            continue;
-        }
-        let n = basis.degree_of(e);
-        coeffs[e] = match (num.to_i128(), small_dens[n]) {
-            (Some(p), Some(q)) => Rational::from_i128_pair(p, q),
-            _ => Rational::from_bigints(num.to_big(), denominators[n].clone()),
-        };
-    }
-    Some(coeffs)
+    Some((T::pack(h), denominators))
 }
 
 /// Word coefficient `⟨log(e^{g_{s_1}}⋯), w⟩` for one word (the stage-1 recursion on its own);
@@ -784,8 +702,13 @@ mod tests {
     #[test]
     fn bignum_path_agrees_with_i128_path() {
         let b = Basis::new(BasisKind::Lyndon, 2, 9).unwrap();
-        let small = lyndon_coefficients::<i128>(&[0, 1], &b, None).unwrap();
-        let big = lyndon_coefficients::<BigInt>(&[0, 1], &b, None).unwrap();
+        let series = |(n, d)| LieSeries::from_numerators(b.clone(), n, d).to_rationals();
+        let small = series(lyndon_coefficients::<i128>(&[0, 1], &b, None).unwrap());
+        let big = series(lyndon_coefficients::<BigInt>(&[0, 1], &b, None).unwrap());
+        assert!(matches!(
+            lyndon_coefficients::<BigInt>(&[0, 1], &b, None),
+            Some((Numerators::Big(_), _))
+        ));
         assert_eq!(small, big);
     }
 

@@ -14,8 +14,7 @@ pub(crate) trait ExactInt: Clone + Send + Sync + std::fmt::Debug {
     fn mul_i64(&self, k: i64) -> Option<Self>;
     /// Exact division by a positive integer known to divide `self`.
     fn div_exact(&self, k: u64) -> Self;
-    fn to_big(&self) -> BigInt;
-    fn to_i128(&self) -> Option<i128>;
+    fn pack(v: Vec<Self>) -> crate::lie_series::Numerators;
 }
 
 impl ExactInt for i128 {
@@ -43,11 +42,8 @@ impl ExactInt for i128 {
     fn div_exact(&self, k: u64) -> Self {
         self / k as i128
     }
-    fn to_big(&self) -> BigInt {
-        BigInt::from(*self)
-    }
-    fn to_i128(&self) -> Option<i128> {
-        Some(*self)
+    fn pack(v: Vec<Self>) -> crate::lie_series::Numerators {
+        crate::lie_series::Numerators::Small(v)
     }
 }
 
@@ -76,10 +72,7 @@ impl ExactInt for BigInt {
     fn div_exact(&self, k: u64) -> Self {
         self / k
     }
-    fn to_big(&self) -> BigInt {
-        self.clone()
-    }
-    fn to_i128(&self) -> Option<i128> {
-        num_traits::ToPrimitive::to_i128(self)
+    fn pack(v: Vec<Self>) -> crate::lie_series::Numerators {
+        crate::lie_series::Numerators::Big(v)
     }
 }

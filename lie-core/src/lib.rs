@@ -11,7 +11,7 @@
 //! | Philip Hall and Lyndon bases | [`basis`] |
 //! | Lie elements in a basis, the bracket, basis change | [`lie`] |
 //! | truncated free associative algebra, exp, log | [`assoc`] |
-//! | BCH / CBH series and the group law | [`bch`] |
+//! | BCH / CBH series and the group law | [`bch`], [`lie_series`] |
 //! | polynomials, Lie elements with polynomial coefficients | [`poly`], [`poly_lie`] |
 //! | Philip Hall coordinates: `ḣ = A(h) v`, coordinate maps | [`coords`] |
 //! | numeric truncated tensor algebra (faithful group representation) | [`tensor`] |
@@ -37,6 +37,7 @@ mod error;
 mod exact_int;
 mod fxhash;
 pub mod lie;
+pub mod lie_series;
 pub mod poly;
 pub mod poly_lie;
 pub mod rational;
