@@ -47,11 +47,9 @@ impl LieSeries {
 
     /// From one rational per basis element (a common denominator is found per degree).
     pub fn from_rationals(basis: Basis, coeffs: &[Rational]) -> Self {
-        let k = basis.degree();
-        let mut denom = vec![BigInt::one(); k + 1];
-        for d in 1..=k {
-            denom[d] = crate::rational::lcm_of_denominators(basis.of_degree(d).map(|e| &coeffs[e]));
-        }
+        let denom: Vec<BigInt> = (0..=basis.degree())
+            .map(|d| crate::rational::lcm_of_denominators(basis.of_degree(d).map(|e| &coeffs[e])))
+            .collect();
         let big: Vec<BigInt> = basis
             .iter()
             .map(|e| {
