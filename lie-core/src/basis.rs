@@ -15,7 +15,7 @@
 
 use crate::fxhash::FxHashMap;
 use crate::tree::Tree;
-use crate::word::{lyndon_words, Letter, Word, Words};
+use crate::word::{for_each_lyndon_word, Letter, Word, Words};
 use crate::LieError;
 use std::fmt;
 use std::str::FromStr;
@@ -251,37 +251,48 @@ impl Basis {
 
     fn lyndon(m: usize, k: usize) -> Self {
         let mut basis = Self::empty(BasisKind::Lyndon, m, k);
-        // Duval's order is lexicographic; a stable sort by length gives (degree, lex).
-        let mut words = lyndon_words(m, k);
-        words.sort_by_key(|w| w.len());
+        // Duval's order is lexicographic; bucketing by length keeps it within each degree.
+        // Words of degree d are stored back to back with fixed stride d (no per-word vectors).
+        let mut by_len: Vec<Vec<Letter>> = vec![Vec::new(); k + 1];
+        for_each_lyndon_word(m, k, |w| by_len[w.len()].extend_from_slice(w));
         let mut start = vec![0usize; k + 2];
-        for d in 1..=k + 1 {
-            start[d] = start[d - 1]
-                + words
-                    .iter()
-                    .skip(start[d - 1])
-                    .take_while(|w| w.len() < d)
-                    .count();
+        for d in 1..=k {
+            start[d + 1] = start[d] + by_len[d].len() / d;
         }
         let find = |w: &[Letter]| -> Elem {
-            let block = &words[start[w.len()]..start[w.len() + 1]];
-            start[w.len()]
-                + block
-                    .binary_search_by(|x| x[..].cmp(w))
-                    .expect("factors of Lyndon words are Lyndon")
+            let block = &by_len[w.len()];
+            let n = block.len() / w.len();
+            let (mut lo, mut hi) = (0, n);
+            while lo < hi {
+                let mid = (lo + hi) / 2;
+                if &block[mid * w.len()..(mid + 1) * w.len()] < w {
+                    lo = mid + 1;
+                } else {
+                    hi = mid;
+                }
+            }
+            start[w.len()] + lo // factors of Lyndon words are Lyndon, so this is an exact hit
         };
-        let mut pairs = Vec::with_capacity(words.len());
-        for w in words.iter().skip(m) {
-            // the right standard factor is the lexicographically smallest proper suffix
-            let s = (2..w.len()).fold(1, |best, i| if w[i..] < w[best..] { i } else { best });
-            pairs.push((find(&w[..s]), find(&w[s..]), w.len()));
+        for d in 2..=k {
+            for w in by_len[d].chunks_exact(d) {
+                // the right standard factor is the lexicographically smallest proper suffix
+                let s = (2..d).fold(1, |best, i| if w[i..] < w[best..] { i } else { best });
+                let (a, b) = (find(&w[..s]), find(&w[s..]));
+                basis.push_bracket(a, b, d);
+            }
         }
-        for (a, b, d) in pairs {
-            basis.push_bracket(a, b, d);
-        }
+        let data: Vec<Letter> = by_len.concat();
+        drop(by_len);
+        let offsets: Vec<usize> = (1..=k)
+            .flat_map(|d| {
+                let base: usize = (1..d).map(|e| (start[e + 1] - start[e]) * e).sum();
+                (0..start[d + 1] - start[d]).map(move |i| base + i * d)
+            })
+            .chain([data.len()])
+            .collect();
         basis.degree_start = start;
         basis.degree_start[1] = 0;
-        basis.words = Words::from_words(&words);
+        basis.words = Words::from_parts(data, offsets);
         basis
     }
 

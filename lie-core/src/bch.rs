@@ -45,6 +45,7 @@ use num_integer::Integer;
 use num_traits::One;
 use rayon::prelude::*;
 use std::collections::HashMap;
+use std::sync::Mutex;
 
 /// Progress observer: `(stage, done, total)`.
 pub type Progress<'a> = &'a (dyn Fn(&str, u64, u64) + Sync);
@@ -438,7 +439,7 @@ trait Lane:
 impl Lane for i32 {}
 impl Lane for i64 {}
 
-fn solve_class<T: ExactInt>(basis: &Basis, class: &[Elem], h: &[T]) -> Option<Vec<(Elem, T)>> {
+fn solve_class<T: ExactInt>(basis: &Basis, class: &[Elem], h: &Mutex<Vec<T>>) -> Option<()> {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU supports AVX2 (checked just above).
@@ -453,8 +454,8 @@ fn solve_class<T: ExactInt>(basis: &Basis, class: &[Elem], h: &[T]) -> Option<Ve
 unsafe fn solve_class_avx2<T: ExactInt>(
     basis: &Basis,
     class: &[Elem],
-    h: &[T],
-) -> Option<Vec<(Elem, T)>> {
+    h: &Mutex<Vec<T>>,
+) -> Option<()> {
     solve_class_portable(basis, class, h)
 }
 
@@ -462,8 +463,8 @@ unsafe fn solve_class_avx2<T: ExactInt>(
 fn solve_class_portable<T: ExactInt>(
     basis: &Basis,
     class: &[Elem],
-    h: &[T],
-) -> Option<Vec<(Elem, T)>> {
+    h: &Mutex<Vec<T>>,
+) -> Option<()> {
     if basis.degree_of(class[0]) <= 31 {
         solve_class_with::<T, i32>(basis, class, h)
     } else {
@@ -490,8 +491,8 @@ fn peel_leading(basis: &Basis, mut u: Elem) -> (usize, Elem) {
 fn solve_class_with<T: ExactInt, V: Lane>(
     basis: &Basis,
     class: &[Elem],
-    h: &[T],
-) -> Option<Vec<(Elem, T)>> {
+    h: &Mutex<Vec<T>>,
+) -> Option<()> {
     let words = basis.lyndon_words();
     let mut tape = Tape::new(basis);
     // A Lyndon word w of length ≥ 2 ends with a letter other than its first letter a, so of
@@ -499,6 +500,7 @@ fn solve_class_with<T: ExactInt, V: Lane>(
     // ⟨P_u, w⟩ = [w starts with a^k] · ⟨P_{u'}, w[k..]⟩ for u = a^k u'.
     let peeled: Vec<(usize, Elem)> = class.iter().map(|&u| peel_leading(basis, u)).collect();
     let roots: Vec<u32> = peeled.iter().map(|&(k, u)| tape.node(u, k as u8)).collect();
+    drop(std::mem::take(&mut tape.index)); // only needed while building
     let leading: Vec<usize> = class
         .iter()
         .map(|&w| {
@@ -553,7 +555,10 @@ fn solve_class_with<T: ExactInt, V: Lane>(
             }
         }
         for (l, list) in nz.iter().enumerate().take(batch) {
-            let mut cx: Vec<T> = chains[x0 + l].iter().map(|&e| h[e].clone()).collect();
+            let mut cx: Vec<T> = {
+                let h = lock(h);
+                chains[x0 + l].iter().map(|&e| h[e].clone()).collect()
+            };
             for &(y, d) in list {
                 for (ci, cyi) in cx.iter_mut().zip(&c[y as usize]) {
                     if !cyi.is_zero() {
@@ -564,13 +569,18 @@ fn solve_class_with<T: ExactInt, V: Lane>(
             c.push(cx);
         }
     }
-    Some(
-        chains
-            .into_iter()
-            .zip(c)
-            .flat_map(|(es, cs)| es.into_iter().zip(cs))
-            .collect(),
-    )
+    // this class's words (and their chains) belong to no other class: write back in place
+    let mut h = lock(h);
+    for (es, cs) in chains.into_iter().zip(c) {
+        for (e, v) in es.into_iter().zip(cs) {
+            h[e] = v;
+        }
+    }
+    Some(())
+}
+
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
 fn lyndon_coefficients<T: ExactInt>(
@@ -603,7 +613,8 @@ fn lyndon_coefficients<T: ExactInt>(
     classes.sort_by_key(|c| std::cmp::Reverse(c.len()));
     let total = classes.len() as u64;
     let done = std::sync::atomic::AtomicU64::new(0);
-    let solved: Option<Vec<Vec<(Elem, T)>>> = classes
+    let h = Mutex::new(h);
+    let solved: Option<Vec<()>> = classes
         .par_iter()
         .with_max_len(1)
         .map(|class| {
@@ -616,11 +627,11 @@ fn lyndon_coefficients<T: ExactInt>(
         })
         .collect();
     drop(classes);
-    // the solved numerators overwrite the word numerators in place (no second array)
-    let mut h = h;
-    for (e, num) in solved?.into_iter().flatten() {
-        h[e] = num;
-    }
+    solved?;
+    // the solved numerators have overwritten the word numerators in place
+    let h = h
+        .into_inner()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
     let denominators: Vec<BigInt> = (0..=k)
         .map(|n| {
             let (mut f, mut l) = (BigInt::one(), BigInt::one());

@@ -27,6 +27,11 @@ pub struct Words {
 }
 
 impl Words {
+    /// Pack words already laid out back to back, with `start` offsets (`start[0] = 0`, one
+    /// more entry than words).
+    pub fn from_parts(data: Vec<Letter>, start: Vec<usize>) -> Self {
+        Words { data, start }
+    }
     /// Pack a list of words.
     pub fn from_words<'a>(words: impl IntoIterator<Item = &'a Word>) -> Self {
         let mut out = Words {
@@ -94,13 +99,20 @@ pub fn standard_factorization(w: &[Letter]) -> Option<usize> {
 /// (Duval's generation algorithm).
 pub fn lyndon_words(m: usize, max_len: usize) -> Vec<Word> {
     let mut out = Vec::new();
+    for_each_lyndon_word(m, max_len, |w| out.push(w.to_vec()));
+    out
+}
+
+/// Visit every Lyndon word over `m` letters of length `1..=max_len` in lexicographic order,
+/// without storing them.
+pub fn for_each_lyndon_word(m: usize, max_len: usize, mut visit: impl FnMut(&[Letter])) {
     if m == 0 || max_len == 0 {
-        return out;
+        return;
     }
     let top = (m - 1) as Letter;
     let mut w: Word = vec![0];
     loop {
-        out.push(w.clone());
+        visit(&w);
         // Extend periodically to max_len, then strip trailing maximal letters and increment.
         let k = w.len();
         while w.len() < max_len {
@@ -115,7 +127,6 @@ pub fn lyndon_words(m: usize, max_len: usize) -> Vec<Word> {
             Some(c) => *c += 1,
         }
     }
-    out
 }
 
 /// Letter counts of a word (its multidegree) over `m` letters.
