@@ -273,8 +273,8 @@ impl Basis {
             }
             start[w.len()] + lo // factors of Lyndon words are Lyndon, so this is an exact hit
         };
-        for d in 2..=k {
-            for w in by_len[d].chunks_exact(d) {
+        for (d, words) in by_len.iter().enumerate().skip(2) {
+            for w in words.chunks_exact(d) {
                 // the right standard factor is the lexicographically smallest proper suffix
                 let s = (2..d).fold(1, |best, i| if w[i..] < w[best..] { i } else { best });
                 let (a, b) = (find(&w[..s]), find(&w[s..]));
