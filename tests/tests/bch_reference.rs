@@ -6,13 +6,14 @@ use num_bigint::BigInt;
 use proptest::prelude::*;
 
 #[test]
-fn two_generator_lyndon_counts_and_denominators_to_degree_20() {
-    let z = bch::bch(2, 20, BasisKind::Lyndon).unwrap();
+fn two_generator_lyndon_counts_to_degree_22_and_denominators_to_20() {
+    let z = bch::bch(2, 22, BasisKind::Lyndon).unwrap();
     let counts = [
         2, 1, 2, 1, 6, 5, 18, 17, 55, 55, 186, 185, 630, 629, 2181, 2181, 7710, 7709, 27594, 27593,
+        99857, 99857,
     ];
     assert_eq!(z.nonzero_per_degree(), counts);
-    assert_eq!(counts.iter().sum::<usize>(), 76_760);
+    assert_eq!(counts[..20].iter().sum::<usize>(), 76_760);
     // least common denominator of degree n is n! a(n) (OEIS A338025)
     let a = [
         1u64, 1, 2, 1, 6, 2, 6, 3, 10, 2, 6, 2, 210, 30, 12, 3, 30, 10, 210, 42,
