@@ -16,6 +16,8 @@
 //! | Philip Hall coordinates: `ḣ = A(h) v`, coordinate maps | [`coords`] |
 //! | numeric truncated tensor algebra (faithful group representation) | [`tensor`] |
 //! | real piecewise-constant inputs for a group element | [`synthesis`] |
+//! | symbolic expressions (hash-consed DAG), compiled evaluation | [`expr`], [`tape`] |
+//! | vector fields, Lie brackets, controllability | [`field`] |
 //!
 //! Conventions (bracket sign, flow order, Hall order) are those of `DESIGN.md` §2: the bracket
 //! is the commutator `[A, B] = AB − BA`, and in a product of exponentials the leftmost factor
@@ -35,6 +37,8 @@ pub mod bch;
 pub mod coords;
 mod error;
 mod exact_int;
+pub mod expr;
+pub mod field;
 mod fxhash;
 pub mod lie;
 pub mod lie_series;
@@ -42,6 +46,7 @@ pub mod poly;
 pub mod poly_lie;
 pub mod rational;
 pub mod synthesis;
+pub mod tape;
 pub mod tensor;
 pub mod tree;
 pub mod word;

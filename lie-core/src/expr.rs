@@ -1,0 +1,754 @@
+//! Symbolic expressions: a hash-consed DAG stored as a flat node list (children always point to
+//! earlier entries), kept in a canonical form as it is built.
+//!
+//! Canonical form: sums are `c₀ + Σ cᵢ tᵢ` and products `c · Π bᵢ^{eᵢ}` with children sorted,
+//! like terms and like factors collected, exact rational constants folded, and the trivial
+//! identities (`x + 0`, `x · 1`, `x · 0`, `x^0`, `x^1`) applied. Differentiation is exact and
+//! memoised; numeric evaluation goes through a compiled [`crate::tape::Tape`].
+//!
+//! ```
+//! use lie_core::expr::Pool;
+//! let mut p = Pool::new();
+//! let (x, y) = (p.state(0), p.state(1));
+//! let xy = p.mul(x, y);
+//! let e = p.add(xy, xy);          // 2 x y
+//! assert_eq!(p.display(e, &["x", "y"]), "2 * x * y");
+//! let d = p.diff(e, 0);           // ∂/∂x
+//! assert_eq!(p.display(d, &["x", "y"]), "2 * y");
+//! ```
+
+use crate::rational::Rational;
+use std::collections::{BTreeMap, HashMap};
+
+/// Index of a node in its [`Pool`].
+pub type Id = u32;
+
+/// Elementary functions of one argument.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Func {
+    /// sin
+    Sin,
+    /// cos
+    Cos,
+    /// tan
+    Tan,
+    /// asin
+    Asin,
+    /// acos
+    Acos,
+    /// atan
+    Atan,
+    /// exp
+    Exp,
+    /// natural logarithm
+    Ln,
+    /// absolute value
+    Abs,
+}
+
+impl Func {
+    /// Rust method name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Func::Sin => "sin",
+            Func::Cos => "cos",
+            Func::Tan => "tan",
+            Func::Asin => "asin",
+            Func::Acos => "acos",
+            Func::Atan => "atan",
+            Func::Exp => "exp",
+            Func::Ln => "ln",
+            Func::Abs => "abs",
+        }
+    }
+    /// From a Rust method name.
+    pub fn from_name(s: &str) -> Option<Func> {
+        Some(match s {
+            "sin" => Func::Sin,
+            "cos" => Func::Cos,
+            "tan" => Func::Tan,
+            "asin" => Func::Asin,
+            "acos" => Func::Acos,
+            "atan" => Func::Atan,
+            "exp" => Func::Exp,
+            "ln" => Func::Ln,
+            "abs" => Func::Abs,
+            _ => return None,
+        })
+    }
+    /// Evaluate.
+    pub fn apply(self, x: f64) -> f64 {
+        match self {
+            Func::Sin => x.sin(),
+            Func::Cos => x.cos(),
+            Func::Tan => x.tan(),
+            Func::Asin => x.asin(),
+            Func::Acos => x.acos(),
+            Func::Atan => x.atan(),
+            Func::Exp => x.exp(),
+            Func::Ln => x.ln(),
+            Func::Abs => x.abs(),
+        }
+    }
+}
+
+/// One node.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Node {
+    /// An exact rational constant.
+    Num(Rational),
+    /// State variable `x_i`.
+    State(u32),
+    /// Parameter `p_j`.
+    Param(u32),
+    /// π
+    Pi,
+    /// e
+    E,
+    /// `c₀ + Σ cᵢ tᵢ` (terms sorted by id, at least two parts in all).
+    Add(Rational, Vec<(Id, Rational)>),
+    /// `c · Π bᵢ^{eᵢ}` (factors sorted by id, exponents nonzero).
+    Mul(Rational, Vec<(Id, Rational)>),
+    /// `x^y` for a non-constant exponent (`powf`).
+    Powf(Id, Id),
+    /// `f(x)`.
+    Func(Func, Id),
+    /// `atan2(y, x)`.
+    Atan2(Id, Id),
+}
+
+/// The node list and its hash-consing index.
+#[derive(Clone, Debug, Default)]
+pub struct Pool {
+    nodes: Vec<Node>,
+    index: HashMap<Node, Id>,
+    diff_memo: HashMap<(Id, u32), Id>,
+}
+
+impl Pool {
+    /// An empty pool.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+    /// Whether empty.
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+    /// The node of an id.
+    pub fn node(&self, id: Id) -> &Node {
+        &self.nodes[id as usize]
+    }
+
+    fn intern(&mut self, n: Node) -> Id {
+        if let Some(&id) = self.index.get(&n) {
+            return id;
+        }
+        let id = self.nodes.len() as Id;
+        self.nodes.push(n.clone());
+        self.index.insert(n, id);
+        id
+    }
+
+    /// A rational constant.
+    pub fn num(&mut self, r: Rational) -> Id {
+        self.intern(Node::Num(r))
+    }
+    /// An integer constant.
+    pub fn int(&mut self, n: i64) -> Id {
+        self.num(Rational::int(n))
+    }
+    /// State `x_i`.
+    pub fn state(&mut self, i: u32) -> Id {
+        self.intern(Node::State(i))
+    }
+    /// Parameter `p_j`.
+    pub fn param(&mut self, j: u32) -> Id {
+        self.intern(Node::Param(j))
+    }
+    /// π.
+    pub fn pi(&mut self) -> Id {
+        self.intern(Node::Pi)
+    }
+    /// e.
+    pub fn e(&mut self) -> Id {
+        self.intern(Node::E)
+    }
+
+    /// The exact constant value of a node, if it is one.
+    pub fn as_num(&self, id: Id) -> Option<&Rational> {
+        match self.node(id) {
+            Node::Num(r) => Some(r),
+            _ => None,
+        }
+    }
+
+    /// `(term, coefficient)` view used by sums.
+    fn as_term(&mut self, id: Id) -> (Option<Id>, Rational) {
+        match self.node(id).clone() {
+            Node::Num(r) => (None, r),
+            Node::Mul(c, f) if !c.is_one() => {
+                let t = self.make_mul(Rational::one(), f);
+                (Some(t), c)
+            }
+            _ => (Some(id), Rational::one()),
+        }
+    }
+
+    fn make_add(&mut self, c: Rational, terms: BTreeMap<Id, Rational>) -> Id {
+        let terms: Vec<(Id, Rational)> = terms.into_iter().filter(|(_, k)| !k.is_zero()).collect();
+        match (terms.len(), c.is_zero()) {
+            (0, _) => self.num(c),
+            (1, true) => {
+                let (t, k) = terms[0].clone();
+                self.scale(t, &k)
+            }
+            _ => self.intern(Node::Add(c, terms)),
+        }
+    }
+
+    /// `c · t` without re-collecting.
+    fn scale(&mut self, t: Id, k: &Rational) -> Id {
+        if k.is_zero() {
+            return self.int(0);
+        }
+        if k.is_one() {
+            return t;
+        }
+        let (c, f) = self.as_factors(t);
+        self.make_mul(&c * k, f)
+    }
+
+    /// `a + b`.
+    pub fn add(&mut self, a: Id, b: Id) -> Id {
+        self.sum(&[a, b])
+    }
+
+    /// `Σ xs`.
+    pub fn sum(&mut self, xs: &[Id]) -> Id {
+        let mut c = Rational::zero();
+        let mut terms: BTreeMap<Id, Rational> = BTreeMap::new();
+        for &x in xs {
+            let (t, k) = self.as_term(x);
+            let parts: Vec<(Option<Id>, Rational)> = match t.map(|t| self.node(t).clone()) {
+                // a (scaled) sum is flattened into this one
+                Some(Node::Add(c0, ts)) => std::iter::once((None, &c0 * &k))
+                    .chain(ts.into_iter().map(|(t, kt)| (Some(t), &kt * &k)))
+                    .collect(),
+                _ => vec![(t, k)],
+            };
+            for (t, k) in parts {
+                match t {
+                    None => c += &k,
+                    Some(t) => *terms.entry(t).or_default() += &k,
+                }
+            }
+        }
+        self.make_add(c, terms)
+    }
+
+    /// `-a`.
+    pub fn neg(&mut self, a: Id) -> Id {
+        self.scale_expr(a, &Rational::int(-1))
+    }
+
+    /// `k · a`.
+    pub fn scale_expr(&mut self, a: Id, k: &Rational) -> Id {
+        let kk = self.num(k.clone());
+        self.mul(kk, a)
+    }
+
+    /// `a - b`.
+    pub fn sub(&mut self, a: Id, b: Id) -> Id {
+        let nb = self.neg(b);
+        self.add(a, nb)
+    }
+
+    /// `(coefficient, factors)` view used by products.
+    fn as_factors(&mut self, id: Id) -> (Rational, Vec<(Id, Rational)>) {
+        match self.node(id).clone() {
+            Node::Num(r) => (r, vec![]),
+            Node::Mul(c, f) => (c, f),
+            _ => (Rational::one(), vec![(id, Rational::one())]),
+        }
+    }
+
+    fn make_mul(&mut self, c: Rational, factors: Vec<(Id, Rational)>) -> Id {
+        if c.is_zero() {
+            return self.int(0);
+        }
+        let mut map: BTreeMap<Id, Rational> = BTreeMap::new();
+        for (b, e) in factors {
+            *map.entry(b).or_default() += &e;
+        }
+        let f: Vec<(Id, Rational)> = map.into_iter().filter(|(_, e)| !e.is_zero()).collect();
+        // a constant times a sum distributes: c (a + b) = c a + c b
+        if f.len() == 1 && f[0].1.is_one() && !c.is_one() {
+            if let Node::Add(c0, ts) = self.node(f[0].0).clone() {
+                let terms = ts.into_iter().map(|(t, k)| (t, &k * &c)).collect();
+                return self.make_add(&c0 * &c, terms);
+            }
+        }
+        match (f.len(), c.is_one()) {
+            (0, _) => self.num(c),
+            (1, true) if f[0].1.is_one() => f[0].0,
+            _ => self.intern(Node::Mul(c, f)),
+        }
+    }
+
+    /// `a · b`.
+    pub fn mul(&mut self, a: Id, b: Id) -> Id {
+        self.product(&[a, b])
+    }
+
+    /// `Π xs`.
+    pub fn product(&mut self, xs: &[Id]) -> Id {
+        let mut c = Rational::one();
+        let mut f = Vec::new();
+        for &x in xs {
+            let (cx, fx) = self.as_factors(x);
+            c = &c * &cx;
+            f.extend(fx);
+        }
+        self.make_mul(c, f)
+    }
+
+    /// `a / b`; `None` when `b` is the constant 0.
+    pub fn div(&mut self, a: Id, b: Id) -> Option<Id> {
+        if self.as_num(b).is_some_and(|r| r.is_zero()) {
+            return None;
+        }
+        let inv = self.pow_rational(b, &Rational::int(-1))?;
+        Some(self.mul(a, inv))
+    }
+
+    /// `a^r` for a rational exponent (`powi` for integers, `sqrt` for 1/2). `None` for `0^r`
+    /// with `r ≤ 0`.
+    pub fn pow_rational(&mut self, a: Id, r: &Rational) -> Option<Id> {
+        if r.is_zero() {
+            return Some(self.int(1));
+        }
+        if r.is_one() {
+            return Some(a);
+        }
+        if let Some(c) = self.as_num(a).cloned() {
+            if c.is_zero() {
+                return (r.signum() > 0).then(|| self.int(0));
+            }
+            if r.is_integer() {
+                let n = i32::try_from(r.numer()).ok()?;
+                return Some(self.num(c.pow(n)?));
+            }
+            // an irrational constant power stays symbolic, with the constant as base
+            return Some(self.intern(Node::Mul(Rational::one(), vec![(a, r.clone())])));
+        }
+        let (c, f) = self.as_factors(a);
+        if r.is_integer() {
+            let n = i32::try_from(r.numer()).ok()?;
+            let f = f.into_iter().map(|(b, e)| (b, &e * r)).collect();
+            return Some(self.make_mul(c.pow(n)?, f));
+        }
+        // non-integer powers distribute only over a positive-free single factor with
+        // exponent 1 (x^(1/2)); anything else keeps the whole expression as the base
+        if c.is_one() && f.len() == 1 && f[0].1.is_one() {
+            return Some(self.make_mul(Rational::one(), vec![(f[0].0, r.clone())]));
+        }
+        Some(self.intern(Node::Mul(Rational::one(), vec![(a, r.clone())])))
+    }
+
+    /// `a^b` (`powf`); folds to [`Self::pow_rational`] when `b` is a constant.
+    pub fn powf(&mut self, a: Id, b: Id) -> Option<Id> {
+        match self.as_num(b).cloned() {
+            Some(r) => self.pow_rational(a, &r),
+            None => Some(self.intern(Node::Powf(a, b))),
+        }
+    }
+
+    /// `f(a)` with exact folding at the obvious points.
+    pub fn func(&mut self, f: Func, a: Id) -> Id {
+        if let Some(c) = self.as_num(a) {
+            let folded = match (f, c.is_zero(), c.is_one()) {
+                (Func::Sin | Func::Tan | Func::Asin | Func::Atan, true, _) => Some(0),
+                (Func::Cos | Func::Exp, true, _) => Some(1),
+                (Func::Ln, _, true) => Some(0),
+                _ => None,
+            };
+            if let Some(v) = folded {
+                return self.int(v);
+            }
+            if f == Func::Abs {
+                let v = c.abs();
+                return self.num(v);
+            }
+        }
+        if f == Func::Exp && matches!(self.node(a), Node::Func(Func::Ln, _)) {
+            if let Node::Func(_, x) = *self.node(a) {
+                return x;
+            }
+        }
+        self.intern(Node::Func(f, a))
+    }
+
+    /// `atan2(y, x)`.
+    pub fn atan2(&mut self, y: Id, x: Id) -> Id {
+        self.intern(Node::Atan2(y, x))
+    }
+
+    /// Whether the expression mentions state `i`.
+    pub fn depends_on(&self, id: Id, i: u32) -> bool {
+        match self.node(id) {
+            Node::State(j) => *j == i,
+            Node::Num(_) | Node::Param(_) | Node::Pi | Node::E => false,
+            Node::Add(_, t) | Node::Mul(_, t) => t.iter().any(|&(x, _)| self.depends_on(x, i)),
+            Node::Powf(a, b) | Node::Atan2(a, b) => {
+                self.depends_on(*a, i) || self.depends_on(*b, i)
+            }
+            Node::Func(_, a) => self.depends_on(*a, i),
+        }
+    }
+
+    /// `∂ id / ∂ x_i`, exactly (memoised).
+    pub fn diff(&mut self, id: Id, i: u32) -> Id {
+        if let Some(&d) = self.diff_memo.get(&(id, i)) {
+            return d;
+        }
+        let d = self.diff_uncached(id, i);
+        self.diff_memo.insert((id, i), d);
+        d
+    }
+
+    fn diff_uncached(&mut self, id: Id, i: u32) -> Id {
+        let zero = self.int(0);
+        if !self.depends_on(id, i) {
+            return zero;
+        }
+        match self.node(id).clone() {
+            Node::State(_) => self.int(1),
+            Node::Num(_) | Node::Param(_) | Node::Pi | Node::E => zero,
+            Node::Add(_, terms) => {
+                let parts: Vec<Id> = terms
+                    .iter()
+                    .map(|(t, k)| {
+                        let dt = self.diff(*t, i);
+                        self.scale(dt, k)
+                    })
+                    .collect();
+                self.sum(&parts)
+            }
+            Node::Mul(c, factors) => {
+                let mut parts = Vec::new();
+                for (j, (b, e)) in factors.iter().enumerate() {
+                    let db = self.diff(*b, i);
+                    if self.as_num(db).is_some_and(|r| r.is_zero()) {
+                        continue;
+                    }
+                    let mut rest: Vec<(Id, Rational)> = factors.clone();
+                    rest[j].1 = e - &Rational::one();
+                    let rest = self.make_mul(&c * e, rest);
+                    parts.push(self.mul(rest, db));
+                }
+                self.sum(&parts)
+            }
+            Node::Powf(a, b) => {
+                // d(a^b) = a^b (b' ln a + b a'/a)
+                let (da, db) = (self.diff(a, i), self.diff(b, i));
+                let ln_a = self.func(Func::Ln, a);
+                let t1 = self.mul(db, ln_a);
+                let a_inv = self.pow_rational(a, &Rational::int(-1)).unwrap_or(zero);
+                let t2 = self.product(&[b, da, a_inv]);
+                let s = self.add(t1, t2);
+                self.mul(id, s)
+            }
+            Node::Func(f, a) => {
+                let da = self.diff(a, i);
+                let outer = self.func_derivative(f, a);
+                self.mul(outer, da)
+            }
+            Node::Atan2(y, x) => {
+                // (x y' − y x') / (x² + y²)
+                let (dy, dx) = (self.diff(y, i), self.diff(x, i));
+                let a = self.mul(x, dy);
+                let b = self.mul(y, dx);
+                let num = self.sub(a, b);
+                let x2 = self.pow_rational(x, &Rational::int(2)).unwrap_or(zero);
+                let y2 = self.pow_rational(y, &Rational::int(2)).unwrap_or(zero);
+                let den = self.add(x2, y2);
+                let inv = self.pow_rational(den, &Rational::int(-1)).unwrap_or(zero);
+                self.mul(num, inv)
+            }
+        }
+    }
+
+    fn func_derivative(&mut self, f: Func, a: Id) -> Id {
+        let one = self.int(1);
+        let two = Rational::int(2);
+        let a2 = self.pow_rational(a, &two).unwrap_or(one);
+        match f {
+            Func::Sin => self.func(Func::Cos, a),
+            Func::Cos => {
+                let s = self.func(Func::Sin, a);
+                self.neg(s)
+            }
+            Func::Tan => {
+                let t = self.func(Func::Tan, a);
+                let t2 = self.pow_rational(t, &two).unwrap_or(one);
+                self.add(one, t2)
+            }
+            Func::Asin | Func::Acos => {
+                let m = self.sub(one, a2);
+                let r = self.pow_rational(m, &Rational::new(-1, 2)).unwrap_or(one);
+                if f == Func::Asin {
+                    r
+                } else {
+                    self.neg(r)
+                }
+            }
+            Func::Atan => {
+                let s = self.add(one, a2);
+                self.pow_rational(s, &Rational::int(-1)).unwrap_or(one)
+            }
+            Func::Exp => self.func(Func::Exp, a),
+            Func::Ln => self.pow_rational(a, &Rational::int(-1)).unwrap_or(one),
+            Func::Abs => {
+                // d|a|/da = a / |a| (undefined at 0)
+                let abs = self.func(Func::Abs, a);
+                let inv = self.pow_rational(abs, &Rational::int(-1)).unwrap_or(one);
+                self.mul(a, inv)
+            }
+        }
+    }
+
+    /// Replace states by expressions (`subs[i]` for `x_i`; states beyond `subs` stay).
+    pub fn substitute(&mut self, id: Id, subs: &[Id]) -> Id {
+        let mut memo = HashMap::new();
+        self.subst_rec(id, subs, &mut memo)
+    }
+
+    fn subst_rec(&mut self, id: Id, subs: &[Id], memo: &mut HashMap<Id, Id>) -> Id {
+        if let Some(&r) = memo.get(&id) {
+            return r;
+        }
+        let zero = self.int(0);
+        let r = match self.node(id).clone() {
+            Node::State(i) => subs.get(i as usize).copied().unwrap_or(id),
+            Node::Num(_) | Node::Param(_) | Node::Pi | Node::E => id,
+            Node::Add(c, terms) => {
+                let mut parts = vec![self.num(c)];
+                for (t, k) in terms {
+                    let s = self.subst_rec(t, subs, memo);
+                    parts.push(self.scale(s, &k));
+                }
+                self.sum(&parts)
+            }
+            Node::Mul(c, factors) => {
+                let mut parts = vec![self.num(c)];
+                for (b, e) in factors {
+                    let s = self.subst_rec(b, subs, memo);
+                    parts.push(self.pow_rational(s, &e).unwrap_or(zero));
+                }
+                self.product(&parts)
+            }
+            Node::Powf(a, b) => {
+                let (sa, sb) = (self.subst_rec(a, subs, memo), self.subst_rec(b, subs, memo));
+                self.powf(sa, sb).unwrap_or(zero)
+            }
+            Node::Func(f, a) => {
+                let sa = self.subst_rec(a, subs, memo);
+                self.func(f, sa)
+            }
+            Node::Atan2(y, x) => {
+                let (sy, sx) = (self.subst_rec(y, subs, memo), self.subst_rec(x, subs, memo));
+                self.atan2(sy, sx)
+            }
+        };
+        memo.insert(id, r);
+        r
+    }
+
+    /// Direct recursive evaluation (reference path for tests; use a tape for speed).
+    pub fn eval(&self, id: Id, x: &[f64], params: &[f64]) -> f64 {
+        match self.node(id) {
+            Node::Num(r) => r.to_f64(),
+            Node::State(i) => x[*i as usize],
+            Node::Param(j) => params[*j as usize],
+            Node::Pi => std::f64::consts::PI,
+            Node::E => std::f64::consts::E,
+            Node::Add(c, t) => {
+                c.to_f64()
+                    + t.iter()
+                        .map(|(a, k)| k.to_f64() * self.eval(*a, x, params))
+                        .sum::<f64>()
+            }
+            Node::Mul(c, f) => {
+                c.to_f64()
+                    * f.iter()
+                        .map(|(b, e)| pow_f64(self.eval(*b, x, params), e))
+                        .product::<f64>()
+            }
+            Node::Powf(a, b) => self.eval(*a, x, params).powf(self.eval(*b, x, params)),
+            Node::Func(f, a) => f.apply(self.eval(*a, x, params)),
+            Node::Atan2(y, xx) => self.eval(*y, x, params).atan2(self.eval(*xx, x, params)),
+        }
+    }
+
+    /// Rust-like text, with state names from `names` (parameters print as `p1, p2, …`).
+    pub fn display(&self, id: Id, names: &[&str]) -> String {
+        self.display_with(id, names, &[])
+    }
+
+    /// Rust-like text with state and parameter names.
+    pub fn display_with(&self, id: Id, states: &[&str], params: &[&str]) -> String {
+        let name = |v: &str, i: u32, list: &[&str]| {
+            list.get(i as usize)
+                .map(|s| s.to_string())
+                .unwrap_or(format!("{v}{}", i + 1))
+        };
+        match self.node(id) {
+            Node::Num(r) => r.to_string(),
+            Node::State(i) => name("x", *i, states),
+            Node::Param(j) => name("p", *j, params),
+            Node::Pi => "PI".into(),
+            Node::E => "E".into(),
+            Node::Add(c, terms) => {
+                let mut s = String::new();
+                for (t, k) in terms {
+                    let body = self.display_with(*t, states, params);
+                    let body = if matches!(self.node(*t), Node::Add(..)) {
+                        format!("({body})")
+                    } else {
+                        body
+                    };
+                    let neg = k.signum() < 0;
+                    let a = k.abs();
+                    let term = if a.is_one() {
+                        body
+                    } else {
+                        format!("{a} * {body}")
+                    };
+                    s.push_str(match (s.is_empty(), neg) {
+                        (true, true) => "-",
+                        (true, false) => "",
+                        (false, true) => " - ",
+                        (false, false) => " + ",
+                    });
+                    s.push_str(&term);
+                }
+                if !c.is_zero() {
+                    s.push_str(&format!(
+                        " {} {}",
+                        if c.signum() < 0 { "-" } else { "+" },
+                        c.abs()
+                    ));
+                }
+                s
+            }
+            Node::Mul(c, factors) => {
+                let mut parts: Vec<String> = Vec::new();
+                if !c.is_one() {
+                    parts.push(if c.is_integer() {
+                        c.to_string()
+                    } else {
+                        format!("({c})")
+                    });
+                }
+                for (b, e) in factors {
+                    let base = self.display_with(*b, states, params);
+                    let base = if matches!(self.node(*b), Node::Add(..) | Node::Mul(..)) {
+                        format!("({base})")
+                    } else {
+                        base
+                    };
+                    parts.push(if e.is_one() {
+                        base
+                    } else if *e == Rational::new(1, 2) {
+                        format!("{base}.sqrt()")
+                    } else if e.is_integer() {
+                        format!("{base}.powi({e})")
+                    } else {
+                        format!("{base}.powf({})", e.to_f64())
+                    });
+                }
+                if parts.first().is_some_and(|p| p == "-1") && parts.len() > 1 {
+                    parts.remove(0);
+                    return format!("-{}", parts.join(" * "));
+                }
+                parts.join(" * ")
+            }
+            Node::Powf(a, b) => format!(
+                "({}).powf({})",
+                self.display_with(*a, states, params),
+                self.display_with(*b, states, params)
+            ),
+            Node::Func(f, a) => {
+                format!("({}).{}()", self.display_with(*a, states, params), f.name())
+            }
+            Node::Atan2(y, x) => format!(
+                "({}).atan2({})",
+                self.display_with(*y, states, params),
+                self.display_with(*x, states, params)
+            ),
+        }
+    }
+}
+
+/// `x^e` in floating point (`powi` for integer exponents).
+pub fn pow_f64(x: f64, e: &Rational) -> f64 {
+    if e.is_integer() {
+        match i32::try_from(e.numer()) {
+            Ok(n) => x.powi(n),
+            Err(_) => x.powf(e.to_f64()),
+        }
+    } else if *e == Rational::new(1, 2) {
+        x.sqrt()
+    } else {
+        x.powf(e.to_f64())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn canonical_forms() {
+        let mut p = Pool::new();
+        let (x, y) = (p.state(0), p.state(1));
+        let a = p.add(x, y);
+        let b = p.add(y, x);
+        assert_eq!(a, b, "sums are sorted and hash-consed");
+        let z = p.sub(a, b);
+        assert_eq!(p.as_num(z), Some(&Rational::zero()));
+        let xx = p.mul(x, x);
+        let x2 = p.pow_rational(x, &Rational::int(2)).unwrap();
+        assert_eq!(xx, x2);
+        let one = p.div(x, x).unwrap();
+        assert_eq!(p.as_num(one), Some(&Rational::one()));
+        let zero = p.int(0);
+        assert!(p.div(x, zero).is_none());
+        let s = p.func(Func::Sin, zero);
+        assert_eq!(s, zero);
+    }
+
+    #[test]
+    fn derivatives_match_finite_differences() {
+        let mut p = Pool::new();
+        let (x, y) = (p.state(0), p.state(1));
+        let sx = p.func(Func::Sin, x);
+        let xy = p.mul(x, y);
+        let e = p.func(Func::Exp, xy);
+        let at = p.atan2(y, x);
+        let half = Rational::new(1, 2);
+        let r = p.pow_rational(e, &half).unwrap();
+        let f = p.sum(&[sx, r, at]);
+        let df = p.diff(f, 0);
+        let pt = [0.3, -0.7];
+        let h = 1e-6;
+        let fd =
+            (p.eval(f, &[pt[0] + h, pt[1]], &[]) - p.eval(f, &[pt[0] - h, pt[1]], &[])) / (2.0 * h);
+        assert!((p.eval(df, &pt, &[]) - fd).abs() < 1e-8);
+    }
+}

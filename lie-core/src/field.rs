@@ -1,0 +1,205 @@
+//! Vector fields over symbolic expressions: the Lie bracket, Lie derivative, Jacobian, the
+//! fields of Hall brackets of a system, and the Lie algebra rank condition at a point.
+//!
+//! Convention (DESIGN.md §2): `[f, g] = (∂g/∂x) f − (∂f/∂x) g`, which equals the commutator of
+//! the fields as derivations, so it agrees with the free-algebra bracket.
+//!
+//! ```
+//! use lie_core::expr::{Func, Pool};
+//! use lie_core::field::{bracket, VectorField};
+//! // unicycle: drive = (cos θ, sin θ, 0), turn = (0, 0, 1)
+//! let mut p = Pool::new();
+//! let th = p.state(2);
+//! let (c, s, zero, one) = (p.func(Func::Cos, th), p.func(Func::Sin, th), p.int(0), p.int(1));
+//! let drive = VectorField(vec![c, s, zero]);
+//! let turn = VectorField(vec![zero, zero, one]);
+//! let b = bracket(&mut p, &drive, &turn);
+//! assert_eq!(p.display(b.0[0], &["x", "y", "th"]), "(th).sin()");
+//! assert_eq!(p.display(b.0[1], &["x", "y", "th"]), "-(th).cos()");
+//! ```
+
+use crate::basis::{Basis, Elem};
+use crate::expr::{Id, Pool};
+use crate::tape::Tape;
+use crate::LieError;
+
+/// A vector field: one expression per state.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct VectorField(pub Vec<Id>);
+
+/// `∂f/∂x` as rows `J[i][j] = ∂f_i/∂x_j`.
+pub fn jacobian(pool: &mut Pool, f: &VectorField) -> Vec<Vec<Id>> {
+    let n = f.0.len() as u32;
+    f.0.iter()
+        .map(|&fi| (0..n).map(|j| pool.diff(fi, j)).collect())
+        .collect()
+}
+
+/// Lie derivative `L_f φ = Σ_i (∂φ/∂x_i) f_i`.
+pub fn lie_derivative(pool: &mut Pool, phi: Id, f: &VectorField) -> Id {
+    let terms: Vec<Id> =
+        f.0.iter()
+            .enumerate()
+            .map(|(i, &fi)| {
+                let d = pool.diff(phi, i as u32);
+                pool.mul(d, fi)
+            })
+            .collect();
+    pool.sum(&terms)
+}
+
+/// `[f, g] = (∂g/∂x) f − (∂f/∂x) g`, i.e. component i is `L_f g_i − L_g f_i`.
+pub fn bracket(pool: &mut Pool, f: &VectorField, g: &VectorField) -> VectorField {
+    VectorField(
+        (0..f.0.len())
+            .map(|i| {
+                let a = lie_derivative(pool, g.0[i], f);
+                let b = lie_derivative(pool, f.0[i], g);
+                pool.sub(a, b)
+            })
+            .collect(),
+    )
+}
+
+/// The fields of every element of a Hall or Lyndon basis over a system's fields `g_1 … g_m`,
+/// each computed once from its two children.
+pub fn basis_fields(
+    pool: &mut Pool,
+    fields: &[VectorField],
+    basis: &Basis,
+) -> Result<Vec<VectorField>, LieError> {
+    if fields.len() != basis.generators() {
+        return Err(LieError::Dimension(format!(
+            "{} fields for a basis on {} generators",
+            fields.len(),
+            basis.generators()
+        )));
+    }
+    let mut out: Vec<VectorField> = Vec::with_capacity(basis.len());
+    for e in basis.iter() {
+        let v = match basis.node(e).children {
+            None => fields[e].clone(),
+            Some((a, b)) => {
+                let (fa, fb) = (out[a].clone(), out[b].clone());
+                bracket(pool, &fa, &fb)
+            }
+        };
+        out.push(v);
+    }
+    Ok(out)
+}
+
+/// Result of the Lie algebra rank condition at a point.
+#[derive(Clone, Debug)]
+pub struct RankReport {
+    /// Dimension of the state space.
+    pub dim: usize,
+    /// Rank of the span of all brackets up to the degree.
+    pub rank: usize,
+    /// Basis elements (in basis order) whose fields achieve the rank, chosen greedily.
+    pub achieving: Vec<Elem>,
+    /// An orthonormal basis of the directions not reached (empty when controllable).
+    pub missing: Vec<Vec<f64>>,
+    /// Smallest singular value of the chosen fields (conditioning).
+    pub smallest_singular_value: f64,
+}
+
+/// Evaluate all basis fields at `x` and test the rank condition with relative tolerance `tol`.
+pub fn rank_at(
+    pool: &Pool,
+    fields: &[VectorField],
+    x: &[f64],
+    params: &[f64],
+    tol: f64,
+) -> RankReport {
+    let n = x.len();
+    let outputs: Vec<Id> = fields.iter().flat_map(|f| f.0.iter().copied()).collect();
+    let tape = Tape::compile(pool, &outputs);
+    let mut vals = vec![0.0; outputs.len()];
+    tape.eval(x, params, &mut vals);
+    let scale = vals.iter().fold(0.0f64, |a, v| a.max(v.abs())).max(1.0);
+    // greedy Gram–Schmidt in basis order
+    let mut ortho: Vec<Vec<f64>> = Vec::new();
+    let mut achieving = Vec::new();
+    for (e, col) in vals.chunks(n).enumerate() {
+        let mut v = col.to_vec();
+        for q in &ortho {
+            let d: f64 = v.iter().zip(q).map(|(a, b)| a * b).sum();
+            v.iter_mut().zip(q).for_each(|(a, b)| *a -= d * b);
+        }
+        let norm = v.iter().map(|a| a * a).sum::<f64>().sqrt();
+        if norm > tol * scale {
+            v.iter_mut().for_each(|a| *a /= norm);
+            ortho.push(v);
+            achieving.push(e);
+            if ortho.len() == n {
+                break;
+            }
+        }
+    }
+    // complement of the span
+    let mut missing: Vec<Vec<f64>> = Vec::new();
+    for k in 0..n {
+        let mut v = vec![0.0; n];
+        v[k] = 1.0;
+        for q in ortho.iter().chain(missing.iter()) {
+            let d: f64 = v.iter().zip(q).map(|(a, b)| a * b).sum();
+            v.iter_mut().zip(q).for_each(|(a, b)| *a -= d * b);
+        }
+        let norm = v.iter().map(|a| a * a).sum::<f64>().sqrt();
+        if norm > 1e-8 && ortho.len() + missing.len() < n {
+            v.iter_mut().for_each(|a| *a /= norm);
+            missing.push(v);
+        }
+    }
+    let chosen: Vec<f64> = achieving
+        .iter()
+        .flat_map(|&e| vals[e * n..(e + 1) * n].iter().copied())
+        .collect();
+    let smallest = if achieving.is_empty() {
+        0.0
+    } else {
+        let m = nalgebra::DMatrix::from_column_slice(n, achieving.len(), &chosen);
+        m.singular_values()
+            .iter()
+            .fold(f64::INFINITY, |a, &s| a.min(s))
+    };
+    RankReport {
+        dim: n,
+        rank: ortho.len(),
+        achieving,
+        missing,
+        smallest_singular_value: smallest,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::basis::BasisKind;
+
+    #[test]
+    fn brockett_bracket_and_rank() {
+        // g1 = (1, 0, -y), g2 = (0, 1, x): [g1, g2] = (0, 0, 2)
+        let mut p = Pool::new();
+        let (x, y) = (p.state(0), p.state(1));
+        let (zero, one) = (p.int(0), p.int(1));
+        let my = p.neg(y);
+        let g1 = VectorField(vec![one, zero, my]);
+        let g2 = VectorField(vec![zero, one, x]);
+        let b = bracket(&mut p, &g1, &g2);
+        assert_eq!(
+            b.0.iter().map(|&c| p.display(c, &[])).collect::<Vec<_>>(),
+            ["0", "0", "2"]
+        );
+        let basis = Basis::new(BasisKind::Hall, 2, 2).unwrap();
+        let fs = basis_fields(&mut p, &[g1.clone(), g2.clone()], &basis).unwrap();
+        let r = rank_at(&p, &fs, &[0.3, 0.2, 0.0], &[], 1e-10);
+        assert_eq!((r.rank, r.achieving.clone()), (3, vec![0, 1, 2]));
+        // without brackets the z direction is missing
+        let r1 = rank_at(&p, &fs[..2], &[0.0, 0.0, 0.0], &[], 1e-10);
+        assert_eq!(r1.rank, 2);
+        assert_eq!(r1.missing.len(), 1);
+        assert!((r1.missing[0][2].abs() - 1.0).abs() < 1e-12);
+    }
+}

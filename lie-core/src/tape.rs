@@ -1,0 +1,151 @@
+//! A compiled evaluator for expressions: the nodes that a set of outputs needs, in topological
+//! order, as a flat list of slot operations — no tree walking per call. This is the
+//! interpreted path that generated code is measured against.
+//!
+//! ```
+//! use lie_core::expr::{Func, Pool};
+//! use lie_core::tape::Tape;
+//! let mut p = Pool::new();
+//! let th = p.state(2);
+//! let (c, s) = (p.func(Func::Cos, th), p.func(Func::Sin, th));
+//! let tape = Tape::compile(&p, &[c, s]);
+//! let mut out = [0.0; 2];
+//! tape.eval(&[0.0, 0.0, 0.0], &[], &mut out);
+//! assert_eq!(out, [1.0, 0.0]);
+//! ```
+
+use crate::expr::{Func, Id, Node, Pool};
+use std::collections::HashMap;
+
+#[derive(Clone, Debug)]
+enum Op {
+    Const(f64),
+    State(usize),
+    Param(usize),
+    Add(f64, Vec<(usize, f64)>),
+    Mul(f64, Vec<(usize, Pow)>),
+    Powf(usize, usize),
+    Func(Func, usize),
+    Atan2(usize, usize),
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Pow {
+    Int(i32),
+    Sqrt,
+    Real(f64),
+}
+
+/// Compiled straight-line program for a list of outputs.
+#[derive(Clone, Debug)]
+pub struct Tape {
+    ops: Vec<Op>,
+    outputs: Vec<usize>,
+}
+
+impl Tape {
+    /// Compile the nodes reachable from `outputs`.
+    pub fn compile(pool: &Pool, outputs: &[Id]) -> Tape {
+        let mut needed = vec![false; pool.len()];
+        let mut stack: Vec<Id> = outputs.to_vec();
+        while let Some(id) = stack.pop() {
+            if std::mem::replace(&mut needed[id as usize], true) {
+                continue;
+            }
+            match pool.node(id) {
+                Node::Add(_, t) | Node::Mul(_, t) => stack.extend(t.iter().map(|(x, _)| *x)),
+                Node::Powf(a, b) | Node::Atan2(a, b) => stack.extend([*a, *b]),
+                Node::Func(_, a) => stack.push(*a),
+                _ => {}
+            }
+        }
+        let mut slot: HashMap<Id, usize> = HashMap::new();
+        let mut ops = Vec::new();
+        for id in 0..pool.len() as Id {
+            if !needed[id as usize] {
+                continue;
+            }
+            let s = |x: &Id| slot[x];
+            let op = match pool.node(id) {
+                Node::Num(r) => Op::Const(r.to_f64()),
+                Node::State(i) => Op::State(*i as usize),
+                Node::Param(j) => Op::Param(*j as usize),
+                Node::Pi => Op::Const(std::f64::consts::PI),
+                Node::E => Op::Const(std::f64::consts::E),
+                Node::Add(c, t) => Op::Add(
+                    c.to_f64(),
+                    t.iter().map(|(x, k)| (s(x), k.to_f64())).collect(),
+                ),
+                Node::Mul(c, f) => Op::Mul(
+                    c.to_f64(),
+                    f.iter()
+                        .map(|(x, e)| {
+                            let p = if e.is_integer() {
+                                i32::try_from(e.numer())
+                                    .map(Pow::Int)
+                                    .unwrap_or(Pow::Real(e.to_f64()))
+                            } else if e.numer() == 1.into() && e.denom() == 2.into() {
+                                Pow::Sqrt
+                            } else {
+                                Pow::Real(e.to_f64())
+                            };
+                            (s(x), p)
+                        })
+                        .collect(),
+                ),
+                Node::Powf(a, b) => Op::Powf(s(a), s(b)),
+                Node::Func(f, a) => Op::Func(*f, s(a)),
+                Node::Atan2(y, x) => Op::Atan2(s(y), s(x)),
+            };
+            slot.insert(id, ops.len());
+            ops.push(op);
+        }
+        let outputs = outputs.iter().map(|o| slot[o]).collect();
+        Tape { ops, outputs }
+    }
+
+    /// Number of operations.
+    pub fn len(&self) -> usize {
+        self.ops.len()
+    }
+    /// Whether there are no operations.
+    pub fn is_empty(&self) -> bool {
+        self.ops.is_empty()
+    }
+    /// Number of outputs.
+    pub fn outputs(&self) -> usize {
+        self.outputs.len()
+    }
+
+    /// Evaluate at state `x` with parameters `p` into `out` (one value per output).
+    pub fn eval(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+        let mut v = vec![0.0; self.ops.len()];
+        self.eval_with(x, p, &mut v, out);
+    }
+
+    /// [`Self::eval`] with a caller-provided scratch buffer of length [`Self::len`].
+    pub fn eval_with(&self, x: &[f64], p: &[f64], v: &mut [f64], out: &mut [f64]) {
+        for (i, op) in self.ops.iter().enumerate() {
+            v[i] = match op {
+                Op::Const(c) => *c,
+                Op::State(j) => x[*j],
+                Op::Param(j) => p[*j],
+                Op::Add(c, t) => t.iter().fold(*c, |acc, &(s, k)| acc + k * v[s]),
+                Op::Mul(c, f) => f.iter().fold(*c, |acc, &(s, e)| {
+                    acc * match e {
+                        Pow::Int(1) => v[s],
+                        Pow::Int(n) => v[s].powi(n),
+                        Pow::Sqrt => v[s].sqrt(),
+                        Pow::Real(r) => v[s].powf(r),
+                    }
+                }),
+                Op::Powf(a, b) => v[*a].powf(v[*b]),
+                Op::Func(f, a) => f.apply(v[*a]),
+                Op::Atan2(y, x) => v[*y].atan2(v[*x]),
+            };
+        }
+        for (o, &s) in out.iter_mut().zip(&self.outputs) {
+            *o = v[s];
+        }
+    }
+}
