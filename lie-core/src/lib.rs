@@ -18,6 +18,7 @@
 //! | real piecewise-constant inputs for a group element | [`synthesis`] |
 //! | symbolic expressions (hash-consed DAG), compiled evaluation | [`expr`], [`tape`] |
 //! | vector fields, Lie brackets, controllability | [`field`] |
+//! | expression parsing, system specs (TOML and builder) | [`parse`], [`system`] |
 //!
 //! Conventions (bracket sign, flow order, Hall order) are those of `DESIGN.md` §2: the bracket
 //! is the commutator `[A, B] = AB − BA`, and in a product of exponentials the leftmost factor
@@ -42,10 +43,12 @@ pub mod field;
 mod fxhash;
 pub mod lie;
 pub mod lie_series;
+pub mod parse;
 pub mod poly;
 pub mod poly_lie;
 pub mod rational;
 pub mod synthesis;
+pub mod system;
 pub mod tape;
 pub mod tensor;
 pub mod tree;

@@ -1,0 +1,567 @@
+//! Control systems: states, parameters, driftless fields (smooth systems) or constraints and
+//! strata (stratified systems), read from the TOML of DESIGN.md §4 or built in Rust.
+//!
+//! Every error names where it is: file, field (or constraint / stratum), component and column,
+//! and says how to fix it where the mistake is a known one.
+//!
+//! ```
+//! use lie_core::system::System;
+//! let spec = r#"
+//! name = "unicycle"
+//! states = ["x", "y", "theta"]
+//! [[field]]
+//! name = "drive"
+//! components = ["cos(theta)", "sin(theta)", "0"]
+//! [[field]]
+//! name = "turn"
+//! components = ["0", "0", "1"]
+//! "#;
+//! let sys = System::from_toml(spec, "unicycle.toml").unwrap();
+//! assert_eq!(sys.fields().len(), 2);
+//! let bad = spec.replace("sin(theta)", "sin(theta)^2");
+//! let e = System::from_toml(&bad, "unicycle.toml").unwrap_err().to_string();
+//! assert!(e.starts_with("unicycle.toml: field `drive`, component 2 (\"sin(theta)^2\"), column 11"), "{e}");
+//! ```
+
+use crate::expr::{Id, Pool};
+use crate::field::VectorField;
+use crate::parse::{parse_expr, ExprError};
+use serde::Deserialize;
+use std::collections::{BTreeMap, HashSet};
+use std::fmt;
+
+/// An error in a system spec, with its location.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SpecError {
+    /// File (or other source label).
+    pub file: String,
+    /// Where in the file: `field \`drive\`, component 2 ("…")`, `states`, …
+    pub location: String,
+    /// What is wrong (with column and hint for expressions).
+    pub message: String,
+}
+
+impl fmt::Display for SpecError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.location.is_empty() {
+            write!(f, "{}: {}", self.file, self.message)
+        } else {
+            write!(f, "{}: {}, {}", self.file, self.location, self.message)
+        }
+    }
+}
+
+impl std::error::Error for SpecError {}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSpec {
+    name: String,
+    states: Vec<String>,
+    #[serde(default)]
+    parameters: BTreeMap<String, f64>,
+    #[serde(default)]
+    field: Vec<RawField>,
+    #[serde(default)]
+    constraint: Vec<RawConstraint>,
+    #[serde(default)]
+    stratum: Vec<RawStratum>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawField {
+    name: String,
+    components: Vec<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawConstraint {
+    name: String,
+    phi: String,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawStratum {
+    contacts: Vec<String>,
+    #[serde(default)]
+    field: Vec<RawField>,
+}
+
+/// A named vector field.
+#[derive(Clone, Debug)]
+pub struct NamedField {
+    /// Name from the spec.
+    pub name: String,
+    /// Components over the states.
+    pub field: VectorField,
+}
+
+/// A constraint `S_i = {φ_i = 0}`.
+#[derive(Clone, Debug)]
+pub struct Constraint {
+    /// Name from the spec.
+    pub name: String,
+    /// `φ`.
+    pub phi: Id,
+}
+
+/// A stratum: the constraints that hold on it and its fields.
+#[derive(Clone, Debug)]
+pub struct Stratum {
+    /// Indices into [`System::constraints`].
+    pub contacts: Vec<usize>,
+    /// The fields on this stratum, in declared order.
+    pub fields: Vec<NamedField>,
+}
+
+/// A parsed, checked system.
+#[derive(Clone, Debug)]
+pub struct System {
+    name: String,
+    states: Vec<String>,
+    params: Vec<(String, f64)>,
+    pool: Pool,
+    fields: Vec<NamedField>,
+    constraints: Vec<Constraint>,
+    strata: Vec<Stratum>,
+}
+
+impl System {
+    /// Read a system from TOML text; `file` labels errors.
+    pub fn from_toml(text: &str, file: &str) -> Result<System, SpecError> {
+        let raw: RawSpec = toml::from_str(text).map_err(|e| SpecError {
+            file: file.into(),
+            location: String::new(),
+            message: format!("not a valid spec: {}", e.to_string().trim()),
+        })?;
+        let mut b = SystemBuilder::new(&raw.name)
+            .source(file)
+            .states(raw.states);
+        for (k, v) in raw.parameters {
+            b = b.param(&k, v);
+        }
+        for f in raw.field {
+            b = b.field(&f.name, f.components);
+        }
+        for c in raw.constraint {
+            b = b.constraint(&c.name, &c.phi);
+        }
+        for s in raw.stratum {
+            b = b.stratum(
+                s.contacts,
+                s.field
+                    .into_iter()
+                    .map(|f| (f.name, f.components))
+                    .collect(),
+            );
+        }
+        b.build()
+    }
+
+    /// Read a system from a file.
+    pub fn from_file(path: &std::path::Path) -> Result<System, SpecError> {
+        let label = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| SpecError {
+            file: label.clone(),
+            location: String::new(),
+            message: format!("cannot read: {e}"),
+        })?;
+        Self::from_toml(&text, &label)
+    }
+
+    /// Name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// State names.
+    pub fn states(&self) -> &[String] {
+        &self.states
+    }
+    /// Parameters with their default values.
+    pub fn params(&self) -> &[(String, f64)] {
+        &self.params
+    }
+    /// Default parameter values.
+    pub fn param_values(&self) -> Vec<f64> {
+        self.params.iter().map(|p| p.1).collect()
+    }
+    /// The expression pool.
+    pub fn pool(&self) -> &Pool {
+        &self.pool
+    }
+    /// The expression pool, mutably (for brackets and derivatives).
+    pub fn pool_mut(&mut self) -> &mut Pool {
+        &mut self.pool
+    }
+    /// Fields of a smooth system (empty for a stratified one).
+    pub fn fields(&self) -> &[NamedField] {
+        &self.fields
+    }
+    /// Constraints (stratified systems).
+    pub fn constraints(&self) -> &[Constraint] {
+        &self.constraints
+    }
+    /// Strata (stratified systems).
+    pub fn strata(&self) -> &[Stratum] {
+        &self.strata
+    }
+    /// Whether the system is stratified.
+    pub fn is_stratified(&self) -> bool {
+        !self.strata.is_empty()
+    }
+    /// State names as `&str`.
+    pub fn state_names(&self) -> Vec<&str> {
+        self.states.iter().map(String::as_str).collect()
+    }
+}
+
+/// Build a [`System`] in Rust; expressions use the same syntax and checks as the TOML spec.
+///
+/// ```
+/// use lie_core::system::SystemBuilder;
+/// let sys = SystemBuilder::new("brockett")
+///     .states(["x", "y", "z"])
+///     .field("g1", ["1", "0", "-y"])
+///     .field("g2", ["0", "1", "x"])
+///     .build()
+///     .unwrap();
+/// assert_eq!(sys.states().len(), 3);
+/// ```
+pub struct SystemBuilder {
+    name: String,
+    source: String,
+    states: Vec<String>,
+    params: Vec<(String, f64)>,
+    fields: Vec<FieldText>,
+    constraints: Vec<(String, String)>,
+    strata: Vec<(Vec<String>, Vec<FieldText>)>,
+}
+
+/// A field as text: its name and one expression per state.
+pub type FieldText = (String, Vec<String>);
+
+impl SystemBuilder {
+    /// A new system called `name`.
+    pub fn new(name: &str) -> Self {
+        SystemBuilder {
+            name: name.into(),
+            source: "<builder>".into(),
+            states: vec![],
+            params: vec![],
+            fields: vec![],
+            constraints: vec![],
+            strata: vec![],
+        }
+    }
+    /// Label for error messages (a file name).
+    pub fn source(mut self, s: &str) -> Self {
+        self.source = s.into();
+        self
+    }
+    /// State names, in order.
+    pub fn states<S: Into<String>>(mut self, s: impl IntoIterator<Item = S>) -> Self {
+        self.states = s.into_iter().map(Into::into).collect();
+        self
+    }
+    /// A parameter with its default value.
+    pub fn param(mut self, name: &str, value: f64) -> Self {
+        self.params.push((name.into(), value));
+        self
+    }
+    /// A field of a smooth system.
+    pub fn field<S: Into<String>>(
+        mut self,
+        name: &str,
+        components: impl IntoIterator<Item = S>,
+    ) -> Self {
+        self.fields.push((
+            name.into(),
+            components.into_iter().map(Into::into).collect(),
+        ));
+        self
+    }
+    /// A constraint `φ = 0`.
+    pub fn constraint(mut self, name: &str, phi: &str) -> Self {
+        self.constraints.push((name.into(), phi.into()));
+        self
+    }
+    /// A stratum with its contacts and fields.
+    pub fn stratum(mut self, contacts: Vec<String>, fields: Vec<FieldText>) -> Self {
+        self.strata.push((contacts, fields));
+        self
+    }
+
+    fn error(&self, location: impl Into<String>, message: impl Into<String>) -> SpecError {
+        SpecError {
+            file: self.source.clone(),
+            location: location.into(),
+            message: message.into(),
+        }
+    }
+
+    fn check_names(&self, what: &str, names: &[&str]) -> Result<(), SpecError> {
+        let mut seen = HashSet::new();
+        for n in names {
+            if !is_identifier(n) {
+                return Err(self.error(what, format!("`{n}` is not a valid name (letters, digits and _; not starting with a digit)")));
+            }
+            if !seen.insert(*n) {
+                return Err(self.error(what, format!("duplicate name `{n}`")));
+            }
+        }
+        Ok(())
+    }
+
+    fn parse_field(
+        &self,
+        pool: &mut Pool,
+        name: &str,
+        comps: &[String],
+        params: &[String],
+    ) -> Result<NamedField, SpecError> {
+        if comps.len() != self.states.len() {
+            return Err(self.error(
+                format!("field `{name}`"),
+                format!(
+                    "has {} components but the system has {} states ({})",
+                    comps.len(),
+                    self.states.len(),
+                    self.states.join(", ")
+                ),
+            ));
+        }
+        let mut ids = Vec::with_capacity(comps.len());
+        for (i, c) in comps.iter().enumerate() {
+            let id = parse_expr(pool, c, &self.states, params).map_err(|e: ExprError| {
+                self.error(
+                    format!("field `{name}`, component {} ({c:?})", i + 1),
+                    e.to_string(),
+                )
+            })?;
+            ids.push(id);
+        }
+        Ok(NamedField {
+            name: name.into(),
+            field: VectorField(ids),
+        })
+    }
+
+    /// Check everything and build.
+    pub fn build(self) -> Result<System, SpecError> {
+        if self.states.is_empty() {
+            return Err(self.error("states", "a system needs at least one state"));
+        }
+        let states: Vec<&str> = self.states.iter().map(String::as_str).collect();
+        self.check_names("states", &states)?;
+        let params: Vec<String> = self.params.iter().map(|p| p.0.clone()).collect();
+        let all: Vec<&str> = states
+            .iter()
+            .copied()
+            .chain(params.iter().map(String::as_str))
+            .collect();
+        self.check_names("states and parameters", &all)?;
+        for (n, v) in &self.params {
+            if !v.is_finite() {
+                return Err(self.error(
+                    format!("parameter `{n}`"),
+                    format!("value {v} is not finite"),
+                ));
+            }
+        }
+        match (self.fields.is_empty(), self.strata.is_empty()) {
+            (true, true) => return Err(self.error("", "no fields: give [[field]] entries (smooth) or [[stratum]] entries (stratified)")),
+            (false, false) => {
+                return Err(self.error("", "give either top-level [[field]] entries (smooth system) or [[stratum]] entries (stratified), not both"))
+            }
+            _ => {}
+        }
+        let mut pool = Pool::new();
+        let fnames: Vec<&str> = self.fields.iter().map(|f| f.0.as_str()).collect();
+        self.check_names("fields", &fnames)?;
+        let mut fields = Vec::new();
+        for (name, comps) in &self.fields {
+            fields.push(self.parse_field(&mut pool, name, comps, &params)?);
+        }
+        let cnames: Vec<&str> = self.constraints.iter().map(|c| c.0.as_str()).collect();
+        self.check_names("constraints", &cnames)?;
+        let mut constraints = Vec::new();
+        for (name, phi) in &self.constraints {
+            let id = parse_expr(&mut pool, phi, &self.states, &params)
+                .map_err(|e| self.error(format!("constraint `{name}` ({phi:?})"), e.to_string()))?;
+            if !(0..self.states.len() as u32).any(|i| pool.depends_on(id, i)) {
+                return Err(self.error(
+                    format!("constraint `{name}` ({phi:?})"),
+                    "names no state: φ must depend on the configuration",
+                ));
+            }
+            constraints.push(Constraint {
+                name: name.clone(),
+                phi: id,
+            });
+        }
+        if !self.strata.is_empty() && constraints.is_empty() {
+            return Err(self.error("", "a stratified system needs [[constraint]] entries"));
+        }
+        let mut strata = Vec::new();
+        for (k, (contacts, sfields)) in self.strata.iter().enumerate() {
+            let loc = format!("stratum {} (contacts {contacts:?})", k + 1);
+            let mut idx = Vec::new();
+            for c in contacts {
+                let i = cnames.iter().position(|n| n == c).ok_or_else(|| {
+                    self.error(
+                        &loc,
+                        format!("unknown constraint `{c}`; known: {}", cnames.join(", ")),
+                    )
+                })?;
+                if idx.contains(&i) {
+                    return Err(self.error(&loc, format!("constraint `{c}` listed twice")));
+                }
+                idx.push(i);
+            }
+            if sfields.is_empty() {
+                return Err(self.error(&loc, "a stratum needs at least one [[stratum.field]]"));
+            }
+            let names: Vec<&str> = sfields.iter().map(|f| f.0.as_str()).collect();
+            self.check_names(&format!("{loc} fields"), &names)?;
+            let mut fs = Vec::new();
+            for (name, comps) in sfields {
+                fs.push(
+                    self.parse_field(&mut pool, name, comps, &params)
+                        .map_err(|mut e| {
+                            e.location = format!("{loc}, {}", e.location);
+                            e
+                        })?,
+                );
+            }
+            strata.push(Stratum {
+                contacts: idx,
+                fields: fs,
+            });
+        }
+        Ok(System {
+            name: self.name,
+            states: self.states,
+            params: self.params,
+            pool,
+            fields,
+            constraints,
+            strata,
+        })
+    }
+}
+
+fn is_identifier(s: &str) -> bool {
+    let mut c = s.chars();
+    matches!(c.next(), Some(ch) if ch.is_alphabetic() || ch == '_')
+        && c.all(|ch| ch.is_alphanumeric() || ch == '_')
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const UNICYCLE: &str = r#"
+name = "unicycle"
+states = ["x", "y", "theta"]
+parameters = { l = 1.0 }
+[[field]]
+name = "drive"
+components = ["cos(theta)", "sin(theta)", "0"]
+[[field]]
+name = "turn"
+components = ["0", "0", "1 / l"]
+"#;
+
+    fn err_of(text: &str) -> String {
+        System::from_toml(text, "s.toml").unwrap_err().to_string()
+    }
+
+    #[test]
+    fn malformed_specs_are_reported_with_location() {
+        assert!(System::from_toml(UNICYCLE, "s.toml").is_ok());
+        let cases: [(String, &str); 10] = [
+            (
+                UNICYCLE.replace("\"sin(theta)\"", "\"sin(theta)**2\""),
+                "field `drive`, component 2 (\"sin(theta)**2\"), column 11: `**`",
+            ),
+            (
+                UNICYCLE.replace("\"cos(theta)\"", "\"2theta\""),
+                "component 1 (\"2theta\"), column 1",
+            ),
+            (
+                UNICYCLE.replace("\"1 / l\"", "\"1 / q\""),
+                "field `turn`, component 3 (\"1 / q\"), column 5: unknown name `q`",
+            ),
+            (
+                UNICYCLE.replace(", \"0\"]\n[[field]]", "]\n[[field]]"),
+                "field `drive`, has 2 components but the system has 3 states",
+            ),
+            (
+                UNICYCLE.replace("name = \"turn\"", "name = \"drive\""),
+                "fields, duplicate name `drive`",
+            ),
+            (
+                UNICYCLE.replace("[\"x\", \"y\"", "[\"x\", \"x\""),
+                "states, duplicate name `x`",
+            ),
+            (UNICYCLE.replace("l = 1.0", "x = 1.0"), "duplicate name `x`"),
+            (UNICYCLE.replace("components", "comps"), "not a valid spec"),
+            (
+                UNICYCLE.replace("name = \"unicycle\"", ""),
+                "not a valid spec",
+            ),
+            (
+                UNICYCLE.replace("[\"x\", \"y\", \"theta\"]", "[]"),
+                "at least one state",
+            ),
+        ];
+        for (text, want) in cases {
+            let e = err_of(&text);
+            assert!(e.contains(want), "want {want:?} in {e:?}");
+        }
+    }
+
+    #[test]
+    fn stratified_specs() {
+        let spec = r#"
+name = "walker"
+states = ["x", "h1", "h2"]
+[[constraint]]
+name = "leg1"
+phi = "h1"
+[[constraint]]
+name = "leg2"
+phi = "h2"
+[[stratum]]
+contacts = ["leg1", "leg2"]
+[[stratum.field]]
+name = "body"
+components = ["1", "0", "0"]
+[[stratum]]
+contacts = ["leg2"]
+[[stratum.field]]
+name = "lift1"
+components = ["0", "1", "0"]
+"#;
+        let s = System::from_toml(spec, "w.toml").unwrap();
+        assert!(s.is_stratified());
+        assert_eq!(s.strata()[1].contacts, vec![1]);
+        let e = err_of(&spec.replace("contacts = [\"leg2\"]", "contacts = [\"leg3\"]"));
+        assert!(
+            e.contains("stratum 2") && e.contains("unknown constraint `leg3`"),
+            "{e}"
+        );
+        let e = err_of(&spec.replace("phi = \"h2\"", "phi = \"2\""));
+        assert!(
+            e.contains("constraint `leg2`") && e.contains("names no state"),
+            "{e}"
+        );
+        let e = err_of(&format!(
+            "{spec}\n[[field]]\nname = \"f\"\ncomponents = [\"0\", \"0\", \"0\"]\n"
+        ));
+        assert!(e.contains("not both"), "{e}");
+    }
+}
