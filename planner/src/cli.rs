@@ -113,6 +113,20 @@ pub enum Command {
     },
     /// The backward Philip Hall coordinate ODE ḣ = A(h) v, exactly.
     Coords(AlgebraArgs),
+    /// Controllability (Lie algebra rank condition) of a system spec at a point.
+    Check {
+        /// The system spec (TOML, DESIGN.md §4).
+        spec: PathBuf,
+        /// The point, comma-separated (default: the origin).
+        #[arg(long, allow_hyphen_values = true)]
+        at: Option<String>,
+        /// Highest bracket degree to try.
+        #[arg(short = 'k', long, default_value_t = 6)]
+        degree: usize,
+        /// Output format (text or json).
+        #[arg(short, long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+    },
     /// Piecewise-constant real inputs realising a group element given in coordinates.
     Realize {
         /// Shared options.
@@ -184,6 +198,120 @@ pub fn coords_output(
             s.push_str("\\end{align*}\n");
             s
         }
+    })
+}
+
+/// Result of `strata check`: the report text and whether every checked field set is controllable.
+pub struct CheckOutcome {
+    /// Text or JSON.
+    pub text: String,
+    /// Rank condition holds.
+    pub controllable: bool,
+}
+
+/// `strata check`: the Lie algebra rank condition of each field set (the system's fields, or
+/// each stratum's) at a point, raising the bracket degree until the rank is full.
+pub fn check_output(
+    sys: &lie_core::system::System,
+    at: Option<&[f64]>,
+    max_degree: usize,
+    format: Format,
+) -> Result<CheckOutcome, String> {
+    use lie_core::field::{basis_fields, rank_at};
+    let n = sys.states().len();
+    let x: Vec<f64> = match at {
+        Some(x) if x.len() != n => {
+            return Err(format!(
+                "--at has {} numbers but {} has {} states ({})",
+                x.len(),
+                sys.name(),
+                n,
+                sys.states().join(", ")
+            ))
+        }
+        Some(x) => x.to_vec(),
+        None => vec![0.0; n],
+    };
+    if max_degree == 0 {
+        return Err("--degree must be at least 1".into());
+    }
+    let sets: Vec<(String, Vec<lie_core::system::NamedField>)> = if sys.is_stratified() {
+        sys.strata()
+            .iter()
+            .map(|st| {
+                let names: Vec<&str> = st
+                    .contacts
+                    .iter()
+                    .map(|&c| sys.constraints()[c].name.as_str())
+                    .collect();
+                (format!("stratum [{}]", names.join(", ")), st.fields.clone())
+            })
+            .collect()
+    } else {
+        vec![("fields".to_string(), sys.fields().to_vec())]
+    };
+    let mut sys = sys.clone();
+    let params = sys.param_values();
+    let mut all_ok = true;
+    let mut text = format!(
+        "# {} at ({})\n",
+        sys.name(),
+        x.iter()
+            .map(|v| v.to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let mut json_sets = Vec::new();
+    for (label, fields) in sets {
+        let vf: Vec<lie_core::field::VectorField> =
+            fields.iter().map(|f| f.field.clone()).collect();
+        let names: Vec<&str> = fields.iter().map(|f| f.name.as_str()).collect();
+        let mut report = None;
+        for k in 1..=max_degree {
+            let basis = Basis::new(BasisKind::Hall, vf.len(), k).map_err(|e| e.to_string())?;
+            let bf = basis_fields(sys.pool_mut(), &vf, &basis).map_err(|e| e.to_string())?;
+            let r = rank_at(sys.pool(), &bf, &x, &params, 1e-9);
+            let full = r.rank == n;
+            report = Some((k, basis, r));
+            if full {
+                break;
+            }
+        }
+        let (k, basis, r) = report.expect("max_degree >= 1");
+        let rename = |e: usize| {
+            let mut t = basis.tree(e).to_string();
+            for (i, nm) in names.iter().enumerate().rev() {
+                t = t.replace(&format!("g{}", i + 1), nm);
+            }
+            t
+        };
+        let ok = r.rank == n;
+        all_ok &= ok;
+        let brackets: Vec<String> = r.achieving.iter().map(|&e| rename(e)).collect();
+        text.push_str(&format!(
+            "{label}: rank {} of {n} with brackets up to degree {k} — {}\n  spanning set: {}\n  smallest singular value: {:.3e}\n",
+            r.rank,
+            if ok { "controllable (rank condition holds)" } else { "NOT controllable here" },
+            brackets.join(", "),
+            r.smallest_singular_value
+        ));
+        for m in &r.missing {
+            let v: Vec<String> = m.iter().map(|c| format!("{c:.4}")).collect();
+            text.push_str(&format!("  missing direction: ({})\n", v.join(", ")));
+        }
+        json_sets.push(json!({"set": label, "rank": r.rank, "dim": n, "degree": k, "controllable": ok,
+            "brackets": brackets, "missing": r.missing, "smallest_singular_value": r.smallest_singular_value}));
+    }
+    let text = match format {
+        Format::Json => {
+            json!({"system": sys.name(), "at": x, "controllable": all_ok, "sets": json_sets})
+                .to_string()
+        }
+        _ => text,
+    };
+    Ok(CheckOutcome {
+        text,
+        controllable: all_ok,
     })
 }
 
@@ -506,6 +634,39 @@ mod tests {
         .unwrap();
         let v: serde_json::Value = serde_json::from_str(&ok).unwrap();
         assert!(v["residual"].as_f64().unwrap() < 1e-12);
+    }
+
+    #[test]
+    fn check_reports_rank_and_missing_directions() {
+        let sys = lie_core::system::SystemBuilder::new("brockett")
+            .states(["x", "y", "z"])
+            .field("g1", ["1", "0", "-y"])
+            .field("g2", ["0", "1", "x"])
+            .build()
+            .unwrap();
+        let ok = check_output(&sys, None, 3, Format::Text).unwrap();
+        assert!(ok.controllable);
+        assert!(
+            ok.text.contains("rank 3 of 3 with brackets up to degree 2"),
+            "{}",
+            ok.text
+        );
+        assert!(
+            ok.text.contains("spanning set: g1, g2, [g1,g2]"),
+            "{}",
+            ok.text
+        );
+        let flat = lie_core::system::SystemBuilder::new("flat")
+            .states(["x", "y", "z"])
+            .field("a", ["1", "0", "0"])
+            .field("b", ["0", "1", "0"])
+            .build()
+            .unwrap();
+        let bad = check_output(&flat, Some(&[0.0, 0.0, 0.0]), 4, Format::Json).unwrap();
+        assert!(!bad.controllable);
+        let v: serde_json::Value = serde_json::from_str(&bad.text).unwrap();
+        assert_eq!(v["sets"][0]["missing"][0], json!([0.0, 0.0, 1.0]));
+        assert!(check_output(&flat, Some(&[0.0]), 4, Format::Text).is_err());
     }
 
     #[test]

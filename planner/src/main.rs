@@ -3,8 +3,8 @@
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use planner::cli::{
-    bch_render, bch_series, coords_output, hall_output, parse_numbers, realize_output,
-    write_output, Cli, Command,
+    bch_render, bch_series, check_output, coords_output, hall_output, parse_numbers,
+    realize_output, write_output, Cli, Command,
 };
 use std::io::IsTerminal;
 use std::process::ExitCode;
@@ -65,6 +65,24 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             let text = bch_render(&z, symmetric, a.format);
             write_output(a.output.as_deref(), &text).map_err(|e| format!("writing output: {e}"))
+        }
+        Command::Check {
+            spec,
+            at,
+            degree,
+            format,
+        } => {
+            let sys = lie_core::system::System::from_file(&spec).map_err(|e| e.to_string())?;
+            let at = at
+                .map(|t| parse_numbers(&t, "--at"))
+                .transpose()
+                .map_err(|e| e.to_string())?;
+            let out = check_output(&sys, at.as_deref(), degree, format)?;
+            write_output(None, &out.text).map_err(|e| format!("writing output: {e}"))?;
+            if !out.controllable {
+                std::process::exit(1);
+            }
+            Ok(())
         }
         Command::Coords(a) => {
             let text = coords_output(a.generators, a.degree, a.basis.into(), a.format)
