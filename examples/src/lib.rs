@@ -1,2 +1,43 @@
-//! Example systems for strata. The systems and their generated planners arrive with the codegen
-//! and planner issues; for now see `strata hall`, `strata bch` in the README.
+//! Example systems for strata, each with a module generated at build time by `lie-codegen`
+//! from the spec in `examples/specs/` (see `build.rs`) — the flow a user follows for a new
+//! robot. Each module holds a unit struct implementing [`lie_core::eval::SystemEval`].
+//!
+//! ```
+//! use lie_core::eval::SystemEval;
+//! use strata_examples::unicycle::Unicycle;
+//! let mut b = [0.0; 15]; // 3 states × 5 brackets up to degree 3
+//! Unicycle.extended(&[0.0, 0.0, 0.0], &[], &mut b);
+//! assert_eq!(&b[6..9], &[0.0, -1.0, 0.0]); // [drive, turn] at θ = 0
+//! ```
+
+use lie_core::eval::SystemEval;
+
+macro_rules! generated {
+    ($($name:ident => $ty:ident),* $(,)?) => {
+        $(
+            #[allow(missing_docs)]
+            pub mod $name {
+                include!(concat!(env!("OUT_DIR"), "/", stringify!($name), ".rs"));
+            }
+        )*
+        /// Every example: its spec path (relative to this crate) and its generated system.
+        pub fn generated_systems() -> Vec<(&'static str, Box<dyn SystemEval>)> {
+            vec![$((concat!("specs/", stringify!($name), ".toml"), Box::new($name::$ty) as Box<dyn SystemEval>)),*]
+        }
+    };
+}
+
+/// Bracket degree the examples are generated with (see `build.rs`).
+pub const DEGREE: usize = 3;
+
+generated!(
+    unicycle => Unicycle,
+    brockett => Brockett,
+    car => Car,
+    car_two_trailers => CarTwoTrailers,
+    chained4 => Chained4,
+    chained5 => Chained5,
+    chained6 => Chained6,
+    walker => Walker,
+    all_functions => AllFunctions,
+);

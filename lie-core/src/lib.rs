@@ -19,6 +19,7 @@
 //! | symbolic expressions (hash-consed DAG), compiled evaluation | [`expr`], [`tape`] |
 //! | vector fields, Lie brackets, controllability | [`field`] |
 //! | expression parsing, system specs (TOML and builder) | [`parse`], [`system`] |
+//! | numeric system interface, interpreted systems | [`eval`] |
 //!
 //! Conventions (bracket sign, flow order, Hall order) are those of `DESIGN.md` §2: the bracket
 //! is the commutator `[A, B] = AB − BA`, and in a product of exponentials the leftmost factor
@@ -37,6 +38,7 @@ pub mod basis;
 pub mod bch;
 pub mod coords;
 mod error;
+pub mod eval;
 mod exact_int;
 pub mod expr;
 pub mod field;

@@ -22,8 +22,15 @@ enum Op {
     Const(f64),
     State(usize),
     Param(usize),
-    Add(f64, Vec<(usize, f64)>),
-    Mul(f64, Vec<(usize, Pow)>),
+    /// terms `(slot, |k|, negative)`, then the constant: evaluated left to right
+    Add(Vec<(usize, f64, bool)>, f64),
+    /// `±(c · Π num) / Π den`, the same association as the generated code
+    Mul {
+        neg: bool,
+        c: Option<f64>,
+        num: Vec<(usize, Pow)>,
+        den: Vec<(usize, Pow)>,
+    },
     Powf(usize, usize),
     Func(Func, usize),
     Atan2(usize, usize),
@@ -34,6 +41,10 @@ enum Pow {
     Int(i32),
     Sqrt,
     Real(f64),
+}
+
+fn c_is_negative(pool: &Pool, id: Id) -> bool {
+    matches!(pool.node(id), Node::Mul(c, _) if c.signum() < 0)
 }
 
 /// Compiled straight-line program for a list of outputs.
@@ -73,26 +84,42 @@ impl Tape {
                 Node::Pi => Op::Const(std::f64::consts::PI),
                 Node::E => Op::Const(std::f64::consts::E),
                 Node::Add(c, t) => Op::Add(
-                    c.to_f64(),
-                    t.iter().map(|(x, k)| (s(x), k.to_f64())).collect(),
-                ),
-                Node::Mul(c, f) => Op::Mul(
-                    c.to_f64(),
-                    f.iter()
-                        .map(|(x, e)| {
-                            let p = if e.is_integer() {
-                                i32::try_from(e.numer())
-                                    .map(Pow::Int)
-                                    .unwrap_or(Pow::Real(e.to_f64()))
-                            } else if e.numer() == 1.into() && e.denom() == 2.into() {
-                                Pow::Sqrt
-                            } else {
-                                Pow::Real(e.to_f64())
-                            };
-                            (s(x), p)
-                        })
+                    t.iter()
+                        .map(|(x, k)| (s(x), k.abs().to_f64(), k.signum() < 0))
                         .collect(),
+                    c.to_f64(),
                 ),
+                Node::Mul(c, f) => {
+                    let pow = |e: &crate::Rational| {
+                        if e.is_integer() {
+                            i32::try_from(e.numer())
+                                .map(Pow::Int)
+                                .unwrap_or(Pow::Real(e.to_f64()))
+                        } else if *e == crate::Rational::new(1, 2) {
+                            Pow::Sqrt
+                        } else {
+                            Pow::Real(e.to_f64())
+                        }
+                    };
+                    let num: Vec<(usize, Pow)> = f
+                        .iter()
+                        .filter(|(_, e)| e.signum() > 0)
+                        .map(|(x, e)| (s(x), pow(e)))
+                        .collect();
+                    let den: Vec<(usize, Pow)> = f
+                        .iter()
+                        .filter(|(_, e)| e.signum() < 0)
+                        .map(|(x, e)| (s(x), pow(&e.abs())))
+                        .collect();
+                    let a = c.abs();
+                    let c = (!a.is_one() || num.is_empty()).then(|| a.to_f64());
+                    Op::Mul {
+                        neg: c_is_negative(pool, id),
+                        c,
+                        num,
+                        den,
+                    }
+                }
                 Node::Powf(a, b) => Op::Powf(s(a), s(b)),
                 Node::Func(f, a) => Op::Func(*f, s(a)),
                 Node::Atan2(y, x) => Op::Atan2(s(y), s(x)),
@@ -130,15 +157,46 @@ impl Tape {
                 Op::Const(c) => *c,
                 Op::State(j) => x[*j],
                 Op::Param(j) => p[*j],
-                Op::Add(c, t) => t.iter().fold(*c, |acc, &(s, k)| acc + k * v[s]),
-                Op::Mul(c, f) => f.iter().fold(*c, |acc, &(s, e)| {
-                    acc * match e {
+                Op::Add(t, c) => {
+                    let term =
+                        |&(s, k, _): &(usize, f64, bool)| if k == 1.0 { v[s] } else { k * v[s] };
+                    let mut acc = if t[0].2 { -term(&t[0]) } else { term(&t[0]) };
+                    for x in &t[1..] {
+                        acc = if x.2 { acc - term(x) } else { acc + term(x) };
+                    }
+                    if *c < 0.0 {
+                        acc - c.abs()
+                    } else if *c > 0.0 {
+                        acc + c
+                    } else {
+                        acc
+                    }
+                }
+                Op::Mul { neg, c, num, den } => {
+                    let powv = |&(s, e): &(usize, Pow)| match e {
                         Pow::Int(1) => v[s],
                         Pow::Int(n) => v[s].powi(n),
                         Pow::Sqrt => v[s].sqrt(),
                         Pow::Real(r) => v[s].powf(r),
+                    };
+                    let mut it = num.iter();
+                    let mut e = match c {
+                        Some(c) => *c,
+                        None => powv(it.next().expect("a product without constant has a factor")),
+                    };
+                    for f in it {
+                        e *= powv(f);
                     }
-                }),
+                    if let Some((first, rest)) = den.split_first() {
+                        let d = rest.iter().fold(powv(first), |acc, f| acc * powv(f));
+                        e /= d;
+                    }
+                    if *neg {
+                        -e
+                    } else {
+                        e
+                    }
+                }
                 Op::Powf(a, b) => v[*a].powf(v[*b]),
                 Op::Func(f, a) => f.apply(v[*a]),
                 Op::Atan2(y, x) => v[*y].atan2(v[*x]),

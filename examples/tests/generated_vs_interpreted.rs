@@ -1,0 +1,70 @@
+//! Every generated system agrees with the interpreted evaluation of its spec.
+
+use lie_core::eval::{InterpretedSystem, SystemEval};
+use lie_core::system::System;
+use strata_examples::{generated_systems, DEGREE};
+
+fn pseudo_random(n: usize, seed: u64) -> Vec<f64> {
+    let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+    (0..n)
+        .map(|_| {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64 * 1.6 - 0.8
+        })
+        .collect()
+}
+
+#[test]
+fn generated_matches_interpreted_on_random_states() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    for (spec, generated) in generated_systems() {
+        let sys = System::from_file(&root.join(spec)).unwrap();
+        let interp = InterpretedSystem::new(&sys, DEGREE).unwrap();
+        let (n, s, m, c) = (
+            interp.dim(),
+            interp.extended_len(),
+            interp.inputs(),
+            interp.constraints_len(),
+        );
+        assert_eq!(
+            (
+                generated.dim(),
+                generated.extended_len(),
+                generated.inputs(),
+                generated.constraints_len()
+            ),
+            (n, s, m, c),
+            "{spec}"
+        );
+        let p = sys.param_values();
+        for seed in 0..50 {
+            let x = pseudo_random(n, seed + 1);
+            type Eval = fn(&dyn SystemEval, &[f64], &[f64], &mut [f64]);
+            let cases: [(&str, usize, Eval); 5] = [
+                ("fields", n * m, |e, x, p, o| e.fields(x, p, o)),
+                ("extended", n * s, |e, x, p, o| e.extended(x, p, o)),
+                ("jacobians", n * n * s, |e, x, p, o| {
+                    e.extended_jacobians(x, p, o)
+                }),
+                ("constraints", c, |e, x, p, o| e.constraints(x, p, o)),
+                ("gradients", n * c, |e, x, p, o| {
+                    e.constraint_gradients(x, p, o)
+                }),
+            ];
+            for (what, len, f) in cases {
+                let (mut a, mut b) = (vec![0.0; len], vec![0.0; len]);
+                f(generated.as_ref(), &x, &p, &mut a);
+                f(&interp, &x, &p, &mut b);
+                for (i, (u, v)) in a.iter().zip(&b).enumerate() {
+                    let ok = (u - v).abs() <= 1e-12 * (1.0 + v.abs()) || (u.is_nan() && v.is_nan());
+                    assert!(
+                        ok,
+                        "{spec} {what}[{i}] at {x:?}: generated {u} vs interpreted {v}"
+                    );
+                }
+            }
+        }
+    }
+}

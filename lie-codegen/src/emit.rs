@@ -1,0 +1,219 @@
+//! Printing expression DAGs as Rust: one SSA temporary per shared node (the pool is
+//! hash-consed, so common subexpressions across all outputs of a function are computed once),
+//! typed `f64` literals, and operation counts.
+
+use lie_core::expr::{Id, Node, Pool};
+use lie_core::Rational;
+use proc_macro2::{Ident, Literal, Span, TokenStream};
+use quote::{format_ident, quote};
+use std::collections::HashMap;
+
+/// Operation counts of one emitted function (after CSE).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct OpCount {
+    /// Additions and subtractions.
+    pub add: usize,
+    /// Multiplications.
+    pub mul: usize,
+    /// Divisions.
+    pub div: usize,
+    /// Calls: powi, sqrt, powf, sin, cos, …
+    pub call: usize,
+}
+
+impl OpCount {
+    /// Total.
+    pub fn total(&self) -> usize {
+        self.add + self.mul + self.div + self.call
+    }
+}
+
+impl std::fmt::Display for OpCount {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} ops: {} add, {} mul, {} div, {} call",
+            self.total(),
+            self.add,
+            self.mul,
+            self.div,
+            self.call
+        )
+    }
+}
+
+fn lit(x: f64) -> TokenStream {
+    let l = Literal::f64_suffixed(x.abs());
+    if x < 0.0 {
+        quote!((-#l))
+    } else {
+        quote!(#l)
+    }
+}
+
+fn rat(r: &Rational) -> f64 {
+    r.to_f64()
+}
+
+/// The body of a function computing `outputs` into `out[0..]`, and its op counts.
+pub fn function_body(pool: &Pool, outputs: &[Id]) -> (TokenStream, OpCount) {
+    let mut needed = vec![false; pool.len()];
+    let mut stack: Vec<Id> = outputs.to_vec();
+    while let Some(id) = stack.pop() {
+        if std::mem::replace(&mut needed[id as usize], true) {
+            continue;
+        }
+        match pool.node(id) {
+            Node::Add(_, t) | Node::Mul(_, t) => stack.extend(t.iter().map(|(x, _)| *x)),
+            Node::Powf(a, b) | Node::Atan2(a, b) => stack.extend([*a, *b]),
+            Node::Func(_, a) => stack.push(*a),
+            _ => {}
+        }
+    }
+    let mut names: HashMap<Id, TokenStream> = HashMap::new();
+    let mut body = TokenStream::new();
+    let mut ops = OpCount::default();
+    let mut temp = 0usize;
+    for id in 0..pool.len() as Id {
+        if !needed[id as usize] {
+            continue;
+        }
+        let r = |x: &Id, names: &HashMap<Id, TokenStream>| names[x].clone();
+        let leaf = match pool.node(id) {
+            Node::Num(c) => Some(lit(rat(c))),
+            Node::State(i) => {
+                let i = Literal::usize_unsuffixed(*i as usize);
+                Some(quote!(x[#i]))
+            }
+            Node::Param(j) => {
+                let j = Literal::usize_unsuffixed(*j as usize);
+                Some(quote!(p[#j]))
+            }
+            Node::Pi => Some(quote!(::core::f64::consts::PI)),
+            Node::E => Some(quote!(::core::f64::consts::E)),
+            _ => None,
+        };
+        if let Some(l) = leaf {
+            names.insert(id, l);
+            continue;
+        }
+        let expr = match pool.node(id) {
+            Node::Add(c, terms) => {
+                let mut parts: Vec<(bool, TokenStream)> = Vec::new();
+                for (t, k) in terms {
+                    let v = r(t, &names);
+                    let (neg, a) = (k.signum() < 0, k.abs());
+                    if a.is_one() {
+                        parts.push((neg, v));
+                    } else {
+                        let kl = lit(rat(&a));
+                        ops.mul += 1;
+                        parts.push((neg, quote!(#kl * #v)));
+                    }
+                }
+                if !c.is_zero() {
+                    parts.push((c.signum() < 0, lit(rat(&c.abs()))));
+                }
+                ops.add += parts.len() - 1;
+                let (first_neg, first) = parts[0].clone();
+                let mut e = if first_neg { quote!(-#first) } else { first };
+                for (neg, p) in parts.into_iter().skip(1) {
+                    e = if neg {
+                        quote!(#e - #p)
+                    } else {
+                        quote!(#e + #p)
+                    };
+                }
+                e
+            }
+            Node::Mul(c, factors) => {
+                let mut num: Vec<TokenStream> = Vec::new();
+                let mut den: Vec<TokenStream> = Vec::new();
+                for (b, e) in factors {
+                    let v = r(b, &names);
+                    let (list, e) = if e.signum() < 0 {
+                        (&mut den, e.abs())
+                    } else {
+                        (&mut num, e.clone())
+                    };
+                    let term = if e.is_one() {
+                        v
+                    } else if e == Rational::new(1, 2) {
+                        ops.call += 1;
+                        quote!(#v.sqrt())
+                    } else if e.is_integer() {
+                        ops.call += 1;
+                        let n = Literal::i32_unsuffixed(e.to_f64() as i32);
+                        quote!(#v.powi(#n))
+                    } else {
+                        ops.call += 1;
+                        let l = lit(rat(&e));
+                        quote!(#v.powf(#l))
+                    };
+                    list.push(term);
+                }
+                let neg = c.signum() < 0;
+                let a = c.abs();
+                if !a.is_one() || num.is_empty() {
+                    num.insert(0, lit(rat(&a)));
+                }
+                ops.mul += num.len() - 1;
+                let mut e = num[0].clone();
+                for t in &num[1..] {
+                    e = quote!(#e * #t);
+                }
+                if !den.is_empty() {
+                    ops.div += 1;
+                    ops.mul += den.len() - 1;
+                    let mut d = den[0].clone();
+                    for t in &den[1..] {
+                        d = quote!(#d * #t);
+                    }
+                    e = if den.len() > 1 {
+                        quote!(#e / (#d))
+                    } else {
+                        quote!(#e / #d)
+                    };
+                }
+                if neg {
+                    quote!(-(#e))
+                } else {
+                    e
+                }
+            }
+            Node::Powf(a, b) => {
+                ops.call += 1;
+                let (a, b) = (r(a, &names), r(b, &names));
+                quote!(#a.powf(#b))
+            }
+            Node::Func(f, a) => {
+                ops.call += 1;
+                let a = r(a, &names);
+                let m = Ident::new(f.name(), Span::call_site());
+                quote!(#a.#m())
+            }
+            Node::Atan2(y, x) => {
+                ops.call += 1;
+                let (y, x) = (r(y, &names), r(x, &names));
+                quote!(#y.atan2(#x))
+            }
+            _ => unreachable!("leaves handled above"),
+        };
+        let t = format_ident!("t{}", temp);
+        temp += 1;
+        body.extend(quote!(let #t: f64 = #expr;));
+        names.insert(id, quote!(#t));
+    }
+    for (i, o) in outputs.iter().enumerate() {
+        let v = match pool.node(*o) {
+            Node::Num(c) if c.signum() < 0 => {
+                let l = Literal::f64_suffixed(rat(&c.abs()));
+                quote!(-#l)
+            }
+            _ => names[o].clone(),
+        };
+        let i = Literal::usize_unsuffixed(i);
+        body.extend(quote!(out[#i] = #v;));
+    }
+    (body, ops)
+}

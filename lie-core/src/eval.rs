@@ -1,0 +1,186 @@
+//! The numeric interface of a system, shared by interpreted systems (tapes built from a spec at
+//! run time) and generated ones (Rust emitted by `lie-codegen`), so the planner runs both alike.
+//!
+//! Matrices are column-major: column j of an `n × s` matrix is `out[j*n .. (j+1)*n]`.
+//!
+//! ```
+//! use lie_core::eval::{InterpretedSystem, SystemEval};
+//! use lie_core::system::SystemBuilder;
+//! let sys = SystemBuilder::new("brockett").states(["x", "y", "z"])
+//!     .field("g1", ["1", "0", "-y"]).field("g2", ["0", "1", "x"]).build().unwrap();
+//! let s = InterpretedSystem::new(&sys, 2).unwrap();
+//! let mut b = vec![0.0; s.dim() * s.extended_len()];
+//! s.extended(&[0.0, 0.0, 0.0], &[], &mut b);
+//! assert_eq!(&b[6..9], &[0.0, 0.0, 2.0]); // [g1, g2] = 2 ∂z
+//! ```
+
+use crate::basis::{Basis, BasisKind};
+use crate::expr::Id;
+use crate::field::{basis_fields, jacobian, VectorField};
+use crate::system::System;
+use crate::tape::Tape;
+use crate::LieError;
+
+/// Numeric evaluation of a system's fields, brackets, Jacobians and constraints.
+pub trait SystemEval {
+    /// Name of the system.
+    fn name(&self) -> &str;
+    /// Number of states n.
+    fn dim(&self) -> usize;
+    /// Number of parameters.
+    fn params(&self) -> usize;
+    /// Number of fields m (all strata's fields, in declared order, for a stratified system).
+    fn inputs(&self) -> usize;
+    /// Number of extended fields s (Hall brackets of the fields up to the degree).
+    fn extended_len(&self) -> usize;
+    /// Number of constraints.
+    fn constraints_len(&self) -> usize;
+    /// The fields as an `n × m` matrix.
+    fn fields(&self, x: &[f64], p: &[f64], out: &mut [f64]);
+    /// The extended system `[b_1(x) … b_s(x)]` as an `n × s` matrix.
+    fn extended(&self, x: &[f64], p: &[f64], out: &mut [f64]);
+    /// Jacobians `∂b_j/∂x` of the extended fields, `s` column-major `n × n` blocks.
+    fn extended_jacobians(&self, x: &[f64], p: &[f64], out: &mut [f64]);
+    /// Constraint values `Φ_i(x)`.
+    fn constraints(&self, x: &[f64], p: &[f64], out: &mut [f64]);
+    /// Constraint gradients `dΦ_i` as an `n × c` matrix.
+    fn constraint_gradients(&self, x: &[f64], p: &[f64], out: &mut [f64]);
+}
+
+/// All expressions a system exposes, in output order (shared by the interpreter and codegen).
+#[derive(Clone, Debug)]
+pub struct SystemOutputs {
+    /// Basis whose elements define the extended fields.
+    pub basis: Basis,
+    /// Fields (n per field).
+    pub fields: Vec<Id>,
+    /// Extended fields (n per element of `basis`).
+    pub extended: Vec<Id>,
+    /// Jacobians of the extended fields (n·n per field, column-major).
+    pub jacobians: Vec<Id>,
+    /// Constraints.
+    pub constraints: Vec<Id>,
+    /// Constraint gradients (n per constraint).
+    pub gradients: Vec<Id>,
+}
+
+impl SystemOutputs {
+    /// Build the expressions for `sys` with brackets up to `degree` (stratified systems: the
+    /// extended fields are the fields themselves; their stratified extension is the planner's).
+    pub fn new(sys: &mut System, degree: usize) -> Result<Self, LieError> {
+        if degree == 0 {
+            return Err(LieError::ZeroDegree);
+        }
+        let all: Vec<VectorField> = if sys.is_stratified() {
+            sys.strata()
+                .iter()
+                .flat_map(|s| s.fields.iter().map(|f| f.field.clone()))
+                .collect()
+        } else {
+            sys.fields().iter().map(|f| f.field.clone()).collect()
+        };
+        let n = sys.states().len();
+        let degree = if sys.is_stratified() { 1 } else { degree };
+        let basis = Basis::new(BasisKind::Hall, all.len(), degree)?;
+        let pool = sys.pool_mut();
+        let ext = basis_fields(pool, &all, &basis)?;
+        let mut jacobians = Vec::with_capacity(ext.len() * n * n);
+        for f in &ext {
+            let j = jacobian(pool, f);
+            for c in 0..n {
+                for row in &j {
+                    jacobians.push(row[c]);
+                }
+            }
+        }
+        let phis: Vec<Id> = sys.constraints().iter().map(|c| c.phi).collect();
+        let pool = sys.pool_mut();
+        let gradients = phis
+            .iter()
+            .flat_map(|&phi| (0..n as u32).map(|i| pool.diff(phi, i)).collect::<Vec<_>>())
+            .collect();
+        Ok(SystemOutputs {
+            basis,
+            fields: all.iter().flat_map(|f| f.0.iter().copied()).collect(),
+            extended: ext.iter().flat_map(|f| f.0.iter().copied()).collect(),
+            jacobians,
+            constraints: phis,
+            gradients,
+        })
+    }
+}
+
+/// A system evaluated by compiled tapes (the interpreted path).
+#[derive(Clone, Debug)]
+pub struct InterpretedSystem {
+    name: String,
+    n: usize,
+    np: usize,
+    m: usize,
+    s: usize,
+    c: usize,
+    tapes: [Tape; 5],
+}
+
+impl InterpretedSystem {
+    /// Compile `sys` with brackets up to `degree`.
+    pub fn new(sys: &System, degree: usize) -> Result<Self, LieError> {
+        let mut sys = sys.clone();
+        let o = SystemOutputs::new(&mut sys, degree)?;
+        let n = sys.states().len();
+        let pool = sys.pool();
+        let tapes = [
+            &o.fields,
+            &o.extended,
+            &o.jacobians,
+            &o.constraints,
+            &o.gradients,
+        ]
+        .map(|ids| Tape::compile(pool, ids));
+        Ok(InterpretedSystem {
+            name: sys.name().to_string(),
+            n,
+            np: sys.params().len(),
+            m: o.fields.len() / n,
+            s: o.extended.len() / n,
+            c: o.constraints.len(),
+            tapes,
+        })
+    }
+}
+
+impl SystemEval for InterpretedSystem {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn dim(&self) -> usize {
+        self.n
+    }
+    fn params(&self) -> usize {
+        self.np
+    }
+    fn inputs(&self) -> usize {
+        self.m
+    }
+    fn extended_len(&self) -> usize {
+        self.s
+    }
+    fn constraints_len(&self) -> usize {
+        self.c
+    }
+    fn fields(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+        self.tapes[0].eval(x, p, out)
+    }
+    fn extended(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+        self.tapes[1].eval(x, p, out)
+    }
+    fn extended_jacobians(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+        self.tapes[2].eval(x, p, out)
+    }
+    fn constraints(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+        self.tapes[3].eval(x, p, out)
+    }
+    fn constraint_gradients(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+        self.tapes[4].eval(x, p, out)
+    }
+}
