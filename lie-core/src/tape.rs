@@ -146,8 +146,19 @@ impl Tape {
 
     /// Evaluate at state `x` with parameters `p` into `out` (one value per output).
     pub fn eval(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
-        let mut v = vec![0.0; self.ops.len()];
-        self.eval_with(x, p, &mut v, out);
+        thread_local! {
+            static SCRATCH: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
+        }
+        SCRATCH.with(|s| match s.try_borrow_mut() {
+            Ok(mut v) => {
+                if v.len() < self.ops.len() {
+                    v.resize(self.ops.len(), 0.0);
+                }
+                self.eval_with(x, p, &mut v, out)
+            }
+            // re-entrant use (never in this crate): fall back to a fresh buffer
+            Err(_) => self.eval_with(x, p, &mut vec![0.0; self.ops.len()], out),
+        })
     }
 
     /// [`Self::eval`] with a caller-provided scratch buffer of length [`Self::len`].

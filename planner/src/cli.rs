@@ -113,6 +113,17 @@ pub enum Command {
     },
     /// The backward Philip Hall coordinate ODE ḣ = A(h) v, exactly.
     Coords(AlgebraArgs),
+    /// Generate the specialised Rust module for a system spec (what build.rs does).
+    Gen {
+        /// The system spec (TOML).
+        spec: PathBuf,
+        /// Bracket degree of the extended system.
+        #[arg(short = 'k', long, default_value_t = 2)]
+        degree: usize,
+        /// Write to this file (atomically) instead of standard output.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
     /// Controllability (Lie algebra rank condition) of a system spec at a point.
     Check {
         /// The system spec (TOML, DESIGN.md §4).

@@ -84,6 +84,22 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             Ok(())
         }
+        Command::Gen {
+            spec,
+            degree,
+            output,
+        } => {
+            let sys = lie_core::system::System::from_file(&spec).map_err(|e| e.to_string())?;
+            let label = spec
+                .file_name()
+                .map(|f| f.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            let g = lie_codegen::generate(&sys, degree, &label).map_err(|e| e.to_string())?;
+            for (f, ops) in &g.ops {
+                eprintln!("{f}: {ops}");
+            }
+            write_output(output.as_deref(), &g.source).map_err(|e| format!("writing output: {e}"))
+        }
         Command::Coords(a) => {
             let text = coords_output(a.generators, a.degree, a.basis.into(), a.format)
                 .map_err(|e| e.to_string())?;
