@@ -1,6 +1,24 @@
+//! Print the generated module for a spec: `cargo run -p lie-codegen --example gen -- SPEC DEGREE`
+//! (the `strata gen` command does the same).
+
 fn main() {
-    let p = std::env::args().nth(1).unwrap();
-    let k: usize = std::env::args().nth(2).unwrap().parse().unwrap();
-    let sys = lie_core::system::System::from_file(std::path::Path::new(&p)).unwrap();
-    print!("{}", lie_codegen::generate(&sys, k, &p).unwrap().source);
+    let mut args = std::env::args().skip(1);
+    let (Some(path), Some(k)) = (args.next(), args.next().and_then(|k| k.parse().ok())) else {
+        eprintln!("usage: gen SPEC DEGREE");
+        std::process::exit(2);
+    };
+    let sys = match lie_core::system::System::from_file(std::path::Path::new(&path)) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("{e}");
+            std::process::exit(2);
+        }
+    };
+    match lie_codegen::generate(&sys, k, &path) {
+        Ok(g) => print!("{}", g.source),
+        Err(e) => {
+            eprintln!("{e}");
+            std::process::exit(2);
+        }
+    }
 }

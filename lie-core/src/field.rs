@@ -61,6 +61,59 @@ pub fn bracket(pool: &mut Pool, f: &VectorField, g: &VectorField) -> VectorField
     )
 }
 
+/// Pull-back `φ^* g = (Dφ)^{-1} (g ∘ φ)` of a field by a diffeomorphism `x ↦ φ(x)` given as
+/// expressions (seed §3), by exact symbolic Gauss–Jordan elimination on `Dφ`. An error if `Dφ`
+/// is symbolically singular (no usable pivot in some column).
+pub fn pull_back(pool: &mut Pool, g: &VectorField, phi: &[Id]) -> Result<VectorField, LieError> {
+    let n = g.0.len();
+    if phi.len() != n {
+        return Err(LieError::Dimension(format!(
+            "pull-back of a field on {n} states by a map with {} components",
+            phi.len()
+        )));
+    }
+    let mut rhs: Vec<Id> = g.0.iter().map(|&gi| pool.substitute(gi, phi)).collect();
+    let mut a: Vec<Vec<Id>> = jacobian(pool, &VectorField(phi.to_vec()));
+    let is_zero = |pool: &Pool, id: Id| pool.as_num(id).is_some_and(|r| r.is_zero());
+    for col in 0..n {
+        // prefer a nonzero constant pivot, then any non-zero expression
+        let candidates: Vec<usize> = (col..n).filter(|&r| !is_zero(pool, a[r][col])).collect();
+        let pivot = candidates
+            .iter()
+            .copied()
+            .find(|&r| pool.as_num(a[r][col]).is_some())
+            .or_else(|| candidates.first().copied())
+            .ok_or_else(|| {
+                LieError::Dimension(format!("Dφ is singular: column {} has no pivot", col + 1))
+            })?;
+        a.swap(col, pivot);
+        rhs.swap(col, pivot);
+        let p = a[col][col];
+        for r in 0..n {
+            if r == col || is_zero(pool, a[r][col]) {
+                continue;
+            }
+            let factor = pool
+                .div(a[r][col], p)
+                .ok_or_else(|| LieError::Dimension("zero pivot in the pull-back".into()))?;
+            for c in col..n {
+                let t = pool.mul(factor, a[col][c]);
+                a[r][c] = pool.sub(a[r][c], t);
+            }
+            let t = pool.mul(factor, rhs[col]);
+            rhs[r] = pool.sub(rhs[r], t);
+        }
+    }
+    let mut out = Vec::with_capacity(n);
+    for (i, &r) in rhs.iter().enumerate() {
+        out.push(
+            pool.div(r, a[i][i])
+                .ok_or_else(|| LieError::Dimension("zero pivot in the pull-back".into()))?,
+        );
+    }
+    Ok(VectorField(out))
+}
+
 /// The fields of every element of a Hall or Lyndon basis over a system's fields `g_1 … g_m`,
 /// each computed once from its two children.
 pub fn basis_fields(
@@ -177,6 +230,36 @@ pub fn rank_at(
 mod tests {
     use super::*;
     use crate::basis::BasisKind;
+
+    #[test]
+    fn pull_back_by_a_shear() {
+        // φ(x, y) = (x + y², y): φ^*∂x = ∂x, φ^*∂y = −2y ∂x + ∂y
+        let mut p = Pool::new();
+        let (x, y) = (p.state(0), p.state(1));
+        let y2 = p.mul(y, y);
+        let phi = [p.add(x, y2), y];
+        let (zero, one) = (p.int(0), p.int(1));
+        let dx = pull_back(&mut p, &VectorField(vec![one, zero]), &phi).unwrap();
+        let dy = pull_back(&mut p, &VectorField(vec![zero, one]), &phi).unwrap();
+        let show = |p: &Pool, f: &VectorField| {
+            f.0.iter()
+                .map(|&c| p.display(c, &["x", "y"]))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(show(&p, &dx), ["1", "0"]);
+        assert_eq!(show(&p, &dy), ["-2 * y", "1"]);
+        // a field depending on the state is composed with φ: g = (y, x) ⇒ Dφ·φ^*g = g∘φ
+        let g = VectorField(vec![y, x]);
+        let pb = pull_back(&mut p, &g, &phi).unwrap();
+        let pt = [0.3, -0.4];
+        let v: Vec<f64> = pb.0.iter().map(|&c| p.eval(c, &pt, &[])).collect();
+        let gphi = [pt[1], pt[0] + pt[1] * pt[1]];
+        let dphi_v = [v[0] + 2.0 * pt[1] * v[1], v[1]];
+        assert!((dphi_v[0] - gphi[0]).abs() < 1e-14 && (dphi_v[1] - gphi[1]).abs() < 1e-14);
+        // a singular map is an error
+        let bad = [y, y];
+        assert!(pull_back(&mut p, &VectorField(vec![one, zero]), &bad).is_err());
+    }
 
     #[test]
     fn brockett_bracket_and_rank() {
