@@ -96,9 +96,10 @@ pub fn pull_back(pool: &mut Pool, g: &VectorField, phi: &[Id]) -> Result<VectorF
             let factor = pool
                 .div(a[r][col], p)
                 .ok_or_else(|| LieError::Dimension("zero pivot in the pull-back".into()))?;
-            for c in col..n {
-                let t = pool.mul(factor, a[col][c]);
-                a[r][c] = pool.sub(a[r][c], t);
+            let pivot_row = a[col].clone();
+            for (entry, &pc) in a[r].iter_mut().zip(&pivot_row).skip(col) {
+                let t = pool.mul(factor, pc);
+                *entry = pool.sub(*entry, t);
             }
             let t = pool.mul(factor, rhs[col]);
             rhs[r] = pool.sub(rhs[r], t);
