@@ -4,3 +4,5 @@
 //! command-line program, whose algebra commands (`hall`, `bch`) are in [`cli`].
 
 pub mod cli;
+pub mod integrate;
+pub mod plan;

@@ -1,0 +1,182 @@
+//! An adaptive, error-controlled integrator: Dormand–Prince 5(4) with the standard step-size
+//! controller (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4). Used to simulate real inputs
+//! independently of the planner's own bookkeeping.
+//!
+//! ```
+//! use planner::integrate::{dopri5, Tolerances};
+//! // ẏ = −y from 1 over [0, 2]: y = e^{-2}
+//! let y = dopri5(|_, y, dy| dy[0] = -y[0], 0.0, 2.0, &[1.0], Tolerances::default()).unwrap();
+//! assert!((y[0] - (-2.0f64).exp()).abs() < 1e-11);
+//! ```
+
+/// Relative and absolute tolerances, and a step budget.
+#[derive(Clone, Copy, Debug)]
+pub struct Tolerances {
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+    /// Maximum number of steps.
+    pub max_steps: usize,
+}
+
+impl Default for Tolerances {
+    fn default() -> Self {
+        Tolerances {
+            rtol: 1e-12,
+            atol: 1e-13,
+            max_steps: 1_000_000,
+        }
+    }
+}
+
+/// Why an integration failed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum IntegrateError {
+    /// The step size collapsed (stiff or singular right-hand side).
+    #[error("step size underflow at t = {0}")]
+    StepUnderflow(f64),
+    /// Too many steps.
+    #[error("more than {0} steps")]
+    TooManySteps(usize),
+    /// The state became NaN or infinite.
+    #[error("non-finite state at t = {0}")]
+    NonFinite(f64),
+}
+
+const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
+const A: [[f64; 6]; 7] = [
+    [0.0; 6],
+    [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
+    [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+    [
+        19372.0 / 6561.0,
+        -25360.0 / 2187.0,
+        64448.0 / 6561.0,
+        -212.0 / 729.0,
+        0.0,
+        0.0,
+    ],
+    [
+        9017.0 / 3168.0,
+        -355.0 / 33.0,
+        46732.0 / 5247.0,
+        49.0 / 176.0,
+        -5103.0 / 18656.0,
+        0.0,
+    ],
+    [
+        35.0 / 384.0,
+        0.0,
+        500.0 / 1113.0,
+        125.0 / 192.0,
+        -2187.0 / 6784.0,
+        11.0 / 84.0,
+    ],
+];
+/// Difference between the 5th-order weights (the last row of A) and the embedded 4th-order ones.
+const E: [f64; 7] = [
+    71.0 / 57600.0,
+    0.0,
+    -71.0 / 16695.0,
+    71.0 / 1920.0,
+    -17253.0 / 339200.0,
+    22.0 / 525.0,
+    -1.0 / 40.0,
+];
+
+/// Integrate `ẏ = f(t, y)` from `t0` to `t1` (either direction) starting at `y0`.
+pub fn dopri5<F: FnMut(f64, &[f64], &mut [f64])>(
+    mut f: F,
+    t0: f64,
+    t1: f64,
+    y0: &[f64],
+    tol: Tolerances,
+) -> Result<Vec<f64>, IntegrateError> {
+    let n = y0.len();
+    let mut y = y0.to_vec();
+    if t1 == t0 {
+        return Ok(y);
+    }
+    let dir = (t1 - t0).signum();
+    let mut t = t0;
+    let mut h = dir * ((t1 - t0).abs() * 1e-3).max(1e-12).min((t1 - t0).abs());
+    let mut k = vec![vec![0.0; n]; 7];
+    let mut ytmp = vec![0.0; n];
+    f(t, &y, &mut k[0]);
+    for _ in 0..tol.max_steps {
+        if (t1 - t) * dir <= 0.0 {
+            return Ok(y);
+        }
+        if (t + h - t1) * dir > 0.0 {
+            h = t1 - t;
+        }
+        for s in 1..7 {
+            for i in 0..n {
+                ytmp[i] = y[i] + h * (0..s).map(|j| A[s][j] * k[j][i]).sum::<f64>();
+            }
+            let (_earlier, rest) = k.split_at_mut(s);
+            f(t + C[s] * h, &ytmp, &mut rest[0]);
+        }
+        // ytmp now holds the 5th-order solution (FSAL: k[6] = f(t+h, y_new))
+        let mut err = 0.0f64;
+        for i in 0..n {
+            let e = h * (0..7).map(|j| E[j] * k[j][i]).sum::<f64>();
+            let sc = tol.atol + tol.rtol * y[i].abs().max(ytmp[i].abs());
+            err += (e / sc).powi(2);
+        }
+        let err = (err / n.max(1) as f64).sqrt();
+        if !err.is_finite() {
+            return Err(IntegrateError::NonFinite(t));
+        }
+        if err <= 1.0 {
+            t += h;
+            y.copy_from_slice(&ytmp);
+            if y.iter().any(|v| !v.is_finite()) {
+                return Err(IntegrateError::NonFinite(t));
+            }
+            k.swap(0, 6);
+        }
+        let factor = if err == 0.0 {
+            5.0
+        } else {
+            (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
+        };
+        h *= factor;
+        if h.abs() < 1e-14 * t.abs().max(1.0) {
+            return Err(IntegrateError::StepUnderflow(t));
+        }
+    }
+    Err(IntegrateError::TooManySteps(tol.max_steps))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn harmonic_oscillator_and_backwards() {
+        let f = |_: f64, y: &[f64], d: &mut [f64]| {
+            d[0] = y[1];
+            d[1] = -y[0];
+        };
+        let t = 10.0f64;
+        let y = dopri5(f, 0.0, t, &[1.0, 0.0], Tolerances::default()).unwrap();
+        assert!((y[0] - t.cos()).abs() < 1e-10 && (y[1] + t.sin()).abs() < 1e-10);
+        let back = dopri5(f, t, 0.0, &y, Tolerances::default()).unwrap();
+        assert!((back[0] - 1.0).abs() < 1e-10 && back[1].abs() < 1e-10);
+    }
+
+    #[test]
+    fn blow_up_is_an_error() {
+        let r = dopri5(
+            |_, y, d| d[0] = y[0] * y[0],
+            0.0,
+            2.0,
+            &[1.0],
+            Tolerances::default(),
+        );
+        assert!(r.is_err());
+    }
+}

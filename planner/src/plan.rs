@@ -1,0 +1,337 @@
+//! Lafferriere–Sussmann planning for smooth driftless systems (seed §2, DESIGN.md §3).
+//!
+//! For each subsegment of the straight path from the current state to the next waypoint:
+//! 1. fictitious inputs from `γ̇ = Σ b_i(γ) v_i` (minimum-norm least squares over the extended
+//!    system of Hall brackets, with its smallest singular value reported; a path through a
+//!    singularity is an error);
+//! 2. the backward Philip Hall coordinates `ḣ = A(h) v` integrated over the subsegment;
+//! 3. the group element `e^{h_s B_s} ⋯ e^{h_1 B_1}` realised by real piecewise-constant
+//!    inputs (nested commutators with compensation, exact in the free nilpotent group);
+//! 4. the real inputs simulated on the real fields with an adaptive integrator.
+//!
+//! Nilpotent systems (of step ≤ the degree) reach the goal in one pass; others are replanned
+//! from the state reached until `‖x − goal‖ ≤ tol`.
+
+use crate::integrate::{dopri5, IntegrateError, Tolerances};
+use lie_core::basis::truncated_dimension;
+use lie_core::coords::{backward_ode, BackwardOde};
+use lie_core::eval::SystemEval;
+use lie_core::synthesis::realize;
+use lie_core::tensor::TensorAlgebra;
+use lie_core::BasisKind;
+
+/// Planner settings.
+#[derive(Clone, Debug)]
+pub struct PlannerConfig {
+    /// Number of subsegments of the nominal path in each pass.
+    pub segments: usize,
+    /// Goal tolerance (Euclidean norm).
+    pub tol: f64,
+    /// Maximum number of passes.
+    pub max_iterations: usize,
+    /// Smallest acceptable singular value of the extended system along the path.
+    pub min_singular_value: f64,
+}
+
+impl Default for PlannerConfig {
+    fn default() -> Self {
+        PlannerConfig {
+            segments: 4,
+            tol: 1e-8,
+            max_iterations: 30,
+            min_singular_value: 1e-8,
+        }
+    }
+}
+
+/// One piece of a plan: constant inputs `u` (one per field) for `duration ≥ 0`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Segment {
+    /// Input values.
+    pub u: Vec<f64>,
+    /// Duration.
+    pub duration: f64,
+}
+
+/// A plan and how it was obtained.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    /// Piecewise-constant inputs in time order.
+    pub segments: Vec<Segment>,
+    /// State reached by simulating the segments.
+    pub final_state: Vec<f64>,
+    /// `‖final_state − goal‖`.
+    pub error: f64,
+    /// Number of passes.
+    pub iterations: usize,
+    /// Goal error after each pass.
+    pub errors: Vec<f64>,
+    /// Smallest singular value of the extended system met along the paths.
+    pub conditioning: f64,
+}
+
+/// Why planning failed.
+#[derive(Debug, thiserror::Error)]
+pub enum PlanError {
+    /// Start or goal of the wrong size, or non-finite.
+    #[error("bad input: {0}")]
+    Input(String),
+    /// The extended system does not span the tangent space on the path.
+    #[error("the extended system is singular at {at:?} (smallest singular value {sigma:.3e}): the system is not controllable there with brackets up to degree {degree}")]
+    Singular {
+        /// Where.
+        at: Vec<f64>,
+        /// The smallest singular value.
+        sigma: f64,
+        /// Bracket degree.
+        degree: usize,
+    },
+    /// The algebra refused.
+    #[error(transparent)]
+    Lie(#[from] lie_core::LieError),
+    /// Simulation failed.
+    #[error("simulation failed: {0}")]
+    Simulate(#[from] IntegrateError),
+    /// Did not converge.
+    #[error("no convergence after {iterations} passes: errors {errors:?}")]
+    NoConvergence {
+        /// Passes made.
+        iterations: usize,
+        /// Error after each.
+        errors: Vec<f64>,
+    },
+}
+
+/// The Lafferriere–Sussmann planner over any [`SystemEval`].
+pub struct Planner<'a> {
+    sys: &'a dyn SystemEval,
+    params: Vec<f64>,
+    degree: usize,
+    ode: BackwardOde,
+    group: TensorAlgebra,
+    config: PlannerConfig,
+}
+
+impl<'a> Planner<'a> {
+    /// A planner for `sys` (whose extended system must be the Hall brackets up to some degree)
+    /// with parameter values `params`.
+    pub fn new(
+        sys: &'a dyn SystemEval,
+        params: &[f64],
+        config: PlannerConfig,
+    ) -> Result<Self, PlanError> {
+        let (m, s) = (sys.inputs(), sys.extended_len());
+        let degree = (1..=32)
+            .find(|&k| truncated_dimension(m, k) == Some(s as u128))
+            .ok_or_else(|| {
+                PlanError::Input(format!(
+                    "{s} extended fields are not a Hall basis on {m} fields"
+                ))
+            })?;
+        if params.len() != sys.params() {
+            return Err(PlanError::Input(format!(
+                "{} parameter values for a system with {}",
+                params.len(),
+                sys.params()
+            )));
+        }
+        if config.segments == 0 {
+            return Err(PlanError::Input("segments must be at least 1".into()));
+        }
+        Ok(Planner {
+            sys,
+            params: params.to_vec(),
+            degree,
+            ode: backward_ode(m, degree, BasisKind::Hall)?,
+            group: TensorAlgebra::new(m, degree, BasisKind::Hall)?,
+            config,
+        })
+    }
+
+    /// Bracket degree of the extended system.
+    pub fn degree(&self) -> usize {
+        self.degree
+    }
+
+    fn check_point(&self, x: &[f64], what: &str) -> Result<(), PlanError> {
+        let n = self.sys.dim();
+        if x.len() != n {
+            return Err(PlanError::Input(format!(
+                "{what} has {} numbers, the system has {n} states",
+                x.len()
+            )));
+        }
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return Err(PlanError::Input(format!(
+                "{what} entry {} is {}",
+                i + 1,
+                x[i]
+            )));
+        }
+        Ok(())
+    }
+
+    /// Minimum-norm `v` with `B(x) v = d`, and the smallest singular value of `B(x)`.
+    fn fictitious(&self, x: &[f64], d: &[f64]) -> Result<(Vec<f64>, f64), PlanError> {
+        let (n, s) = (self.sys.dim(), self.sys.extended_len());
+        let mut b = vec![0.0; n * s];
+        self.sys.extended(x, &self.params, &mut b);
+        let bm = nalgebra::DMatrix::from_column_slice(n, s, &b);
+        let svd = bm.svd(true, true);
+        let mut sv: Vec<f64> = svd.singular_values.iter().copied().collect();
+        sv.sort_by(|a, b| b.total_cmp(a));
+        let sigma = if sv.len() >= n { sv[n - 1] } else { 0.0 };
+        if sigma < self.config.min_singular_value {
+            return Err(PlanError::Singular {
+                at: x.to_vec(),
+                sigma,
+                degree: self.degree,
+            });
+        }
+        let v = svd
+            .solve(&nalgebra::DVector::from_column_slice(d), 1e-12 * sv[0])
+            .map_err(|e| PlanError::Input(format!("least squares: {e}")))?;
+        Ok((v.iter().copied().collect(), sigma))
+    }
+
+    /// Plan one subsegment from `x` along the straight line to `w`: the real inputs.
+    fn subsegment(
+        &self,
+        x: &[f64],
+        w: &[f64],
+        sigma_min: &mut f64,
+    ) -> Result<Vec<(u8, f64)>, PlanError> {
+        let d: Vec<f64> = w.iter().zip(x).map(|(a, b)| a - b).collect();
+        let s = self.sys.extended_len();
+        let mut failure: Option<PlanError> = None;
+        let mut sig = f64::INFINITY;
+        let h = dopri5(
+            |tau, h, hdot| {
+                let g: Vec<f64> = x.iter().zip(&d).map(|(a, b)| a + tau * b).collect();
+                match self.fictitious(&g, &d) {
+                    Ok((v, sigma)) => {
+                        sig = sig.min(sigma);
+                        self.ode.eval(h, &v, hdot);
+                    }
+                    Err(e) => {
+                        failure.get_or_insert(e);
+                        hdot.iter_mut().for_each(|v| *v = 0.0);
+                    }
+                }
+            },
+            0.0,
+            1.0,
+            &vec![0.0; s],
+            Tolerances {
+                rtol: 1e-13,
+                atol: 1e-14,
+                max_steps: 200_000,
+            },
+        )?;
+        if let Some(e) = failure {
+            return Err(e);
+        }
+        *sigma_min = sigma_min.min(sig);
+        let z = self
+            .group
+            .hall_coordinates(&self.group.log(&self.group.from_backward(&h)));
+        Ok(realize(&self.group, &z)?.segments)
+    }
+
+    /// Simulate real segments from `x` on the system's fields.
+    pub fn simulate(&self, x: &[f64], segments: &[Segment]) -> Result<Vec<f64>, PlanError> {
+        simulate(self.sys, &self.params, x, segments)
+    }
+
+    /// Plan from `from` to `to`.
+    pub fn plan(&self, from: &[f64], to: &[f64]) -> Result<Plan, PlanError> {
+        self.check_point(from, "start")?;
+        self.check_point(to, "goal")?;
+        let m = self.sys.inputs();
+        let mut x = from.to_vec();
+        let mut segments: Vec<Segment> = Vec::new();
+        let mut errors = Vec::new();
+        let mut conditioning = f64::INFINITY;
+        let dist = |a: &[f64]| {
+            a.iter()
+                .zip(to)
+                .map(|(p, q)| (p - q).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        };
+        for _ in 0..self.config.max_iterations {
+            let start = x.clone();
+            let k = self.config.segments;
+            for i in 1..=k {
+                let w: Vec<f64> = start
+                    .iter()
+                    .zip(to)
+                    .map(|(a, b)| a + (b - a) * i as f64 / k as f64)
+                    .collect();
+                let real = self.subsegment(&x, &w, &mut conditioning)?;
+                let segs: Vec<Segment> = real
+                    .iter()
+                    .map(|&(l, t)| {
+                        let mut u = vec![0.0; m];
+                        u[l as usize] = t.signum();
+                        Segment {
+                            u,
+                            duration: t.abs(),
+                        }
+                    })
+                    .collect();
+                x = self.simulate(&x, &segs)?;
+                segments.extend(segs);
+            }
+            errors.push(dist(&x));
+            if dist(&x) <= self.config.tol {
+                return Ok(Plan {
+                    segments,
+                    error: dist(&x),
+                    final_state: x,
+                    iterations: errors.len(),
+                    errors,
+                    conditioning,
+                });
+            }
+        }
+        Err(PlanError::NoConvergence {
+            iterations: errors.len(),
+            errors,
+        })
+    }
+}
+
+/// Simulate segments (`ẋ = Σ_j u_j g_j(x)` for each duration) with the adaptive integrator.
+pub fn simulate(
+    sys: &dyn SystemEval,
+    params: &[f64],
+    x0: &[f64],
+    segments: &[Segment],
+) -> Result<Vec<f64>, PlanError> {
+    let (n, m) = (sys.dim(), sys.inputs());
+    let mut x = x0.to_vec();
+    let mut g = vec![0.0; n * m];
+    for seg in segments {
+        if seg.u.len() != m || !(seg.duration >= 0.0) {
+            return Err(PlanError::Input(format!(
+                "segment with {} inputs and duration {}",
+                seg.u.len(),
+                seg.duration
+            )));
+        }
+        x = dopri5(
+            |_, x, dx| {
+                sys.fields(x, params, &mut g);
+                for (i, d) in dx.iter_mut().enumerate() {
+                    *d = (0..m).map(|j| seg.u[j] * g[j * n + i]).sum();
+                }
+            },
+            0.0,
+            seg.duration,
+            &x,
+            Tolerances::default(),
+        )?;
+    }
+    Ok(x)
+}
