@@ -313,7 +313,7 @@ pub fn simulate(
     let mut x = x0.to_vec();
     let mut g = vec![0.0; n * m];
     for seg in segments {
-        if seg.u.len() != m || !(seg.duration >= 0.0) {
+        if seg.u.len() != m || seg.duration.is_nan() || seg.duration < 0.0 {
             return Err(PlanError::Input(format!(
                 "segment with {} inputs and duration {}",
                 seg.u.len(),
