@@ -113,6 +113,33 @@ pub enum Command {
     },
     /// The backward Philip Hall coordinate ODE ḣ = A(h) v, exactly.
     Coords(AlgebraArgs),
+    /// Plan real inputs from one state to another (Lafferriere–Sussmann) and verify them by
+    /// simulation.
+    Plan {
+        /// The system spec (TOML).
+        spec: PathBuf,
+        /// Start state, comma-separated.
+        #[arg(long, allow_hyphen_values = true)]
+        from: String,
+        /// Goal state, comma-separated.
+        #[arg(long, allow_hyphen_values = true)]
+        to: String,
+        /// Bracket degree (default: the least at which the rank condition holds at start and goal).
+        #[arg(short = 'k', long)]
+        degree: Option<usize>,
+        /// Subsegments of the nominal path per pass.
+        #[arg(long, default_value_t = 4)]
+        segments: usize,
+        /// Goal tolerance.
+        #[arg(long, default_value_t = 1e-8)]
+        tol: f64,
+        /// Output format (text summary or DESIGN.md §4 JSON).
+        #[arg(short, long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+        /// Also write plan.json, trajectory.csv and plot.svg into this directory.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Generate the specialised Rust module for a system spec (what build.rs does).
     Gen {
         /// The system spec (TOML).
@@ -323,6 +350,159 @@ pub fn check_output(
     Ok(CheckOutcome {
         text,
         controllable: all_ok,
+    })
+}
+
+/// Options of `strata plan`.
+pub struct PlanArgs<'a> {
+    /// Start.
+    pub from: &'a [f64],
+    /// Goal.
+    pub to: &'a [f64],
+    /// Degree, or the least that works.
+    pub degree: Option<usize>,
+    /// Subsegments per pass.
+    pub segments: usize,
+    /// Tolerance.
+    pub tol: f64,
+    /// Output format.
+    pub format: Format,
+    /// Directory for files.
+    pub out: Option<&'a Path>,
+}
+
+/// The least bracket degree at which the rank condition holds at every point of `points`.
+pub fn least_degree(
+    sys: &lie_core::system::System,
+    points: &[&[f64]],
+    max: usize,
+) -> Result<usize, String> {
+    use lie_core::field::{basis_fields, rank_at};
+    let mut sys = sys.clone();
+    let vf: Vec<lie_core::field::VectorField> =
+        sys.fields().iter().map(|f| f.field.clone()).collect();
+    let p = sys.param_values();
+    let n = sys.states().len();
+    for k in 1..=max {
+        let basis = Basis::new(BasisKind::Hall, vf.len(), k).map_err(|e| e.to_string())?;
+        let bf = basis_fields(sys.pool_mut(), &vf, &basis).map_err(|e| e.to_string())?;
+        if points
+            .iter()
+            .all(|x| rank_at(sys.pool(), &bf, x, &p, 1e-9).rank == n)
+        {
+            return Ok(k);
+        }
+    }
+    Err(format!("the rank condition fails at the start or goal with brackets up to degree {max}; run `strata check` for the missing directions"))
+}
+
+/// `strata plan`: plan, verify by simulation, and render.
+pub fn plan_output(sys: &lie_core::system::System, a: &PlanArgs) -> Result<String, String> {
+    use crate::plan::{sample_trajectory, Planner, PlannerConfig};
+    use lie_core::eval::{InterpretedSystem, SystemEval};
+    if sys.is_stratified() {
+        return Err(format!(
+            "{} is stratified: stratified planning is not implemented yet (issue 6)",
+            sys.name()
+        ));
+    }
+    let n = sys.states().len();
+    for (what, x) in [("--from", a.from), ("--to", a.to)] {
+        if x.len() != n {
+            return Err(format!(
+                "{what} has {} numbers but {} has {n} states ({})",
+                x.len(),
+                sys.name(),
+                sys.states().join(", ")
+            ));
+        }
+    }
+    let degree = match a.degree {
+        Some(k) => k,
+        None => least_degree(sys, &[a.from, a.to], 8)?,
+    };
+    let interp = InterpretedSystem::new(sys, degree).map_err(|e| e.to_string())?;
+    let params = sys.param_values();
+    let config = PlannerConfig {
+        segments: a.segments,
+        tol: a.tol,
+        ..Default::default()
+    };
+    let planner = Planner::new(&interp, &params, config).map_err(|e| e.to_string())?;
+    let plan = planner.plan(a.from, a.to).map_err(|e| e.to_string())?;
+    let total: f64 = plan.segments.iter().map(|s| s.duration).sum();
+    let segs: Vec<_> = plan
+        .segments
+        .iter()
+        .map(|s| json!({"stratum": [], "u": s.u, "duration": s.duration}))
+        .collect();
+    let doc = json!({
+        "system": sys.name(), "from": a.from, "to": a.to, "segments": segs,
+        "final_state": plan.final_state, "error": plan.error, "iterations": plan.iterations,
+        "errors": plan.errors, "degree": degree, "total_time": total, "conditioning": plan.conditioning,
+    });
+    if let Some(dir) = a.out {
+        std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
+        write_output(Some(&dir.join("plan.json")), &doc.to_string()).map_err(|e| e.to_string())?;
+        let samples = sample_trajectory(&interp, &params, a.from, &plan.segments, 16)
+            .map_err(|e| e.to_string())?;
+        let mut csv = format!(
+            "t,{},{}\n",
+            sys.states().join(","),
+            sys.fields()
+                .iter()
+                .map(|f| format!("u_{}", f.name))
+                .collect::<Vec<_>>()
+                .join(",")
+        );
+        for smp in &samples {
+            let row: Vec<String> = std::iter::once(smp.t)
+                .chain(smp.x.iter().copied())
+                .chain(smp.u.iter().copied())
+                .map(|v| v.to_string())
+                .collect();
+            csv.push_str(&row.join(","));
+            csv.push('\n');
+        }
+        write_output(Some(&dir.join("trajectory.csv")), &csv).map_err(|e| e.to_string())?;
+        let states: Vec<crate::svg::Curve> = (0..n)
+            .map(|i| crate::svg::Curve {
+                label: sys.states()[i].clone(),
+                points: samples.iter().map(|s| (s.t, s.x[i])).collect(),
+            })
+            .collect();
+        let inputs: Vec<crate::svg::Curve> = (0..interp.inputs())
+            .map(|j| crate::svg::Curve {
+                label: sys.fields()[j].name.clone(),
+                points: samples.iter().map(|s| (s.t, s.u[j])).collect(),
+            })
+            .collect();
+        let mut panels = vec![
+            (format!("{}: states", sys.name()), states, false),
+            ("inputs".to_string(), inputs, false),
+        ];
+        if n >= 2 && sys.states()[0] == "x" && sys.states()[1] == "y" {
+            let path = vec![crate::svg::Curve {
+                label: "path".into(),
+                points: samples.iter().map(|s| (s.x[0], s.x[1])).collect(),
+            }];
+            panels.push(("path in the plane (x, y)".to_string(), path, true));
+        }
+        write_output(Some(&dir.join("plot.svg")), &crate::svg::document(&panels))
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(match a.format {
+        Format::Json => doc.to_string(),
+        _ => format!(
+            "# {}: {} segments, total time {total:.6}, degree {degree}, {} pass(es), error {:.3e}\n# error after each pass: {}\n# smallest singular value on the path: {:.3e}\nfinal state: ({})\n",
+            sys.name(),
+            plan.segments.len(),
+            plan.iterations,
+            plan.error,
+            plan.errors.iter().map(|e| format!("{e:.3e}")).collect::<Vec<_>>().join(", "),
+            plan.conditioning,
+            plan.final_state.iter().map(|v| format!("{v:.10}")).collect::<Vec<_>>().join(", ")
+        ),
     })
 }
 
@@ -678,6 +858,43 @@ mod tests {
         let v: serde_json::Value = serde_json::from_str(&bad.text).unwrap();
         assert_eq!(v["sets"][0]["missing"][0], json!([0.0, 0.0, 1.0]));
         assert!(check_output(&flat, Some(&[0.0]), 4, Format::Text).is_err());
+    }
+
+    #[test]
+    fn plan_json_follows_design_and_files_are_written() {
+        let sys = lie_core::system::SystemBuilder::new("brockett")
+            .states(["x", "y", "z"])
+            .field("g1", ["1", "0", "-y"])
+            .field("g2", ["0", "1", "x"])
+            .build()
+            .unwrap();
+        let dir = std::env::temp_dir().join(format!("strata-plan-{}", std::process::id()));
+        let args = PlanArgs {
+            from: &[0.0; 3],
+            to: &[0.5, -0.5, 1.0],
+            degree: None,
+            segments: 1,
+            tol: 1e-9,
+            format: Format::Json,
+            out: Some(&dir),
+        };
+        let v: serde_json::Value =
+            serde_json::from_str(&plan_output(&sys, &args).unwrap()).unwrap();
+        assert_eq!(v["system"], "brockett");
+        assert_eq!(v["degree"], 2);
+        assert_eq!(v["segments"][0]["stratum"], json!([]));
+        assert!(v["error"].as_f64().unwrap() < 1e-9);
+        for f in ["plan.json", "trajectory.csv", "plot.svg"] {
+            assert!(dir.join(f).exists(), "{f}");
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+        let bad = PlanArgs {
+            from: &[0.0; 2],
+            ..args
+        };
+        assert!(plan_output(&sys, &bad)
+            .unwrap_err()
+            .contains("--from has 2 numbers"));
     }
 
     #[test]

@@ -6,3 +6,4 @@
 pub mod cli;
 pub mod integrate;
 pub mod plan;
+pub mod svg;

@@ -3,8 +3,8 @@
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use planner::cli::{
-    bch_render, bch_series, check_output, coords_output, hall_output, parse_numbers,
-    realize_output, write_output, Cli, Command,
+    bch_render, bch_series, check_output, coords_output, hall_output, parse_numbers, plan_output,
+    realize_output, write_output, Cli, Command, PlanArgs,
 };
 use std::io::IsTerminal;
 use std::process::ExitCode;
@@ -83,6 +83,31 @@ fn run(cli: Cli) -> Result<(), String> {
                 std::process::exit(1);
             }
             Ok(())
+        }
+        Command::Plan {
+            spec,
+            from,
+            to,
+            degree,
+            segments,
+            tol,
+            format,
+            out,
+        } => {
+            let sys = lie_core::system::System::from_file(&spec).map_err(|e| e.to_string())?;
+            let from = parse_numbers(&from, "--from").map_err(|e| e.to_string())?;
+            let to = parse_numbers(&to, "--to").map_err(|e| e.to_string())?;
+            let args = PlanArgs {
+                from: &from,
+                to: &to,
+                degree,
+                segments,
+                tol,
+                format,
+                out: out.as_deref(),
+            };
+            let text = plan_output(&sys, &args)?;
+            write_output(None, &text).map_err(|e| format!("writing output: {e}"))
         }
         Command::Gen {
             spec,

@@ -335,3 +335,47 @@ pub fn simulate(
     }
     Ok(x)
 }
+
+/// One sample of a simulated trajectory.
+#[derive(Clone, Debug)]
+pub struct Sample {
+    /// Time.
+    pub t: f64,
+    /// State.
+    pub x: Vec<f64>,
+    /// Inputs in force.
+    pub u: Vec<f64>,
+}
+
+/// Simulate `segments` from `x0`, recording `per_segment` samples in each.
+pub fn sample_trajectory(
+    sys: &dyn SystemEval,
+    params: &[f64],
+    x0: &[f64],
+    segments: &[Segment],
+    per_segment: usize,
+) -> Result<Vec<Sample>, PlanError> {
+    let mut out = vec![Sample {
+        t: 0.0,
+        x: x0.to_vec(),
+        u: vec![0.0; sys.inputs()],
+    }];
+    let (mut t, mut x) = (0.0, x0.to_vec());
+    for seg in segments {
+        let k = per_segment.max(1);
+        for _ in 0..k {
+            let piece = Segment {
+                u: seg.u.clone(),
+                duration: seg.duration / k as f64,
+            };
+            x = simulate(sys, params, &x, std::slice::from_ref(&piece))?;
+            t += piece.duration;
+            out.push(Sample {
+                t,
+                x: x.clone(),
+                u: seg.u.clone(),
+            });
+        }
+    }
+    Ok(out)
+}
