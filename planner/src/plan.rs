@@ -77,7 +77,7 @@ pub enum PlanError {
     #[error("bad input: {0}")]
     Input(String),
     /// The extended system does not span the tangent space on the path.
-    #[error("the extended system is singular at {at:?} (smallest singular value {sigma:.3e}): the system is not controllable there with brackets up to degree {degree}")]
+    #[error("the extended system is (nearly) singular at {at:?} (smallest singular value {sigma:.3e}, brackets up to degree {degree}): the system is not controllable there; if the real motion strayed there from the nominal path, use more subsegments")]
     Singular {
         /// Where.
         at: Vec<f64>,
@@ -205,12 +205,16 @@ impl<'a> Planner<'a> {
         let s = self.sys.extended_len();
         let mut failure: Option<PlanError> = None;
         let mut sig = f64::INFINITY;
+        let mut worst: Vec<f64> = x.to_vec();
         let h = dopri5(
             |tau, h, hdot| {
                 let g: Vec<f64> = x.iter().zip(&d).map(|(a, b)| a + tau * b).collect();
                 match self.fictitious(&g, &d) {
                     Ok((v, sigma)) => {
-                        sig = sig.min(sigma);
+                        if sigma < sig {
+                            sig = sigma;
+                            worst.clone_from(&g);
+                        }
                         self.ode.eval(h, &v, hdot);
                     }
                     Err(e) => {
@@ -223,14 +227,26 @@ impl<'a> Planner<'a> {
             1.0,
             &vec![0.0; s],
             Tolerances {
-                rtol: 1e-13,
-                atol: 1e-14,
+                rtol: 1e-12,
+                atol: 1e-13,
                 max_steps: 200_000,
             },
-        )?;
+        );
+        // a failure inside the right-hand side explains a failed integration best
         if let Some(e) = failure {
             return Err(e);
         }
+        // fictitious inputs blowing up near a singularity make the integration fail: say so
+        let h = match h {
+            Err(_) if sig < 1e-4 => {
+                return Err(PlanError::Singular {
+                    at: worst,
+                    sigma: sig,
+                    degree: self.degree,
+                })
+            }
+            other => other?,
+        };
         *sigma_min = sigma_min.min(sig);
         let z = self
             .group

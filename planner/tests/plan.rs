@@ -125,3 +125,141 @@ fn bad_input_and_singularities() {
     ));
     assert!(Planner::new(&interp, &[1.0], PlannerConfig::default()).is_err());
 }
+
+#[test]
+fn more_examples() {
+    // the step-3 model system, steered 0 → (1, 2, 4, 5, 12) in one pass
+    let (sys, interp) = load("model3", 3);
+    let planner = Planner::new(
+        &interp,
+        &sys.param_values(),
+        PlannerConfig {
+            segments: 1,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let goal = [1.0, 2.0, 4.0, 5.0, 12.0];
+    let plan = planner.plan(&[0.0; 5], &goal).unwrap();
+    assert_eq!(plan.iterations, 1);
+    assert!(
+        dist(
+            &rk4_segments(&interp, &[], &[0.0; 5], &plan.segments),
+            &goal
+        ) < 1e-9
+    );
+    // chained form with 6 states needs brackets of degree 5
+    let (sys, interp) = load("chained6", 5);
+    let planner = Planner::new(
+        &interp,
+        &sys.param_values(),
+        PlannerConfig {
+            segments: 1,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let goal = [0.3, -0.2, 0.1, 0.2, -0.1, 0.05];
+    let plan = planner.plan(&[0.0; 6], &goal).unwrap();
+    assert_eq!(plan.iterations, 1);
+    assert!(
+        dist(
+            &rk4_segments(&interp, &[], &[0.0; 6], &plan.segments),
+            &goal
+        ) < 1e-9
+    );
+    // car with two trailers (not nilpotent): converges, error falling every pass
+    let (sys, interp) = load("car_two_trailers", 4);
+    // with few subsegments the real motion strays into a near-singular region: a clear error
+    let coarse = Planner::new(
+        &interp,
+        &sys.param_values(),
+        PlannerConfig {
+            segments: 4,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let goal = [0.2, 0.1, 0.1, 0.05, 0.0];
+    assert!(matches!(
+        coarse.plan(&[0.0; 5], &goal),
+        Err(PlanError::Singular { .. })
+    ));
+    let planner = Planner::new(
+        &interp,
+        &sys.param_values(),
+        PlannerConfig {
+            segments: 32,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let plan = planner.plan(&[0.0; 5], &goal).unwrap();
+    assert!(plan.error <= 1e-8, "{:?}", plan.errors);
+    assert!(
+        plan.errors.windows(2).all(|w| w[1] < w[0]),
+        "{:?}",
+        plan.errors
+    );
+    assert!(
+        dist(
+            &rk4_segments(&interp, &sys.param_values(), &[0.0; 5], &plan.segments),
+            &goal
+        ) < 1e-8
+    );
+}
+
+/// Murray–Sastry sinusoids on the chained form: u1 = a sin ωt, u2 = b cos kωt over 2π/ω give
+/// Δx_{k+2} = (a/2ω)^k (b/k!) (2π/ω); and Brockett's integrator with u = (cos t, sin t) over 2π
+/// gives Δz = 2π. Both through the same simulator the plans are checked with.
+#[test]
+fn classical_displacements() {
+    use planner::integrate::{dopri5, Tolerances};
+    let (_, ch) = load("chained6", 1);
+    let (a, b, w) = (0.7, 0.4, 1.3f64);
+    for k in 1..=3usize {
+        let x = dopri5(
+            |t, x, dx| {
+                let mut g = vec![0.0; 12];
+                ch.fields(x, &[], &mut g);
+                let u = [a * (w * t).sin(), b * (k as f64 * w * t).cos()];
+                for i in 0..6 {
+                    dx[i] = u[0] * g[i] + u[1] * g[6 + i];
+                }
+            },
+            0.0,
+            2.0 * std::f64::consts::PI / w,
+            &[0.0; 6],
+            Tolerances::default(),
+        )
+        .unwrap();
+        let fact: f64 = (1..=k).map(|i| i as f64).product();
+        let want = (a / (2.0 * w)).powi(k as i32) * (b / fact) * (2.0 * std::f64::consts::PI / w);
+        assert!(
+            (x[k + 1] - want).abs() < 1e-10,
+            "k = {k}: {} vs {want}",
+            x[k + 1]
+        );
+    }
+    let (_, br) = load("brockett", 1);
+    let x = dopri5(
+        |t, x, dx| {
+            let mut g = vec![0.0; 6];
+            br.fields(x, &[], &mut g);
+            let u = [t.cos(), t.sin()];
+            for i in 0..3 {
+                dx[i] = u[0] * g[i] + u[1] * g[3 + i];
+            }
+        },
+        0.0,
+        2.0 * std::f64::consts::PI,
+        &[0.0; 3],
+        Tolerances::default(),
+    )
+    .unwrap();
+    assert!(
+        (x[2] - 2.0 * std::f64::consts::PI).abs() < 1e-10,
+        "{}",
+        x[2]
+    );
+}
