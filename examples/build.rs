@@ -1,24 +1,28 @@
 //! Generates a planner module for every example system, exactly as a user's crate would.
 
 fn main() {
+    // (spec, bracket degree): the least degree at which each system's rank condition holds
     let specs = [
-        "unicycle",
-        "brockett",
-        "car",
-        "car_two_trailers",
-        "chained4",
-        "chained5",
-        "chained6",
-        "walker",
-        "all_functions",
+        ("unicycle", 3),
+        ("brockett", 3),
+        ("car", 3),
+        ("car_two_trailers", 4),
+        ("chained4", 3),
+        ("chained5", 4),
+        ("chained6", 5),
+        ("model3", 3),
+        ("walker", 1),
+        ("all_functions", 3),
     ];
-    let mut config = lie_codegen::Config::new().degree(3);
-    for s in specs {
-        config = config.system(format!("specs/{s}.toml"));
-    }
-    if let Err(e) = config.compile() {
-        // the located message was already printed as cargo::error=
-        eprintln!("{e}");
-        std::process::exit(1);
+    for (spec, degree) in specs {
+        let result = lie_codegen::Config::new()
+            .system(format!("specs/{spec}.toml"))
+            .degree(degree)
+            .compile();
+        if let Err(e) = result {
+            // the located message was already printed as cargo::error=
+            eprintln!("{e}");
+            std::process::exit(1);
+        }
     }
 }

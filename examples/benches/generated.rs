@@ -5,7 +5,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use lie_core::eval::{InterpretedSystem, SystemEval};
 use lie_core::system::System;
 use std::hint::black_box;
-use strata_examples::{generated_systems, DEGREE};
+use strata_examples::{degree_of, generated_systems};
 
 fn compare(c: &mut Criterion) {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -24,7 +24,7 @@ fn compare(c: &mut Criterion) {
             continue;
         }
         let sys = System::from_file(&root.join(spec)).unwrap();
-        let interp = InterpretedSystem::new(&sys, DEGREE).unwrap();
+        let interp = InterpretedSystem::new(&sys, degree_of(generated.as_ref())).unwrap();
         let n = interp.dim();
         let x: Vec<f64> = (0..n).map(|i| 0.1 + 0.2 * i as f64).collect();
         let p = sys.param_values();
@@ -47,5 +47,49 @@ fn compare(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, compare);
+criterion_group!(benches, compare, plans);
 criterion_main!(benches);
+
+/// Plan + verify (the planner's own simulation of the real inputs), generated against interpreted.
+fn plans(c: &mut Criterion) {
+    use planner::plan::{Planner, PlannerConfig};
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut g = c.benchmark_group("plan");
+    g.sample_size(10)
+        .measurement_time(std::time::Duration::from_secs(3))
+        .warm_up_time(std::time::Duration::from_millis(500));
+    let cases: [(&str, Vec<f64>, usize); 4] = [
+        ("specs/unicycle.toml", vec![0.3, 0.4, 0.2], 4),
+        ("specs/chained4.toml", vec![1.0, 0.5, -0.3, 0.2], 1),
+        ("specs/model3.toml", vec![1.0, 2.0, 4.0, 5.0, 12.0], 1),
+        (
+            "specs/car_two_trailers.toml",
+            vec![0.2, 0.1, 0.1, 0.05, 0.0],
+            32,
+        ),
+    ];
+    for (spec, goal, segments) in cases {
+        let (_, generated) = generated_systems()
+            .into_iter()
+            .find(|(s, _)| *s == spec)
+            .unwrap();
+        let sys = System::from_file(&root.join(spec)).unwrap();
+        let interp = InterpretedSystem::new(&sys, degree_of(generated.as_ref())).unwrap();
+        let p = sys.param_values();
+        let from = vec![0.0; goal.len()];
+        let config = PlannerConfig {
+            segments,
+            ..Default::default()
+        };
+        let name = sys.name().to_string();
+        let pg = Planner::new(generated.as_ref(), &p, config.clone()).unwrap();
+        let pi = Planner::new(&interp, &p, config).unwrap();
+        g.bench_function(format!("{name} generated"), |b| {
+            b.iter(|| pg.plan(black_box(&from), &goal).unwrap())
+        });
+        g.bench_function(format!("{name} interpreted"), |b| {
+            b.iter(|| pi.plan(black_box(&from), &goal).unwrap())
+        });
+    }
+    g.finish();
+}

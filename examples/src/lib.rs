@@ -27,8 +27,16 @@ macro_rules! generated {
     };
 }
 
-/// Bracket degree the examples are generated with (see `build.rs`).
-pub const DEGREE: usize = 3;
+/// The bracket degree a generated system was built with (its extended fields are the Hall
+/// basis of its fields up to that degree; see `build.rs`).
+pub fn degree_of(sys: &dyn SystemEval) -> usize {
+    (1..=16)
+        .find(|&k| {
+            lie_core::basis::truncated_dimension(sys.inputs(), k)
+                == Some(sys.extended_len() as u128)
+        })
+        .unwrap_or(1)
+}
 
 generated!(
     unicycle => Unicycle,
@@ -38,6 +46,7 @@ generated!(
     chained4 => Chained4,
     chained5 => Chained5,
     chained6 => Chained6,
+    model3 => Model3,
     walker => Walker,
     all_functions => AllFunctions,
 );

@@ -2,7 +2,7 @@
 
 use lie_core::eval::{InterpretedSystem, SystemEval};
 use lie_core::system::System;
-use strata_examples::{generated_systems, DEGREE};
+use strata_examples::{degree_of, generated_systems};
 
 fn pseudo_random(n: usize, seed: u64) -> Vec<f64> {
     let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
@@ -21,7 +21,7 @@ fn generated_matches_interpreted_on_random_states() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     for (spec, generated) in generated_systems() {
         let sys = System::from_file(&root.join(spec)).unwrap();
-        let interp = InterpretedSystem::new(&sys, DEGREE).unwrap();
+        let interp = InterpretedSystem::new(&sys, degree_of(generated.as_ref())).unwrap();
         let (n, s, m, c) = (
             interp.dim(),
             interp.extended_len(),

@@ -144,7 +144,8 @@ pub fn dopri5<F: FnMut(f64, &[f64], &mut [f64])>(
             (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
         };
         h *= factor;
-        if h.abs() < 1e-14 * t.abs().max(1.0) {
+        // a step far below the resolution of t (and below what is left to go) cannot progress
+        if h.abs() < 1e-14 * t.abs().max(1.0) && h.abs() < (t1 - t).abs() {
             return Err(IntegrateError::StepUnderflow(t));
         }
     }
@@ -166,6 +167,19 @@ mod tests {
         assert!((y[0] - t.cos()).abs() < 1e-10 && (y[1] + t.sin()).abs() < 1e-10);
         let back = dopri5(f, t, 0.0, &y, Tolerances::default()).unwrap();
         assert!((back[0] - 1.0).abs() < 1e-10 && back[1].abs() < 1e-10);
+    }
+
+    #[test]
+    fn tiny_intervals_are_fine() {
+        let y = dopri5(
+            |_, y, d| d[0] = y[0],
+            0.0,
+            1e-18,
+            &[1.0],
+            Tolerances::default(),
+        )
+        .unwrap();
+        assert_eq!(y[0], 1.0 + 1e-18);
     }
 
     #[test]
