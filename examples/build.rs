@@ -6,6 +6,7 @@ fn main() {
         ("unicycle", 3),
         ("brockett", 3),
         ("car", 3),
+        ("car_one_trailer", 4),
         ("car_two_trailers", 4),
         ("chained4", 3),
         ("chained5", 4),

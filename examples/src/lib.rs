@@ -42,6 +42,7 @@ generated!(
     unicycle => Unicycle,
     brockett => Brockett,
     car => Car,
+    car_one_trailer => CarOneTrailer,
     car_two_trailers => CarTwoTrailers,
     chained4 => Chained4,
     chained5 => Chained5,

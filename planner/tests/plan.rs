@@ -168,6 +168,30 @@ fn more_examples() {
             &goal
         ) < 1e-9
     );
+    // kinematic car with one trailer
+    let (sys1, interp1) = load("car_one_trailer", 4);
+    let p1 = Planner::new(
+        &interp1,
+        &sys1.param_values(),
+        PlannerConfig {
+            segments: 16,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let goal1 = [0.2, 0.1, 0.1, 0.0, 0.05];
+    let plan1 = p1.plan(&[0.0; 5], &goal1).unwrap();
+    assert!(
+        plan1.errors.windows(2).all(|w| w[1] < w[0]),
+        "{:?}",
+        plan1.errors
+    );
+    assert!(
+        dist(
+            &rk4_segments(&interp1, &sys1.param_values(), &[0.0; 5], &plan1.segments),
+            &goal1
+        ) < 1e-8
+    );
     // car with two trailers (not nilpotent): converges, error falling every pass
     let (sys, interp) = load("car_two_trailers", 4);
     // with few subsegments the real motion strays into a near-singular region: a clear error
