@@ -429,7 +429,29 @@ pub fn plan_output(sys: &lie_core::system::System, a: &PlanArgs) -> Result<Strin
         ..Default::default()
     };
     let planner = Planner::new(&interp, &params, config).map_err(|e| e.to_string())?;
-    let plan = planner.plan(a.from, a.to).map_err(|e| e.to_string())?;
+    let bar = (std::io::IsTerminal::is_terminal(&std::io::stderr())).then(|| {
+        let pb = indicatif::ProgressBar::new_spinner();
+        pb.set_style(
+            indicatif::ProgressStyle::with_template("{spinner} {msg} {elapsed}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
+        );
+        pb
+    });
+    let plan = planner
+        .plan_with_progress(a.from, a.to, &mut |p| {
+            if let Some(pb) = &bar {
+                pb.set_message(format!(
+                    "pass {} subsegment {}/{}: error {:.3e}",
+                    p.pass, p.subsegment, p.subsegments, p.error
+                ));
+                pb.tick();
+            }
+        })
+        .map_err(|e| e.to_string());
+    if let Some(pb) = &bar {
+        pb.finish_and_clear();
+    }
+    let plan = plan?;
     let total: f64 = plan.segments.iter().map(|s| s.duration).sum();
     let segs: Vec<_> = plan
         .segments

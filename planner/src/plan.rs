@@ -53,6 +53,19 @@ pub struct Segment {
     pub duration: f64,
 }
 
+/// Where a running plan is: reported after every subsegment.
+#[derive(Clone, Copy, Debug)]
+pub struct Progress {
+    /// Pass (1-based).
+    pub pass: usize,
+    /// Subsegment just finished (1-based).
+    pub subsegment: usize,
+    /// Subsegments per pass.
+    pub subsegments: usize,
+    /// Distance to the goal now.
+    pub error: f64,
+}
+
 /// A plan and how it was obtained.
 #[derive(Clone, Debug)]
 pub struct Plan {
@@ -261,6 +274,16 @@ impl<'a> Planner<'a> {
 
     /// Plan from `from` to `to`.
     pub fn plan(&self, from: &[f64], to: &[f64]) -> Result<Plan, PlanError> {
+        self.plan_with_progress(from, to, &mut |_| {})
+    }
+
+    /// [`Self::plan`], calling `progress` after every subsegment.
+    pub fn plan_with_progress(
+        &self,
+        from: &[f64],
+        to: &[f64],
+        progress: &mut dyn FnMut(Progress),
+    ) -> Result<Plan, PlanError> {
         self.check_point(from, "start")?;
         self.check_point(to, "goal")?;
         let m = self.sys.inputs();
@@ -298,6 +321,12 @@ impl<'a> Planner<'a> {
                     .collect();
                 x = self.simulate(&x, &segs)?;
                 segments.extend(segs);
+                progress(Progress {
+                    pass: errors.len() + 1,
+                    subsegment: i,
+                    subsegments: k,
+                    error: dist(&x),
+                });
             }
             errors.push(dist(&x));
             if dist(&x) <= self.config.tol {
