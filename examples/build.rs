@@ -12,6 +12,7 @@ fn main() {
         ("chained5", 4),
         ("chained6", 5),
         ("model3", 3),
+        ("ball_plate", 3),
         ("walker", 1),
         ("all_functions", 3),
     ];

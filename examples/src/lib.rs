@@ -48,6 +48,7 @@ generated!(
     chained5 => Chained5,
     chained6 => Chained6,
     model3 => Model3,
+    ball_plate => BallPlate,
     walker => Walker,
     all_functions => AllFunctions,
 );

@@ -287,3 +287,114 @@ fn classical_displacements() {
         x[2]
     );
 }
+
+fn rz(a: f64) -> [[f64; 3]; 3] {
+    [
+        [a.cos(), -a.sin(), 0.0],
+        [a.sin(), a.cos(), 0.0],
+        [0.0, 0.0, 1.0],
+    ]
+}
+fn ry(a: f64) -> [[f64; 3]; 3] {
+    [
+        [a.cos(), 0.0, a.sin()],
+        [0.0, 1.0, 0.0],
+        [-a.sin(), 0.0, a.cos()],
+    ]
+}
+fn mm(a: [[f64; 3]; 3], b: [[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    let mut c = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            c[i][j] = (0..3).map(|k| a[i][k] * b[k][j]).sum();
+        }
+    }
+    c
+}
+
+/// The ball–plate spec against rolling itself: Ṙ = ŵ R with w = (wx, wy, 0), ẋ = wy, ẏ = −wx,
+/// integrated directly on rotation matrices, must match the Euler-angle model.
+#[test]
+fn ball_plate_model_matches_rolling_and_plans() {
+    let (sys, ball) = load("ball_plate", 3);
+    let x0 = [0.0, 0.0, 0.3, 1.2, -0.4];
+    let segs: Vec<Segment> = [
+        (1.0, 0.0, 0.4),
+        (0.0, 1.0, 0.3),
+        (-1.0, 0.0, 0.2),
+        (0.0, -1.0, 0.5),
+        (1.0, 0.0, 0.1),
+    ]
+    .iter()
+    .map(|&(a, b, t)| Segment {
+        u: vec![a, b],
+        duration: t,
+    })
+    .collect();
+    let x = rk4_segments(&ball, &[], &x0, &segs);
+    let mut r = mm(mm(rz(x0[2]), ry(x0[3])), rz(x0[4]));
+    let mut pos = [0.0, 0.0];
+    for s in &segs {
+        let (wx, wy) = (s.u[0], s.u[1]);
+        let steps = 20000;
+        let h = s.duration / steps as f64;
+        let what = [[0.0, 0.0, wy], [0.0, 0.0, -wx], [-wy, wx, 0.0]];
+        for _ in 0..steps {
+            // RK4 on Ṙ = ŵ R (ŵ constant on the segment)
+            let f = |r: [[f64; 3]; 3]| mm(what, r);
+            let add = |a: [[f64; 3]; 3], b: [[f64; 3]; 3], c: f64| {
+                let mut o = a;
+                for i in 0..3 {
+                    for j in 0..3 {
+                        o[i][j] += c * b[i][j];
+                    }
+                }
+                o
+            };
+            let k1 = f(r);
+            let k2 = f(add(r, k1, h / 2.0));
+            let k3 = f(add(r, k2, h / 2.0));
+            let k4 = f(add(r, k3, h));
+            for i in 0..3 {
+                for j in 0..3 {
+                    r[i][j] += h / 6.0 * (k1[i][j] + 2.0 * k2[i][j] + 2.0 * k3[i][j] + k4[i][j]);
+                }
+            }
+        }
+        pos[0] += wy * s.duration;
+        pos[1] -= wx * s.duration;
+    }
+    let re = mm(mm(rz(x[2]), ry(x[3])), rz(x[4]));
+    for i in 0..3 {
+        for j in 0..3 {
+            assert!(
+                (re[i][j] - r[i][j]).abs() < 1e-9,
+                "R[{i}][{j}]: {} vs {}",
+                re[i][j],
+                r[i][j]
+            );
+        }
+    }
+    assert!((x[0] - pos[0]).abs() < 1e-12 && (x[1] - pos[1]).abs() < 1e-12);
+    // and the planner steers it, the error falling every pass
+    let planner = Planner::new(
+        &ball,
+        &sys.param_values(),
+        PlannerConfig {
+            segments: 4,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let (from, goal) = (
+        [0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_2, 0.0],
+        [0.2, -0.1, 0.1, 1.5, 0.1],
+    );
+    let plan = planner.plan(&from, &goal).unwrap();
+    assert!(
+        plan.errors.windows(2).all(|w| w[1] < w[0]),
+        "{:?}",
+        plan.errors
+    );
+    assert!(dist(&rk4_segments(&ball, &[], &from, &plan.segments), &goal) < 1e-8);
+}
