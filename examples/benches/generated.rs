@@ -47,7 +47,7 @@ fn compare(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, compare, plans);
+criterion_group!(benches, compare, plans, scaling);
 criterion_main!(benches);
 
 /// Plan + verify (the planner's own simulation of the real inputs), generated against interpreted.
@@ -90,6 +90,46 @@ fn plans(c: &mut Criterion) {
         g.bench_function(format!("{name} interpreted"), |b| {
             b.iter(|| pi.plan(black_box(&from), &goal).unwrap())
         });
+    }
+    g.finish();
+}
+
+/// Time and segment count of one plan against the bracket degree, chained forms (interpreted).
+fn scaling(c: &mut Criterion) {
+    use planner::plan::{Planner, PlannerConfig};
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut g = c.benchmark_group("scaling");
+    g.sample_size(10)
+        .measurement_time(std::time::Duration::from_secs(2))
+        .warm_up_time(std::time::Duration::from_millis(300));
+    for (spec, goal) in [
+        ("chained4", vec![1.0, 0.5, -0.3, 0.2]),
+        ("chained5", vec![0.5, -0.5, 0.2, 0.1, -0.1]),
+        ("chained6", vec![0.3, -0.2, 0.1, 0.2, -0.1, 0.05]),
+    ] {
+        let sys = System::from_file(&root.join(format!("specs/{spec}.toml"))).unwrap();
+        for k in goal.len() - 1..=6 {
+            let interp = InterpretedSystem::new(&sys, k).unwrap();
+            let planner = Planner::new(
+                &interp,
+                &[],
+                PlannerConfig {
+                    segments: 1,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+            let from = vec![0.0; goal.len()];
+            let plan = planner.plan(&from, &goal).unwrap();
+            eprintln!(
+                "{spec} degree {k}: {} segments, error {:.1e}",
+                plan.segments.len(),
+                plan.error
+            );
+            g.bench_function(format!("{spec} degree {k}"), |b| {
+                b.iter(|| planner.plan(black_box(&from), &goal).unwrap())
+            });
+        }
     }
     g.finish();
 }
