@@ -4,6 +4,7 @@
 //! command-line program, whose algebra commands (`hall`, `bch`) are in [`cli`].
 
 pub mod cli;
+pub mod grasp;
 pub mod integrate;
 pub mod plan;
 pub mod svg;

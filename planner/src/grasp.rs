@@ -1,0 +1,289 @@
+//! Grasp mechanics for point contacts with friction: the grasp map (seed eq. 17) and the least
+//! friction coefficient μ* that gives force closure, with exact (circular) friction cones.
+//!
+//! With contact i at `p_i` with inward unit normal `n_i`, a contact force `f_i ∈ R³` exerts the
+//! wrench `(f_i, p_i × f_i)`; stacking gives `G f` (G is 6 × 3k). A grasp is force closure iff G
+//! has rank 6 and some internal force `f ∈ ker G` lies strictly inside every friction cone
+//! `‖f_i − (f_i·n_i) n_i‖ < μ f_i·n_i`. So `μ* = inf over f ∈ ker G of max_i tan∠(f_i, n_i)`,
+//! a quasi-convex problem (its sublevel sets are intersections of second-order cones) over the
+//! null-space coordinates, solved here by a derivative-free minimisation with restarts.
+//!
+//! ```
+//! use planner::grasp::{least_friction, Contact};
+//! // three contacts on the unit sphere at polar angle β, azimuths 0/120/240°: μ* = cot β
+//! let beta = 1.1f64;
+//! let contacts: Vec<Contact> = (0..3).map(|k| {
+//!     let a = k as f64 * 2.0 * std::f64::consts::PI / 3.0;
+//!     let p = [beta.sin() * a.cos(), beta.sin() * a.sin(), beta.cos()];
+//!     Contact { p, n: [-p[0], -p[1], -p[2]] }
+//! }).collect();
+//! let mu = least_friction(&contacts).unwrap();
+//! assert!((mu - 1.0 / beta.tan()).abs() < 1e-7);
+//! ```
+
+use nalgebra::{DMatrix, DVector};
+
+/// A point contact with friction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Contact {
+    /// Contact point (object frame).
+    pub p: [f64; 3],
+    /// Unit normal pointing into the object.
+    pub n: [f64; 3],
+}
+
+/// Why a grasp cannot be force closure.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum GraspError {
+    /// Too few or degenerate contacts: the grasp map cannot span all wrenches.
+    #[error(
+        "the grasp map has rank {0} < 6: these contacts cannot resist every wrench at any friction"
+    )]
+    RankDeficient(usize),
+    /// No internal force pushes into every contact.
+    #[error("no internal force presses into every contact: not force closure at any friction coefficient")]
+    NoSqueeze,
+    /// Bad input.
+    #[error("bad contact data: {0}")]
+    Input(String),
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// The grasp map `G = [Ad^T_{g_{oc_i}} B_{c_i}]` for point contacts with friction, in the object
+/// frame: column block i maps `f_i` to `(f_i, p_i × f_i)`.
+pub fn grasp_map(contacts: &[Contact]) -> DMatrix<f64> {
+    let mut g = DMatrix::zeros(6, 3 * contacts.len());
+    for (i, c) in contacts.iter().enumerate() {
+        for j in 0..3 {
+            let mut e = [0.0; 3];
+            e[j] = 1.0;
+            let t = cross(c.p, e);
+            for r in 0..3 {
+                g[(r, 3 * i + j)] = e[r];
+                g[(3 + r, 3 * i + j)] = t[r];
+            }
+        }
+    }
+    g
+}
+
+/// `max_i tan∠(f_i, n_i)`, infinite when some force does not press into its contact.
+fn friction_needed(contacts: &[Contact], f: &DVector<f64>) -> f64 {
+    let mut worst = 0.0f64;
+    for (i, c) in contacts.iter().enumerate() {
+        let fi = [f[3 * i], f[3 * i + 1], f[3 * i + 2]];
+        let fn_ = fi[0] * c.n[0] + fi[1] * c.n[1] + fi[2] * c.n[2];
+        let norm = (fi[0] * fi[0] + fi[1] * fi[1] + fi[2] * fi[2]).sqrt();
+        if fn_ <= 1e-12 * norm.max(1e-300) {
+            return f64::INFINITY;
+        }
+        let ft = (norm * norm - fn_ * fn_).max(0.0).sqrt();
+        worst = worst.max(ft / fn_);
+    }
+    worst
+}
+
+/// The least friction coefficient μ* for force closure (the grasp is force closure for every
+/// μ > μ*).
+pub fn least_friction(contacts: &[Contact]) -> Result<f64, GraspError> {
+    for (i, c) in contacts.iter().enumerate() {
+        let l = (c.n[0] * c.n[0] + c.n[1] * c.n[1] + c.n[2] * c.n[2]).sqrt();
+        if !c.p.iter().chain(c.n.iter()).all(|v| v.is_finite()) || (l - 1.0).abs() > 1e-9 {
+            return Err(GraspError::Input(format!(
+                "contact {}: points must be finite and normals unit length",
+                i + 1
+            )));
+        }
+    }
+    let g = grasp_map(contacts);
+    let svd = g.clone().svd(false, true);
+    let tol = 1e-10
+        * svd
+            .singular_values
+            .iter()
+            .fold(0.0f64, |a, &s| a.max(s))
+            .max(1.0);
+    let rank = svd.singular_values.iter().filter(|&&s| s > tol).count();
+    if rank < 6 {
+        return Err(GraspError::RankDeficient(rank));
+    }
+    // null space of G: the rows of Vᵀ beyond the rank (full V from the SVD of Gᵀ G)
+    let gtg = g.transpose() * &g;
+    let eig = gtg.symmetric_eigen();
+    let cols: Vec<DVector<f64>> = (0..eig.eigenvalues.len())
+        .filter(|&i| eig.eigenvalues[i].abs() <= tol * tol * 1e2 + 1e-12)
+        .map(|i| eig.eigenvectors.column(i).into_owned())
+        .collect();
+    if cols.is_empty() {
+        return Err(GraspError::NoSqueeze);
+    }
+    let n = DMatrix::from_columns(&cols);
+    let d = n.ncols();
+    let objective =
+        |lam: &[f64]| friction_needed(contacts, &(&n * DVector::from_column_slice(lam)));
+    // start: the internal force closest to pushing along every normal
+    let normals = DVector::from_iterator(3 * contacts.len(), contacts.iter().flat_map(|c| c.n));
+    let start: Vec<f64> = (n.transpose() * &normals).iter().copied().collect();
+    let mut best = (objective(&start), start);
+    for restart in 0..4 {
+        let from = if restart == 0 {
+            best.1.clone()
+        } else {
+            best.1
+                .iter()
+                .enumerate()
+                .map(|(i, v)| v + 0.3 * ((i + restart) as f64).sin())
+                .collect()
+        };
+        let r = nelder_mead(&objective, &from, 0.5, 4000 * d);
+        if r.0 < best.0 {
+            best = r;
+        }
+    }
+    if !best.0.is_finite() {
+        return Err(GraspError::NoSqueeze);
+    }
+    Ok(best.0)
+}
+
+/// Nelder–Mead minimisation (adaptive parameters for dimension d).
+fn nelder_mead(
+    f: &dyn Fn(&[f64]) -> f64,
+    x0: &[f64],
+    step: f64,
+    max_evals: usize,
+) -> (f64, Vec<f64>) {
+    let d = x0.len();
+    let dn = d as f64;
+    let (alpha, gamma, rho, sigma) = (1.0, 1.0 + 2.0 / dn, 0.75 - 1.0 / (2.0 * dn), 1.0 - 1.0 / dn);
+    let mut simplex: Vec<(f64, Vec<f64>)> = (0..=d)
+        .map(|i| {
+            let mut x = x0.to_vec();
+            if i > 0 {
+                x[i - 1] += step * (1.0 + x0[i - 1].abs());
+            }
+            (f(&x), x)
+        })
+        .collect();
+    let mut evals = d + 1;
+    while evals < max_evals {
+        simplex.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let spread = simplex[d].0 - simplex[0].0;
+        if simplex[0].0.is_finite() && spread.abs() <= 1e-15 * simplex[0].0.abs().max(1e-15) {
+            break;
+        }
+        let centroid: Vec<f64> = (0..d)
+            .map(|j| simplex[..d].iter().map(|s| s.1[j]).sum::<f64>() / dn)
+            .collect();
+        let along = |t: f64| -> Vec<f64> {
+            centroid
+                .iter()
+                .zip(&simplex[d].1)
+                .map(|(c, w)| c + t * (c - w))
+                .collect()
+        };
+        let xr = along(alpha);
+        let fr = f(&xr);
+        evals += 1;
+        if fr < simplex[0].0 {
+            let xe = along(gamma);
+            let fe = f(&xe);
+            evals += 1;
+            simplex[d] = if fe < fr { (fe, xe) } else { (fr, xr) };
+        } else if fr < simplex[d - 1].0 {
+            simplex[d] = (fr, xr);
+        } else {
+            let xc = if fr < simplex[d].0 {
+                along(rho)
+            } else {
+                along(-rho)
+            };
+            let fc = f(&xc);
+            evals += 1;
+            if fc < simplex[d].0.min(fr) {
+                simplex[d] = (fc, xc);
+            } else {
+                let best = simplex[0].1.clone();
+                for s in simplex.iter_mut().skip(1) {
+                    s.1 = best
+                        .iter()
+                        .zip(&s.1)
+                        .map(|(b, x)| b + sigma * (x - b))
+                        .collect();
+                    s.0 = f(&s.1);
+                }
+                evals += d;
+            }
+        }
+    }
+    simplex.sort_by(|a, b| a.0.total_cmp(&b.0));
+    simplex.swap_remove(0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn egg_equator_reference_value() {
+        // the seed's egg c(u, v) at u = 0: c = (cos v, sin v, 0), c_u = (cos v / π, sin v / π, 3/2)
+        let contacts: Vec<Contact> = (0..3)
+            .map(|k| {
+                let v = k as f64 * 2.0 * PI / 3.0;
+                let p = [v.cos(), v.sin(), 0.0];
+                let cu = [v.cos() / PI, v.sin() / PI, 1.5];
+                let cv = [-v.sin(), v.cos(), 0.0];
+                let nn = cross(cu, cv); // points inward for this parametrisation
+                let l = (nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]).sqrt();
+                Contact {
+                    p,
+                    n: [nn[0] / l, nn[1] / l, nn[2] / l],
+                }
+            })
+            .collect();
+        let mu = least_friction(&contacts).unwrap();
+        assert!((mu - 2.0 / (3.0 * PI)).abs() < 1e-7, "{mu}");
+    }
+
+    #[test]
+    fn degenerate_grasps_are_errors() {
+        let two = [
+            Contact {
+                p: [1.0, 0.0, 0.0],
+                n: [-1.0, 0.0, 0.0],
+            },
+            Contact {
+                p: [-1.0, 0.0, 0.0],
+                n: [1.0, 0.0, 0.0],
+            },
+        ];
+        assert!(matches!(
+            least_friction(&two),
+            Err(GraspError::RankDeficient(_))
+        ));
+        // three contacts all pushing the same way: no squeezing internal force
+        let same: Vec<Contact> = (0..3)
+            .map(|k| {
+                let a = k as f64 * 2.0 * PI / 3.0;
+                Contact {
+                    p: [a.cos(), a.sin(), 0.0],
+                    n: [0.0, 0.0, 1.0],
+                }
+            })
+            .collect();
+        assert!(least_friction(&same).is_err());
+        let bad = [Contact {
+            p: [0.0; 3],
+            n: [0.0, 0.0, 2.0],
+        }];
+        assert!(matches!(least_friction(&bad), Err(GraspError::Input(_))));
+    }
+}
