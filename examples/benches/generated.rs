@@ -58,10 +58,24 @@ fn plans(c: &mut Criterion) {
     g.sample_size(10)
         .measurement_time(std::time::Duration::from_secs(3))
         .warm_up_time(std::time::Duration::from_millis(500));
-    let cases: [(&str, Vec<f64>, usize); 4] = [
+    let cases: Vec<(&str, Vec<f64>, usize)> = vec![
         ("specs/unicycle.toml", vec![0.3, 0.4, 0.2], 4),
+        ("specs/brockett.toml", vec![1.0, -0.5, 0.7], 1),
         ("specs/chained4.toml", vec![1.0, 0.5, -0.3, 0.2], 1),
+        ("specs/chained5.toml", vec![0.5, -0.5, 0.2, 0.1, -0.1], 1),
+        (
+            "specs/chained6.toml",
+            vec![0.3, -0.2, 0.1, 0.2, -0.1, 0.05],
+            1,
+        ),
         ("specs/model3.toml", vec![1.0, 2.0, 4.0, 5.0, 12.0], 1),
+        ("specs/car.toml", vec![0.5, 0.2, 0.1, 0.0], 8),
+        ("specs/ball_plate.toml", vec![0.2, -0.1, 0.1, 1.5, 0.1], 4),
+        (
+            "specs/car_one_trailer.toml",
+            vec![0.2, 0.1, 0.1, 0.0, 0.05],
+            16,
+        ),
         (
             "specs/car_two_trailers.toml",
             vec![0.2, 0.1, 0.1, 0.05, 0.0],
@@ -76,7 +90,10 @@ fn plans(c: &mut Criterion) {
         let sys = System::from_file(&root.join(spec)).unwrap();
         let interp = InterpretedSystem::new(&sys, degree_of(generated.as_ref())).unwrap();
         let p = sys.param_values();
-        let from = vec![0.0; goal.len()];
+        let mut from = vec![0.0; goal.len()];
+        if spec.contains("ball_plate") {
+            from[3] = std::f64::consts::FRAC_PI_2; // away from the Euler-angle singularity
+        }
         let config = PlannerConfig {
             segments,
             ..Default::default()

@@ -57,19 +57,7 @@ fn rat(r: &Rational) -> f64 {
 
 /// The body of a function computing `outputs` into `out[0..]`, and its op counts.
 pub fn function_body(pool: &Pool, outputs: &[Id]) -> (TokenStream, OpCount) {
-    let mut needed = vec![false; pool.len()];
-    let mut stack: Vec<Id> = outputs.to_vec();
-    while let Some(id) = stack.pop() {
-        if std::mem::replace(&mut needed[id as usize], true) {
-            continue;
-        }
-        match pool.node(id) {
-            Node::Add(_, t) | Node::Mul(_, t) => stack.extend(t.iter().map(|(x, _)| *x)),
-            Node::Powf(a, b) | Node::Atan2(a, b) => stack.extend([*a, *b]),
-            Node::Func(_, a) => stack.push(*a),
-            _ => {}
-        }
-    }
+    let needed = pool.reachable(outputs);
     let mut names: HashMap<Id, TokenStream> = HashMap::new();
     let mut body = TokenStream::new();
     let mut ops = OpCount::default();

@@ -398,6 +398,24 @@ impl Pool {
         self.intern(Node::Atan2(y, x))
     }
 
+    /// Which nodes `outputs` depend on (themselves included), indexed by id.
+    pub fn reachable(&self, outputs: &[Id]) -> Vec<bool> {
+        let mut needed = vec![false; self.len()];
+        let mut stack: Vec<Id> = outputs.to_vec();
+        while let Some(id) = stack.pop() {
+            if std::mem::replace(&mut needed[id as usize], true) {
+                continue;
+            }
+            match self.node(id) {
+                Node::Add(_, t) | Node::Mul(_, t) => stack.extend(t.iter().map(|(x, _)| *x)),
+                Node::Powf(a, b) | Node::Atan2(a, b) => stack.extend([*a, *b]),
+                Node::Func(_, a) => stack.push(*a),
+                _ => {}
+            }
+        }
+        needed
+    }
+
     /// Whether the expression mentions state `i`.
     pub fn depends_on(&self, id: Id, i: u32) -> bool {
         match self.node(id) {

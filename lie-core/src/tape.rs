@@ -57,19 +57,7 @@ pub struct Tape {
 impl Tape {
     /// Compile the nodes reachable from `outputs`.
     pub fn compile(pool: &Pool, outputs: &[Id]) -> Tape {
-        let mut needed = vec![false; pool.len()];
-        let mut stack: Vec<Id> = outputs.to_vec();
-        while let Some(id) = stack.pop() {
-            if std::mem::replace(&mut needed[id as usize], true) {
-                continue;
-            }
-            match pool.node(id) {
-                Node::Add(_, t) | Node::Mul(_, t) => stack.extend(t.iter().map(|(x, _)| *x)),
-                Node::Powf(a, b) | Node::Atan2(a, b) => stack.extend([*a, *b]),
-                Node::Func(_, a) => stack.push(*a),
-                _ => {}
-            }
-        }
+        let needed = pool.reachable(outputs);
         let mut slot: HashMap<Id, usize> = HashMap::new();
         let mut ops = Vec::new();
         for id in 0..pool.len() as Id {
