@@ -101,13 +101,31 @@ fn precheck(text: &str) -> Result<(), ExprError> {
 }
 
 fn operand_before(text: &str, i: usize) -> String {
-    let s: String = text[..i]
-        .trim_end()
-        .chars()
-        .rev()
-        .take_while(|c| c.is_alphanumeric() || *c == '_' || *c == '.')
-        .collect();
-    let s: String = s.chars().rev().collect();
+    let head: Vec<char> = text[..i].trim_end().chars().collect();
+    let mut start = head.len();
+    // a parenthesised group (with the call before it): sin(theta)^2 → sin(theta)
+    if head.last() == Some(&')') {
+        let mut depth = 0;
+        while start > 0 {
+            start -= 1;
+            match head[start] {
+                ')' => depth += 1,
+                '(' => {
+                    depth -= 1;
+                    if depth == 0 {
+                        break;
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    while start > 0
+        && (head[start - 1].is_alphanumeric() || head[start - 1] == '_' || head[start - 1] == '.')
+    {
+        start -= 1;
+    }
+    let s: String = head[start..].iter().collect();
     if s.is_empty() {
         "x".into()
     } else {
@@ -398,8 +416,9 @@ mod tests {
                 "{s}"
             );
         }
-        let bad: [(&str, usize, &str); 9] = [
+        let bad: [(&str, usize, &str); 10] = [
             ("x^2", 2, "x.powi(2)"),
+            ("1 + sin(theta)^3", 15, "sin(theta).powi(3)"),
             ("x**2", 2, "x.powi(2)"),
             ("2x", 1, "2 * x"),
             ("z + 1", 1, "unknown name `z`"),
