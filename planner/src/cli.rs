@@ -133,6 +133,9 @@ pub enum Command {
         /// Goal tolerance.
         #[arg(long, default_value_t = 1e-8)]
         tol: f64,
+        /// A user path: intermediate points, `;`-separated, each comma-separated.
+        #[arg(long, allow_hyphen_values = true)]
+        via: Option<String>,
         /// Output format (text summary or DESIGN.md §4 JSON).
         #[arg(short, long, value_enum, default_value_t = Format::Text)]
         format: Format,
@@ -365,6 +368,8 @@ pub struct PlanArgs<'a> {
     pub segments: usize,
     /// Tolerance.
     pub tol: f64,
+    /// Intermediate points of a user path.
+    pub via: &'a [Vec<f64>],
     /// Output format.
     pub format: Format,
     /// Directory for files.
@@ -393,7 +398,36 @@ pub fn least_degree(
             return Ok(k);
         }
     }
-    Err(format!("the rank condition fails at the start or goal with brackets up to degree {max}; run `strata check` for the missing directions"))
+    let basis = Basis::new(BasisKind::Hall, vf.len(), max).map_err(|e| e.to_string())?;
+    let bf = basis_fields(sys.pool_mut(), &vf, &basis).map_err(|e| e.to_string())?;
+    let mut msg = format!(
+        "{} is not controllable with brackets up to degree {max}:",
+        sys.name()
+    );
+    for x in points {
+        let r = rank_at(sys.pool(), &bf, x, &p, 1e-9);
+        if r.rank < n {
+            let dirs: Vec<String> = r
+                .missing
+                .iter()
+                .map(|m| {
+                    format!(
+                        "({})",
+                        m.iter()
+                            .map(|c| format!("{c:.4}"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )
+                })
+                .collect();
+            msg.push_str(&format!(
+                " at {x:?} the rank is {} of {n}; missing directions {}",
+                r.rank,
+                dirs.join(", ")
+            ));
+        }
+    }
+    Err(msg)
 }
 
 /// `strata plan`: plan, verify by simulation, and render.
@@ -437,8 +471,18 @@ pub fn plan_output(sys: &lie_core::system::System, a: &PlanArgs) -> Result<Strin
         );
         pb
     });
+    for (i, v) in a.via.iter().enumerate() {
+        if v.len() != n {
+            return Err(format!(
+                "--via point {} has {} numbers but {} has {n} states",
+                i + 1,
+                v.len(),
+                sys.name()
+            ));
+        }
+    }
     let plan = planner
-        .plan_with_progress(a.from, a.to, &mut |p| {
+        .plan_via(a.from, a.via, a.to, &mut |p| {
             if let Some(pb) = &bar {
                 pb.set_message(format!(
                     "pass {} subsegment {}/{}: error {:.3e}",
@@ -897,6 +941,7 @@ mod tests {
             degree: None,
             segments: 1,
             tol: 1e-9,
+            via: &[],
             format: Format::Json,
             out: Some(&dir),
         };
@@ -906,6 +951,50 @@ mod tests {
         assert_eq!(v["degree"], 2);
         assert_eq!(v["segments"][0]["stratum"], json!([]));
         assert!(v["error"].as_f64().unwrap() < 1e-9);
+        // the JSON segments, re-simulated independently (fixed-step RK4 on the spec's fields)
+        let tape = lie_core::tape::Tape::compile(
+            sys.pool(),
+            &sys.fields()
+                .iter()
+                .flat_map(|f| f.field.0.clone())
+                .collect::<Vec<_>>(),
+        );
+        let mut x = vec![0.0; 3];
+        for seg in v["segments"].as_array().unwrap() {
+            let u: Vec<f64> = seg["u"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|c| c.as_f64().unwrap())
+                .collect();
+            let d = seg["duration"].as_f64().unwrap();
+            let f = |x: &[f64]| {
+                let mut g = [0.0; 6];
+                tape.eval(x, &[], &mut g);
+                (0..3)
+                    .map(|i| u[0] * g[i] + u[1] * g[3 + i])
+                    .collect::<Vec<f64>>()
+            };
+            let steps = 2000;
+            let h = d / steps as f64;
+            for _ in 0..steps {
+                let k1 = f(&x);
+                let y: Vec<f64> = x.iter().zip(&k1).map(|(a, b)| a + 0.5 * h * b).collect();
+                let k2 = f(&y);
+                let y: Vec<f64> = x.iter().zip(&k2).map(|(a, b)| a + 0.5 * h * b).collect();
+                let k3 = f(&y);
+                let y: Vec<f64> = x.iter().zip(&k3).map(|(a, b)| a + h * b).collect();
+                let k4 = f(&y);
+                for i in 0..3 {
+                    x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+                }
+            }
+        }
+        let goal = [0.5, -0.5, 1.0];
+        assert!(
+            x.iter().zip(&goal).all(|(a, b)| (a - b).abs() < 1e-9),
+            "{x:?}"
+        );
         for f in ["plan.json", "trajectory.csv", "plot.svg"] {
             assert!(dir.join(f).exists(), "{f}");
         }

@@ -91,9 +91,20 @@ fn run(cli: Cli) -> Result<(), String> {
             degree,
             segments,
             tol,
+            via,
             format,
             out,
         } => {
+            let via: Vec<Vec<f64>> = via
+                .as_deref()
+                .map(|t| {
+                    t.split(';')
+                        .map(|p| parse_numbers(p, "--via"))
+                        .collect::<Result<_, _>>()
+                })
+                .transpose()
+                .map_err(|e| e.to_string())?
+                .unwrap_or_default();
             let sys = lie_core::system::System::from_file(&spec).map_err(|e| e.to_string())?;
             let from = parse_numbers(&from, "--from").map_err(|e| e.to_string())?;
             let to = parse_numbers(&to, "--to").map_err(|e| e.to_string())?;
@@ -103,6 +114,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 degree,
                 segments,
                 tol,
+                via: &via,
                 format,
                 out: out.as_deref(),
             };

@@ -284,8 +284,24 @@ impl<'a> Planner<'a> {
         to: &[f64],
         progress: &mut dyn FnMut(Progress),
     ) -> Result<Plan, PlanError> {
+        self.plan_via(from, &[], to, progress)
+    }
+
+    /// Plan along a user path: the polyline `from → via[0] → … → to` (each leg cut into the
+    /// configured number of subsegments) on the first pass; replanning passes go straight to
+    /// the goal from the state reached.
+    pub fn plan_via(
+        &self,
+        from: &[f64],
+        via: &[Vec<f64>],
+        to: &[f64],
+        progress: &mut dyn FnMut(Progress),
+    ) -> Result<Plan, PlanError> {
         self.check_point(from, "start")?;
         self.check_point(to, "goal")?;
+        for (i, v) in via.iter().enumerate() {
+            self.check_point(v, &format!("via point {}", i + 1))?;
+        }
         let m = self.sys.inputs();
         let mut x = from.to_vec();
         let mut segments: Vec<Segment> = Vec::new();
@@ -298,15 +314,29 @@ impl<'a> Planner<'a> {
                 .sum::<f64>()
                 .sqrt()
         };
-        for _ in 0..self.config.max_iterations {
-            let start = x.clone();
+        for pass in 0..self.config.max_iterations {
             let k = self.config.segments;
-            for i in 1..=k {
-                let w: Vec<f64> = start
-                    .iter()
-                    .zip(to)
-                    .map(|(a, b)| a + (b - a) * i as f64 / k as f64)
-                    .collect();
+            // the nominal path of this pass as a polyline, cut into k subsegments per leg
+            let mut corners: Vec<Vec<f64>> = vec![x.clone()];
+            if pass == 0 {
+                corners.extend(via.iter().cloned());
+            }
+            corners.push(to.to_vec());
+            let waypoints: Vec<Vec<f64>> = corners
+                .windows(2)
+                .flat_map(|leg| {
+                    (1..=k).map(move |i| {
+                        leg[0]
+                            .iter()
+                            .zip(&leg[1])
+                            .map(|(a, b)| a + (b - a) * i as f64 / k as f64)
+                            .collect()
+                    })
+                })
+                .collect();
+            let total = waypoints.len();
+            for (i, w) in waypoints.into_iter().enumerate() {
+                let i = i + 1;
                 let real = self.subsegment(&x, &w, &mut conditioning)?;
                 let segs: Vec<Segment> = real
                     .iter()
@@ -324,7 +354,7 @@ impl<'a> Planner<'a> {
                 progress(Progress {
                     pass: errors.len() + 1,
                     subsegment: i,
-                    subsegments: k,
+                    subsegments: total,
                     error: dist(&x),
                 });
             }

@@ -398,3 +398,32 @@ fn ball_plate_model_matches_rolling_and_plans() {
     );
     assert!(dist(&rk4_segments(&ball, &[], &from, &plan.segments), &goal) < 1e-8);
 }
+
+#[test]
+fn user_path_and_parallel_parking() {
+    let (_, interp) = load("unicycle", 2);
+    let planner = Planner::new(&interp, &[], PlannerConfig::default()).unwrap();
+    // parallel parking: a pure sideways displacement
+    let plan = planner.plan(&[0.0; 3], &[0.0, 0.5, 0.0]).unwrap();
+    assert!(
+        dist(
+            &rk4_segments(&interp, &[], &[0.0; 3], &plan.segments),
+            &[0.0, 0.5, 0.0]
+        ) < 1e-8
+    );
+    // a user path through a via point
+    let goal = [1.0, 0.0, 0.0];
+    let via = vec![vec![0.3, 0.2, 0.0]];
+    let plan = planner
+        .plan_via(&[0.0; 3], &via, &goal, &mut |_| {})
+        .unwrap();
+    assert!(
+        dist(
+            &rk4_segments(&interp, &[], &[0.0; 3], &plan.segments),
+            &goal
+        ) < 1e-8
+    );
+    assert!(planner
+        .plan_via(&[0.0; 3], &[vec![0.0]], &goal, &mut |_| {})
+        .is_err());
+}
