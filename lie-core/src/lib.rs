@@ -20,6 +20,7 @@
 //! | vector fields, Lie brackets, controllability | [`field`] |
 //! | expression parsing, system specs (TOML and builder) | [`parse`], [`system`] |
 //! | numeric system interface, interpreted systems | [`eval`] |
+//! | stratified extended system: lifts, decoupling, pull-back, tangency | [`stratified`] |
 //!
 //! Conventions (bracket sign, flow order, Hall order) are those of `DESIGN.md` §2: the bracket
 //! is the commutator `[A, B] = AB − BA`, and in a product of exponentials the leftmost factor
@@ -49,6 +50,7 @@ pub mod parse;
 pub mod poly;
 pub mod poly_lie;
 pub mod rational;
+pub mod stratified;
 pub mod synthesis;
 pub mod system;
 pub mod tape;

@@ -216,6 +216,42 @@ impl System {
     pub fn state_names(&self) -> Vec<&str> {
         self.states.iter().map(String::as_str).collect()
     }
+
+    /// A smooth system from fields already built in `pool` (used for derived systems such as
+    /// the stratified extended system). Errors on mismatched dimensions or no fields.
+    pub fn from_fields(
+        name: &str,
+        states: Vec<String>,
+        params: Vec<(String, f64)>,
+        pool: Pool,
+        fields: Vec<NamedField>,
+    ) -> Result<System, SpecError> {
+        let err = |m: String| SpecError {
+            file: name.into(),
+            location: String::new(),
+            message: m,
+        };
+        if fields.is_empty() {
+            return Err(err("no fields".into()));
+        }
+        if let Some(f) = fields.iter().find(|f| f.field.0.len() != states.len()) {
+            return Err(err(format!(
+                "field `{}` has {} components for {} states",
+                f.name,
+                f.field.0.len(),
+                states.len()
+            )));
+        }
+        Ok(System {
+            name: name.into(),
+            states,
+            params,
+            pool,
+            fields,
+            constraints: Vec::new(),
+            strata: Vec::new(),
+        })
+    }
 }
 
 /// Build a [`System`] in Rust; expressions use the same syntax and checks as the TOML spec.
@@ -402,6 +438,9 @@ impl SystemBuilder {
                 phi: id,
             });
         }
+        if !self.strata.is_empty() && self.strata.iter().all(|s| s.1.is_empty()) {
+            return Err(self.error("", "no stratum has a [[stratum.field]]: nothing can move"));
+        }
         if !self.strata.is_empty() && constraints.is_empty() {
             return Err(self.error("", "a stratified system needs [[constraint]] entries"));
         }
@@ -420,9 +459,6 @@ impl SystemBuilder {
                     return Err(self.error(&loc, format!("constraint `{c}` listed twice")));
                 }
                 idx.push(i);
-            }
-            if sfields.is_empty() {
-                return Err(self.error(&loc, "a stratum needs at least one [[stratum.field]]"));
             }
             let names: Vec<&str> = sfields.iter().map(|f| f.0.as_str()).collect();
             self.check_names(&format!("{loc} fields"), &names)?;

@@ -7,4 +7,5 @@ pub mod cli;
 pub mod grasp;
 pub mod integrate;
 pub mod plan;
+pub mod stratified;
 pub mod svg;

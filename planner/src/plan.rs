@@ -105,6 +105,28 @@ pub enum PlanError {
     /// Simulation failed.
     #[error("simulation failed: {0}")]
     Simulate(#[from] IntegrateError),
+    /// The simulated motion left the stable region (`Ψ ≤ 0`) even after halving the step.
+    #[error("the motion is not stable: Ψ = {psi:.3e} ≤ 0 on the simulated motion from {at:?} even after {halvings} halvings of the step (seed §4); the task leaves the stable region (for a grasp: force closure is lost)")]
+    Unstable {
+        /// Start of the subsegment.
+        at: Vec<f64>,
+        /// Least Ψ met.
+        psi: f64,
+        /// Halvings tried.
+        halvings: usize,
+    },
+    /// The stratified extended system does not span the bottom stratum's tangent space.
+    #[error("not stratified manipulable: the extended system (brackets up to degree {degree}) has rank {rank} on the {dim}-dimensional bottom stratum; missing directions {missing:?}")]
+    NotManipulable {
+        /// Rank reached.
+        rank: usize,
+        /// Dimension of the bottom stratum.
+        dim: usize,
+        /// Bracket degree.
+        degree: usize,
+        /// Missing directions (orthonormal, in state coordinates).
+        missing: Vec<Vec<f64>>,
+    },
     /// Did not converge.
     #[error("no convergence after {iterations} passes: errors {errors:?}")]
     NoConvergence {
@@ -123,6 +145,7 @@ pub struct Planner<'a> {
     ode: BackwardOde,
     group: TensorAlgebra,
     config: PlannerConfig,
+    codim: usize,
 }
 
 impl<'a> Planner<'a> {
@@ -158,7 +181,36 @@ impl<'a> Planner<'a> {
             ode: backward_ode(m, degree, BasisKind::Hall)?,
             group: TensorAlgebra::new(m, degree, BasisKind::Hall)?,
             config,
+            codim: 0,
         })
+    }
+
+    /// Plan on a submanifold of codimension `c` (the bottom stratum of a stratified system):
+    /// the extended system must span its `n − c`-dimensional tangent space, not all of `Rⁿ`.
+    pub fn on_submanifold(mut self, c: usize) -> Self {
+        self.codim = c.min(self.sys.dim());
+        self
+    }
+
+    /// The system planned on.
+    pub fn system(&self) -> &'a dyn SystemEval {
+        self.sys
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &PlannerConfig {
+        &self.config
+    }
+
+    /// Plan one subsegment: real inputs (one-hot `±1` over the fields) that move `x` along the
+    /// straight line to `w` in the free nilpotent approximation, and the smallest singular
+    /// value of the extended system met on the line.
+    pub fn step(&self, x: &[f64], w: &[f64]) -> Result<(Vec<Segment>, f64), PlanError> {
+        self.check_point(x, "state")?;
+        self.check_point(w, "waypoint")?;
+        let mut sigma = f64::INFINITY;
+        let real = self.subsegment(x, w, &mut sigma)?;
+        Ok((one_hot(&real, self.sys.inputs()), sigma))
     }
 
     /// Bracket degree of the extended system.
@@ -193,7 +245,14 @@ impl<'a> Planner<'a> {
         let svd = bm.svd(true, true);
         let mut sv: Vec<f64> = svd.singular_values.iter().copied().collect();
         sv.sort_by(|a, b| b.total_cmp(a));
-        let sigma = if sv.len() >= n { sv[n - 1] } else { 0.0 };
+        let r = n - self.codim;
+        let sigma = if r == 0 {
+            f64::INFINITY
+        } else if sv.len() >= r {
+            sv[r - 1]
+        } else {
+            0.0
+        };
         if sigma < self.config.min_singular_value {
             return Err(PlanError::Singular {
                 at: x.to_vec(),
@@ -338,17 +397,7 @@ impl<'a> Planner<'a> {
             for (i, w) in waypoints.into_iter().enumerate() {
                 let i = i + 1;
                 let real = self.subsegment(&x, &w, &mut conditioning)?;
-                let segs: Vec<Segment> = real
-                    .iter()
-                    .map(|&(l, t)| {
-                        let mut u = vec![0.0; m];
-                        u[l as usize] = t.signum();
-                        Segment {
-                            u,
-                            duration: t.abs(),
-                        }
-                    })
-                    .collect();
+                let segs = one_hot(&real, m);
                 x = self.simulate(&x, &segs)?;
                 segments.extend(segs);
                 progress(Progress {
@@ -375,6 +424,21 @@ impl<'a> Planner<'a> {
             errors,
         })
     }
+}
+
+/// Real flows `(field, signed time)` as segments with one-hot inputs `±1`; zero times dropped.
+fn one_hot(real: &[(u8, f64)], m: usize) -> Vec<Segment> {
+    real.iter()
+        .filter(|&&(_, t)| t != 0.0)
+        .map(|&(l, t)| {
+            let mut u = vec![0.0; m];
+            u[l as usize] = t.signum();
+            Segment {
+                u,
+                duration: t.abs(),
+            }
+        })
+        .collect()
 }
 
 /// Simulate segments (`ẋ = Σ_j u_j g_j(x)` for each duration) with the adaptive integrator.

@@ -1,0 +1,642 @@
+//! Stratified motion planning (seed §§3–4, DESIGN.md §3 step 6).
+//!
+//! The smooth planner runs on the bottom stratum `S_B` over the stratified extended system
+//! ([`lie_core::stratified::StratifiedExtension`]); every flow along a generator that comes from
+//! a higher stratum `S` is executed as the gait
+//! *lift* (the lift fields of `S` for `+ε`), *flow* (the field on `S`), *place* (the lift fields
+//! for `−ε`, in reverse order), which is exactly the flow of the generator (seed eqs. 10–13 for
+//! decoupled fields, the pull-back identity `φ^{-1} ∘ Φ^g_t ∘ φ = Φ^{φ^*g}_t` otherwise).
+//! Consecutive flows on the same higher stratum share one lift and one place.
+//!
+//! **Stability step control (seed §4).** With a stability function `Ψ` (`Ψ > 0` stable), each
+//! subsegment reports the conservative step of eq. 15,
+//! `Δ ≤ (R / (N K C))^k` — `R` the distance to `Ψ = 0` (first-order estimate `Ψ/‖∇Ψ‖`),
+//! `K` the largest field norm at the point, `C = 1/σ_min` the bound of the fictitious inputs,
+//! `N` the number of real flows, `k` the bracket degree — and the adaptive rule: a subsegment
+//! whose simulated real motion (every segment end and `samples` points inside) reaches
+//! `Ψ ≤ 0` is halved, up to `max_halvings` times; the plan reports the least `Ψ` met.
+
+use crate::plan::{simulate, PlanError, Planner, PlannerConfig, Segment};
+use lie_core::eval::SystemEval;
+use lie_core::stratified::{StratifiedExtension, Transfer};
+use lie_core::system::System;
+use lie_core::tape::Tape;
+
+/// The shape of a stratified system, as the planner needs it.
+#[derive(Clone, Debug)]
+pub struct Layout {
+    /// Constraint names.
+    pub constraints: Vec<String>,
+    /// For every stratum: its contacts (constraint indices), field names, lift field indices.
+    pub strata: Vec<StratumLayout>,
+    /// Index of the bottom stratum.
+    pub bottom: usize,
+    /// Generators `(stratum, field, transfer)` of the extended system, in order.
+    pub generators: Vec<(usize, usize, Transfer)>,
+    /// `⟨dΦ_j, b_i⟩` where not identically zero, checked numerically on the path.
+    pub tangency: Option<(Tape, Vec<(usize, usize)>)>,
+}
+
+/// One stratum of a [`Layout`].
+#[derive(Clone, Debug)]
+pub struct StratumLayout {
+    /// Constraint indices that hold on it.
+    pub contacts: Vec<usize>,
+    /// Its fields' names, in declared order.
+    pub fields: Vec<String>,
+    /// Indices of its lift fields.
+    pub lifts: Vec<usize>,
+    /// Offset of its first field among all strata's fields.
+    pub offset: usize,
+}
+
+impl Layout {
+    /// The layout of `sys` with its extended system `ext`.
+    pub fn new(sys: &System, ext: &StratifiedExtension) -> Layout {
+        let constraints: Vec<String> = sys.constraints().iter().map(|c| c.name.clone()).collect();
+        let strata = sys
+            .strata()
+            .iter()
+            .enumerate()
+            .map(|(k, s)| StratumLayout {
+                contacts: s.contacts.clone(),
+                fields: s.fields.iter().map(|f| f.name.clone()).collect(),
+                lifts: ext.lifts[k].clone(),
+                offset: ext.field_offsets[k],
+            })
+            .collect();
+        let pairs: Vec<(usize, usize)> = ext
+            .generators
+            .iter()
+            .enumerate()
+            .flat_map(|(i, g)| g.tangency.iter().map(move |&(j, _)| (i, j)))
+            .collect();
+        let ids: Vec<_> = ext
+            .generators
+            .iter()
+            .flat_map(|g| g.tangency.iter().map(|&(_, id)| id))
+            .collect();
+        let tangency = (!ids.is_empty()).then(|| (Tape::compile(ext.system.pool(), &ids), pairs));
+        Layout {
+            constraints,
+            strata,
+            bottom: ext.bottom,
+            generators: ext
+                .generators
+                .iter()
+                .map(|g| (g.stratum, g.field, g.transfer))
+                .collect(),
+            tangency,
+        }
+    }
+
+    /// Contact names of stratum `k`.
+    pub fn contact_names(&self, k: usize) -> Vec<String> {
+        self.strata[k]
+            .contacts
+            .iter()
+            .map(|&j| self.constraints[j].clone())
+            .collect()
+    }
+
+    /// Total number of fields over all strata.
+    pub fn total_fields(&self) -> usize {
+        self.strata.iter().map(|s| s.fields.len()).sum()
+    }
+}
+
+/// A piece of a stratified plan: constant inputs `u` over the fields of `stratum` (declared
+/// order) for `duration ≥ 0`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StratSegment {
+    /// Stratum index.
+    pub stratum: usize,
+    /// One input per field of the stratum.
+    pub u: Vec<f64>,
+    /// Duration.
+    pub duration: f64,
+    /// What the segment does: `"flow"`, `"lift"` or `"place"`.
+    pub role: &'static str,
+}
+
+/// Settings of the stratified planner.
+#[derive(Clone, Debug)]
+pub struct StratifiedConfig {
+    /// Settings of the smooth planner on the bottom stratum.
+    pub planner: PlannerConfig,
+    /// Lift height `ε` (time along the lift fields).
+    pub lift: f64,
+    /// How often a subsegment may be halved when `Ψ ≤ 0` on its simulated motion.
+    pub max_halvings: usize,
+    /// Points checked inside each segment for `Ψ` (besides its end).
+    pub samples: usize,
+    /// Largest allowed `|Φ_j|` for the contacts of the stratum in force.
+    pub contact_tol: f64,
+}
+
+impl Default for StratifiedConfig {
+    fn default() -> Self {
+        StratifiedConfig {
+            planner: PlannerConfig::default(),
+            lift: lie_core::stratified::DEFAULT_LIFT,
+            max_halvings: 6,
+            samples: 0,
+            contact_tol: 1e-9,
+        }
+    }
+}
+
+/// A stability function `Ψ(x)`: positive where the system is stable.
+pub type Psi<'a> = &'a (dyn Fn(&[f64]) -> f64 + Sync);
+
+/// A stratified plan.
+#[derive(Clone, Debug)]
+pub struct StratPlan {
+    /// Segments in time order.
+    pub segments: Vec<StratSegment>,
+    /// Simulated final state.
+    pub final_state: Vec<f64>,
+    /// Goal error.
+    pub error: f64,
+    /// Passes made.
+    pub iterations: usize,
+    /// Goal error after each pass.
+    pub errors: Vec<f64>,
+    /// Smallest singular value of the extended system met.
+    pub conditioning: f64,
+    /// Least `Ψ` on the simulated motion (`+∞` without a `Ψ`).
+    pub min_psi: f64,
+    /// Least conservative step of seed eq. 15 over the subsegments (`+∞` without a `Ψ`).
+    pub conservative_step: f64,
+    /// Largest step actually taken.
+    pub step: f64,
+    /// How many times a subsegment was halved.
+    pub halvings: usize,
+    /// Number of lifts (finger or leg lifts) in the plan.
+    pub lifts: usize,
+}
+
+/// The stratified planner.
+pub struct StratifiedPlanner<'a> {
+    strata: &'a dyn SystemEval,
+    params: Vec<f64>,
+    layout: &'a Layout,
+    planner: Planner<'a>,
+    ext_params: Vec<f64>,
+    config: StratifiedConfig,
+    psi: Option<Psi<'a>>,
+}
+
+impl<'a> StratifiedPlanner<'a> {
+    /// A planner over the strata's fields `strata` (all strata's fields in declared order, as
+    /// generated or interpreted for a stratified spec) and the extended system `ext` (the
+    /// generators' Hall brackets), with the original parameters `params`.
+    pub fn new(
+        strata: &'a dyn SystemEval,
+        ext: &'a dyn SystemEval,
+        layout: &'a Layout,
+        params: &[f64],
+        config: StratifiedConfig,
+    ) -> Result<Self, PlanError> {
+        if strata.inputs() != layout.total_fields() {
+            return Err(PlanError::Input(format!(
+                "the strata system has {} fields, the layout {}",
+                strata.inputs(),
+                layout.total_fields()
+            )));
+        }
+        if !(config.lift.is_finite() && config.lift > 0.0) {
+            return Err(PlanError::Input(format!(
+                "lift height must be positive, got {}",
+                config.lift
+            )));
+        }
+        let mut ext_params = params.to_vec();
+        ext_params.push(config.lift);
+        let codim = layout.strata[layout.bottom].contacts.len();
+        let planner = Planner::new(ext, &ext_params, config.planner.clone())?.on_submanifold(codim);
+        Ok(StratifiedPlanner {
+            strata,
+            params: params.to_vec(),
+            layout,
+            planner,
+            ext_params,
+            config,
+            psi: None,
+        })
+    }
+
+    /// Use the stability function `psi` for step control.
+    pub fn with_psi(mut self, psi: Psi<'a>) -> Self {
+        self.psi = Some(psi);
+        self
+    }
+
+    /// Bracket degree of the extended system.
+    pub fn degree(&self) -> usize {
+        self.planner.degree()
+    }
+
+    /// Stratified manipulability at `x`.
+    pub fn manipulability(&self, x: &[f64]) -> Manipulability {
+        manipulability(
+            self.strata,
+            self.planner.system(),
+            self.layout,
+            &self.params,
+            &self.ext_params,
+            x,
+        )
+    }
+
+    fn check_on_bottom(&self, x: &[f64], what: &str) -> Result<(), PlanError> {
+        let c = self.strata.constraints_len();
+        let mut phi = vec![0.0; c];
+        if x.len() != self.strata.dim() {
+            return Err(PlanError::Input(format!(
+                "{what} has {} numbers, the system has {} states",
+                x.len(),
+                self.strata.dim()
+            )));
+        }
+        self.strata.constraints(x, &self.params, &mut phi);
+        for &j in &self.layout.strata[self.layout.bottom].contacts {
+            if phi[j].abs() > self.config.contact_tol {
+                return Err(PlanError::Input(format!(
+                    "{what} is not on the bottom stratum: constraint `{}` is {:.3e}, not 0",
+                    self.layout.constraints[j], phi[j]
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    fn check_tangency(&self, x: &[f64]) -> Result<(), PlanError> {
+        if let Some((tape, pairs)) = &self.layout.tangency {
+            let mut out = vec![0.0; pairs.len()];
+            tape.eval(x, &self.ext_params, &mut out);
+            for (v, &(i, j)) in out.iter().zip(pairs) {
+                if v.abs() > 1e-9 {
+                    let (k, f, _) = self.layout.generators[i];
+                    return Err(PlanError::Input(format!(
+                        "the field `{}` of stratum {} is not tangent to the bottom stratum at {x:?}: ⟨dΦ_{}, b⟩ = {v:.3e} (seed eq. 14); it cannot be used there",
+                        self.layout.strata[k].fields[f], k + 1, self.layout.constraints[j]
+                    )));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The gait for the generator flows `gens` (one-hot over the generators).
+    pub fn gait(&self, gens: &[Segment]) -> Vec<StratSegment> {
+        let l = self.layout;
+        let mut out = Vec::new();
+        let mut lifted: Option<usize> = None;
+        let one = |k: usize, i: usize, v: f64, t: f64, role| {
+            let mut u = vec![0.0; l.strata[k].fields.len()];
+            u[i] = v;
+            StratSegment {
+                stratum: k,
+                u,
+                duration: t,
+                role,
+            }
+        };
+        let place = |k: usize, out: &mut Vec<StratSegment>| {
+            for &li in l.strata[k].lifts.iter().rev() {
+                out.push(one(k, li, -1.0, self.config.lift, "place"));
+            }
+        };
+        for g in gens {
+            let Some(j) = g.u.iter().position(|&v| v != 0.0) else {
+                continue;
+            };
+            if g.duration == 0.0 {
+                continue;
+            }
+            let (k, f, _) = l.generators[j];
+            if lifted.is_some_and(|s| s != k) {
+                place(lifted.take().expect("some"), &mut out);
+            }
+            if k != l.bottom && lifted.is_none() {
+                for &li in &l.strata[k].lifts {
+                    out.push(one(k, li, 1.0, self.config.lift, "lift"));
+                }
+                lifted = Some(k);
+            }
+            out.push(one(k, f, g.u[j], g.duration, "flow"));
+        }
+        if let Some(k) = lifted {
+            place(k, &mut out);
+        }
+        out
+    }
+
+    /// Simulate stratified segments from `x`; returns the final state and the least `Ψ` met.
+    pub fn simulate(&self, x: &[f64], segs: &[StratSegment]) -> Result<(Vec<f64>, f64), PlanError> {
+        simulate_strata(
+            self.strata,
+            self.layout,
+            &self.params,
+            x,
+            segs,
+            self.psi,
+            self.config.samples,
+        )
+    }
+
+    /// Plan from `from` to `to` (both on the bottom stratum).
+    pub fn plan(&self, from: &[f64], to: &[f64]) -> Result<StratPlan, PlanError> {
+        self.plan_via(from, &[], to)
+    }
+
+    /// Plan along the polyline `from → via… → to`.
+    pub fn plan_via(
+        &self,
+        from: &[f64],
+        via: &[Vec<f64>],
+        to: &[f64],
+    ) -> Result<StratPlan, PlanError> {
+        self.check_on_bottom(from, "the start")?;
+        self.check_on_bottom(to, "the goal")?;
+        for (i, v) in via.iter().enumerate() {
+            self.check_on_bottom(v, &format!("via point {}", i + 1))?;
+        }
+        self.check_tangency(from)?;
+        let report = self.manipulability(from);
+        if report.rank < report.dim {
+            return Err(PlanError::NotManipulable {
+                rank: report.rank,
+                dim: report.dim,
+                degree: self.degree(),
+                missing: report.missing,
+            });
+        }
+        let cfg = &self.config.planner;
+        let dist = |a: &[f64]| norm(&diff(a, to));
+        let mut st = State {
+            x: from.to_vec(),
+            segments: Vec::new(),
+            conditioning: f64::INFINITY,
+            min_psi: self.psi.map_or(f64::INFINITY, |p| p(from)),
+            conservative: f64::INFINITY,
+            step: 0.0,
+            halvings: 0,
+        };
+        let mut errors = Vec::new();
+        for pass in 0..cfg.max_iterations {
+            let mut corners = vec![st.x.clone()];
+            if pass == 0 {
+                corners.extend(via.iter().cloned());
+            }
+            corners.push(to.to_vec());
+            let k = cfg.segments;
+            for leg in corners.windows(2) {
+                for i in 1..=k {
+                    let w: Vec<f64> = leg[0]
+                        .iter()
+                        .zip(&leg[1])
+                        .map(|(a, b)| a + (b - a) * i as f64 / k as f64)
+                        .collect();
+                    self.advance(&mut st, &w, 0)?;
+                }
+            }
+            errors.push(dist(&st.x));
+            if dist(&st.x) <= cfg.tol {
+                let lifts = st.segments.iter().filter(|s| s.role == "lift").count();
+                return Ok(StratPlan {
+                    error: dist(&st.x),
+                    final_state: st.x,
+                    segments: st.segments,
+                    iterations: errors.len(),
+                    errors,
+                    conditioning: st.conditioning,
+                    min_psi: st.min_psi,
+                    conservative_step: st.conservative,
+                    step: st.step,
+                    halvings: st.halvings,
+                    lifts,
+                });
+            }
+        }
+        Err(PlanError::NoConvergence {
+            iterations: errors.len(),
+            errors,
+        })
+    }
+
+    /// Move from `st.x` towards `w`, halving while `Ψ ≤ 0` on the simulated motion.
+    fn advance(&self, st: &mut State, w: &[f64], depth: usize) -> Result<(), PlanError> {
+        let (gens, sigma) = self.planner.step(&st.x, w)?;
+        let segs = self.gait(&gens);
+        let (x1, psi) = self.simulate(&st.x, &segs)?;
+        if psi <= 0.0 {
+            if depth >= self.config.max_halvings {
+                return Err(PlanError::Unstable {
+                    at: st.x.clone(),
+                    psi,
+                    halvings: depth,
+                });
+            }
+            st.halvings += 1;
+            let mid: Vec<f64> = st.x.iter().zip(w).map(|(a, b)| 0.5 * (a + b)).collect();
+            self.advance(st, &mid, depth + 1)?;
+            return self.advance(st, w, depth + 1);
+        }
+        self.check_tangency(&x1)?;
+        let delta = norm(&diff(w, &st.x));
+        if let Some(p) = self.psi {
+            let bound = self.conservative_step(&st.x, p, sigma, gens.len());
+            st.conservative = st.conservative.min(bound);
+        }
+        st.step = st.step.max(delta);
+        st.conditioning = st.conditioning.min(sigma);
+        st.min_psi = st.min_psi.min(psi);
+        st.x = x1;
+        st.segments.extend(segs);
+        Ok(())
+    }
+
+    /// The step bound of seed eq. 15 at `x`: `(R / (N K C))^k`.
+    fn conservative_step(&self, x: &[f64], psi: Psi, sigma: f64, flows: usize) -> f64 {
+        let n = x.len();
+        let p0 = psi(x);
+        let h = 1e-6;
+        let grad = (0..n)
+            .map(|i| {
+                let mut y = x.to_vec();
+                y[i] += h;
+                let a = psi(&y);
+                y[i] -= 2.0 * h;
+                (a - psi(&y)) / (2.0 * h)
+            })
+            .map(|g| g * g)
+            .sum::<f64>()
+            .sqrt();
+        let r = if grad > 0.0 { p0 / grad } else { f64::INFINITY };
+        let m = self.strata.inputs();
+        let mut g = vec![0.0; n * m];
+        self.strata.fields(x, &self.params, &mut g);
+        let k_bound = g
+            .chunks(n)
+            .map(|c| norm(c))
+            .fold(0.0f64, f64::max)
+            .max(1e-300);
+        let c = 1.0 / sigma;
+        (r / (flows.max(1) as f64 * k_bound * c)).powi(self.degree() as i32)
+    }
+}
+
+/// Stratified manipulability at a point (seed §3): whether the stratified extended system spans
+/// the tangent space of the bottom stratum.
+#[derive(Clone, Debug)]
+pub struct Manipulability {
+    /// Dimension of the bottom stratum, `n − c`.
+    pub dim: usize,
+    /// Rank of the extended system there.
+    pub rank: usize,
+    /// Orthonormal directions of the bottom stratum's tangent space that no field reaches.
+    pub missing: Vec<Vec<f64>>,
+}
+
+/// [`Manipulability`] of the extended system `ext` at `x` on the bottom stratum of `layout`.
+pub fn manipulability(
+    strata: &dyn SystemEval,
+    ext: &dyn SystemEval,
+    layout: &Layout,
+    params: &[f64],
+    ext_params: &[f64],
+    x: &[f64],
+) -> Manipulability {
+    use nalgebra::DMatrix;
+    let n = strata.dim();
+    let c = strata.constraints_len();
+    let mut grad = vec![0.0; n * c];
+    strata.constraint_gradients(x, params, &mut grad);
+    let bottom = &layout.strata[layout.bottom].contacts;
+    // orthonormal basis of ker dΦ_B (the tangent space), from the SVD of the gradients
+    let d = DMatrix::from_fn(n, bottom.len(), |i, j| grad[bottom[j] * n + i]);
+    let tangent = complement(&d, n);
+    let s = ext.extended_len();
+    let mut b = vec![0.0; n * s];
+    ext.extended(x, ext_params, &mut b);
+    let bm = DMatrix::from_column_slice(n, s, &b);
+    let scale = bm.iter().fold(1.0f64, |a, v| a.max(v.abs()));
+    // the span of the fields, then what of the tangent space lies outside it
+    let svd = bm.clone().svd(true, false);
+    let u = svd.u.expect("computed");
+    let span: Vec<usize> = (0..svd.singular_values.len())
+        .filter(|&i| svd.singular_values[i] > 1e-9 * scale)
+        .collect();
+    let us = DMatrix::from_fn(n, span.len(), |i, j| u[(i, span[j])]);
+    let rest = &tangent - &us * (us.transpose() * &tangent);
+    let rsvd = rest.svd(true, false);
+    let ru = rsvd.u.expect("computed");
+    let missing: Vec<Vec<f64>> = (0..rsvd.singular_values.len())
+        .filter(|&i| rsvd.singular_values[i] > 1e-6)
+        .map(|i| ru.column(i).iter().copied().collect())
+        .collect();
+    Manipulability {
+        dim: tangent.ncols(),
+        rank: tangent.ncols() - missing.len(),
+        missing,
+    }
+}
+
+/// Orthonormal basis (columns) of the orthogonal complement of the columns of `d` in `Rⁿ`.
+fn complement(d: &nalgebra::DMatrix<f64>, n: usize) -> nalgebra::DMatrix<f64> {
+    let mut basis: Vec<Vec<f64>> = Vec::new();
+    let cols: Vec<Vec<f64>> = d
+        .column_iter()
+        .map(|c| c.iter().copied().collect())
+        .collect();
+    let mut ortho: Vec<Vec<f64>> = Vec::new();
+    for c in cols {
+        let mut v = c;
+        for q in &ortho {
+            let t: f64 = v.iter().zip(q).map(|(a, b)| a * b).sum();
+            v.iter_mut().zip(q).for_each(|(a, b)| *a -= t * b);
+        }
+        let nv = norm(&v);
+        if nv > 1e-12 {
+            v.iter_mut().for_each(|a| *a /= nv);
+            ortho.push(v);
+        }
+    }
+    for k in 0..n {
+        let mut v = vec![0.0; n];
+        v[k] = 1.0;
+        for q in ortho.iter().chain(basis.iter()) {
+            let t: f64 = v.iter().zip(q).map(|(a, b)| a * b).sum();
+            v.iter_mut().zip(q).for_each(|(a, b)| *a -= t * b);
+        }
+        let nv = norm(&v);
+        if nv > 1e-8 {
+            v.iter_mut().for_each(|a| *a /= nv);
+            basis.push(v);
+        }
+    }
+    nalgebra::DMatrix::from_fn(n, basis.len(), |i, j| basis[j][i])
+}
+
+struct State {
+    x: Vec<f64>,
+    segments: Vec<StratSegment>,
+    conditioning: f64,
+    min_psi: f64,
+    conservative: f64,
+    step: f64,
+    halvings: usize,
+}
+
+fn diff(a: &[f64], b: &[f64]) -> Vec<f64> {
+    a.iter().zip(b).map(|(p, q)| p - q).collect()
+}
+
+fn norm(a: &[f64]) -> f64 {
+    a.iter().map(|v| v * v).sum::<f64>().sqrt()
+}
+
+/// Simulate stratified segments on the strata's fields from `x0`; returns the final state and
+/// the least `Ψ` at the segment ends (and `samples` inner points per segment).
+pub fn simulate_strata(
+    strata: &dyn SystemEval,
+    layout: &Layout,
+    params: &[f64],
+    x0: &[f64],
+    segs: &[StratSegment],
+    psi: Option<Psi>,
+    samples: usize,
+) -> Result<(Vec<f64>, f64), PlanError> {
+    let m = strata.inputs();
+    let mut x = x0.to_vec();
+    let mut min_psi = f64::INFINITY;
+    for s in segs {
+        let st = layout.strata.get(s.stratum).ok_or_else(|| {
+            PlanError::Input(format!("segment on unknown stratum {}", s.stratum + 1))
+        })?;
+        if s.u.len() != st.fields.len() {
+            return Err(PlanError::Input(format!(
+                "segment on stratum {} has {} inputs, the stratum has {} fields",
+                s.stratum + 1,
+                s.u.len(),
+                st.fields.len()
+            )));
+        }
+        let mut u = vec![0.0; m];
+        u[st.offset..st.offset + s.u.len()].copy_from_slice(&s.u);
+        let pieces = samples + 1;
+        for _ in 0..pieces {
+            let piece = Segment {
+                u: u.clone(),
+                duration: s.duration / pieces as f64,
+            };
+            x = simulate(strata, params, &x, std::slice::from_ref(&piece))?;
+            if let Some(p) = psi {
+                min_psi = min_psi.min(p(&x));
+            }
+        }
+    }
+    Ok((x, min_psi))
+}
