@@ -480,7 +480,7 @@ impl<'a> StratifiedPlanner<'a> {
         self.strata.fields(x, &self.params, &mut g);
         let k_bound = g
             .chunks(n)
-            .map(|c| norm(c))
+            .map(norm)
             .fold(0.0f64, f64::max)
             .max(1e-300);
         let c = 1.0 / sigma;
