@@ -20,6 +20,7 @@
 //! | vector fields, Lie brackets, controllability | [`field`] |
 //! | expression parsing, system specs (TOML and builder) | [`parse`], [`system`] |
 //! | numeric system interface, interpreted systems | [`eval`] |
+//! | hand specs: object surface, finger chains, contact model → stratified system | [`hand`] |
 //! | stratified extended system: lifts, decoupling, pull-back, tangency | [`stratified`] |
 //!
 //! Conventions (bracket sign, flow order, Hall order) are those of `DESIGN.md` §2: the bracket
@@ -44,6 +45,7 @@ mod exact_int;
 pub mod expr;
 pub mod field;
 mod fxhash;
+pub mod hand;
 pub mod lie;
 pub mod lie_series;
 pub mod parse;

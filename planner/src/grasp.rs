@@ -74,17 +74,36 @@ pub fn grasp_map(contacts: &[Contact]) -> DMatrix<f64> {
     g
 }
 
-/// `max_i tan∠(f_i, n_i)`, infinite when some force does not press into its contact.
-fn friction_needed(contacts: &[Contact], f: &DVector<f64>) -> f64 {
-    let mut worst = 0.0f64;
+/// The grasp map of soft-finger contacts: column block i maps `(f_i, τ_i)` to
+/// `(f_i, p_i × f_i + τ_i n_i)` (a torsional moment about the normal is transmitted).
+pub fn grasp_map_soft(contacts: &[Contact]) -> DMatrix<f64> {
+    let point = grasp_map(contacts);
+    let mut g = DMatrix::zeros(6, 4 * contacts.len());
     for (i, c) in contacts.iter().enumerate() {
-        let fi = [f[3 * i], f[3 * i + 1], f[3 * i + 2]];
+        for j in 0..3 {
+            g.set_column(4 * i + j, &point.column(3 * i + j));
+        }
+        for r in 0..3 {
+            g[(3 + r, 4 * i + 3)] = c.n[r];
+        }
+    }
+    g
+}
+
+/// `max_i tan∠(f_i, n_i)` (soft finger: `‖(f_t, τ/γ)‖ / f_n`), infinite when some force does
+/// not press into its contact.
+fn friction_needed(contacts: &[Contact], f: &DVector<f64>, torsion: Option<f64>) -> f64 {
+    let mut worst = 0.0f64;
+    let w = if torsion.is_some() { 4 } else { 3 };
+    for (i, c) in contacts.iter().enumerate() {
+        let fi = [f[w * i], f[w * i + 1], f[w * i + 2]];
+        let tau = torsion.map_or(0.0, |g| f[w * i + 3] / g);
         let fn_ = fi[0] * c.n[0] + fi[1] * c.n[1] + fi[2] * c.n[2];
         let norm = (fi[0] * fi[0] + fi[1] * fi[1] + fi[2] * fi[2]).sqrt();
         if fn_ <= 1e-12 * norm.max(1e-300) {
             return f64::INFINITY;
         }
-        let ft = (norm * norm - fn_ * fn_).max(0.0).sqrt();
+        let ft = ((norm * norm - fn_ * fn_).max(0.0) + tau * tau).sqrt();
         worst = worst.max(ft / fn_);
     }
     worst
@@ -93,6 +112,22 @@ fn friction_needed(contacts: &[Contact], f: &DVector<f64>) -> f64 {
 /// The least friction coefficient μ* for force closure (the grasp is force closure for every
 /// μ > μ*).
 pub fn least_friction(contacts: &[Contact]) -> Result<f64, GraspError> {
+    least(contacts, None)
+}
+
+/// μ* for soft-finger contacts with torsional coefficient `torsion` (γ), using the elliptic
+/// soft-finger cone `‖(f_t, τ/γ)‖ ≤ μ f_n`; setting τ = 0 recovers the point contact, so this
+/// never exceeds [`least_friction`].
+pub fn least_friction_soft(contacts: &[Contact], torsion: f64) -> Result<f64, GraspError> {
+    if !(torsion > 0.0 && torsion.is_finite()) {
+        return Err(GraspError::Input(format!(
+            "torsional coefficient must be positive, got {torsion}"
+        )));
+    }
+    least(contacts, Some(torsion))
+}
+
+fn least(contacts: &[Contact], torsion: Option<f64>) -> Result<f64, GraspError> {
     for (i, c) in contacts.iter().enumerate() {
         let l = (c.n[0] * c.n[0] + c.n[1] * c.n[1] + c.n[2] * c.n[2]).sqrt();
         if !c.p.iter().chain(c.n.iter()).all(|v| v.is_finite()) || (l - 1.0).abs() > 1e-9 {
@@ -102,7 +137,11 @@ pub fn least_friction(contacts: &[Contact]) -> Result<f64, GraspError> {
             )));
         }
     }
-    let g = grasp_map(contacts);
+    let g = if torsion.is_some() {
+        grasp_map_soft(contacts)
+    } else {
+        grasp_map(contacts)
+    };
     let svd = g.clone().svd(false, true);
     let tol = 1e-10
         * svd
@@ -127,9 +166,15 @@ pub fn least_friction(contacts: &[Contact]) -> Result<f64, GraspError> {
     let n = DMatrix::from_columns(&cols);
     let d = n.ncols();
     let objective =
-        |lam: &[f64]| friction_needed(contacts, &(&n * DVector::from_column_slice(lam)));
+        |lam: &[f64]| friction_needed(contacts, &(&n * DVector::from_column_slice(lam)), torsion);
     // start: the internal force closest to pushing along every normal
-    let normals = DVector::from_iterator(3 * contacts.len(), contacts.iter().flat_map(|c| c.n));
+    let normals = DVector::from_iterator(
+        g.ncols(),
+        contacts.iter().flat_map(|c| {
+            let t = torsion.map(|_| 0.0);
+            c.n.into_iter().chain(t)
+        }),
+    );
     let start: Vec<f64> = (n.transpose() * &normals).iter().copied().collect();
     let mut best = (objective(&start), start);
     for restart in 0..4 {

@@ -5,7 +5,9 @@
 
 pub mod cli;
 pub mod grasp;
+pub mod hand;
 pub mod integrate;
 pub mod plan;
+pub mod rotation;
 pub mod stratified;
 pub mod svg;

@@ -119,6 +119,9 @@ pub struct StratSegment {
     pub role: &'static str,
 }
 
+/// Flows on higher strata shorter than this are dropped rather than lifted for.
+pub const MIN_LIFTED_FLOW: f64 = 1e-13;
+
 /// Settings of the stratified planner.
 #[derive(Clone, Debug)]
 pub struct StratifiedConfig {
@@ -147,7 +150,7 @@ impl Default for StratifiedConfig {
 }
 
 /// A stability function `Ψ(x)`: positive where the system is stable.
-pub type Psi<'a> = &'a (dyn Fn(&[f64]) -> f64 + Sync);
+pub type Psi<'a> = &'a dyn Fn(&[f64]) -> f64;
 
 /// A stratified plan.
 #[derive(Clone, Debug)]
@@ -312,10 +315,12 @@ impl<'a> StratifiedPlanner<'a> {
             let Some(j) = g.u.iter().position(|&v| v != 0.0) else {
                 continue;
             };
-            if g.duration == 0.0 {
+            let (k, f, _) = l.generators[j];
+            // a flow this short is rounding noise: not worth a lift (and its error is far
+            // below any goal tolerance)
+            if g.duration == 0.0 || (k != l.bottom && g.duration < MIN_LIFTED_FLOW) {
                 continue;
             }
-            let (k, f, _) = l.generators[j];
             if lifted.is_some_and(|s| s != k) {
                 place(lifted.take().expect("some"), &mut out);
             }
@@ -478,11 +483,7 @@ impl<'a> StratifiedPlanner<'a> {
         let m = self.strata.inputs();
         let mut g = vec![0.0; n * m];
         self.strata.fields(x, &self.params, &mut g);
-        let k_bound = g
-            .chunks(n)
-            .map(norm)
-            .fold(0.0f64, f64::max)
-            .max(1e-300);
+        let k_bound = g.chunks(n).map(norm).fold(0.0f64, f64::max).max(1e-300);
         let c = 1.0 / sigma;
         (r / (flows.max(1) as f64 * k_bound * c)).powi(self.degree() as i32)
     }

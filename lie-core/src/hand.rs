@@ -1,0 +1,546 @@
+//! Hand specs: an object given as a parametric surface `c(u, v)`, fingers given as kinematic
+//! chains, a contact model and friction — and the stratified system they define (seed §5).
+//!
+//! **Coordinates.** The configuration is the object pose and every fingertip. The object is at
+//! position `p` with orientation `R = cay(q) R_0` (Cayley / Gibbs chart `q` around a base
+//! orientation `R_0` that the planner re-centres between subsegments). Fingertip `i` is
+//! written in the object's tubular chart, `c(u_i, v_i) + h_i n(u_i, v_i)` in the object frame
+//! (`n` the outward unit normal), so the contact constraint is `Φ_i = h_i`, and "no sliding"
+//! means `(u_i, v_i)` stay fixed while finger `i` is in contact. States:
+//! `px py pz q1 q2 q3`, then `u_i v_i h_i` for every finger.
+//!
+//! **Strata.** The bottom stratum (all fingers in contact) carries the six object motions —
+//! spatial translations `∂p` and spatial rotations about the object's centre,
+//! `q̇ = ½(ω + ω × q + (q·ω) q)` for `ω = e_1, e_2, e_3` — with every contact held (grasp
+//! constraint, seed eq. 16: fingertip velocity = velocity of the object point it touches). Each
+//! stratum with one finger out of contact adds that finger's free fingertip motion in the
+//! tubular chart: `lift_i = ∂h_i` (the lift) and `slide_u_i = ∂u_i`, `slide_v_i = ∂v_i`. These
+//! commute with the lift, so they decouple (seed eq. 11) — the seed's own simplification of
+//! taking fingertip velocities as inputs, away from finger singularities. Joint angles follow
+//! by inverse kinematics (`planner::hand`), which also checks reachability.
+//!
+//! ```toml
+//! name = "egg_hand"
+//! parameters = { l = 1.2 }
+//! [object]
+//! surface = ["(1 + u / PI) * cos(u) * cos(v)", "(1 + u / PI) * cos(u) * sin(v)", "1.5 * sin(u)"]
+//! [[kinematics]]
+//! name = "seed3"
+//! joints = ["t1", "t2", "t3"]
+//! tip = ["l * cos(t1) * (sin(t2) + sin(t2 - t3))", "l * sin(t1) * (sin(t2) + sin(t2 - t3))", "l * (cos(t2) + cos(t2 - t3))"]
+//! links = [["l * cos(t1) * sin(t2)", "l * sin(t1) * sin(t2)", "l * cos(t2)"]]
+//! [[finger]]
+//! name = "f1"
+//! kinematics = "seed3"
+//! base = [1.8, 1.8, -1.0]
+//! ray = [1.0, 1.0, 0.0]
+//! [contact]
+//! model = "point"
+//! mu = 0.5
+//! ```
+
+use crate::expr::{Id, Pool};
+use crate::parse::parse_expr;
+use crate::system::{SpecError, System, SystemBuilder};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawHand {
+    name: String,
+    #[serde(default)]
+    parameters: BTreeMap<String, f64>,
+    object: RawObject,
+    kinematics: Vec<RawKinematics>,
+    finger: Vec<RawFinger>,
+    contact: RawContact,
+    #[serde(default)]
+    task: Option<RawTask>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawObject {
+    surface: Vec<String>,
+    #[serde(default = "default_u")]
+    u: [f64; 2],
+}
+
+fn default_u() -> [f64; 2] {
+    [-1.5, 1.5]
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawKinematics {
+    name: String,
+    joints: Vec<String>,
+    tip: Vec<String>,
+    #[serde(default)]
+    links: Vec<Vec<String>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFinger {
+    name: String,
+    kinematics: String,
+    base: [f64; 3],
+    #[serde(default)]
+    yaw: f64,
+    ray: [f64; 3],
+    #[serde(default)]
+    guess: Option<Vec<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawContact {
+    #[serde(default = "default_model")]
+    model: String,
+    mu: f64,
+    #[serde(default)]
+    torsion: Option<f64>,
+    #[serde(default)]
+    lift: Option<f64>,
+}
+
+fn default_model() -> String {
+    "point".into()
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawTask {
+    axis: [f64; 3],
+    angle: f64,
+    #[serde(default = "default_subsegments")]
+    subsegments: usize,
+}
+
+fn default_subsegments() -> usize {
+    10
+}
+
+/// The contact model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ContactModel {
+    /// Point contact with Coulomb friction (wrench basis: the three force directions).
+    Point,
+    /// Soft finger: point contact plus a torsional moment about the normal,
+    /// `|τ_n| ≤ torsion · f_n`.
+    Soft {
+        /// Torsional friction coefficient (a length).
+        torsion: f64,
+    },
+}
+
+/// A finger's kinematic chain: joint names, fingertip and link points as expressions over the
+/// joints and the hand's parameters (in the finger's base frame).
+#[derive(Clone, Debug)]
+pub struct Kinematics {
+    /// Name.
+    pub name: String,
+    /// Joint names (the pool's states).
+    pub joints: Vec<String>,
+    /// Expression pool over the joints and parameters.
+    pub pool: Pool,
+    /// Fingertip position.
+    pub tip: [Id; 3],
+    /// Intermediate link points, base to tip (for drawing).
+    pub links: Vec<[Id; 3]>,
+}
+
+/// A finger: a kinematic chain at a base pose, with its nominal contact ray.
+#[derive(Clone, Debug)]
+pub struct Finger {
+    /// Name.
+    pub name: String,
+    /// Index into [`Hand::kinematics`].
+    pub kinematics: usize,
+    /// Base position (world).
+    pub base: [f64; 3],
+    /// Base rotation about the world z axis.
+    pub yaw: f64,
+    /// Direction (world, from the object centre) on which its nominal contact lies.
+    pub ray: [f64; 3],
+    /// Initial joint guess for inverse kinematics.
+    pub guess: Option<Vec<f64>>,
+}
+
+/// A rotation task: turn the object by `angle` about `axis` in `subsegments` pieces.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Task {
+    /// Unit axis (world).
+    pub axis: [f64; 3],
+    /// Angle (rad).
+    pub angle: f64,
+    /// Number of subsegments.
+    pub subsegments: usize,
+}
+
+/// A parsed, checked hand.
+#[derive(Clone, Debug)]
+pub struct Hand {
+    /// Name.
+    pub name: String,
+    /// Parameters and values.
+    pub params: Vec<(String, f64)>,
+    /// Surface pool over `u, v` and the parameters.
+    pub surface_pool: Pool,
+    /// `c(u, v)` and its partial derivatives `c_u`, `c_v`.
+    pub surface: [[Id; 3]; 3],
+    /// Range of `u` (open) inside which the chart is used.
+    pub u_range: [f64; 2],
+    /// Kinematic chains.
+    pub kinematics: Vec<Kinematics>,
+    /// Fingers.
+    pub fingers: Vec<Finger>,
+    /// Contact model.
+    pub model: ContactModel,
+    /// Friction coefficient.
+    pub mu: f64,
+    /// Lift height.
+    pub lift: f64,
+    /// The task, if the spec has one.
+    pub task: Option<Task>,
+}
+
+fn err(file: &str, loc: impl Into<String>, msg: impl Into<String>) -> SpecError {
+    SpecError {
+        file: file.into(),
+        location: loc.into(),
+        message: msg.into(),
+    }
+}
+
+fn three(
+    pool: &mut Pool,
+    comps: &[String],
+    states: &[String],
+    params: &[String],
+    file: &str,
+    loc: &str,
+) -> Result<[Id; 3], SpecError> {
+    if comps.len() != 3 {
+        return Err(err(
+            file,
+            loc,
+            format!("needs 3 components (x, y, z), got {}", comps.len()),
+        ));
+    }
+    let mut out = [Id::default(); 3];
+    for (k, c) in comps.iter().enumerate() {
+        out[k] = parse_expr(pool, c, states, params).map_err(|e| {
+            err(
+                file,
+                format!("{loc}, component {} ({c:?})", k + 1),
+                e.to_string(),
+            )
+        })?;
+    }
+    Ok(out)
+}
+
+impl Hand {
+    /// Read a hand from TOML text; `file` labels errors.
+    pub fn from_toml(text: &str, file: &str) -> Result<Hand, SpecError> {
+        let raw: RawHand = toml::from_str(text).map_err(|e| {
+            err(
+                file,
+                "",
+                format!("not a valid hand spec: {}", e.to_string().trim()),
+            )
+        })?;
+        let params: Vec<(String, f64)> = raw.parameters.into_iter().collect();
+        let pnames: Vec<String> = params.iter().map(|p| p.0.clone()).collect();
+        for (n, v) in &params {
+            if !v.is_finite() {
+                return Err(err(file, format!("parameter `{n}`"), "value is not finite"));
+            }
+        }
+        let uv = vec!["u".to_string(), "v".to_string()];
+        if let Some(p) = pnames.iter().find(|p| uv.contains(p)) {
+            return Err(err(
+                file,
+                format!("parameter `{p}`"),
+                "`u` and `v` are the surface coordinates",
+            ));
+        }
+        let mut surface_pool = Pool::new();
+        let c = three(
+            &mut surface_pool,
+            &raw.object.surface,
+            &uv,
+            &pnames,
+            file,
+            "object surface",
+        )?;
+        let cu = c.map(|id| surface_pool.diff(id, 0));
+        let cv = c.map(|id| surface_pool.diff(id, 1));
+        let [u0, u1] = raw.object.u;
+        if u0.partial_cmp(&u1) != Some(std::cmp::Ordering::Less) {
+            return Err(err(file, "object u", "needs [low, high] with low < high"));
+        }
+        let mut kinematics = Vec::new();
+        for k in &raw.kinematics {
+            let loc = format!("kinematics `{}`", k.name);
+            if k.joints.is_empty() {
+                return Err(err(file, &loc, "needs at least one joint"));
+            }
+            if let Some(j) = k.joints.iter().find(|j| pnames.contains(j)) {
+                return Err(err(file, &loc, format!("joint `{j}` is also a parameter")));
+            }
+            let mut pool = Pool::new();
+            let tip = three(
+                &mut pool,
+                &k.tip,
+                &k.joints,
+                &pnames,
+                file,
+                &format!("{loc} tip"),
+            )?;
+            let mut links = Vec::new();
+            for (i, l) in k.links.iter().enumerate() {
+                links.push(three(
+                    &mut pool,
+                    l,
+                    &k.joints,
+                    &pnames,
+                    file,
+                    &format!("{loc} link {}", i + 1),
+                )?);
+            }
+            kinematics.push(Kinematics {
+                name: k.name.clone(),
+                joints: k.joints.clone(),
+                pool,
+                tip,
+                links,
+            });
+        }
+        if raw.finger.len() < 2 {
+            return Err(err(file, "finger", "a hand needs at least two fingers"));
+        }
+        let mut fingers: Vec<Finger> = Vec::new();
+        for f in &raw.finger {
+            let loc = format!("finger `{}`", f.name);
+            if fingers.iter().any(|g| g.name == f.name) {
+                return Err(err(file, &loc, "duplicate finger name"));
+            }
+            let kinematics = kinematics
+                .iter()
+                .position(|k| k.name == f.kinematics)
+                .ok_or_else(|| {
+                    let known: Vec<&str> = kinematics.iter().map(|k| k.name.as_str()).collect();
+                    err(
+                        file,
+                        &loc,
+                        format!(
+                            "unknown kinematics `{}`; known: {}",
+                            f.kinematics,
+                            known.join(", ")
+                        ),
+                    )
+                })?;
+            let rn = f.ray.iter().map(|v| v * v).sum::<f64>().sqrt();
+            if !(rn > 0.0 && rn.is_finite()) || f.base.iter().any(|v| !v.is_finite()) {
+                return Err(err(
+                    file,
+                    &loc,
+                    "ray must be a nonzero finite direction and base finite",
+                ));
+            }
+            if let Some(g) = &f.guess {
+                if g.len() != raw.kinematics[kinematics].joints.len() {
+                    return Err(err(
+                        file,
+                        &loc,
+                        format!(
+                            "guess has {} joint values, kinematics `{}` has {} joints",
+                            g.len(),
+                            f.kinematics,
+                            raw.kinematics[kinematics].joints.len()
+                        ),
+                    ));
+                }
+            }
+            fingers.push(Finger {
+                name: f.name.clone(),
+                kinematics,
+                base: f.base,
+                yaw: f.yaw,
+                ray: f.ray.map(|v| v / rn),
+                guess: f.guess.clone(),
+            });
+        }
+        let model = match (raw.contact.model.as_str(), raw.contact.torsion) {
+            ("point", None) => ContactModel::Point,
+            ("point", Some(_)) => {
+                return Err(err(
+                    file,
+                    "contact",
+                    "`torsion` belongs to model = \"soft\"",
+                ))
+            }
+            ("soft", Some(t)) if t > 0.0 && t.is_finite() => ContactModel::Soft { torsion: t },
+            ("soft", _) => {
+                return Err(err(
+                    file,
+                    "contact",
+                    "model = \"soft\" needs torsion = a positive coefficient",
+                ))
+            }
+            (m, _) => {
+                return Err(err(
+                    file,
+                    "contact model",
+                    format!("unknown model `{m}`; use \"point\" (point contact with friction) or \"soft\" (soft finger)"),
+                ))
+            }
+        };
+        if !(raw.contact.mu > 0.0 && raw.contact.mu.is_finite()) {
+            return Err(err(file, "contact mu", "must be positive"));
+        }
+        let lift = raw.contact.lift.unwrap_or(crate::stratified::DEFAULT_LIFT);
+        if !(lift > 0.0 && lift.is_finite()) {
+            return Err(err(file, "contact lift", "must be positive"));
+        }
+        let task = match raw.task {
+            None => None,
+            Some(t) => {
+                let n = t.axis.iter().map(|v| v * v).sum::<f64>().sqrt();
+                if !(n > 0.0 && n.is_finite() && t.angle.is_finite()) || t.subsegments == 0 {
+                    return Err(err(
+                        file,
+                        "task",
+                        "needs a nonzero axis, a finite angle and subsegments ≥ 1",
+                    ));
+                }
+                Some(Task {
+                    axis: t.axis.map(|v| v / n),
+                    angle: t.angle,
+                    subsegments: t.subsegments,
+                })
+            }
+        };
+        Ok(Hand {
+            name: raw.name,
+            params,
+            surface_pool,
+            surface: [c, cu, cv],
+            u_range: raw.object.u,
+            kinematics,
+            fingers,
+            model,
+            mu: raw.contact.mu,
+            lift,
+            task,
+        })
+    }
+
+    /// Read a hand from a file.
+    pub fn from_file(path: &std::path::Path) -> Result<Hand, SpecError> {
+        let label = path.display().to_string();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| err(&label, "", format!("cannot read: {e}")))?;
+        Self::from_toml(&text, &label)
+    }
+
+    /// Whether TOML text is a hand spec (it has an `[object]` table).
+    pub fn is_hand_spec(text: &str) -> bool {
+        toml::from_str::<toml::Table>(text).is_ok_and(|t| t.contains_key("object"))
+    }
+
+    /// Index of the first state of finger `i` (`u_i`; then `v_i`, `h_i`).
+    pub fn finger_state(i: usize) -> usize {
+        6 + 3 * i
+    }
+
+    /// The stratified system of the hand (see the module docs): the bottom stratum with every
+    /// finger in contact, and one stratum per finger with that finger lifted.
+    pub fn system(&self) -> Result<System, SpecError> {
+        let mut states: Vec<String> = ["px", "py", "pz", "q1", "q2", "q3"]
+            .map(String::from)
+            .to_vec();
+        for f in &self.fingers {
+            for s in ["u", "v", "h"] {
+                states.push(format!("{s}_{}", f.name));
+            }
+        }
+        let n = states.len();
+        let unit = |i: usize| -> Vec<String> {
+            (0..n)
+                .map(|k| if k == i { "1" } else { "0" }.to_string())
+                .collect()
+        };
+        let rot = |w: usize| -> Vec<String> {
+            // ½(ω + ω × q + (q·ω) q) for ω = e_w
+            let q = ["q1", "q2", "q3"];
+            let mut comp = vec!["0".to_string(); n];
+            for i in 0..3 {
+                let mut terms = Vec::new();
+                if i == w {
+                    terms.push("0.5".to_string());
+                }
+                // (e_w × q)_i = −ε_{i j w} q_j
+                let (j, sign) = match (i, w) {
+                    (0, 1) => (2, -1.0),
+                    (0, 2) => (1, 1.0),
+                    (1, 0) => (2, 1.0),
+                    (1, 2) => (0, -1.0),
+                    (2, 0) => (1, -1.0),
+                    (2, 1) => (0, 1.0),
+                    _ => (usize::MAX, 0.0),
+                };
+                if j != usize::MAX {
+                    terms.push(format!("{} * {}", -0.5 * sign, q[j]));
+                }
+                terms.push(format!("0.5 * {} * {}", q[w], q[i]));
+                comp[3 + i] = terms.join(" + ");
+            }
+            comp
+        };
+        let contacts: Vec<String> = self
+            .fingers
+            .iter()
+            .map(|f| format!("contact_{}", f.name))
+            .collect();
+        let mut b = SystemBuilder::new(&self.name)
+            .source(&format!("hand `{}`", self.name))
+            .states(states.clone());
+        for (p, v) in &self.params {
+            b = b.param(p, *v);
+        }
+        for (i, c) in contacts.iter().enumerate() {
+            b = b.constraint(c, &states[Self::finger_state(i) + 2]);
+        }
+        let mut bottom = Vec::new();
+        for (k, name) in ["tx", "ty", "tz"].iter().enumerate() {
+            bottom.push((name.to_string(), unit(k)));
+        }
+        for (k, name) in ["rx", "ry", "rz"].iter().enumerate() {
+            bottom.push((name.to_string(), rot(k)));
+        }
+        b = b.stratum(contacts.clone(), bottom);
+        for (i, f) in self.fingers.iter().enumerate() {
+            let s0 = Self::finger_state(i);
+            let others: Vec<String> = contacts
+                .iter()
+                .enumerate()
+                .filter(|&(j, _)| j != i)
+                .map(|(_, c)| c.clone())
+                .collect();
+            b = b.stratum(
+                others,
+                vec![
+                    (format!("lift_{}", f.name), unit(s0 + 2)),
+                    (format!("slide_u_{}", f.name), unit(s0)),
+                    (format!("slide_v_{}", f.name), unit(s0 + 1)),
+                ],
+            );
+        }
+        b.build()
+    }
+}

@@ -1,0 +1,155 @@
+//! Rotations in 3D: matrices, Rodrigues' formula, and the Cayley (Gibbs) chart used for the
+//! object orientation of a hand (`R = cay(q) R_0`).
+//!
+//! ```
+//! use planner::rotation::{cayley, cayley_inv, rodrigues};
+//! let r = rodrigues([0.0, 0.0, 1.0], 0.5);
+//! let q = cayley_inv(&r).unwrap();
+//! assert!((q[2] - (0.25f64).tan()).abs() < 1e-15); // q = tan(θ/2) · axis
+//! let back = cayley(q);
+//! assert!((back[0][1] - r[0][1]).abs() < 1e-15);
+//! ```
+
+/// A 3 × 3 matrix, row-major.
+pub type Mat3 = [[f64; 3]; 3];
+
+/// The identity.
+pub const IDENTITY: Mat3 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+
+/// `â` with `â b = a × b`.
+pub fn hat(a: [f64; 3]) -> Mat3 {
+    [[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]]
+}
+
+/// `a b`.
+pub fn mul(a: &Mat3, b: &Mat3) -> Mat3 {
+    let mut c = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            c[i][j] = (0..3).map(|k| a[i][k] * b[k][j]).sum();
+        }
+    }
+    c
+}
+
+/// `aᵀ`.
+pub fn transpose(a: &Mat3) -> Mat3 {
+    let mut t = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            t[i][j] = a[j][i];
+        }
+    }
+    t
+}
+
+/// `a x`.
+pub fn apply(a: &Mat3, x: [f64; 3]) -> [f64; 3] {
+    [0, 1, 2].map(|i| (0..3).map(|k| a[i][k] * x[k]).sum())
+}
+
+/// `a × b`.
+pub fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// `a · b`.
+pub fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// Largest entry of `|a − b|`.
+pub fn distance(a: &Mat3, b: &Mat3) -> f64 {
+    (0..9).fold(0.0f64, |m, k| {
+        m.max((a[k / 3][k % 3] - b[k / 3][k % 3]).abs())
+    })
+}
+
+/// Rodrigues' formula `e^{θ ω̂} = I + sin θ ω̂ + (1 − cos θ) ω̂²` for a unit axis `ω`.
+pub fn rodrigues(axis: [f64; 3], angle: f64) -> Mat3 {
+    let w = hat(axis);
+    let w2 = mul(&w, &w);
+    let (s, c) = angle.sin_cos();
+    let mut r = IDENTITY;
+    for i in 0..3 {
+        for j in 0..3 {
+            r[i][j] += s * w[i][j] + (1.0 - c) * w2[i][j];
+        }
+    }
+    r
+}
+
+/// The Cayley map `cay(q) = I + 2 (q̂ + q̂²) / (1 + q·q)`: the rotation by `2 atan‖q‖` about
+/// `q/‖q‖`.
+pub fn cayley(q: [f64; 3]) -> Mat3 {
+    let w = hat(q);
+    let w2 = mul(&w, &w);
+    let k = 2.0 / (1.0 + dot(q, q));
+    let mut r = IDENTITY;
+    for i in 0..3 {
+        for j in 0..3 {
+            r[i][j] += k * (w[i][j] + w2[i][j]);
+        }
+    }
+    r
+}
+
+/// The inverse Cayley map `q = vee(R − Rᵀ) / (1 + tr R)`; `None` for a half turn.
+pub fn cayley_inv(r: &Mat3) -> Option<[f64; 3]> {
+    let d = 1.0 + r[0][0] + r[1][1] + r[2][2];
+    if d.abs() < 1e-9 {
+        return None;
+    }
+    Some([
+        (r[2][1] - r[1][2]) / d,
+        (r[0][2] - r[2][0]) / d,
+        (r[1][0] - r[0][1]) / d,
+    ])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_chart_fields_are_spatial_angular_velocities() {
+        // q̇ = ½(ω + ω × q + (q·ω) q) integrated by RK4 matches Ṙ = ω̂ R (spatial)
+        let f = |q: [f64; 3], w: [f64; 3]| {
+            let c = cross(w, q);
+            let d = dot(q, w);
+            [0, 1, 2].map(|i| 0.5 * (w[i] + c[i] + d * q[i]))
+        };
+        let q0 = [0.3, -0.2, 0.5];
+        let w = [0.2, 0.7, -0.4];
+        let t = 0.8;
+        let steps = 2000;
+        let h = t / steps as f64;
+        let mut q = q0;
+        for _ in 0..steps {
+            let add = |a: [f64; 3], b: [f64; 3], s: f64| [0, 1, 2].map(|i| a[i] + s * b[i]);
+            let k1 = f(q, w);
+            let k2 = f(add(q, k1, h / 2.0), w);
+            let k3 = f(add(q, k2, h / 2.0), w);
+            let k4 = f(add(q, k3, h), w);
+            q = [0, 1, 2].map(|i| q[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+        }
+        let n = dot(w, w).sqrt();
+        let expected = mul(&rodrigues(w.map(|v| v / n), n * t), &cayley(q0));
+        assert!(distance(&cayley(q), &expected) < 1e-12);
+        // and not the body-frame one (which is ½(ω + q × ω + (q·ω) q))
+        let body = mul(&cayley(q0), &rodrigues(w.map(|v| v / n), n * t));
+        assert!(distance(&cayley(q), &body) > 1e-3);
+    }
+
+    #[test]
+    fn cayley_round_trip() {
+        let r = rodrigues([1.0 / 3f64.sqrt(); 3], 2.0);
+        let q = cayley_inv(&r).unwrap();
+        assert!(distance(&cayley(q), &r) < 1e-14);
+        assert!(cayley_inv(&rodrigues([1.0, 0.0, 0.0], std::f64::consts::PI)).is_none());
+    }
+}
