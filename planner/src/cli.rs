@@ -143,6 +143,17 @@ pub enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Plan a hand spec's task (finger gaiting, seed §5) and write its figures.
+    Hand {
+        /// The hand spec (TOML: object surface, fingers, contact model, task).
+        spec: PathBuf,
+        /// Write plan.json, contacts.svg, snapshots.svg and mu.svg into this directory.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Output format (text summary or the plan JSON).
+        #[arg(short, long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+    },
     /// Generate the specialised Rust module for a system spec (what build.rs does).
     Gen {
         /// The system spec (TOML).
@@ -435,10 +446,7 @@ pub fn plan_output(sys: &lie_core::system::System, a: &PlanArgs) -> Result<Strin
     use crate::plan::{sample_trajectory, Planner, PlannerConfig};
     use lie_core::eval::{InterpretedSystem, SystemEval};
     if sys.is_stratified() {
-        return Err(format!(
-            "{} is stratified: stratified planning is not implemented yet (issue 6)",
-            sys.name()
-        ));
+        return stratified_plan_output(sys, a);
     }
     let n = sys.states().len();
     for (what, x) in [("--from", a.from), ("--to", a.to)] {
@@ -570,6 +578,100 @@ pub fn plan_output(sys: &lie_core::system::System, a: &PlanArgs) -> Result<Strin
             plan.final_state.iter().map(|v| format!("{v:.10}")).collect::<Vec<_>>().join(", ")
         ),
     })
+}
+
+/// `strata plan` for a stratified spec: the stratified extended system on the bottom stratum
+/// (its least manipulable degree unless given), gaits with lift/flow/place segments.
+fn stratified_plan_output(sys: &lie_core::system::System, a: &PlanArgs) -> Result<String, String> {
+    use crate::plan::PlannerConfig;
+    use crate::stratified::{Layout, StratifiedConfig, StratifiedPlanner};
+    use lie_core::eval::InterpretedSystem;
+    use lie_core::stratified::StratifiedExtension;
+    let ext = StratifiedExtension::new(sys, None).map_err(|e| e.to_string())?;
+    let strata = InterpretedSystem::new(sys, 1).map_err(|e| e.to_string())?;
+    let layout = Layout::new(sys, &ext);
+    let params = sys.param_values();
+    let config = StratifiedConfig {
+        planner: PlannerConfig {
+            segments: a.segments,
+            tol: a.tol,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let degrees: Vec<usize> = match a.degree {
+        Some(k) => vec![k],
+        None => (1..=6).collect(),
+    };
+    let mut last = String::new();
+    for degree in degrees {
+        let gen = InterpretedSystem::new(&ext.system, degree).map_err(|e| e.to_string())?;
+        let planner = StratifiedPlanner::new(&strata, &gen, &layout, &params, config.clone())
+            .map_err(|e| e.to_string())?;
+        let plan = match planner.plan_via(a.from, a.via, a.to) {
+            Ok(p) => p,
+            Err(e @ crate::plan::PlanError::NotManipulable { .. }) if a.degree.is_none() => {
+                last = e.to_string();
+                continue;
+            }
+            Err(e) => return Err(e.to_string()),
+        };
+        let total: f64 = plan.segments.iter().map(|s| s.duration).sum();
+        let segs: Vec<_> = plan
+            .segments
+            .iter()
+            .map(|s| json!({"stratum": layout.contact_names(s.stratum), "u": s.u, "duration": s.duration, "role": s.role}))
+            .collect();
+        let doc = json!({
+            "system": sys.name(), "from": a.from, "to": a.to, "segments": segs,
+            "final_state": plan.final_state, "error": plan.error, "iterations": plan.iterations,
+            "errors": plan.errors, "degree": degree, "total_time": total, "lifts": plan.lifts,
+            "generators": ext.generators.iter().map(|g| json!({"field": g.name, "stratum": layout.contact_names(g.stratum), "transfer": format!("{:?}", g.transfer)})).collect::<Vec<_>>(),
+        });
+        if let Some(dir) = a.out {
+            std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
+            write_output(Some(&dir.join("plan.json")), &doc.to_string())
+                .map_err(|e| e.to_string())?;
+        }
+        if a.format == Format::Json {
+            return Ok(doc.to_string());
+        }
+        let mut text = format!(
+            "# {} (stratified): {} segments ({} lifts), total time {total:.6}, degree {degree}, {} pass(es), error {:.3e}\n",
+            sys.name(), plan.segments.len(), plan.lifts, plan.iterations, plan.error
+        );
+        for g in &ext.generators {
+            text += &format!(
+                "# generator {} from stratum [{}]: {:?}\n",
+                g.name,
+                layout.contact_names(g.stratum).join(", "),
+                g.transfer
+            );
+        }
+        text += "# gait (stratum: role field × duration)\n";
+        for s in &plan.segments {
+            let st = &layout.strata[s.stratum];
+            let j = s.u.iter().position(|&v| v != 0.0).unwrap_or(0);
+            text += &format!(
+                "[{}] {} {}{} for {:.6}\n",
+                layout.contact_names(s.stratum).join(", "),
+                s.role,
+                if s.u[j] < 0.0 { "-" } else { "" },
+                st.fields[j],
+                s.duration
+            );
+        }
+        text += &format!(
+            "final state: ({})\n",
+            plan.final_state
+                .iter()
+                .map(|v| format!("{v:.10}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        return Ok(text);
+    }
+    Err(last)
 }
 
 /// Parse comma-separated finite numbers.

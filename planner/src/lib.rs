@@ -6,6 +6,7 @@
 pub mod cli;
 pub mod grasp;
 pub mod hand;
+pub mod hand_report;
 pub mod integrate;
 pub mod plan;
 pub mod rotation;

@@ -121,6 +121,45 @@ fn run(cli: Cli) -> Result<(), String> {
             let text = plan_output(&sys, &args)?;
             write_output(None, &text).map_err(|e| format!("writing output: {e}"))
         }
+        Command::Hand { spec, out, format } => {
+            let hand = lie_core::hand::Hand::from_file(&spec).map_err(|e| e.to_string())?;
+            let sys = hand.system().map_err(|e| e.to_string())?;
+            let ext = lie_core::stratified::StratifiedExtension::new(&sys, None)
+                .map_err(|e| e.to_string())?;
+            let strata =
+                lie_core::eval::InterpretedSystem::new(&sys, 1).map_err(|e| e.to_string())?;
+            let gen = lie_core::eval::InterpretedSystem::new(&ext.system, 1)
+                .map_err(|e| e.to_string())?;
+            let layout = planner::stratified::Layout::new(&sys, &ext);
+            let model = planner::hand::HandModel::new(hand);
+            let bar = std::io::stderr().is_terminal().then(|| {
+                let pb = ProgressBar::new(0);
+                pb.set_style(
+                    ProgressStyle::with_template("{bar:30} subsegment {pos}/{len} {elapsed}")
+                        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+                );
+                pb
+            });
+            let text = planner::hand_report::run_hand(
+                &model,
+                &strata,
+                &gen,
+                &layout,
+                sys.states(),
+                out.as_deref(),
+                format == planner::cli::Format::Json,
+                &mut |k, n| {
+                    if let Some(pb) = &bar {
+                        pb.set_length(n as u64);
+                        pb.set_position(k as u64);
+                    }
+                },
+            );
+            if let Some(pb) = &bar {
+                pb.finish_and_clear();
+            }
+            write_output(None, &text?).map_err(|e| format!("writing output: {e}"))
+        }
         Command::Gen {
             spec,
             degree,

@@ -1,0 +1,317 @@
+//! Outputs of a hand plan: the plan JSON (DESIGN.md §4, extended with the chart re-centrings and
+//! grasp data), the contact coordinates over the motion (seed Figure 6), snapshots of hand and
+//! object (seed Figure 7) and μ*(t), as SVG.
+
+use crate::hand::{Frame, HandModel, HandPlan};
+use crate::rotation::apply;
+use crate::stratified::Layout;
+use crate::svg::{document, Curve};
+use lie_core::hand::Hand;
+use serde_json::json;
+
+/// The plan as JSON: DESIGN.md §4 fields (`segments` with the contact names of each segment's
+/// stratum) plus `role` per segment, `charts` (segment indices where the Cayley chart is
+/// re-centred: set `q = 0` there), the grasp summary and the frames' μ*.
+pub fn plan_json(model: &HandModel, layout: &Layout, states: &[String], plan: &HandPlan) -> String {
+    let segs: Vec<_> = plan
+        .segments
+        .iter()
+        .map(|s| {
+            json!({"stratum": layout.contact_names(s.stratum), "fields": layout.strata[s.stratum].fields,
+                   "u": s.u, "duration": s.duration, "role": s.role})
+        })
+        .collect();
+    let last = plan.frames.last().expect("a plan has frames");
+    let first = &plan.chart_states[0];
+    let mut final_state = first.clone();
+    for (i, f) in last.fingers.iter().enumerate() {
+        let s = Hand::finger_state(i);
+        final_state[s..s + 3].copy_from_slice(f);
+    }
+    final_state[..3].copy_from_slice(&last.p);
+    let iterations: usize = plan.pieces.iter().map(|p| p.iterations).sum();
+    json!({
+        "system": model.hand.name, "states": states, "from": first, "to": first,
+        "segments": segs, "final_state": final_state,
+        "error": plan.rotation_error.max(plan.contact_error), "iterations": iterations,
+        "charts": plan.charts, "chart_states": plan.chart_states,
+        "rotation_error": plan.rotation_error, "contact_error": plan.contact_error,
+        "mu": model.hand.mu, "mu_max": plan.mu_max, "min_psi": plan.min_psi,
+        "final_rotation": last.r,
+        "mu_star": plan.frames.iter().map(|f| json!({"t": f.t, "mu_star": f.mu_star})).collect::<Vec<_>>(),
+        "subsegments": plan.pieces.iter().map(|p| json!({
+            "iterations": p.iterations, "error": p.error, "lifts": p.lifts, "halvings": p.halvings,
+            "conservative_step": p.conservative_step, "step": p.step})).collect::<Vec<_>>(),
+    })
+    .to_string()
+}
+
+/// Contact coordinates `(u_i, v_i)` of every finger against time (seed Figure 6).
+pub fn contacts_svg(model: &HandModel, plan: &HandPlan) -> String {
+    let names: Vec<&str> = model.hand.fingers.iter().map(|f| f.name.as_str()).collect();
+    let curve = |c: usize| -> Vec<Curve> {
+        names
+            .iter()
+            .enumerate()
+            .map(|(i, n)| Curve {
+                label: format!("{} {n}", ["u", "v", "h"][c]),
+                points: plan.frames.iter().map(|f| (f.t, f.fingers[i][c])).collect(),
+            })
+            .collect()
+    };
+    document(&[
+        (
+            format!("{}: contact coordinate u of each finger", model.hand.name),
+            curve(0),
+            false,
+        ),
+        ("contact coordinate v".into(), curve(1), false),
+        ("height above the surface h (lifts)".into(), curve(2), false),
+    ])
+}
+
+/// μ*(t) of the fingers in contact, with the hand's μ and the seed's 0.40.
+pub fn mu_svg(model: &HandModel, plan: &HandPlan) -> String {
+    let t1 = plan.frames.last().map_or(1.0, |f| f.t);
+    let flat = |label: &str, v: f64| Curve {
+        label: label.into(),
+        points: vec![(0.0, v), (t1, v)],
+    };
+    document(&[(
+        format!(
+            "{}: least friction coefficient μ* for force closure (max {:.3})",
+            model.hand.name, plan.mu_max
+        ),
+        vec![
+            Curve {
+                label: "μ*(t)".into(),
+                points: plan.frames.iter().map(|f| (f.t, f.mu_star)).collect(),
+            },
+            flat(&format!("μ = {}", model.hand.mu), model.hand.mu),
+            flat("seed: 0.40", 0.40),
+        ],
+        false,
+    )])
+}
+
+/// Orthographic view: world point → (x, y) on the page (y down).
+fn project(p: [f64; 3]) -> (f64, f64) {
+    // view from azimuth −60°, elevation 25°
+    let (az, el) = (-60f64.to_radians(), 25f64.to_radians());
+    let right = [-az.sin(), az.cos(), 0.0];
+    let up = [-el.sin() * az.cos(), -el.sin() * az.sin(), el.cos()];
+    (
+        right.iter().zip(&p).map(|(a, b)| a * b).sum(),
+        -up.iter().zip(&p).map(|(a, b)| a * b).sum::<f64>(),
+    )
+}
+
+fn polyline(pts: &[[f64; 3]], ox: f64, oy: f64, scale: f64, style: &str) -> String {
+    let s: Vec<String> = pts
+        .iter()
+        .map(|&p| {
+            let (x, y) = project(p);
+            format!("{:.1},{:.1}", ox + scale * x, oy + scale * y)
+        })
+        .collect();
+    format!(
+        "<polyline fill=\"none\" {style} points=\"{}\"/>\n",
+        s.join(" ")
+    )
+}
+
+/// One snapshot: the object's wireframe at the frame's pose and every finger's chain.
+fn snapshot(model: &HandModel, f: &Frame, ox: f64, oy: f64, scale: f64) -> String {
+    let mut s = String::new();
+    let [u0, u1] = model.hand.u_range;
+    let world = |p: [f64; 3]| {
+        let w = apply(&f.r, p);
+        [w[0] + f.p[0], w[1] + f.p[1], w[2] + f.p[2]]
+    };
+    let pi = std::f64::consts::PI;
+    for a in 0..7 {
+        let u = u0 + (u1 - u0) * (a as f64 + 0.5) / 7.0;
+        let pts: Vec<[f64; 3]> = (0..=36)
+            .map(|b| world(model.surface(u, -pi + 2.0 * pi * b as f64 / 36.0).0))
+            .collect();
+        s.push_str(&polyline(
+            &pts,
+            ox,
+            oy,
+            scale,
+            "stroke=\"#bbb\" stroke-width=\"0.7\"",
+        ));
+    }
+    for b in 0..12 {
+        let v = -pi + 2.0 * pi * b as f64 / 12.0;
+        let pts: Vec<[f64; 3]> = (0..=24)
+            .map(|a| world(model.surface(u0 + (u1 - u0) * a as f64 / 24.0, v).0))
+            .collect();
+        s.push_str(&polyline(
+            &pts,
+            ox,
+            oy,
+            scale,
+            "stroke=\"#bbb\" stroke-width=\"0.7\"",
+        ));
+    }
+    const COLORS: [&str; 6] = [
+        "#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b",
+    ];
+    for (i, j) in f.joints.iter().enumerate() {
+        let chain = model.forward(i, j);
+        let c = COLORS[i % COLORS.len()];
+        s.push_str(&polyline(
+            &chain,
+            ox,
+            oy,
+            scale,
+            &format!("stroke=\"{c}\" stroke-width=\"2.5\" stroke-linejoin=\"round\""),
+        ));
+        let (x, y) = project(*chain.last().expect("a chain has a tip"));
+        let fill = if f.fingers[i][2].abs() <= 1e-9 {
+            c
+        } else {
+            "white"
+        };
+        s.push_str(&format!(
+            "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"3.5\" fill=\"{fill}\" stroke=\"{c}\"/>\n",
+            ox + scale * x,
+            oy + scale * y
+        ));
+    }
+    s
+}
+
+/// `count` snapshots of hand and object (seed Figure 7) at the starts of the subsegments (evenly
+/// in time when there are fewer subsegments): filled tips touch the object, hollow ones are
+/// lifted.
+pub fn snapshots_svg(model: &HandModel, plan: &HandPlan, count: usize) -> String {
+    let t1 = plan.frames.last().map_or(0.0, |f| f.t);
+    let (cols, w, h, scale) = (5usize, 240.0, 240.0, 45.0);
+    let rows = count.div_ceil(cols);
+    let mut s = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
+        w * cols as f64,
+        h * rows as f64 + 30.0
+    );
+    s.push_str(&format!(
+        "<text x=\"10\" y=\"20\" font-size=\"14\" font-family=\"sans-serif\">{}: {count} snapshots (filled fingertip: in contact)</text>\n",
+        model.hand.name
+    ));
+    for k in 0..count {
+        // the start of each subsegment when there are enough, else evenly in time
+        let f = if count <= plan.charts.len() {
+            &plan.frames[plan.charts[k * plan.charts.len() / count]]
+        } else {
+            let t = t1 * k as f64 / count.max(1) as f64;
+            plan.frames
+                .iter()
+                .min_by(|a, b| (a.t - t).abs().total_cmp(&(b.t - t).abs()))
+                .expect("a plan has frames")
+        };
+        let (ox, oy) = (
+            w * (k % cols) as f64 + w / 2.0,
+            30.0 + h * (k / cols) as f64 + h / 2.0,
+        );
+        s.push_str(&format!(
+            "<text x=\"{:.0}\" y=\"{:.0}\" font-size=\"11\" font-family=\"sans-serif\">t = {:.2}</text>\n",
+            ox - w / 2.0 + 8.0,
+            oy - h / 2.0 + 14.0,
+            f.t
+        ));
+        s.push_str(&snapshot(model, f, ox, oy, scale));
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+/// Plan a hand's task over `strata`/`ext` (generated or interpreted), write `plan.json`,
+/// `contacts.svg`, `snapshots.svg` and `mu.svg` into `out` (when given), and return the text
+/// summary (or the JSON with `json`).
+#[allow(clippy::too_many_arguments)]
+pub fn run_hand(
+    model: &HandModel,
+    strata: &dyn lie_core::eval::SystemEval,
+    ext: &dyn lie_core::eval::SystemEval,
+    layout: &Layout,
+    states: &[String],
+    out: Option<&std::path::Path>,
+    json: bool,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<String, String> {
+    let t0 = std::time::Instant::now();
+    let plan = crate::hand::plan_rotation(model, strata, ext, layout, progress)
+        .map_err(|e| format!("{}: {e}", model.hand.name))?;
+    let elapsed = t0.elapsed();
+    let doc = plan_json(model, layout, states, &plan);
+    if let Some(dir) = out {
+        std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
+        let write = |name: &str, text: &str| {
+            crate::cli::write_output(Some(&dir.join(name)), text)
+                .map_err(|e| format!("writing {name}: {e}"))
+        };
+        write("plan.json", &doc)?;
+        write("contacts.svg", &contacts_svg(model, &plan))?;
+        write("snapshots.svg", &snapshots_svg(model, &plan, 10))?;
+        write("mu.svg", &mu_svg(model, &plan))?;
+    }
+    if json {
+        return Ok(doc);
+    }
+    let task = model.hand.task.expect("planned, so it has a task");
+    let lifts: usize = plan.pieces.iter().map(|p| p.lifts).sum();
+    let passes: Vec<String> = plan
+        .pieces
+        .iter()
+        .map(|p| p.iterations.to_string())
+        .collect();
+    let halvings: usize = plan.pieces.iter().map(|p| p.halvings).sum();
+    let cons = plan
+        .pieces
+        .iter()
+        .map(|p| p.conservative_step)
+        .fold(f64::INFINITY, f64::min);
+    let mut s = format!(
+        "# {}: rotate by {:.4} rad about ({:.4}, {:.4}, {:.4}) in {} subsegments, {} fingers\n",
+        model.hand.name,
+        task.angle,
+        task.axis[0],
+        task.axis[1],
+        task.axis[2],
+        task.subsegments,
+        model.hand.fingers.len()
+    );
+    s += &format!(
+        "segments: {} ({lifts} finger lifts), total input time {:.4}\n",
+        plan.segments.len(),
+        plan.frames.last().map_or(0.0, |f| f.t)
+    );
+    s += &format!("passes per subsegment: {}\n", passes.join(" "));
+    s += &format!(
+        "final orientation error: {:.3e} (max |R - R_goal|); fingers off their nominal contacts by {:.3e}\n",
+        plan.rotation_error, plan.contact_error
+    );
+    s += &format!(
+        "force closure: max mu* = {:.4} along the motion (every stratum visited), mu = {}, min Psi = {:.4}; the seed reports mu > 0.40\n",
+        plan.mu_max, model.hand.mu, plan.min_psi
+    );
+    s += &format!(
+        "step control: {halvings} halvings; conservative step of seed eq. 15: {cons:.3e} (steps taken up to {:.3})\n",
+        plan.pieces.iter().map(|p| p.step).fold(0.0, f64::max)
+    );
+    s += &format!(
+        "time: {:.1} ms (kinematics {:.1} ms, planning {:.1} ms, force closure {:.1} ms)\n",
+        elapsed.as_secs_f64() * 1e3,
+        plan.times.kinematics.as_secs_f64() * 1e3,
+        plan.times.planning.as_secs_f64() * 1e3,
+        plan.times.closure.as_secs_f64() * 1e3
+    );
+    if let Some(dir) = out {
+        s += &format!(
+            "wrote {0}/plan.json, {0}/contacts.svg, {0}/snapshots.svg, {0}/mu.svg\n",
+            dir.display()
+        );
+    }
+    Ok(s)
+}
