@@ -14,6 +14,9 @@ fn main() {
         ("model3", 3),
         ("ball_plate", 3),
         ("walker", 1),
+        ("biped", 2),
+        ("egg_hand", 1),
+        ("ellipsoid_hand", 1),
         ("all_functions", 3),
     ];
     for (spec, degree) in specs {

@@ -27,6 +27,36 @@ macro_rules! generated {
     };
 }
 
+macro_rules! generated_stratified {
+    ($($name:ident, $ext:ident => $ty:ident, $ety:ident);* $(;)?) => {
+        $(
+            #[allow(missing_docs)]
+            pub mod $name {
+                include!(concat!(env!("OUT_DIR"), "/", stringify!($name), ".rs"));
+            }
+            #[allow(missing_docs)]
+            pub mod $ext {
+                include!(concat!(env!("OUT_DIR"), "/", stringify!($ext), ".rs"));
+            }
+        )*
+        /// Every stratified example and hand: its spec path, the generated strata (all strata's
+        /// fields and the constraints) and the generated stratified extended system.
+        pub fn generated_stratified() -> Vec<(&'static str, Box<dyn SystemEval>, Box<dyn SystemEval>)> {
+            vec![$((
+                concat!("specs/", stringify!($name), ".toml"),
+                Box::new($name::$ty) as Box<dyn SystemEval>,
+                Box::new($ext::$ety) as Box<dyn SystemEval>,
+            )),*]
+        }
+    };
+}
+
+generated_stratified!(
+    biped, biped_extended => Biped, BipedExtended;
+    egg_hand, egg_hand_extended => EggHand, EggHandExtended;
+    ellipsoid_hand, ellipsoid_hand_extended => EllipsoidHand, EllipsoidHandExtended;
+);
+
 /// The bracket degree a generated system was built with (its extended fields are the Hall
 /// basis of its fields up to that degree; see `build.rs`).
 pub fn degree_of(sys: &dyn SystemEval) -> usize {

@@ -243,6 +243,24 @@ pub fn generate(sys: &System, degree: usize, label: &str) -> Result<Generated, C
     })
 }
 
+/// Read a system spec or a hand spec (one with an `[object]` table, [`lie_core::hand`]).
+pub fn load(path: &Path) -> Result<System, CodegenError> {
+    let label = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        CodegenError::Spec(lie_core::system::SpecError {
+            file: label.clone(),
+            location: String::new(),
+            message: format!("cannot read: {e}"),
+        })
+    })?;
+    if lie_core::hand::Hand::is_hand_spec(&text) {
+        let hand = lie_core::hand::Hand::from_toml(&text, &label).map_err(CodegenError::Spec)?;
+        hand.system().map_err(CodegenError::Spec)
+    } else {
+        System::from_toml(&text, &label).map_err(CodegenError::Spec)
+    }
+}
+
 /// Build-script configuration, in the style of `prost-build`.
 #[derive(Clone, Debug, Default)]
 pub struct Config {
@@ -272,7 +290,8 @@ impl Config {
         self
     }
 
-    /// Generate every system into `<out>/<spec name>.rs`, print `cargo::rerun-if-changed` for
+    /// Generate every system into `<out>/<spec name>.rs` (and, for a stratified system or a
+    /// hand spec, its stratified extended system into `<out>/<spec name>_extended.rs`), print `cargo::rerun-if-changed` for
     /// each spec, and on error print `cargo::error=` with the located message.
     pub fn compile(self) -> Result<Vec<PathBuf>, CodegenError> {
         let result = self.compile_inner();
@@ -299,22 +318,33 @@ impl Config {
         let mut written = Vec::new();
         for path in &self.systems {
             println!("cargo::rerun-if-changed={}", path.display());
-            let sys = System::from_file(path).map_err(CodegenError::Spec)?;
             let label = path
                 .file_name()
                 .map(|f| f.to_string_lossy().into_owned())
                 .unwrap_or_default();
-            let g = generate(&sys, degree, &label)?;
+            let sys = load(path)?;
             let stem = path
                 .file_stem()
                 .map(|f| f.to_string_lossy().into_owned())
                 .unwrap_or_else(|| sys.name().into());
-            let target = out.join(format!("{stem}.rs"));
-            // write only when changed, so dependants are not rebuilt needlessly
-            if std::fs::read_to_string(&target).ok().as_deref() != Some(g.source.as_str()) {
-                std::fs::write(&target, &g.source).map_err(CodegenError::Io)?;
+            let mut outputs = vec![(stem.clone(), generate(&sys, degree, &label)?)];
+            if sys.is_stratified() {
+                // the stratified extended system on the bottom stratum, for the planner
+                let ext = lie_core::stratified::StratifiedExtension::new(&sys, None)
+                    .map_err(CodegenError::Lie)?;
+                outputs.push((
+                    format!("{stem}_extended"),
+                    generate(&ext.system, degree, &label)?,
+                ));
             }
-            written.push(target);
+            for (name, g) in outputs {
+                let target = out.join(format!("{name}.rs"));
+                // write only when changed, so dependants are not rebuilt needlessly
+                if std::fs::read_to_string(&target).ok().as_deref() != Some(g.source.as_str()) {
+                    std::fs::write(&target, &g.source).map_err(CodegenError::Io)?;
+                }
+                written.push(target);
+            }
         }
         Ok(written)
     }

@@ -293,7 +293,7 @@ pub fn run_hand(
         plan.rotation_error, plan.contact_error
     );
     s += &format!(
-        "force closure: max mu* = {:.4} along the motion (every stratum visited), mu = {}, min Psi = {:.4}; the seed reports mu > 0.40\n",
+        "force closure: max mu* = {:.4} along the motion (every stratum visited), mu = {}, min Psi = {:.4}\n",
         plan.mu_max, model.hand.mu, plan.min_psi
     );
     s += &format!(
