@@ -21,7 +21,7 @@
 //! assert!((mu - 1.0 / beta.tan()).abs() < 1e-7);
 //! ```
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 
 /// A point contact with friction.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -90,25 +90,6 @@ pub fn grasp_map_soft(contacts: &[Contact]) -> DMatrix<f64> {
     g
 }
 
-/// `max_i tan∠(f_i, n_i)` (soft finger: `‖(f_t, τ/γ)‖ / f_n`), infinite when some force does
-/// not press into its contact.
-fn friction_needed(contacts: &[Contact], f: &DVector<f64>, torsion: Option<f64>) -> f64 {
-    let mut worst = 0.0f64;
-    let w = if torsion.is_some() { 4 } else { 3 };
-    for (i, c) in contacts.iter().enumerate() {
-        let fi = [f[w * i], f[w * i + 1], f[w * i + 2]];
-        let tau = torsion.map_or(0.0, |g| f[w * i + 3] / g);
-        let fn_ = fi[0] * c.n[0] + fi[1] * c.n[1] + fi[2] * c.n[2];
-        let norm = (fi[0] * fi[0] + fi[1] * fi[1] + fi[2] * fi[2]).sqrt();
-        if fn_ <= 1e-12 * norm.max(1e-300) {
-            return f64::INFINITY;
-        }
-        let ft = ((norm * norm - fn_ * fn_).max(0.0) + tau * tau).sqrt();
-        worst = worst.max(ft / fn_);
-    }
-    worst
-}
-
 /// The least friction coefficient μ* for force closure (the grasp is force closure for every
 /// μ > μ*).
 pub fn least_friction(contacts: &[Contact]) -> Result<f64, GraspError> {
@@ -128,6 +109,18 @@ pub fn least_friction_soft(contacts: &[Contact], torsion: f64) -> Result<f64, Gr
 }
 
 fn least(contacts: &[Contact], torsion: Option<f64>) -> Result<f64, GraspError> {
+    least_friction_warm(contacts, torsion, None).map(|r| r.0)
+}
+
+/// μ* (point contacts for `torsion = None`, soft fingers otherwise) and the optimal internal
+/// force (stacked per contact: 3 or 4 numbers each). With `warm` — the optimal force of a
+/// nearby grasp of the same fingers — a single short search from its projection on the new
+/// internal-force space replaces the cold search with restarts (a planner's fast path).
+pub fn least_friction_warm(
+    contacts: &[Contact],
+    torsion: Option<f64>,
+    warm: Option<&[f64]>,
+) -> Result<(f64, Vec<f64>), GraspError> {
     for (i, c) in contacts.iter().enumerate() {
         let l = (c.n[0] * c.n[0] + c.n[1] * c.n[1] + c.n[2] * c.n[2]).sqrt();
         if !c.p.iter().chain(c.n.iter()).all(|v| v.is_finite()) || (l - 1.0).abs() > 1e-9 {
@@ -142,60 +135,106 @@ fn least(contacts: &[Contact], torsion: Option<f64>) -> Result<f64, GraspError> 
     } else {
         grasp_map(contacts)
     };
-    let svd = g.clone().svd(false, true);
-    let tol = 1e-10
-        * svd
-            .singular_values
-            .iter()
-            .fold(0.0f64, |a, &s| a.max(s))
-            .max(1.0);
-    let rank = svd.singular_values.iter().filter(|&&s| s > tol).count();
+    let cols_total = g.ncols();
+    // rank and null space of G from the eigen decomposition of Gᵀ G
+    let eig = (g.transpose() * &g).symmetric_eigen();
+    let top = eig
+        .eigenvalues
+        .iter()
+        .fold(0.0f64, |a, &s| a.max(s))
+        .max(1.0);
+    let tol = 1e-12 * top;
+    let rank = eig.eigenvalues.iter().filter(|&&s| s > tol).count();
     if rank < 6 {
         return Err(GraspError::RankDeficient(rank));
     }
-    // null space of G: the rows of Vᵀ beyond the rank (full V from the SVD of Gᵀ G)
-    let gtg = g.transpose() * &g;
-    let eig = gtg.symmetric_eigen();
-    let cols: Vec<DVector<f64>> = (0..eig.eigenvalues.len())
-        .filter(|&i| eig.eigenvalues[i].abs() <= tol * tol * 1e2 + 1e-12)
-        .map(|i| eig.eigenvectors.column(i).into_owned())
+    let null: Vec<usize> = (0..eig.eigenvalues.len())
+        .filter(|&i| eig.eigenvalues[i] <= tol)
         .collect();
-    if cols.is_empty() {
+    if null.is_empty() {
         return Err(GraspError::NoSqueeze);
     }
-    let n = DMatrix::from_columns(&cols);
-    let d = n.ncols();
-    let objective =
-        |lam: &[f64]| friction_needed(contacts, &(&n * DVector::from_column_slice(lam)), torsion);
-    // start: the internal force closest to pushing along every normal
-    let normals = DVector::from_iterator(
-        g.ncols(),
-        contacts.iter().flat_map(|c| {
-            let t = torsion.map(|_| 0.0);
-            c.n.into_iter().chain(t)
-        }),
-    );
-    let start: Vec<f64> = (n.transpose() * &normals).iter().copied().collect();
-    let mut best = (objective(&start), start);
-    for restart in 0..4 {
-        let from = if restart == 0 {
-            best.1.clone()
-        } else {
-            best.1
-                .iter()
-                .enumerate()
-                .map(|(i, v)| v + 0.3 * ((i + restart) as f64).sin())
-                .collect()
-        };
-        let r = nelder_mead(&objective, &from, 0.5, 4000 * d);
-        if r.0 < best.0 {
-            best = r;
+    let d = null.len();
+    // N row-major: row r of the stacked force, column j of the null-space basis
+    let nrow: Vec<f64> = (0..cols_total)
+        .flat_map(|r| null.iter().map(move |&j| (r, j)))
+        .map(|(r, j)| eig.eigenvectors[(r, j)])
+        .collect();
+    let w = if torsion.is_some() { 4 } else { 3 };
+    let objective = |lam: &[f64]| -> f64 {
+        let mut worst = 0.0f64;
+        for (i, c) in contacts.iter().enumerate() {
+            let mut f = [0.0f64; 4];
+            for (r, fr) in f.iter_mut().enumerate().take(w) {
+                let row = &nrow[(w * i + r) * d..(w * i + r + 1) * d];
+                *fr = row.iter().zip(lam).map(|(a, b)| a * b).sum();
+            }
+            let fn_ = f[0] * c.n[0] + f[1] * c.n[1] + f[2] * c.n[2];
+            let norm2 = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
+            if fn_ <= 1e-12 * norm2.sqrt().max(1e-300) {
+                return f64::INFINITY;
+            }
+            let tau = torsion.map_or(0.0, |g| f[3] / g);
+            let ft = ((norm2 - fn_ * fn_).max(0.0) + tau * tau).sqrt();
+            worst = worst.max(ft / fn_);
         }
-    }
+        worst
+    };
+    let project = |force: &[f64]| -> Vec<f64> {
+        (0..d)
+            .map(|j| (0..cols_total).map(|r| nrow[r * d + j] * force[r]).sum())
+            .collect()
+    };
+    let force_of = |lam: &[f64]| -> Vec<f64> {
+        (0..cols_total)
+            .map(|r| {
+                nrow[r * d..(r + 1) * d]
+                    .iter()
+                    .zip(lam)
+                    .map(|(a, b)| a * b)
+                    .sum()
+            })
+            .collect()
+    };
+    let warm_best = warm.filter(|f| f.len() == cols_total).map(|f| {
+        let start = project(f);
+        let scale = start.iter().map(|v| v * v).sum::<f64>().sqrt().max(1e-300);
+        let start: Vec<f64> = start.iter().map(|v| v / scale).collect();
+        let r = nelder_mead(&objective, &start, 0.05, 400 * d);
+        nelder_mead(&objective, &r.1, 0.005, 200 * d)
+    });
+    let best = match warm_best.filter(|r| r.0.is_finite()) {
+        Some(r) => r,
+        None => {
+            // start: the internal force closest to pushing along every normal
+            let normals: Vec<f64> = contacts
+                .iter()
+                .flat_map(|c| c.n.into_iter().chain(torsion.map(|_| 0.0)))
+                .collect();
+            let start = project(&normals);
+            let mut best = (objective(&start), start);
+            for restart in 0..4 {
+                let from: Vec<f64> = if restart == 0 {
+                    best.1.clone()
+                } else {
+                    best.1
+                        .iter()
+                        .enumerate()
+                        .map(|(i, v)| v + 0.3 * ((i + restart) as f64).sin())
+                        .collect()
+                };
+                let r = nelder_mead(&objective, &from, 0.5, 4000 * d);
+                if r.0 < best.0 {
+                    best = r;
+                }
+            }
+            best
+        }
+    };
     if !best.0.is_finite() {
         return Err(GraspError::NoSqueeze);
     }
-    Ok(best.0)
+    Ok((best.0, force_of(&best.1)))
 }
 
 /// Nelder–Mead minimisation (adaptive parameters for dimension d).
@@ -330,5 +369,52 @@ mod tests {
             n: [0.0, 0.0, 2.0],
         }];
         assert!(matches!(least_friction(&bad), Err(GraspError::Input(_))));
+    }
+}
+
+#[cfg(test)]
+mod warm_tests {
+    use super::*;
+
+    fn egg(u: f64, v: f64) -> Contact {
+        // the egg of seed §5 and its inward normal
+        let pi = std::f64::consts::PI;
+        let r = (1.0 + u / pi) * u.cos();
+        let p = [r * v.cos(), r * v.sin(), 1.5 * u.sin()];
+        let dr = u.cos() / pi - (1.0 + u / pi) * u.sin();
+        let cu = [dr * v.cos(), dr * v.sin(), 1.5 * u.cos()];
+        let cv = [-r * v.sin(), r * v.cos(), 0.0];
+        let n = cross(cu, cv);
+        let l = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        Contact {
+            p,
+            n: n.map(|x| x / l),
+        }
+    }
+
+    #[test]
+    fn warm_started_search_is_a_tight_upper_bound() {
+        // a sequence of slowly changing grasps, as a planner produces them
+        let mut warm: Option<Vec<f64>> = None;
+        let mut warm3: Option<Vec<f64>> = None;
+        for k in 0..40 {
+            let s = k as f64 * 0.05;
+            let c: Vec<Contact> = [0.1, 1.7, 3.3, 4.6]
+                .iter()
+                .enumerate()
+                .map(|(i, v)| egg(0.3 * (s + i as f64).sin(), v + 0.2 * s))
+                .collect();
+            for (cs, w) in [(&c[..], &mut warm), (&c[..3], &mut warm3)] {
+                let cold = least_friction(cs).unwrap();
+                let (fast, f) = least_friction_warm(cs, None, w.as_deref()).unwrap();
+                assert!(
+                    fast >= cold - 1e-9,
+                    "{k}: warm {fast} below the cold optimum {cold}"
+                );
+                // an upper bound, and a tight one: the planner's fast path
+                assert!(fast - cold < 0.05 * cold, "{k}: warm {fast} vs cold {cold}");
+                *w = Some(f);
+            }
+        }
     }
 }

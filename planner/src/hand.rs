@@ -8,7 +8,7 @@
 //! orientation reached, with `Ψ = μ − μ*` (force closure with margin) as the stability
 //! function, so every finger lift keeps the remaining fingers in force closure.
 
-use crate::grasp::{least_friction, least_friction_soft, Contact, GraspError};
+use crate::grasp::{least_friction_warm, Contact, GraspError};
 use crate::plan::PlanError;
 use crate::rotation::{apply, cayley, cayley_inv, cross, dot, mul, rodrigues, transpose, Mat3};
 use crate::stratified::{Layout, StratPlan, StratSegment, StratifiedConfig, StratifiedPlanner};
@@ -85,6 +85,8 @@ pub struct HandModel {
     orient: f64,
     kin: Vec<(Tape, Tape)>,
     cache: RefCell<HashMap<Vec<u64>, Result<f64, GraspError>>>,
+    warm: RefCell<HashMap<Vec<bool>, Vec<f64>>>,
+    bounds: RefCell<HashMap<Vec<u64>, f64>>,
     closure_time: RefCell<Duration>,
 }
 
@@ -124,6 +126,8 @@ impl HandModel {
             orient: 1.0,
             kin,
             cache: RefCell::new(HashMap::new()),
+            warm: RefCell::new(HashMap::new()),
+            bounds: RefCell::new(HashMap::new()),
             closure_time: RefCell::new(Duration::ZERO),
         };
         m.orient = m.outward_sign();
@@ -215,11 +219,8 @@ impl HandModel {
             .collect()
     }
 
-    /// Least friction coefficient for force closure of the fingers touching the object in
-    /// `x`, with the hand's contact model (memoised on the contact coordinates).
-    pub fn mu_star(&self, x: &[f64]) -> Result<f64, GraspError> {
-        let key: Vec<u64> = self
-            .in_contact(x)
+    fn contact_key(&self, x: &[f64]) -> Vec<u64> {
+        self.in_contact(x)
             .iter()
             .enumerate()
             .flat_map(|(i, &c)| {
@@ -230,24 +231,69 @@ impl HandModel {
                     vec![u64::MAX]
                 }
             })
-            .collect();
+            .collect()
+    }
+
+    fn torsion(&self) -> Option<f64> {
+        match self.hand.model {
+            ContactModel::Point => None,
+            ContactModel::Soft { torsion } => Some(torsion),
+        }
+    }
+
+    /// Least friction coefficient μ* for force closure of the fingers touching the object in
+    /// `x`, with the hand's contact model (the full search; memoised on the contact
+    /// coordinates).
+    pub fn mu_star(&self, x: &[f64]) -> Result<f64, GraspError> {
+        let key = self.contact_key(x);
         if let Some(r) = self.cache.borrow().get(&key) {
             return r.clone();
         }
         let t0 = Instant::now();
-        let contacts = self.contacts(x);
-        let r = match self.hand.model {
-            ContactModel::Point => least_friction(&contacts),
-            ContactModel::Soft { torsion } => least_friction_soft(&contacts, torsion),
-        };
+        let r = least_friction_warm(&self.contacts(x), self.torsion(), None).map(|(m, _)| m);
         *self.closure_time.borrow_mut() += t0.elapsed();
         self.cache.borrow_mut().insert(key, r.clone());
         r
     }
 
-    /// `Ψ(x) = μ − μ*(x)`: positive while the grasp is force closure with the hand's μ.
+    /// An upper bound `μ̄ ≥ μ*` from a short search warm-started at the last optimum of the
+    /// same fingers; where `μ̄` does not already prove force closure with the hand's μ, the
+    /// full search decides. So `μ̄ < μ` always means force closure.
+    pub fn mu_bound(&self, x: &[f64]) -> Result<f64, GraspError> {
+        let key = self.contact_key(x);
+        if let Some(r) = self.cache.borrow().get(&key) {
+            return r.clone();
+        }
+        if let Some(r) = self.bounds.borrow().get(&key) {
+            return Ok(*r);
+        }
+        let t0 = Instant::now();
+        let mask = self.in_contact(x);
+        let warm = self.warm.borrow().get(&mask).cloned();
+        let fast = warm
+            .as_deref()
+            .and_then(|w| least_friction_warm(&self.contacts(x), self.torsion(), Some(w)).ok());
+        *self.closure_time.borrow_mut() += t0.elapsed();
+        if let Some((m, f)) = fast.filter(|r| r.0 < self.hand.mu) {
+            self.warm.borrow_mut().insert(mask, f);
+            self.bounds.borrow_mut().insert(key, m);
+            return Ok(m);
+        }
+        let t0 = Instant::now();
+        let full = least_friction_warm(&self.contacts(x), self.torsion(), None);
+        *self.closure_time.borrow_mut() += t0.elapsed();
+        let r = full.map(|(m, f)| {
+            self.warm.borrow_mut().insert(mask, f);
+            m
+        });
+        self.cache.borrow_mut().insert(key, r.clone());
+        r
+    }
+
+    /// `Ψ(x) = μ − μ̄(x)` ([`Self::mu_bound`]): positive only where the grasp is force closure
+    /// with the hand's μ.
     pub fn psi(&self, x: &[f64]) -> f64 {
-        match self.mu_star(x) {
+        match self.mu_bound(x) {
             Ok(m) => self.hand.mu - m,
             Err(_) => -1.0,
         }
@@ -475,8 +521,11 @@ pub struct HandPlan {
     pub rotation_error: f64,
     /// Largest distance of a finger from its nominal contact at the end.
     pub contact_error: f64,
-    /// Largest μ* over the motion (every stratum visited).
+    /// Largest μ* over the motion (every stratum visited): exact when traced, else the
+    /// largest upper bound the planner's force-closure checks met.
     pub mu_max: f64,
+    /// Whether every segment end was traced (frames, IK, exact μ*).
+    pub traced: bool,
     /// Least `Ψ = μ − μ*` met.
     pub min_psi: f64,
     /// Time split.
@@ -502,13 +551,18 @@ pub struct PieceReport {
 
 /// Plan the hand's rotation task (see the module docs) over the strata's fields `strata` and
 /// the extended system `ext` (generated or interpreted), with `layout` from the hand's system.
+/// With `trace`, every segment end is recorded as a [`Frame`] (inverse kinematics of every
+/// finger and the exact μ*); without, only the plan is made (force closure checked through Ψ,
+/// reachability at the end of every subsegment).
 pub fn plan_rotation(
     model: &HandModel,
     strata: &dyn SystemEval,
     ext: &dyn SystemEval,
     layout: &Layout,
+    trace: bool,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<HandPlan, HandError> {
+    let mut min_psi = f64::INFINITY;
     let task = model.hand.task.ok_or(HandError::NoTask)?;
     let nf = model.hand.fingers.len();
     let n = 6 + 3 * nf;
@@ -616,10 +670,24 @@ pub fn plan_rotation(
         plan_time += tp.elapsed() - (model.closure_time() - c0);
         charts.push(segments.len());
         chart_states.push(x.clone());
-        // world frames after every segment, with inverse kinematics (warm-started)
+        // world frames after every segment, with inverse kinematics (warm-started) and the
+        // exact μ*; without `trace`, reachability is checked where each subsegment ends
         let tk = Instant::now();
+        let c0 = model.closure_time();
         let mut y = x.clone();
-        for seg in &plan.segments {
+        if !trace {
+            for (i, j) in joints.iter_mut().enumerate() {
+                let target = model.tip_world(&plan.final_state, &r0, i);
+                *j = model.inverse(
+                    i,
+                    target,
+                    Some(j),
+                    &format!("its fingertip after subsegment {}", k + 1),
+                )?;
+            }
+            min_psi = min_psi.min(plan.min_psi);
+        }
+        for seg in plan.segments.iter().filter(|_| trace) {
             let (y1, _) = planner
                 .simulate(&y, std::slice::from_ref(seg))
                 .map_err(|e| HandError::Plan {
@@ -656,7 +724,7 @@ pub fn plan_rotation(
                 stratum: seg.stratum,
             });
         }
-        kin_time += tk.elapsed();
+        kin_time += tk.elapsed() - (model.closure_time() - c0);
         pieces.push(PieceReport {
             iterations: plan.iterations,
             error: plan.error,
@@ -681,7 +749,11 @@ pub fn plan_rotation(
             .max((uv[1] - x[s + 1]).abs())
             .max(x[s + 2].abs());
     }
-    let mu_max = frames.iter().map(|f| f.mu_star).fold(0.0, f64::max);
+    let mu_max = if trace {
+        frames.iter().map(|f| f.mu_star).fold(0.0, f64::max)
+    } else {
+        model.hand.mu - min_psi
+    };
     Ok(HandPlan {
         segments,
         charts,
@@ -690,6 +762,7 @@ pub fn plan_rotation(
         contact_error,
         mu_max,
         min_psi: model.hand.mu - mu_max,
+        traced: trace,
         frames,
         pieces,
         times: StageTimes {

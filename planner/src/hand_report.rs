@@ -241,7 +241,7 @@ pub fn run_hand(
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<String, String> {
     let t0 = std::time::Instant::now();
-    let plan = crate::hand::plan_rotation(model, strata, ext, layout, progress)
+    let plan = crate::hand::plan_rotation(model, strata, ext, layout, true, progress)
         .map_err(|e| format!("{}: {e}", model.hand.name))?;
     let elapsed = t0.elapsed();
     let doc = plan_json(model, layout, states, &plan);

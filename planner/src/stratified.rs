@@ -388,9 +388,11 @@ impl<'a> StratifiedPlanner<'a> {
             conservative: f64::INFINITY,
             step: 0.0,
             halvings: 0,
+            pass: 0,
         };
         let mut errors = Vec::new();
         for pass in 0..cfg.max_iterations {
+            st.pass = pass;
             let mut corners = vec![st.x.clone()];
             if pass == 0 {
                 corners.extend(via.iter().cloned());
@@ -435,7 +437,17 @@ impl<'a> StratifiedPlanner<'a> {
     fn advance(&self, st: &mut State, w: &[f64], depth: usize) -> Result<(), PlanError> {
         let (gens, sigma) = self.planner.step(&st.x, w)?;
         let segs = self.gait(&gens);
-        let (x1, psi) = self.simulate(&st.x, &segs)?;
+        let mut visited = Vec::new();
+        let (x1, psi) = simulate_strata_recording(
+            self.strata,
+            self.layout,
+            &self.params,
+            &st.x,
+            &segs,
+            self.psi,
+            self.config.samples,
+            Some(&mut visited),
+        )?;
         if psi <= 0.0 {
             if depth >= self.config.max_halvings {
                 return Err(PlanError::Unstable {
@@ -451,8 +463,10 @@ impl<'a> StratifiedPlanner<'a> {
         }
         self.check_tangency(&x1)?;
         let delta = norm(&diff(w, &st.x));
-        if let Some(p) = self.psi {
-            let bound = self.conservative_step(&st.x, p, sigma, gens.len());
+        // the bound of eq. 15 is reported for the nominal steps (first pass), where the step
+        // size is chosen; correction passes are tiny
+        if self.psi.is_some() && st.pass == 0 {
+            let bound = self.conservative_step(&st.x, &visited, sigma, gens.len());
             st.conservative = st.conservative.min(bound);
         }
         st.step = st.step.max(delta);
@@ -463,23 +477,30 @@ impl<'a> StratifiedPlanner<'a> {
         Ok(())
     }
 
-    /// The step bound of seed eq. 15 at `x`: `(R / (N K C))^k`.
-    fn conservative_step(&self, x: &[f64], psi: Psi, sigma: f64, flows: usize) -> f64 {
+    /// The step bound of seed eq. 15 at `x`: `(R / (N K C))^k`, with `R = Ψ(x)/L` and `L` the
+    /// largest secant slope `|Ψ(y) − Ψ(x)| / ‖y − x‖` over the states `y` the simulated motion
+    /// visited (a Lipschitz estimate that costs no extra evaluations of `Ψ`).
+    fn conservative_step(
+        &self,
+        x: &[f64],
+        samples: &[(Vec<f64>, f64)],
+        sigma: f64,
+        flows: usize,
+    ) -> f64 {
         let n = x.len();
-        let p0 = psi(x);
-        let h = 1e-6;
-        let grad = (0..n)
-            .map(|i| {
-                let mut y = x.to_vec();
-                y[i] += h;
-                let a = psi(&y);
-                y[i] -= 2.0 * h;
-                (a - psi(&y)) / (2.0 * h)
-            })
-            .map(|g| g * g)
-            .sum::<f64>()
-            .sqrt();
-        let r = if grad > 0.0 { p0 / grad } else { f64::INFINITY };
+        let Some(p0) = samples.first().map(|s| s.1) else {
+            return f64::INFINITY;
+        };
+        let slope = samples
+            .iter()
+            .skip(1)
+            .map(|(y, p)| (p - p0).abs() / norm(&diff(y, x)).max(1e-300))
+            .fold(0.0f64, f64::max);
+        let r = if slope > 0.0 {
+            p0 / slope
+        } else {
+            f64::INFINITY
+        };
         let m = self.strata.inputs();
         let mut g = vec![0.0; n * m];
         self.strata.fields(x, &self.params, &mut g);
@@ -589,6 +610,7 @@ struct State {
     conservative: f64,
     step: f64,
     halvings: usize,
+    pass: usize,
 }
 
 fn diff(a: &[f64], b: &[f64]) -> Vec<f64> {
@@ -610,9 +632,27 @@ pub fn simulate_strata(
     psi: Option<Psi>,
     samples: usize,
 ) -> Result<(Vec<f64>, f64), PlanError> {
+    simulate_strata_recording(strata, layout, params, x0, segs, psi, samples, None)
+}
+
+/// [`simulate_strata`], also recording `(state, Ψ)` at the start and every checked point.
+#[allow(clippy::too_many_arguments)]
+fn simulate_strata_recording(
+    strata: &dyn SystemEval,
+    layout: &Layout,
+    params: &[f64],
+    x0: &[f64],
+    segs: &[StratSegment],
+    psi: Option<Psi>,
+    samples: usize,
+    mut record: Option<&mut Vec<(Vec<f64>, f64)>>,
+) -> Result<(Vec<f64>, f64), PlanError> {
     let m = strata.inputs();
     let mut x = x0.to_vec();
     let mut min_psi = f64::INFINITY;
+    if let (Some(p), Some(r)) = (psi, record.as_deref_mut()) {
+        r.push((x.clone(), p(&x)));
+    }
     for s in segs {
         let st = layout.strata.get(s.stratum).ok_or_else(|| {
             PlanError::Input(format!("segment on unknown stratum {}", s.stratum + 1))
@@ -635,7 +675,11 @@ pub fn simulate_strata(
             };
             x = simulate(strata, params, &x, std::slice::from_ref(&piece))?;
             if let Some(p) = psi {
-                min_psi = min_psi.min(p(&x));
+                let v = p(&x);
+                min_psi = min_psi.min(v);
+                if let Some(r) = record.as_deref_mut() {
+                    r.push((x.clone(), v));
+                }
             }
         }
     }

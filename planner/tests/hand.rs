@@ -23,7 +23,7 @@ fn plan(hand: Hand) -> Result<(HandModel, HandPlan, Layout), planner::hand::Hand
     let gen = InterpretedSystem::new(&ext.system, 1).unwrap();
     let layout = Layout::new(&sys, &ext);
     let model = HandModel::new(hand);
-    let p = plan_rotation(&model, &strata, &gen, &layout, &mut |_, _| {})?;
+    let p = plan_rotation(&model, &strata, &gen, &layout, true, &mut |_, _| {})?;
     Ok((model, p, layout))
 }
 
