@@ -6,7 +6,9 @@
 //! has rank 6 and some internal force `f ∈ ker G` lies strictly inside every friction cone
 //! `‖f_i − (f_i·n_i) n_i‖ < μ f_i·n_i`. So `μ* = inf over f ∈ ker G of max_i tan∠(f_i, n_i)`,
 //! a quasi-convex problem (its sublevel sets are intersections of second-order cones) over the
-//! null-space coordinates, solved here by a derivative-free minimisation with restarts.
+//! null-space coordinates, solved here by the central-cut ellipsoid method on the plane
+//! `Σ f_n = 1` (cuts from the violated normal force or the gradient of the largest ratio).
+//! [`least_friction_warm`] also offers a fast upper bound warm-started from a nearby optimum.
 //!
 //! ```
 //! use planner::grasp::{least_friction, Contact};
@@ -198,43 +200,244 @@ pub fn least_friction_warm(
     };
     let warm_best = warm.filter(|f| f.len() == cols_total).map(|f| {
         let start = project(f);
-        let scale = start.iter().map(|v| v * v).sum::<f64>().sqrt().max(1e-300);
-        let start: Vec<f64> = start.iter().map(|v| v / scale).collect();
         let r = nelder_mead(&objective, &start, 0.05, 400 * d);
         nelder_mead(&objective, &r.1, 0.005, 200 * d)
     });
     let best = match warm_best.filter(|r| r.0.is_finite()) {
         Some(r) => r,
         None => {
-            // start: the internal force closest to pushing along every normal
-            let normals: Vec<f64> = contacts
-                .iter()
-                .flat_map(|c| c.n.into_iter().chain(torsion.map(|_| 0.0)))
-                .collect();
-            let start = project(&normals);
-            let mut best = (objective(&start), start);
-            for restart in 0..4 {
-                let from: Vec<f64> = if restart == 0 {
-                    best.1.clone()
-                } else {
-                    best.1
-                        .iter()
-                        .enumerate()
-                        .map(|(i, v)| v + 0.3 * ((i + restart) as f64).sin())
-                        .collect()
-                };
-                let r = nelder_mead(&objective, &from, 0.5, 4000 * d);
-                if r.0 < best.0 {
-                    best = r;
-                }
+            let e = ellipsoid_search(contacts, &nrow, d, w, torsion);
+            if e.0.is_finite() {
+                e
+            } else {
+                // start: the internal force closest to pushing along every normal
+                let normals: Vec<f64> = contacts
+                    .iter()
+                    .flat_map(|c| c.n.into_iter().chain(torsion.map(|_| 0.0)))
+                    .collect();
+                polish(&objective, project(&normals), 0.5, 20000 * d)
             }
-            best
         }
     };
     if !best.0.is_finite() {
         return Err(GraspError::NoSqueeze);
     }
     Ok((best.0, force_of(&best.1)))
+}
+
+/// The ratio `r_i = ‖(f_t, τ/γ)‖ / f_n` of contact `i` for internal-force coordinates `lam`,
+/// its normal force `f_n`, and (with `grad`) its gradient in `lam`.
+fn ratio(
+    c: &Contact,
+    rows: &[f64],
+    d: usize,
+    w: usize,
+    torsion: Option<f64>,
+    lam: &[f64],
+    grad: Option<&mut [f64]>,
+) -> (f64, f64) {
+    let mut f = [0.0f64; 4];
+    for (r, fr) in f.iter_mut().enumerate().take(w) {
+        *fr = rows[r * d..(r + 1) * d]
+            .iter()
+            .zip(lam)
+            .map(|(a, b)| a * b)
+            .sum();
+    }
+    let s = f[0] * c.n[0] + f[1] * c.n[1] + f[2] * c.n[2];
+    let g2 = torsion.map_or(1.0, |g| g * g);
+    let q = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2] - s * s).max(0.0)
+        + if w == 4 { f[3] * f[3] / g2 } else { 0.0 };
+    let sq = q.sqrt();
+    if let Some(gr) = grad {
+        for (j, gj) in gr.iter_mut().enumerate() {
+            let col = |r: usize| rows[r * d + j];
+            let ds = c.n[0] * col(0) + c.n[1] * col(1) + c.n[2] * col(2);
+            let mut dq = 2.0 * (f[0] * col(0) + f[1] * col(1) + f[2] * col(2)) - 2.0 * s * ds;
+            if w == 4 {
+                dq += 2.0 * f[3] * col(3) / g2;
+            }
+            *gj = if sq > 0.0 { dq / (2.0 * sq * s) } else { 0.0 } - sq * ds / (s * s);
+        }
+    }
+    (sq / s, s)
+}
+
+/// μ* by the central-cut ellipsoid method for quasi-convex functions: on the plane
+/// `Σ_i f_n,i = 1` of internal forces, a point where some `f_n,i ≤ 0` is cut by that
+/// constraint, a feasible one by the gradient of its largest ratio (every better point lies
+/// on the other side, as sublevel sets are convex). Reliable: the result agrees with
+/// restarted Nelder–Mead to ~1e-12 where that converges (tests).
+fn ellipsoid_search(
+    contacts: &[Contact],
+    nrow: &[f64],
+    d: usize,
+    w: usize,
+    torsion: Option<f64>,
+) -> (f64, Vec<f64>) {
+    let k = contacts.len();
+    let rows = |i: usize| &nrow[w * i * d..w * (i + 1) * d];
+    // b = Σ_i ∂f_n,i/∂λ; λ0 = b/‖b‖² has Σ f_n = 1; Z: orthonormal basis of b^⊥
+    let mut b = vec![0.0; d];
+    for (i, c) in contacts.iter().enumerate() {
+        let r = rows(i);
+        for (j, bj) in b.iter_mut().enumerate() {
+            *bj += c.n[0] * r[j] + c.n[1] * r[d + j] + c.n[2] * r[2 * d + j];
+        }
+    }
+    let bb: f64 = b.iter().map(|v| v * v).sum();
+    if bb < 1e-24 {
+        return (f64::INFINITY, vec![0.0; d]);
+    }
+    let lam0: Vec<f64> = b.iter().map(|v| v / bb).collect();
+    let mut z: Vec<Vec<f64>> = Vec::new();
+    let bn: Vec<f64> = b.iter().map(|v| v / bb.sqrt()).collect();
+    for e in 0..d {
+        let mut v = vec![0.0; d];
+        v[e] = 1.0;
+        for q in std::iter::once(&bn).chain(z.iter()) {
+            let t: f64 = v.iter().zip(q).map(|(a, b)| a * b).sum();
+            v.iter_mut().zip(q).for_each(|(a, b)| *a -= t * b);
+        }
+        let nv = v.iter().map(|a| a * a).sum::<f64>().sqrt();
+        if nv > 1e-8 && z.len() < d - 1 {
+            v.iter_mut().for_each(|a| *a /= nv);
+            z.push(v);
+        }
+    }
+    let n = z.len();
+    let point = |y: &[f64]| -> Vec<f64> {
+        (0..d)
+            .map(|j| lam0[j] + (0..n).map(|a| z[a][j] * y[a]).sum::<f64>())
+            .collect()
+    };
+    // value and cut at y
+    let mut grad = vec![0.0; d];
+    let mut eval = |y: &[f64], cut: &mut Vec<f64>| -> f64 {
+        let lam = point(y);
+        let mut worst = (f64::NEG_INFINITY, usize::MAX);
+        for (i, c) in contacts.iter().enumerate() {
+            let (r, s) = ratio(c, rows(i), d, w, torsion, &lam, None);
+            if s <= 0.0 {
+                // infeasible: keep the side where f_n,i grows
+                ratio(c, rows(i), d, w, torsion, &lam, Some(&mut grad));
+                let r = rows(i);
+                for (a, ca) in cut.iter_mut().enumerate() {
+                    *ca = -(0..d)
+                        .map(|j| {
+                            z[a][j] * (c.n[0] * r[j] + c.n[1] * r[d + j] + c.n[2] * r[2 * d + j])
+                        })
+                        .sum::<f64>();
+                }
+                return f64::INFINITY;
+            }
+            if r > worst.0 {
+                worst = (r, i);
+            }
+        }
+        let i = worst.1;
+        ratio(&contacts[i], rows(i), d, w, torsion, &lam, Some(&mut grad));
+        for (a, ca) in cut.iter_mut().enumerate() {
+            *ca = (0..d).map(|j| z[a][j] * grad[j]).sum();
+        }
+        worst.0
+    };
+    let scale = (1.0 / bb).sqrt();
+    let radius = 100.0 * scale * (k as f64);
+    let mut y = vec![0.0; n];
+    let mut cut = vec![0.0; n];
+    let mut best = (eval(&y, &mut cut), y.clone());
+    if n == 0 {
+        return (best.0, point(&best.1));
+    }
+    if n == 1 {
+        // bisection with the cut's sign
+        let (mut lo, mut hi) = (-radius, radius);
+        for _ in 0..200 {
+            let m = 0.5 * (lo + hi);
+            let v = eval(&[m], &mut cut);
+            if v < best.0 {
+                best = (v, vec![m]);
+            }
+            if cut[0] > 0.0 {
+                hi = m;
+            } else if cut[0] < 0.0 {
+                lo = m;
+            } else {
+                break;
+            }
+            if hi - lo < 1e-13 * scale {
+                break;
+            }
+        }
+        return (best.0, point(&best.1));
+    }
+    // the ellipsoid {y + L u : ‖u‖ ≤ 1} in square-root form, so it stays positive definite
+    let nf = n as f64;
+    let mut l = vec![0.0; n * n];
+    for a in 0..n {
+        l[a * n + a] = radius;
+    }
+    let grow = (nf * nf / (nf * nf - 1.0)).sqrt();
+    let shrink = 1.0 - ((nf - 1.0) / (nf + 1.0)).sqrt();
+    let mut a = vec![0.0; n];
+    let mut la = vec![0.0; n];
+    for _ in 0..(80 * n * n + 200) {
+        let v = eval(&y, &mut cut);
+        if v < best.0 {
+            best = (v, y.clone());
+        }
+        // a = Lᵀ g, the cut in the ellipsoid's own coordinates
+        for c in 0..n {
+            a[c] = (0..n).map(|r| l[r * n + c] * cut[r]).sum();
+        }
+        let na = a.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if !na.is_finite() || na < 1e-14 * (1.0 + if v.is_finite() { v } else { 0.0 }) {
+            break;
+        }
+        a.iter_mut().for_each(|x| *x /= na);
+        for r in 0..n {
+            la[r] = (0..n).map(|c| l[r * n + c] * a[c]).sum();
+        }
+        for r in 0..n {
+            y[r] -= la[r] / (nf + 1.0);
+        }
+        for r in 0..n {
+            for c in 0..n {
+                l[r * n + c] = grow * (l[r * n + c] - shrink * la[r] * a[c]);
+            }
+        }
+    }
+    (best.0, point(&best.1))
+}
+
+/// Minimise a scale-invariant function by Nelder–Mead restarted from its best point, with a
+/// fresh simplex of relative size `step` shrinking whenever a round gains nothing, until the
+/// simplex is below 1e-10 or `budget` evaluations are spent (restarts are what make
+/// Nelder–Mead reliable on the kinks of a min–max).
+fn polish(
+    f: &dyn Fn(&[f64]) -> f64,
+    x0: Vec<f64>,
+    mut step: f64,
+    budget: usize,
+) -> (f64, Vec<f64>) {
+    let d = x0.len();
+    let unit = |x: &[f64]| {
+        let n = x.iter().map(|v| v * v).sum::<f64>().sqrt().max(1e-300);
+        x.iter().map(|v| v / n).collect::<Vec<f64>>()
+    };
+    let mut best = (f(&x0), unit(&x0));
+    let mut spent = 0;
+    while step > 1e-10 && spent < budget {
+        let r = nelder_mead(f, &best.1, step, 100 * d + 50);
+        spent += 100 * d + 50;
+        if r.0 < best.0 - 1e-13 * best.0.abs() {
+            best = (r.0, unit(&r.1));
+        } else {
+            step *= 0.25;
+        }
+    }
+    best
 }
 
 /// Nelder–Mead minimisation (adaptive parameters for dimension d).
@@ -408,7 +611,7 @@ mod warm_tests {
                 let cold = least_friction(cs).unwrap();
                 let (fast, f) = least_friction_warm(cs, None, w.as_deref()).unwrap();
                 assert!(
-                    fast >= cold - 1e-9,
+                    fast >= cold - 1e-9 * cold,
                     "{k}: warm {fast} below the cold optimum {cold}"
                 );
                 // an upper bound, and a tight one: the planner's fast path

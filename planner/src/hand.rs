@@ -85,8 +85,6 @@ pub struct HandModel {
     orient: f64,
     kin: Vec<(Tape, Tape)>,
     cache: RefCell<HashMap<Vec<u64>, Result<f64, GraspError>>>,
-    warm: RefCell<HashMap<Vec<bool>, Vec<f64>>>,
-    bounds: RefCell<HashMap<Vec<u64>, f64>>,
     closure_time: RefCell<Duration>,
 }
 
@@ -126,8 +124,6 @@ impl HandModel {
             orient: 1.0,
             kin,
             cache: RefCell::new(HashMap::new()),
-            warm: RefCell::new(HashMap::new()),
-            bounds: RefCell::new(HashMap::new()),
             closure_time: RefCell::new(Duration::ZERO),
         };
         m.orient = m.outward_sign();
@@ -256,44 +252,9 @@ impl HandModel {
         r
     }
 
-    /// An upper bound `μ̄ ≥ μ*` from a short search warm-started at the last optimum of the
-    /// same fingers; where `μ̄` does not already prove force closure with the hand's μ, the
-    /// full search decides. So `μ̄ < μ` always means force closure.
-    pub fn mu_bound(&self, x: &[f64]) -> Result<f64, GraspError> {
-        let key = self.contact_key(x);
-        if let Some(r) = self.cache.borrow().get(&key) {
-            return r.clone();
-        }
-        if let Some(r) = self.bounds.borrow().get(&key) {
-            return Ok(*r);
-        }
-        let t0 = Instant::now();
-        let mask = self.in_contact(x);
-        let warm = self.warm.borrow().get(&mask).cloned();
-        let fast = warm
-            .as_deref()
-            .and_then(|w| least_friction_warm(&self.contacts(x), self.torsion(), Some(w)).ok());
-        *self.closure_time.borrow_mut() += t0.elapsed();
-        if let Some((m, f)) = fast.filter(|r| r.0 < self.hand.mu) {
-            self.warm.borrow_mut().insert(mask, f);
-            self.bounds.borrow_mut().insert(key, m);
-            return Ok(m);
-        }
-        let t0 = Instant::now();
-        let full = least_friction_warm(&self.contacts(x), self.torsion(), None);
-        *self.closure_time.borrow_mut() += t0.elapsed();
-        let r = full.map(|(m, f)| {
-            self.warm.borrow_mut().insert(mask, f);
-            m
-        });
-        self.cache.borrow_mut().insert(key, r.clone());
-        r
-    }
-
-    /// `Ψ(x) = μ − μ̄(x)` ([`Self::mu_bound`]): positive only where the grasp is force closure
-    /// with the hand's μ.
+    /// `Ψ(x) = μ − μ*(x)`: positive only where the grasp is force closure with the hand's μ.
     pub fn psi(&self, x: &[f64]) -> f64 {
-        match self.mu_bound(x) {
+        match self.mu_star(x) {
             Ok(m) => self.hand.mu - m,
             Err(_) => -1.0,
         }
