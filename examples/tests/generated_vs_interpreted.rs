@@ -16,55 +16,74 @@ fn pseudo_random(n: usize, seed: u64) -> Vec<f64> {
         .collect()
 }
 
+/// `generated` and `interp` agree on every output at 50 pseudo-random states.
+fn agree(spec: &str, generated: &dyn SystemEval, interp: &dyn SystemEval, p: &[f64]) {
+    let (n, s, m, c) = (
+        interp.dim(),
+        interp.extended_len(),
+        interp.inputs(),
+        interp.constraints_len(),
+    );
+    assert_eq!(
+        (
+            generated.dim(),
+            generated.extended_len(),
+            generated.inputs(),
+            generated.constraints_len()
+        ),
+        (n, s, m, c),
+        "{spec}"
+    );
+    for seed in 0..50 {
+        let x = pseudo_random(n, seed + 1);
+        type Eval = fn(&dyn SystemEval, &[f64], &[f64], &mut [f64]);
+        let cases: [(&str, usize, Eval); 5] = [
+            ("fields", n * m, |e, x, p, o| e.fields(x, p, o)),
+            ("extended", n * s, |e, x, p, o| e.extended(x, p, o)),
+            ("jacobians", n * n * s, |e, x, p, o| {
+                e.extended_jacobians(x, p, o)
+            }),
+            ("constraints", c, |e, x, p, o| e.constraints(x, p, o)),
+            ("gradients", n * c, |e, x, p, o| {
+                e.constraint_gradients(x, p, o)
+            }),
+        ];
+        for (what, len, f) in cases {
+            let (mut a, mut b) = (vec![0.0; len], vec![0.0; len]);
+            f(generated, &x, p, &mut a);
+            f(interp, &x, p, &mut b);
+            for (i, (u, v)) in a.iter().zip(&b).enumerate() {
+                let ok = (u - v).abs() <= 1e-12 * (1.0 + v.abs()) || (u.is_nan() && v.is_nan());
+                assert!(
+                    ok,
+                    "{spec} {what}[{i}] at {x:?}: generated {u} vs interpreted {v}"
+                );
+            }
+        }
+    }
+}
+
 #[test]
 fn generated_matches_interpreted_on_random_states() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     for (spec, generated) in generated_systems() {
         let sys = System::from_file(&root.join(spec)).unwrap();
         let interp = InterpretedSystem::new(&sys, degree_of(generated.as_ref())).unwrap();
-        let (n, s, m, c) = (
-            interp.dim(),
-            interp.extended_len(),
-            interp.inputs(),
-            interp.constraints_len(),
-        );
-        assert_eq!(
-            (
-                generated.dim(),
-                generated.extended_len(),
-                generated.inputs(),
-                generated.constraints_len()
-            ),
-            (n, s, m, c),
-            "{spec}"
-        );
-        let p = sys.param_values();
-        for seed in 0..50 {
-            let x = pseudo_random(n, seed + 1);
-            type Eval = fn(&dyn SystemEval, &[f64], &[f64], &mut [f64]);
-            let cases: [(&str, usize, Eval); 5] = [
-                ("fields", n * m, |e, x, p, o| e.fields(x, p, o)),
-                ("extended", n * s, |e, x, p, o| e.extended(x, p, o)),
-                ("jacobians", n * n * s, |e, x, p, o| {
-                    e.extended_jacobians(x, p, o)
-                }),
-                ("constraints", c, |e, x, p, o| e.constraints(x, p, o)),
-                ("gradients", n * c, |e, x, p, o| {
-                    e.constraint_gradients(x, p, o)
-                }),
-            ];
-            for (what, len, f) in cases {
-                let (mut a, mut b) = (vec![0.0; len], vec![0.0; len]);
-                f(generated.as_ref(), &x, &p, &mut a);
-                f(&interp, &x, &p, &mut b);
-                for (i, (u, v)) in a.iter().zip(&b).enumerate() {
-                    let ok = (u - v).abs() <= 1e-12 * (1.0 + v.abs()) || (u.is_nan() && v.is_nan());
-                    assert!(
-                        ok,
-                        "{spec} {what}[{i}] at {x:?}: generated {u} vs interpreted {v}"
-                    );
-                }
-            }
-        }
+        agree(spec, generated.as_ref(), &interp, &sys.param_values());
+    }
+}
+
+#[test]
+fn generated_strata_and_extended_systems_match_interpreted() {
+    // stratified specs and hand specs: the strata's fields and constraints, and the stratified
+    // extended system (parameters: the spec's, then the lift height)
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    for (spec, strata, ext) in strata_examples::generated_stratified() {
+        let sys = lie_codegen::load(&root.join(spec)).unwrap();
+        let interp = InterpretedSystem::new(&sys, 1).unwrap();
+        agree(spec, strata.as_ref(), &interp, &sys.param_values());
+        let extension = lie_core::stratified::StratifiedExtension::new(&sys, None).unwrap();
+        let ie = InterpretedSystem::new(&extension.system, degree_of(ext.as_ref())).unwrap();
+        agree(spec, ext.as_ref(), &ie, &extension.system.param_values());
     }
 }

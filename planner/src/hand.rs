@@ -88,6 +88,15 @@ pub struct HandModel {
     closure_time: RefCell<Duration>,
 }
 
+impl std::fmt::Debug for HandModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("HandModel")
+            .field("hand", &self.hand.name)
+            .field("fingers", &self.hand.fingers.len())
+            .finish_non_exhaustive()
+    }
+}
+
 const CONTACT_TOL: f64 = 1e-9;
 
 impl HandModel {
@@ -624,9 +633,19 @@ pub fn plan_rotation(
         kin_time += tk.elapsed();
         let tp = Instant::now();
         let c0 = model.closure_time();
-        let plan: StratPlan = planner.plan(&x, &goal).map_err(|e| HandError::Plan {
-            subsegment: k + 1,
-            source: e,
+        let plan: StratPlan = planner.plan(&x, &goal).map_err(|e| match e {
+            PlanError::Unstable { psi, halvings, .. } => HandError::Friction {
+                when: format!(
+                    "in subsegment {} while a finger is lifted (even after {halvings} halvings of the step)",
+                    k + 1
+                ),
+                needed: model.hand.mu - psi,
+                mu: model.hand.mu,
+            },
+            e => HandError::Plan {
+                subsegment: k + 1,
+                source: e,
+            },
         })?;
         plan_time += tp.elapsed() - (model.closure_time() - c0);
         charts.push(segments.len());

@@ -116,18 +116,6 @@ fn verify(model: &HandModel, layout: &Layout, p: &HandPlan) -> (Mat3, f64) {
 fn egg_full_turn_in_ten_subsegments() {
     let hand = Hand::from_file(std::path::Path::new(&spec("egg_hand"))).unwrap();
     let (model, p, layout) = plan(hand).unwrap();
-    eprintln!(
-        "segments {} lifts {} rot err {:e} contact err {:e} mu_max {} times {:?}",
-        p.segments.len(),
-        p.pieces.iter().map(|q| q.lifts).sum::<usize>(),
-        p.rotation_error,
-        p.contact_error,
-        p.mu_max,
-        p.times
-    );
-    for q in &p.pieces {
-        eprintln!("{q:?}");
-    }
     let (r, worst_mu) = verify(&model, &layout, &p);
     // full turn: the object is back where it started
     assert!(distance(&r, &IDENTITY) < 1e-6, "{r:?}");
@@ -139,4 +127,112 @@ fn egg_full_turn_in_ten_subsegments() {
     );
     assert!(p.contact_error < 1e-8, "{}", p.contact_error);
     assert!(worst_mu < model.hand.mu && p.min_psi > 0.0);
+}
+
+fn egg_text() -> String {
+    std::fs::read_to_string(spec("egg_hand")).unwrap()
+}
+
+fn with(text: &str, old: &str, new: &str) -> Hand {
+    assert!(text.contains(old), "{old}");
+    Hand::from_toml(&text.replace(old, new), "variant.toml").unwrap()
+}
+
+#[test]
+fn a_second_hand_from_its_spec_alone() {
+    // three soft fingers (spherical joint + prismatic link) on an ellipsoid
+    let hand = Hand::from_file(std::path::Path::new(&spec("ellipsoid_hand"))).unwrap();
+    assert_eq!(hand.fingers.len(), 3);
+    let task = hand.task.unwrap();
+    let (model, p, layout) = plan(hand).unwrap();
+    let (r, worst_mu) = verify(&model, &layout, &p);
+    let goal = rodrigues(task.axis, task.angle);
+    assert!(distance(&r, &goal) < 1e-6, "{r:?}");
+    assert!(p.contact_error < 1e-8);
+    assert!(worst_mu < model.hand.mu);
+    // while a finger is lifted only two soft fingers hold the object
+    assert!(p
+        .segments
+        .iter()
+        .any(|s| layout.strata[s.stratum].contacts.len() == 2));
+}
+
+#[test]
+fn a_hand_that_cannot_reach_is_refused() {
+    let hand = with(
+        &egg_text(),
+        "parameters = { l = 1.2 }",
+        "parameters = { l = 0.5 }",
+    );
+    let e = plan(hand).unwrap_err().to_string();
+    assert!(
+        e.contains("finger `f1` cannot reach") && e.contains("distance"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_task_that_loses_force_closure_is_refused() {
+    let hand = with(&egg_text(), "mu = 0.65", "mu = 0.5");
+    let e = plan(hand).unwrap_err().to_string();
+    assert!(
+        e.contains("force closure is lost") && e.contains("needs μ >"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_ray_that_misses_the_object_is_refused() {
+    // a finger whose nominal ray points straight up meets the egg only at the chart's pole
+    let text = egg_text();
+    let hand = with(
+        &text,
+        "ray = [0.707107, 0.707107, 0.0]",
+        "ray = [0.0, 0.0, 1.0]",
+    );
+    let e = plan(hand).unwrap_err().to_string();
+    assert!(e.contains("ray of finger `f1`"), "{e}");
+}
+
+#[test]
+fn hand_spec_errors_say_where() {
+    let text = egg_text();
+    let cases = [
+        (
+            "kinematics = \"seed3\"\nbase = [1.697056",
+            "kinematics = \"seed4\"\nbase = [1.697056",
+            "unknown kinematics `seed4`",
+        ),
+        (
+            "model = \"point\"",
+            "model = \"rolling\"",
+            "unknown model `rolling`",
+        ),
+        (
+            "\"1.5 * sin(u)\"]",
+            "\"1.5 * sin(u)\", \"0\"]",
+            "needs 3 components",
+        ),
+        (
+            "\"1.5 * sin(u)\"]",
+            "\"1.5 * sin(w)\"]",
+            "object surface, component 3",
+        ),
+        ("mu = 0.65", "mu = -1.0", "contact mu"),
+        (
+            "l * cos(t2) + l * cos(t2 - t3)",
+            "l * cos(t2) + l * cos(t2 - t4)",
+            "kinematics `seed3` tip, component 3",
+        ),
+    ];
+    for (old, new, want) in cases {
+        assert!(text.contains(old), "{old}");
+        let e = Hand::from_toml(&text.replace(old, new), "egg.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("egg.toml: ") && e.contains(want),
+            "{want}: {e}"
+        );
+    }
 }

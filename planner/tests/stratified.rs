@@ -270,3 +270,39 @@ fn the_adaptive_step_halves_until_psi_stays_positive() {
     let e = planner.plan(&[0.0; 5], &goal).unwrap_err().to_string();
     assert!(e.contains("not stable"), "{e}");
 }
+
+#[test]
+fn a_stratum_set_that_is_not_manipulable_names_the_missing_direction() {
+    // without the lever (stroke = ∂b), no bracket of the strata's fields moves the body
+    let text = std::fs::read_to_string(format!(
+        "{}/../examples/specs/biped.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    let old = r#"components = ["a", "0", "1", "0", "0"]"#;
+    assert!(text.contains(old));
+    let sys = System::from_toml(
+        &text.replace(old, r#"components = ["0", "0", "1", "0", "0"]"#),
+        "biped-no-lever.toml",
+    )
+    .unwrap();
+    for degree in 1..=3 {
+        let s = setup(sys.clone(), degree);
+        let p = s.sys.param_values();
+        let planner =
+            StratifiedPlanner::new(&s.strata, &s.gen, &s.layout, &p, Default::default()).unwrap();
+        let e = planner
+            .plan(&[0.0; 5], &[1.0, 0.0, 0.0, 0.0, 0.0])
+            .unwrap_err();
+        match &e {
+            PlanError::NotManipulable {
+                rank, dim, missing, ..
+            } => {
+                assert_eq!((*rank, *dim), (2, 3));
+                assert!((missing[0][0].abs() - 1.0).abs() < 1e-9, "{missing:?}");
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(e.to_string().contains("not stratified manipulable"));
+    }
+}

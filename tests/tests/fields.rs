@@ -139,6 +139,12 @@ fn example_specs_parse_and_are_controllable() {
         if path.extension().and_then(|e| e.to_str()) != Some("toml") {
             continue;
         }
+        let text = std::fs::read_to_string(&path).unwrap();
+        if lie_core::hand::Hand::is_hand_spec(&text) {
+            // a hand spec: its stratified system is tested in planner/tests/hand.rs
+            lie_core::hand::Hand::from_toml(&text, "hand").unwrap();
+            continue;
+        }
         let mut sys = System::from_file(&path).unwrap();
         if sys.is_stratified() {
             continue;
