@@ -86,6 +86,39 @@ const E: [f64; 7] = [
     -1.0 / 40.0,
 ];
 
+/// The starting step of Hairer, Nørsett & Wanner (II.4): from the sizes of `y0`, `f(y0)` and
+/// a difference quotient of `f`, so a step starts near what the tolerance allows.
+fn initial_step<F: FnMut(f64, &[f64], &mut [f64])>(
+    f: &mut F,
+    t0: f64,
+    y0: &[f64],
+    f0: &[f64],
+    dir: f64,
+    tol: &Tolerances,
+) -> f64 {
+    let n = y0.len().max(1) as f64;
+    let sc: Vec<f64> = y0.iter().map(|y| tol.atol + tol.rtol * y.abs()).collect();
+    let rms = |v: &mut dyn Iterator<Item = f64>| (v.map(|x| x * x).sum::<f64>() / n).sqrt();
+    let d0 = rms(&mut y0.iter().zip(&sc).map(|(y, s)| y / s));
+    let d1 = rms(&mut f0.iter().zip(&sc).map(|(y, s)| y / s));
+    let h0 = if d0 < 1e-5 || d1 < 1e-5 {
+        1e-6
+    } else {
+        0.01 * d0 / d1
+    };
+    let y1: Vec<f64> = y0.iter().zip(f0).map(|(y, d)| y + dir * h0 * d).collect();
+    let mut f1 = vec![0.0; y0.len()];
+    f(t0 + dir * h0, &y1, &mut f1);
+    let d2 = rms(&mut f1.iter().zip(f0).zip(&sc).map(|((a, b), s)| (a - b) / s)) / h0;
+    let m = d1.max(d2);
+    let h1 = if m <= 1e-15 {
+        (h0 * 1e-3).max(1e-6)
+    } else {
+        (0.01 / m).powf(0.2)
+    };
+    (100.0 * h0).min(h1)
+}
+
 /// Integrate `ẏ = f(t, y)` from `t0` to `t1` (either direction) starting at `y0`.
 pub fn dopri5<F: FnMut(f64, &[f64], &mut [f64])>(
     mut f: F,
@@ -101,10 +134,10 @@ pub fn dopri5<F: FnMut(f64, &[f64], &mut [f64])>(
     }
     let dir = (t1 - t0).signum();
     let mut t = t0;
-    let mut h = dir * ((t1 - t0).abs() * 1e-3).max(1e-12).min((t1 - t0).abs());
     let mut k = vec![vec![0.0; n]; 7];
     let mut ytmp = vec![0.0; n];
     f(t, &y, &mut k[0]);
+    let mut h = dir * initial_step(&mut f, t0, &y, &k[0], dir, &tol).min((t1 - t0).abs());
     for _ in 0..tol.max_steps {
         if (t1 - t) * dir <= 0.0 {
             return Ok(y);

@@ -3,6 +3,7 @@
 //! Numerical Lafferriere–Sussmann planning (planned: issues 5 and 6) and the `strata`
 //! command-line program, whose algebra commands (`hall`, `bch`) are in [`cli`].
 
+pub mod chebyshev;
 pub mod cli;
 pub mod grasp;
 pub mod hand;

@@ -266,6 +266,54 @@ impl<'a> Planner<'a> {
         Ok((v.iter().copied().collect(), sigma))
     }
 
+    /// The fictitious inputs along `x + τ d` as a Chebyshev interpolant on 9, 17 or 33 points,
+    /// accepted when it matches direct solves at three off-node points to 1e-11 (relative);
+    /// `None` when none does (the caller then solves at every integrator stage). Also the
+    /// smallest singular value met and where.
+    #[allow(clippy::type_complexity)]
+    fn fictitious_interpolant(
+        &self,
+        x: &[f64],
+        d: &[f64],
+    ) -> Result<Option<(crate::chebyshev::Chebyshev, f64, Vec<f64>)>, PlanError> {
+        let at = |tau: f64| -> Vec<f64> { x.iter().zip(d).map(|(a, b)| a + tau * b).collect() };
+        for n in [9, 17, 33] {
+            let mut sig = f64::INFINITY;
+            let mut worst = x.to_vec();
+            let cheb = crate::chebyshev::Chebyshev::fit(n, |tau, out| {
+                let g = at(tau);
+                let (v, sigma) = self.fictitious(&g, d)?;
+                if sigma < sig {
+                    sig = sigma;
+                    worst = g;
+                }
+                *out = v;
+                Ok::<_, PlanError>(())
+            })?;
+            let nodes = crate::chebyshev::Chebyshev::nodes(n);
+            let mut ok = true;
+            let mut v = vec![0.0; self.sys.extended_len()];
+            for k in [0, n / 2, n - 2] {
+                let tau = 0.5 * (nodes[k] + nodes[k + 1]);
+                let (direct, _) = self.fictitious(&at(tau), d)?;
+                cheb.eval(tau, &mut v);
+                let scale = direct.iter().fold(1e-300f64, |m, a| m.max(a.abs()));
+                if direct
+                    .iter()
+                    .zip(&v)
+                    .any(|(a, b)| (a - b).abs() > 1e-11 * scale)
+                {
+                    ok = false;
+                    break;
+                }
+            }
+            if ok {
+                return Ok(Some((cheb, sig, worst)));
+            }
+        }
+        Ok(None)
+    }
+
     /// Plan one subsegment from `x` along the straight line to `w`: the real inputs.
     fn subsegment(
         &self,
@@ -278,6 +326,30 @@ impl<'a> Planner<'a> {
         let mut failure: Option<PlanError> = None;
         let mut sig = f64::INFINITY;
         let mut worst: Vec<f64> = x.to_vec();
+        // v(τ) from a Chebyshev interpolant when one reproduces the direct solves
+        if let Some((cheb, sigma, at)) = self.fictitious_interpolant(x, &d)? {
+            let mut v = vec![0.0; s];
+            let h = dopri5(
+                |tau, h, hdot| {
+                    cheb.eval(tau, &mut v);
+                    self.ode.eval(h, &v, hdot);
+                },
+                0.0,
+                1.0,
+                &vec![0.0; s],
+                Tolerances {
+                    rtol: 1e-12,
+                    atol: 1e-13,
+                    max_steps: 200_000,
+                },
+            )?;
+            let _ = at;
+            *sigma_min = sigma_min.min(sigma);
+            let z = self
+                .group
+                .hall_coordinates(&self.group.log(&self.group.from_backward(&h)));
+            return Ok(realize(&self.group, &z)?.segments);
+        }
         let h = dopri5(
             |tau, h, hdot| {
                 let g: Vec<f64> = x.iter().zip(&d).map(|(a, b)| a + tau * b).collect();
