@@ -262,7 +262,25 @@ impl HandModel {
     }
 
     /// `Ψ(x) = μ − μ*(x)`: positive only where the grasp is force closure with the hand's μ.
+    ///
+    /// Adding a contact never needs more friction (its force may be taken arbitrarily small),
+    /// so where the same grasp minus one finger is already known to be force closure with
+    /// `μ*' < μ`, `μ − μ*'` is returned: a lower bound of Ψ, positive, found without a search
+    /// (the gait places a finger right after the three others held the object).
     pub fn psi(&self, x: &[f64]) -> f64 {
+        let mask = self.in_contact(x);
+        if mask.iter().filter(|&&c| c).count() > 3 {
+            let mut y = x.to_vec();
+            for (i, _) in mask.iter().enumerate().filter(|&(_, &c)| c) {
+                let h = Hand::finger_state(i) + 2;
+                y[h] = 1.0;
+                let known = self.cache.borrow().get(&self.contact_key(&y)).cloned();
+                y[h] = x[h];
+                if let Some(Ok(m)) = known.filter(|r| r.as_ref().is_ok_and(|m| *m < self.hand.mu)) {
+                    return self.hand.mu - m;
+                }
+            }
+        }
         match self.mu_star(x) {
             Ok(m) => self.hand.mu - m,
             Err(_) => -1.0,

@@ -5,7 +5,8 @@
 //! ```
 //! Writes `plan.json`, `contacts.svg` (seed Figure 6), `snapshots.svg` (seed Figure 7) and
 //! `mu.svg` (μ*(t)) into `DIR` (default `out/egg`). `--spec` plans another generated hand
-//! (`specs/ellipsoid_hand.toml`); `--interpreted` uses the run-time tapes instead.
+//! (`specs/ellipsoid_hand.toml`); `--interpreted` uses the run-time tapes instead; `--time N`
+//! only plans (no figures), N times, and prints the median time split by stage.
 
 use lie_core::eval::{InterpretedSystem, SystemEval};
 use lie_core::hand::Hand;
@@ -32,12 +33,20 @@ fn run() -> Result<String, String> {
     let mut out = PathBuf::from("out/egg");
     let mut spec = "specs/egg_hand.toml".to_string();
     let mut interpreted = false;
+    let mut repeat: Option<usize> = None;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
             "--out" => out = args.next().ok_or("--out needs a directory")?.into(),
             "--spec" => spec = args.next().ok_or("--spec needs a file")?,
             "--interpreted" => interpreted = true,
+            "--time" => {
+                repeat = Some(
+                    args.next()
+                        .and_then(|n| n.parse().ok())
+                        .ok_or("--time needs a count")?,
+                )
+            }
             "-h" | "--help" => {
                 return Ok("usage: egg [--out DIR] [--spec specs/egg_hand.toml|specs/ellipsoid_hand.toml] [--interpreted]\n".into())
             }
@@ -64,6 +73,9 @@ fn run() -> Result<String, String> {
     } else {
         (strata, ext)
     };
+    if let Some(n) = repeat {
+        return time_plans(&hand, strata.as_ref(), ext.as_ref(), &layout, n);
+    }
     let model = HandModel::new(hand);
     let mut text = planner::hand_report::run_hand(
         &model,
@@ -85,4 +97,34 @@ fn run() -> Result<String, String> {
         }
     );
     Ok(text)
+}
+
+/// Plan `n` times (fresh models, no trace) and report the median split.
+fn time_plans(
+    hand: &Hand,
+    strata: &dyn SystemEval,
+    ext: &dyn SystemEval,
+    layout: &Layout,
+    n: usize,
+) -> Result<String, String> {
+    let mut runs = Vec::new();
+    for _ in 0..n.max(1) {
+        let model = HandModel::new(hand.clone());
+        let t0 = std::time::Instant::now();
+        let plan = planner::hand::plan_rotation(&model, strata, ext, layout, false, &mut |_, _| {})
+            .map_err(|e| e.to_string())?;
+        runs.push((t0.elapsed(), plan.times));
+    }
+    runs.sort_by_key(|r| r.0);
+    let (total, t) = runs[runs.len() / 2];
+    let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
+    Ok(format!(
+        "{}: plan (no trace) median of {}: {:.2} ms — kinematics {:.2} ms, planning {:.2} ms, force closure {:.2} ms\n",
+        hand.name,
+        runs.len(),
+        ms(total),
+        ms(t.kinematics),
+        ms(t.planning),
+        ms(t.closure)
+    ))
 }
