@@ -13,7 +13,9 @@ use std::path::PathBuf;
 
 fn hands(c: &mut Criterion) {
     let mut g = c.benchmark_group("hand");
-    g.sample_size(10);
+    g.sample_size(10)
+        .warm_up_time(std::time::Duration::from_millis(500))
+        .measurement_time(std::time::Duration::from_secs(2));
     for (spec, strata, ext) in strata_examples::generated_stratified() {
         if !spec.contains("hand") {
             continue;
@@ -26,6 +28,26 @@ fn hands(c: &mut Criterion) {
         let is = InterpretedSystem::new(&sys, 1).unwrap();
         let ie = InterpretedSystem::new(&extension.system, 1).unwrap();
         let name = sys.name().to_string();
+        // the hand's fields (all strata) and its stratified extended system, one evaluation
+        let n = is.dim();
+        let x: Vec<f64> = (0..n).map(|i| 0.05 + 0.03 * i as f64).collect();
+        let p = sys.param_values();
+        let mut pe = p.clone();
+        pe.push(hand.lift);
+        let mut out = vec![0.0; n * is.inputs()];
+        g.bench_function(format!("{name}/fields/generated"), |b| {
+            b.iter(|| strata.fields(std::hint::black_box(&x), &p, &mut out))
+        });
+        g.bench_function(format!("{name}/fields/interpreted"), |b| {
+            b.iter(|| is.fields(std::hint::black_box(&x), &p, &mut out))
+        });
+        let mut oe = vec![0.0; n * ie.extended_len()];
+        g.bench_function(format!("{name}/extended/generated"), |b| {
+            b.iter(|| ext.extended(std::hint::black_box(&x), &pe, &mut oe))
+        });
+        g.bench_function(format!("{name}/extended/interpreted"), |b| {
+            b.iter(|| ie.extended(std::hint::black_box(&x), &pe, &mut oe))
+        });
         let variants: [(&str, &dyn SystemEval, &dyn SystemEval); 2] = [
             ("generated", strata.as_ref(), ext.as_ref()),
             ("interpreted", &is, &ie),

@@ -134,10 +134,11 @@ pub fn dopri5<F: FnMut(f64, &[f64], &mut [f64])>(
     }
     let dir = (t1 - t0).signum();
     let mut t = t0;
-    let mut k = vec![vec![0.0; n]; 7];
+    // the seven stages k_0 … k_6, one after the other in one buffer
+    let mut k = vec![0.0; 7 * n];
     let mut ytmp = vec![0.0; n];
-    f(t, &y, &mut k[0]);
-    let mut h = dir * initial_step(&mut f, t0, &y, &k[0], dir, &tol).min((t1 - t0).abs());
+    f(t, &y, &mut k[..n]);
+    let mut h = dir * initial_step(&mut f, t0, &y, &k[..n], dir, &tol).min((t1 - t0).abs());
     for _ in 0..tol.max_steps {
         if (t1 - t) * dir <= 0.0 {
             return Ok(y);
@@ -146,18 +147,27 @@ pub fn dopri5<F: FnMut(f64, &[f64], &mut [f64])>(
             h = t1 - t;
         }
         for s in 1..7 {
-            for i in 0..n {
-                ytmp[i] = y[i] + h * (0..s).map(|j| A[s][j] * k[j][i]).sum::<f64>();
+            ytmp.copy_from_slice(&y);
+            for j in 0..s {
+                let a = h * A[s][j];
+                if a != 0.0 {
+                    for (yt, kj) in ytmp.iter_mut().zip(&k[j * n..(j + 1) * n]) {
+                        *yt += a * kj;
+                    }
+                }
             }
-            let (_earlier, rest) = k.split_at_mut(s);
-            f(t + C[s] * h, &ytmp, &mut rest[0]);
+            let (_earlier, rest) = k.split_at_mut(s * n);
+            f(t + C[s] * h, &ytmp, &mut rest[..n]);
         }
-        // ytmp now holds the 5th-order solution (FSAL: k[6] = f(t+h, y_new))
+        // ytmp now holds the 5th-order solution (FSAL: k_6 = f(t+h, y_new))
         let mut err = 0.0f64;
         for i in 0..n {
-            let e = h * (0..7).map(|j| E[j] * k[j][i]).sum::<f64>();
+            let mut e = 0.0;
+            for (j, ej) in E.iter().enumerate() {
+                e += ej * k[j * n + i];
+            }
             let sc = tol.atol + tol.rtol * y[i].abs().max(ytmp[i].abs());
-            err += (e / sc).powi(2);
+            err += (h * e / sc).powi(2);
         }
         let err = (err / n.max(1) as f64).sqrt();
         if !err.is_finite() {
@@ -169,7 +179,7 @@ pub fn dopri5<F: FnMut(f64, &[f64], &mut [f64])>(
             if y.iter().any(|v| !v.is_finite()) {
                 return Err(IntegrateError::NonFinite(t));
             }
-            k.swap(0, 6);
+            k.copy_within(6 * n..7 * n, 0);
         }
         let factor = if err == 0.0 {
             5.0

@@ -446,7 +446,13 @@ impl<'a> Planner<'a> {
                 .sqrt()
         };
         for pass in 0..self.config.max_iterations {
-            let k = self.config.segments;
+            // correction passes cover a tiny distance Δ; their error, ~ N (Δ/N)^{1+1/k} over N
+            // subsegments, hardly depends on N, so they use fewer
+            let k = if pass == 0 {
+                self.config.segments
+            } else {
+                self.config.segments.div_ceil(8)
+            };
             // the nominal path of this pass as a polyline, cut into k subsegments per leg
             let mut corners: Vec<Vec<f64>> = vec![x.clone()];
             if pass == 0 {
