@@ -355,6 +355,33 @@ impl HandModel {
         })
     }
 
+    /// The hand Jacobian of finger `i` at joint angles `theta`: `∂(fingertip, world)/∂θ`, a
+    /// 3 × (joints) matrix (the finger's block of `J_h` in seed eq. 16).
+    pub fn hand_jacobian(&self, i: usize, theta: &[f64]) -> nalgebra::DMatrix<f64> {
+        let (r, _) = self.base_frame(i);
+        let (_, jtape) = &self.kin[self.hand.fingers[i].kinematics];
+        let nj = theta.len();
+        let mut jv = vec![0.0; 3 * nj];
+        jtape.eval(theta, &self.params, &mut jv);
+        let local = nalgebra::DMatrix::from_column_slice(3, nj, &jv);
+        let rm = nalgebra::Matrix3::from_fn(|a, b| r[a][b]);
+        nalgebra::DMatrix::from_fn(3, nj, |a, c| {
+            (0..3).map(|b| rm[(a, b)] * local[(b, c)]).sum()
+        })
+    }
+
+    /// Contact frame of finger `i` in the object frame: the contact point and the columns
+    /// `(c_u/‖c_u‖, n × c_u/‖c_u‖, n)` with `n` the outward normal.
+    pub fn contact_frame(&self, x: &[f64], i: usize) -> ([f64; 3], Mat3) {
+        let s = Hand::finger_state(i);
+        let (c, cu, _) = self.raw(x[s], x[s + 1]);
+        let (_, n) = self.surface(x[s], x[s + 1]);
+        let l = dot(cu, cu).sqrt();
+        let t1 = cu.map(|v| v / l);
+        let t2 = cross(n, t1);
+        (c, [0, 1, 2].map(|r| [t1[r], t2[r], n[r]]))
+    }
+
     fn newton_ik(&self, i: usize, target: [f64; 3], mut th: Vec<f64>) -> (f64, Vec<f64>) {
         let (r, b) = self.base_frame(i);
         let local = apply(&transpose(&r), [0, 1, 2].map(|k| target[k] - b[k]));

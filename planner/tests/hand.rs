@@ -236,3 +236,73 @@ fn hand_spec_errors_say_where() {
         );
     }
 }
+
+#[test]
+fn bottom_stratum_motions_satisfy_the_grasp_constraint() {
+    // seed eq. 16, J_h θ̇ = Gᵀ V: while all fingers touch, a rigid motion of the object moves
+    // every fingertip with the contact point it touches (joint rates by finite differences of
+    // the inverse kinematics; Gᵀ V from the grasp map)
+    use planner::grasp::grasp_map;
+    let hand = Hand::from_file(std::path::Path::new(&spec("egg_hand"))).unwrap();
+    let model = HandModel::new(hand);
+    let nf = model.hand.fingers.len();
+    let mut x = vec![0.0; 6 + 3 * nf];
+    for i in 0..nf {
+        let uv = model.nominal_contact(i, &IDENTITY, [0.0; 3], None).unwrap();
+        let s = Hand::finger_state(i);
+        x[s..s + 2].copy_from_slice(&uv);
+    }
+    let r0 = rodrigues([0.6, 0.0, 0.8], 0.4);
+    // object body twist V = (v, ω); the state moves by the bottom-stratum fields: spatial
+    // velocity R v, spatial angular velocity R ω
+    let (v, w) = ([0.1, -0.2, 0.05], [0.3, 0.1, -0.4]);
+    let vs = planner::rotation::apply(&r0, v);
+    let ws = planner::rotation::apply(&r0, w);
+    let dt = 1e-6;
+    let step = |sign: f64| {
+        let mut y = x.clone();
+        for k in 0..3 {
+            y[k] += sign * dt * vs[k];
+        }
+        let q = planner::rotation::cayley_inv(&rodrigues(
+            ws.map(|c| c / (ws[0] * ws[0] + ws[1] * ws[1] + ws[2] * ws[2]).sqrt()),
+            sign * dt * (ws[0] * ws[0] + ws[1] * ws[1] + ws[2] * ws[2]).sqrt(),
+        ))
+        .unwrap();
+        y[3..6].copy_from_slice(&q);
+        y
+    };
+    let (xp, xm) = (step(1.0), step(-1.0));
+    let contacts = model.contacts(&x);
+    let g = grasp_map(&contacts);
+    let twist = nalgebra::DVector::from_vec(vec![v[0], v[1], v[2], w[0], w[1], w[2]]);
+    let gt_v = g.transpose() * twist; // contact-point velocities, object frame
+    for i in 0..nf {
+        let th = model
+            .inverse(i, model.tip_world(&x, &r0, i), None, "test")
+            .unwrap();
+        let thp = model
+            .inverse(i, model.tip_world(&xp, &r0, i), Some(&th), "test")
+            .unwrap();
+        let thm = model
+            .inverse(i, model.tip_world(&xm, &r0, i), Some(&th), "test")
+            .unwrap();
+        let rate: Vec<f64> = thp
+            .iter()
+            .zip(&thm)
+            .map(|(a, b)| (a - b) / (2.0 * dt))
+            .collect();
+        let jh = model.hand_jacobian(i, &th) * nalgebra::DVector::from_vec(rate);
+        let expect = planner::rotation::apply(&r0, [gt_v[3 * i], gt_v[3 * i + 1], gt_v[3 * i + 2]]);
+        for k in 0..3 {
+            assert!(
+                (jh[k] - expect[k]).abs() < 1e-6,
+                "finger {i}: {jh:?} vs {expect:?}"
+            );
+        }
+        // the contact frame is orthonormal with the outward normal last
+        let (p, f) = model.contact_frame(&x, i);
+        assert!((p[0] - contacts[i].p[0]).abs() < 1e-15);
+        assert!((f[0][2] + contacts[i].n[0]).abs() < 1e-12);
+    }
+}
