@@ -287,6 +287,9 @@ pub fn check_output(
     if max_degree == 0 {
         return Err("--degree must be at least 1".into());
     }
+    if sys.is_stratified() {
+        return stratified_check(sys, &x, max_degree, format);
+    }
     let sets: Vec<(String, Vec<lie_core::system::NamedField>)> = if sys.is_stratified() {
         sys.strata()
             .iter()
@@ -364,6 +367,73 @@ pub fn check_output(
     Ok(CheckOutcome {
         text,
         controllable: all_ok,
+    })
+}
+
+/// `strata check` for a stratified spec: stratified manipulability on the bottom stratum (seed
+/// §3) — the rank of the stratified extended system with brackets up to the least degree that
+/// spans the bottom stratum's tangent space, its generators and how each was brought down.
+fn stratified_check(
+    sys: &lie_core::system::System,
+    x: &[f64],
+    max_degree: usize,
+    format: Format,
+) -> Result<CheckOutcome, String> {
+    use crate::stratified::{manipulability, Layout};
+    use lie_core::eval::InterpretedSystem;
+    use lie_core::stratified::StratifiedExtension;
+    let ext = StratifiedExtension::new(sys, None).map_err(|e| e.to_string())?;
+    let layout = Layout::new(sys, &ext);
+    let strata = InterpretedSystem::new(sys, 1).map_err(|e| e.to_string())?;
+    let params = sys.param_values();
+    let ext_params = ext.system.param_values();
+    let mut found = None;
+    for k in 1..=max_degree {
+        let gen = InterpretedSystem::new(&ext.system, k).map_err(|e| e.to_string())?;
+        let m = manipulability(&strata, &gen, &layout, &params, &ext_params, x);
+        let done = m.rank == m.dim;
+        found = Some((k, m));
+        if done {
+            break;
+        }
+    }
+    let (k, m) = found.expect("max_degree >= 1");
+    let ok = m.rank == m.dim;
+    let bottom = layout.contact_names(layout.bottom).join(", ");
+    let mut text = format!(
+        "# {} (stratified) at ({})\nbottom stratum [{bottom}] (dimension {}): rank {} with brackets up to degree {k} — {}\n",
+        sys.name(),
+        x.iter().map(|v| v.to_string()).collect::<Vec<_>>().join(", "),
+        m.dim,
+        m.rank,
+        if ok { "stratified manipulable" } else { "NOT stratified manipulable here" }
+    );
+    for g in &ext.generators {
+        text += &format!(
+            "  generator {} from stratum [{}]: {:?}\n",
+            g.name,
+            layout.contact_names(g.stratum).join(", "),
+            g.transfer
+        );
+    }
+    for e in &ext.excluded {
+        text += &format!("  not used: {}: {}\n", e.name, e.reason);
+    }
+    for d in &m.missing {
+        let v: Vec<String> = d.iter().map(|c| format!("{c:.4}")).collect();
+        text += &format!("  missing direction: ({})\n", v.join(", "));
+    }
+    let text = match format {
+        Format::Json => json!({"system": sys.name(), "at": x, "controllable": ok, "bottom": bottom,
+            "dim": m.dim, "rank": m.rank, "degree": k, "missing": m.missing,
+            "generators": ext.generators.iter().map(|g| json!({"field": g.name,
+                "stratum": layout.contact_names(g.stratum), "transfer": format!("{:?}", g.transfer)})).collect::<Vec<_>>()})
+        .to_string(),
+        _ => text,
+    };
+    Ok(CheckOutcome {
+        text,
+        controllable: ok,
     })
 }
 
@@ -632,6 +702,11 @@ fn stratified_plan_output(sys: &lie_core::system::System, a: &PlanArgs) -> Resul
             std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
             write_output(Some(&dir.join("plan.json")), &doc.to_string())
                 .map_err(|e| e.to_string())?;
+            write_output(
+                Some(&dir.join("plot.svg")),
+                &gait_svg(sys, &layout, &strata, &params, a.from, &plan.segments)?,
+            )
+            .map_err(|e| e.to_string())?;
         }
         if a.format == Format::Json {
             return Ok(doc.to_string());
@@ -672,6 +747,66 @@ fn stratified_plan_output(sys: &lie_core::system::System, a: &PlanArgs) -> Resul
         return Ok(text);
     }
     Err(last)
+}
+
+/// States along a stratified plan, and how many contacts hold in each segment: the gait.
+fn gait_svg(
+    sys: &lie_core::system::System,
+    layout: &crate::stratified::Layout,
+    strata: &dyn lie_core::eval::SystemEval,
+    params: &[f64],
+    from: &[f64],
+    segments: &[crate::stratified::StratSegment],
+) -> Result<String, String> {
+    let (mut t, mut x) = (0.0, from.to_vec());
+    let mut pts: Vec<(f64, Vec<f64>, usize)> =
+        vec![(0.0, x.clone(), layout.strata[layout.bottom].contacts.len())];
+    for seg in segments {
+        let piece = crate::stratified::StratSegment {
+            duration: seg.duration / 8.0,
+            ..seg.clone()
+        };
+        for _ in 0..8 {
+            x = crate::stratified::simulate_strata(
+                strata,
+                layout,
+                params,
+                &x,
+                std::slice::from_ref(&piece),
+                None,
+                0,
+            )
+            .map_err(|e| e.to_string())?
+            .0;
+            t += piece.duration;
+            pts.push((t, x.clone(), layout.strata[seg.stratum].contacts.len()));
+        }
+    }
+    let states: Vec<crate::svg::Curve> = sys
+        .states()
+        .iter()
+        .enumerate()
+        .map(|(i, name)| crate::svg::Curve {
+            label: name.clone(),
+            points: pts.iter().map(|p| (p.0, p.1[i])).collect(),
+        })
+        .collect();
+    let contacts = vec![crate::svg::Curve {
+        label: "contacts".into(),
+        points: pts.iter().map(|p| (p.0, p.2 as f64)).collect(),
+    }];
+    Ok(crate::svg::document(&[
+        (
+            format!("{}: states along the gait", sys.name()),
+            states,
+            false,
+        ),
+        (
+            "number of contacts holding (the stratum)".into(),
+            contacts,
+            false,
+        ),
+    ]))
 }
 
 /// Parse comma-separated finite numbers.
@@ -1108,6 +1243,91 @@ mod tests {
         assert!(plan_output(&sys, &bad)
             .unwrap_err()
             .contains("--from has 2 numbers"));
+    }
+
+    #[test]
+    fn stratified_plan_json_names_strata_and_resimulates() {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/specs/biped.toml");
+        let sys = lie_core::system::System::from_file(&path).unwrap();
+        let dir = std::env::temp_dir().join(format!("strata-biped-{}", std::process::id()));
+        let goal = [1.0, 0.0, 0.0, 0.0, 0.0];
+        let args = PlanArgs {
+            from: &[0.0; 5],
+            to: &goal,
+            degree: None,
+            segments: 1,
+            tol: 1e-9,
+            via: &[],
+            format: Format::Json,
+            out: Some(&dir),
+        };
+        let v: serde_json::Value =
+            serde_json::from_str(&plan_output(&sys, &args).unwrap()).unwrap();
+        assert_eq!(v["degree"], 2);
+        // re-simulate the JSON: each segment flows the fields of the stratum it names
+        let mut x = vec![0.0; 5];
+        for seg in v["segments"].as_array().unwrap() {
+            let mut names: Vec<&str> = seg["stratum"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|c| c.as_str().unwrap())
+                .collect();
+            names.sort_unstable();
+            let st = sys
+                .strata()
+                .iter()
+                .find(|s| {
+                    let mut c: Vec<&str> = s
+                        .contacts
+                        .iter()
+                        .map(|&j| sys.constraints()[j].name.as_str())
+                        .collect();
+                    c.sort_unstable();
+                    c == names
+                })
+                .unwrap();
+            let d = seg["duration"].as_f64().unwrap();
+            for (j, u) in seg["u"].as_array().unwrap().iter().enumerate() {
+                // the biped's fields are constant or linear in a, which no flow changes at once
+                let rate: Vec<f64> = st.fields[j]
+                    .field
+                    .0
+                    .iter()
+                    .map(|&c| sys.pool().eval(c, &x, &[]))
+                    .collect();
+                for i in 0..5 {
+                    x[i] += u.as_f64().unwrap() * d * rate[i];
+                }
+            }
+            for &c in &st.contacts {
+                assert_eq!(
+                    x[3 + c],
+                    0.0,
+                    "contact {c} lost in a segment on its stratum"
+                );
+            }
+        }
+        assert!(
+            x.iter().zip(&goal).all(|(a, b)| (a - b).abs() < 1e-12),
+            "{x:?}"
+        );
+        assert!(dir.join("plot.svg").exists() && dir.join("plan.json").exists());
+        std::fs::remove_dir_all(&dir).unwrap();
+        // a stratified check reports manipulability on the bottom stratum
+        let out = check_output(&sys, None, 3, Format::Text).unwrap();
+        assert!(
+            out.controllable && out.text.contains("stratified manipulable"),
+            "{}",
+            out.text
+        );
+        let out = check_output(&sys, None, 1, Format::Text).unwrap();
+        assert!(
+            !out.controllable && out.text.contains("missing direction"),
+            "{}",
+            out.text
+        );
     }
 
     #[test]

@@ -1,7 +1,17 @@
 //! # planner
 //!
-//! Numerical Lafferriere–Sussmann planning (planned: issues 5 and 6) and the `strata`
-//! command-line program, whose algebra commands (`hall`, `bch`) are in [`cli`].
+//! Numerical planning and the `strata` command-line program ([`cli`]).
+//!
+//! | concept | module |
+//! |---|---|
+//! | Lafferriere–Sussmann planning for smooth systems (seed §2) | [`plan`] |
+//! | stratified planning: gaits, stability step control (seed §§3–4) | [`stratified`] |
+//! | grasp map, least friction coefficient μ* (seed eq. 17) | [`grasp`] |
+//! | hands: kinematics, nominal contacts, the finger-gaiting task (seed §5) | [`hand`], [`hand_report`] |
+//! | adaptive Dormand–Prince integration | [`integrate`] |
+//! | Chebyshev interpolation of fictitious inputs | [`chebyshev`] |
+//! | rotations, Cayley chart | [`rotation`] |
+//! | SVG plots | [`svg`] |
 
 pub mod chebyshev;
 pub mod cli;
