@@ -779,7 +779,10 @@ fn gait_svg(
             .map_err(|e| e.to_string())?
             .0;
             t += piece.duration;
-            pts.push((t, x.clone(), layout.strata[seg.stratum].contacts.len()));
+            let mut phi = vec![0.0; strata.constraints_len()];
+            strata.constraints(&x, params, &mut phi);
+            let down = phi.iter().filter(|v| v.abs() <= 1e-9).count();
+            pts.push((t, x.clone(), down));
         }
     }
     let states: Vec<crate::svg::Curve> = sys
@@ -802,7 +805,7 @@ fn gait_svg(
             false,
         ),
         (
-            "number of contacts holding (the stratum)".into(),
+            "contacts that hold (Φ = 0): lifts and placements".into(),
             contacts,
             false,
         ),
