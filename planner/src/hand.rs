@@ -489,6 +489,16 @@ impl HandModel {
     }
 }
 
+/// `(u_i, v_i, h_i)` of the `nf` fingers in state `x`.
+fn finger_coordinates(x: &[f64], nf: usize) -> Vec<[f64; 3]> {
+    (0..nf)
+        .map(|i| {
+            let s = Hand::finger_state(i);
+            [x[s], x[s + 1], x[s + 2]]
+        })
+        .collect()
+}
+
 /// One moment of a hand plan, in world terms (chart-free).
 #[derive(Clone, Debug)]
 pub struct Frame {
@@ -632,12 +642,7 @@ pub fn plan_rotation(
         t: 0.0,
         r: r0,
         p: [0.0; 3],
-        fingers: (0..nf)
-            .map(|i| {
-                let s = Hand::finger_state(i);
-                [x[s], x[s + 1], x[s + 2]]
-            })
-            .collect(),
+        fingers: finger_coordinates(&x, nf),
         joints: joints.clone(),
         mu_star: mu0,
         stratum: layout.bottom,
@@ -738,12 +743,7 @@ pub fn plan_rotation(
                 t,
                 r: HandModel::orientation(&y, &r0),
                 p: [y[0], y[1], y[2]],
-                fingers: (0..nf)
-                    .map(|i| {
-                        let s = Hand::finger_state(i);
-                        [y[s], y[s + 1], y[s + 2]]
-                    })
-                    .collect(),
+                fingers: finger_coordinates(&y, nf),
                 joints: joints.clone(),
                 mu_star: mu,
                 stratum: seg.stratum,

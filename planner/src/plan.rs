@@ -20,6 +20,13 @@ use lie_core::synthesis::realize;
 use lie_core::tensor::TensorAlgebra;
 use lie_core::BasisKind;
 
+/// Tolerances for integrating the coordinate ODE `ḣ = A(h) v` over a subsegment.
+const COORDINATE_TOLERANCES: Tolerances = Tolerances {
+    rtol: 1e-12,
+    atol: 1e-13,
+    max_steps: 200_000,
+};
+
 /// Planner settings.
 #[derive(Clone, Debug)]
 pub struct PlannerConfig {
@@ -337,18 +344,11 @@ impl<'a> Planner<'a> {
                 0.0,
                 1.0,
                 &vec![0.0; s],
-                Tolerances {
-                    rtol: 1e-12,
-                    atol: 1e-13,
-                    max_steps: 200_000,
-                },
+                COORDINATE_TOLERANCES,
             )?;
             let _ = at;
             *sigma_min = sigma_min.min(sigma);
-            let z = self
-                .group
-                .hall_coordinates(&self.group.log(&self.group.from_backward(&h)));
-            return Ok(realize(&self.group, &z)?.segments);
+            return self.real_inputs(&h);
         }
         let h = dopri5(
             |tau, h, hdot| {
@@ -370,11 +370,7 @@ impl<'a> Planner<'a> {
             0.0,
             1.0,
             &vec![0.0; s],
-            Tolerances {
-                rtol: 1e-12,
-                atol: 1e-13,
-                max_steps: 200_000,
-            },
+            COORDINATE_TOLERANCES,
         );
         // a failure inside the right-hand side explains a failed integration best
         if let Some(e) = failure {
@@ -392,9 +388,14 @@ impl<'a> Planner<'a> {
             other => other?,
         };
         *sigma_min = sigma_min.min(sig);
+        self.real_inputs(&h)
+    }
+
+    /// Real flows realising the backward coordinates `h` (in forward/first-kind form).
+    fn real_inputs(&self, h: &[f64]) -> Result<Vec<(u8, f64)>, PlanError> {
         let z = self
             .group
-            .hall_coordinates(&self.group.log(&self.group.from_backward(&h)));
+            .hall_coordinates(&self.group.log(&self.group.from_backward(h)));
         Ok(realize(&self.group, &z)?.segments)
     }
 

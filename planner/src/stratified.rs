@@ -568,38 +568,31 @@ pub fn manipulability(
 
 /// Orthonormal basis (columns) of the orthogonal complement of the columns of `d` in `Rⁿ`.
 fn complement(d: &nalgebra::DMatrix<f64>, n: usize) -> nalgebra::DMatrix<f64> {
-    let mut basis: Vec<Vec<f64>> = Vec::new();
-    let cols: Vec<Vec<f64>> = d
-        .column_iter()
-        .map(|c| c.iter().copied().collect())
-        .collect();
     let mut ortho: Vec<Vec<f64>> = Vec::new();
-    for c in cols {
-        let mut v = c;
-        for q in &ortho {
-            let t: f64 = v.iter().zip(q).map(|(a, b)| a * b).sum();
-            v.iter_mut().zip(q).for_each(|(a, b)| *a -= t * b);
-        }
-        let nv = norm(&v);
-        if nv > 1e-12 {
-            v.iter_mut().for_each(|a| *a /= nv);
-            ortho.push(v);
-        }
+    for c in d.column_iter() {
+        push_orthonormal(&mut ortho, c.iter().copied().collect(), 1e-12);
     }
+    let spanned = ortho.len();
     for k in 0..n {
-        let mut v = vec![0.0; n];
-        v[k] = 1.0;
-        for q in ortho.iter().chain(basis.iter()) {
-            let t: f64 = v.iter().zip(q).map(|(a, b)| a * b).sum();
-            v.iter_mut().zip(q).for_each(|(a, b)| *a -= t * b);
-        }
-        let nv = norm(&v);
-        if nv > 1e-8 {
-            v.iter_mut().for_each(|a| *a /= nv);
-            basis.push(v);
-        }
+        let mut e = vec![0.0; n];
+        e[k] = 1.0;
+        push_orthonormal(&mut ortho, e, 1e-8);
     }
+    let basis = &ortho[spanned..];
     nalgebra::DMatrix::from_fn(n, basis.len(), |i, j| basis[j][i])
+}
+
+/// Gram–Schmidt: add `v`, orthogonalised against `ortho`, when what is left exceeds `tol`.
+fn push_orthonormal(ortho: &mut Vec<Vec<f64>>, mut v: Vec<f64>, tol: f64) {
+    for q in ortho.iter() {
+        let t: f64 = v.iter().zip(q).map(|(a, b)| a * b).sum();
+        v.iter_mut().zip(q).for_each(|(a, b)| *a -= t * b);
+    }
+    let nv = norm(&v);
+    if nv > tol {
+        v.iter_mut().for_each(|a| *a /= nv);
+        ortho.push(v);
+    }
 }
 
 struct State {
