@@ -19,6 +19,20 @@
 //! taking fingertip velocities as inputs, away from finger singularities. Joint angles follow
 //! by inverse kinematics (`planner::hand`), which also checks reachability.
 //!
+//! **Spec fields** (TOML; expressions in the syntax of `DESIGN.md` §4):
+//!
+//! | key | meaning |
+//! |---|---|
+//! | `name`, `parameters` | hand name; named constants usable in every expression |
+//! | `[object] surface` | `c(u, v)`: three expressions over `u`, `v` and the parameters (object frame) |
+//! | `[object] u` | `[low, high]`: the open range of `u` inside which the chart is regular (default ±1.5) |
+//! | `[[kinematics]]` | `name`, `joints`, `tip` (fingertip in the base frame), optional `links` (intermediate points, for drawing) |
+//! | `[[finger]]` | `name`, `kinematics`, `base` (world position), `yaw` (base rotation about z), `ray` (world direction from the object centre on which its nominal contact lies), optional `guess` (joint angles to start inverse kinematics) |
+//! | `[contact]` | `model = "point"` (point contact with friction) or `"soft"` with `torsion = γ`; `mu`; `lift` (height ε of a finger lift) |
+//! | `[task]` | optional: rotate by `angle` about `axis` in `subsegments` pieces |
+//!
+//! Every error names the file and the entry (`finger \`f2\``, `object surface, component 3`, …).
+//!
 //! ```toml
 //! name = "egg_hand"
 //! parameters = { l = 1.2 }
