@@ -266,10 +266,10 @@ impl HandModel {
     /// Adding a contact never needs more friction (its force may be taken arbitrarily small),
     /// so where the same grasp minus one finger is already known to be force closure with
     /// `μ*' < μ`, `μ − μ*'` is returned: a lower bound of Ψ, positive, found without a search
-    /// (the gait places a finger right after the three others held the object).
+    /// (the gait places a finger right after the others held the object).
     pub fn psi(&self, x: &[f64]) -> f64 {
         let mask = self.in_contact(x);
-        if mask.iter().filter(|&&c| c).count() > 3 {
+        if mask.iter().filter(|&&c| c).count() > 1 {
             let mut y = x.to_vec();
             for (i, _) in mask.iter().enumerate().filter(|&(_, &c)| c) {
                 let h = Hand::finger_state(i) + 2;
