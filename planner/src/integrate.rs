@@ -195,6 +195,112 @@ pub fn dopri5<F: FnMut(f64, &[f64], &mut [f64])>(
     Err(IntegrateError::TooManySteps(tol.max_steps))
 }
 
+/// Integrate `ẏ = f(t, y)` from `t0` to `t1` by Gragg–Bulirsch–Stoer extrapolation: modified
+/// midpoint steps with 2, 4, 6, … substeps extrapolated in `h²` (Aitken–Neville), the order
+/// chosen by the first column whose estimate meets the tolerance (Hairer, Nørsett & Wanner
+/// II.9). High order makes tight tolerances cheap on smooth fields.
+pub fn gbs<F: FnMut(f64, &[f64], &mut [f64])>(
+    mut f: F,
+    t0: f64,
+    t1: f64,
+    y0: &[f64],
+    tol: Tolerances,
+) -> Result<Vec<f64>, IntegrateError> {
+    const COLUMNS: usize = 8;
+    let n = y0.len();
+    let mut y = y0.to_vec();
+    if t1 == t0 {
+        return Ok(y);
+    }
+    let dir = (t1 - t0).signum();
+    let mut t = t0;
+    let mut f0 = vec![0.0; n];
+    f(t, &y, &mut f0);
+    let mut big = (20.0 * initial_step(&mut f, t0, &y, &f0, dir, &tol)).min((t1 - t0).abs());
+    let mut table: Vec<Vec<f64>> = vec![vec![0.0; n]; COLUMNS];
+    let (mut z0, mut z1, mut fz) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    for _ in 0..tol.max_steps {
+        if (t1 - t) * dir <= 0.0 {
+            return Ok(y);
+        }
+        let big_h = dir * big.min((t1 - t).abs());
+        let mut accepted = None;
+        for j in 0..COLUMNS {
+            let nj = 2 * (j + 1);
+            let h = big_h / nj as f64;
+            z0.copy_from_slice(&y);
+            for i in 0..n {
+                z1[i] = y[i] + h * f0[i];
+            }
+            for step in 1..nj {
+                f(t + step as f64 * h, &z1, &mut fz);
+                for i in 0..n {
+                    let z2 = z0[i] + 2.0 * h * fz[i];
+                    z0[i] = z1[i];
+                    z1[i] = z2;
+                }
+            }
+            // extrapolate in place: before, table[k] = T_{j−1,k}; after, table[k] = T_{j,k}
+            // (T_{j,k} = T_{j,k−1} + (T_{j,k−1} − T_{j−1,k−1}) / ((n_j/n_{j−k})² − 1))
+            fz.copy_from_slice(&z1); // fz: T_{j,k−1}
+            for k in 1..=j {
+                let ratio = (nj as f64 / (2 * (j - k + 1)) as f64).powi(2) - 1.0;
+                for i in 0..n {
+                    let next = fz[i] + (fz[i] - table[k - 1][i]) / ratio;
+                    table[k - 1][i] = fz[i];
+                    fz[i] = next;
+                }
+            }
+            table[j].copy_from_slice(&fz);
+            if j == 0 {
+                continue;
+            }
+            let mut err = 0.0f64;
+            for i in 0..n {
+                let sc = tol.atol + tol.rtol * y[i].abs().max(table[j][i].abs());
+                err += ((table[j][i] - table[j - 1][i]) / sc).powi(2);
+            }
+            let err = (err / n.max(1) as f64).sqrt();
+            if !err.is_finite() {
+                return Err(IntegrateError::NonFinite(t));
+            }
+            if err <= 1.0 {
+                accepted = Some((j, err));
+                break;
+            }
+        }
+        match accepted {
+            Some((j, err)) => {
+                t += big_h;
+                y.copy_from_slice(&table[j]);
+                if y.iter().any(|v| !v.is_finite()) {
+                    return Err(IntegrateError::NonFinite(t));
+                }
+                f(t, &y, &mut f0);
+                let grow = if err == 0.0 {
+                    4.0
+                } else {
+                    (0.94 * (0.65 / err).powf(1.0 / (2 * j + 1) as f64)).clamp(0.2, 4.0)
+                };
+                // prefer columns 4–6: grow while converging early, shrink when late
+                let bias = if j < 4 {
+                    1.5
+                } else if j > 6 {
+                    0.7
+                } else {
+                    1.0
+                };
+                big = big_h.abs() * grow * bias;
+            }
+            None => big = big_h.abs() * 0.3,
+        }
+        if big < 1e-14 * t.abs().max(1.0) && big < (t1 - t).abs() {
+            return Err(IntegrateError::StepUnderflow(t));
+        }
+    }
+    Err(IntegrateError::TooManySteps(tol.max_steps))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -210,6 +316,38 @@ mod tests {
         assert!((y[0] - t.cos()).abs() < 1e-10 && (y[1] + t.sin()).abs() < 1e-10);
         let back = dopri5(f, t, 0.0, &y, Tolerances::default()).unwrap();
         assert!((back[0] - 1.0).abs() < 1e-10 && back[1].abs() < 1e-10);
+    }
+
+    #[test]
+    fn extrapolation_matches_the_oscillator_both_ways() {
+        let f = |_: f64, y: &[f64], d: &mut [f64]| {
+            d[0] = y[1];
+            d[1] = -y[0];
+        };
+        let t = 10.0f64;
+        let y = gbs(f, 0.0, t, &[1.0, 0.0], Tolerances::default()).unwrap();
+        assert!(
+            (y[0] - t.cos()).abs() < 1e-10 && (y[1] + t.sin()).abs() < 1e-10,
+            "{y:?}"
+        );
+        let back = gbs(f, t, 0.0, &y, Tolerances::default()).unwrap();
+        assert!((back[0] - 1.0).abs() < 1e-10 && back[1].abs() < 1e-10);
+        // a stiff-ish nonlinear case against DOPRI5
+        let g = |_: f64, y: &[f64], d: &mut [f64]| {
+            d[0] = y[1].sin() + 0.3 * y[0];
+            d[1] = -y[0] * y[1].cos();
+        };
+        let a = gbs(g, 0.0, 2.0, &[0.4, -0.2], Tolerances::default()).unwrap();
+        let b = dopri5(g, 0.0, 2.0, &[0.4, -0.2], Tolerances::default()).unwrap();
+        assert!((a[0] - b[0]).abs() < 1e-10 && (a[1] - b[1]).abs() < 1e-10);
+        assert!(gbs(
+            |_, y, d| d[0] = y[0] * y[0],
+            0.0,
+            2.0,
+            &[1.0],
+            Tolerances::default()
+        )
+        .is_err());
     }
 
     #[test]

@@ -7,12 +7,12 @@
 //! 2. the backward Philip Hall coordinates `ḣ = A(h) v` integrated over the subsegment;
 //! 3. the group element `e^{h_s B_s} ⋯ e^{h_1 B_1}` realised by real piecewise-constant
 //!    inputs (nested commutators with compensation, exact in the free nilpotent group);
-//! 4. the real inputs simulated on the real fields with an adaptive integrator.
+//! 4. the real inputs simulated on the real fields with an adaptive high-order integrator.
 //!
 //! Nilpotent systems (of step ≤ the degree) reach the goal in one pass; others are replanned
 //! from the state reached until `‖x − goal‖ ≤ tol`.
 
-use crate::integrate::{dopri5, IntegrateError, Tolerances};
+use crate::integrate::{dopri5, gbs, IntegrateError, Tolerances};
 use lie_core::basis::truncated_dimension;
 use lie_core::coords::{backward_ode, BackwardOde};
 use lie_core::eval::SystemEval;
@@ -520,7 +520,8 @@ fn one_hot(real: &[(u8, f64)], m: usize) -> Vec<Segment> {
         .collect()
 }
 
-/// Simulate segments (`ẋ = Σ_j u_j g_j(x)` for each duration) with the adaptive integrator.
+/// Simulate segments (`ẋ = Σ_j u_j g_j(x)` for each duration) with the adaptive
+/// Gragg–Bulirsch–Stoer integrator (tolerances 1e-12 relative, 1e-13 absolute).
 pub fn simulate(
     sys: &dyn SystemEval,
     params: &[f64],
@@ -538,7 +539,7 @@ pub fn simulate(
                 seg.duration
             )));
         }
-        x = dopri5(
+        x = gbs(
             |_, x, dx| {
                 sys.fields(x, params, &mut g);
                 for (i, d) in dx.iter_mut().enumerate() {
