@@ -417,7 +417,9 @@ impl HandModel {
     }
 
     /// The nominal contact `(u, v)` of finger `i` for the object at `(p, r)`: where its ray from
-    /// the object centre meets the surface, by Newton from `guess` (a coarse search without).
+    /// the object centre meets the surface — by damped Newton from `guess`, and when that fails
+    /// (a large step between calls), from a coarse search, with `v` then shifted by whole turns
+    /// to the one nearest the guess where the surface is periodic in `v`.
     pub fn nominal_contact(
         &self,
         i: usize,
@@ -426,65 +428,83 @@ impl HandModel {
         guess: Option<[f64; 2]>,
     ) -> Result<[f64; 2], HandError> {
         let f = &self.hand.fingers[i];
+        // the object centre is p, so the ray from p is the object-frame ray from the origin
+        let _ = p;
         let ray_obj = apply(&transpose(r), f.ray);
-        let [u0, u1] = self.hand.u_range;
-        let mut uv = guess.unwrap_or_else(|| {
-            let mut best = (f64::NEG_INFINITY, [0.0, 0.0]);
-            for a in 0..25 {
-                for b in 0..48 {
-                    let u = u0 + (u1 - u0) * (a as f64 + 0.5) / 25.0;
-                    let v = -std::f64::consts::PI + 2.0 * std::f64::consts::PI * b as f64 / 48.0;
-                    let (c, _) = self.surface(u, v);
-                    let s = dot(c, ray_obj) / dot(c, c).sqrt();
-                    if s > best.0 {
-                        best = (s, [u, v]);
+        let from_guess = guess.map(|g| self.ray_newton(ray_obj, g));
+        let uv = match from_guess {
+            Some(Ok(uv)) => uv,
+            _ => {
+                let mut uv =
+                    self.ray_newton(ray_obj, self.ray_start(ray_obj))
+                        .map_err(|reason| HandError::Ray {
+                            finger: f.name.clone(),
+                            reason,
+                        })?;
+                if let Some(g) = guess {
+                    let turn = 2.0 * std::f64::consts::PI;
+                    let shifted = uv[1] + turn * ((g[1] - uv[1]) / turn).round();
+                    let (a, _) = self.surface(uv[0], uv[1]);
+                    let (b, _) = self.surface(uv[0], shifted);
+                    if (0..3).all(|k| (a[k] - b[k]).abs() < 1e-12) {
+                        uv[1] = shifted;
                     }
                 }
+                uv
             }
-            best.1
-        });
-        let mut s = dot(self.surface(uv[0], uv[1]).0, ray_obj);
-        for _ in 0..50 {
+        };
+        Ok(uv)
+    }
+
+    /// The surface point of a coarse grid best aligned with `ray` (object frame).
+    fn ray_start(&self, ray: [f64; 3]) -> [f64; 2] {
+        let [u0, u1] = self.hand.u_range;
+        let mut best = (f64::NEG_INFINITY, [0.0, 0.0]);
+        for a in 0..25 {
+            for b in 0..48 {
+                let u = u0 + (u1 - u0) * (a as f64 + 0.5) / 25.0;
+                let v = -std::f64::consts::PI + 2.0 * std::f64::consts::PI * b as f64 / 48.0;
+                let (c, _) = self.surface(u, v);
+                let s = dot(c, ray) / dot(c, c).sqrt();
+                if s > best.0 {
+                    best = (s, [u, v]);
+                }
+            }
+        }
+        best.1
+    }
+
+    /// Damped Newton on `c(u, v) = s · ray` from `uv`; the contact, or why it failed.
+    fn ray_newton(&self, ray: [f64; 3], mut uv: [f64; 2]) -> Result<[f64; 2], String> {
+        let [u0, u1] = self.hand.u_range;
+        let mut s = dot(self.surface(uv[0], uv[1]).0, ray);
+        for _ in 0..60 {
             let (c, cu, cv) = self.raw(uv[0], uv[1]);
-            // in the object frame: c(u, v) − s ray − Rᵀ(−p)… the object centre is p, so the
-            // ray from p is the object-frame ray from the origin
-            let e = [0, 1, 2].map(|k| c[k] - s * ray_obj[k]);
+            let e = [0, 1, 2].map(|k| c[k] - s * ray[k]);
             if dot(e, e).sqrt() < 1e-14 {
                 break;
             }
             let j = nalgebra::Matrix3::new(
-                cu[0],
-                cv[0],
-                -ray_obj[0],
-                cu[1],
-                cv[1],
-                -ray_obj[1],
-                cu[2],
-                cv[2],
-                -ray_obj[2],
+                cu[0], cv[0], -ray[0], cu[1], cv[1], -ray[1], cu[2], cv[2], -ray[2],
             );
             let Some(d) = j.lu().solve(&nalgebra::Vector3::new(-e[0], -e[1], -e[2])) else {
-                return Err(HandError::Ray {
-                    finger: f.name.clone(),
-                    reason: format!("the surface chart is singular at (u, v) = {uv:?}"),
-                });
+                return Err(format!("the surface chart is singular at (u, v) = {uv:?}"));
             };
-            uv[0] += d[0];
-            uv[1] += d[1];
-            s += d[2];
+            // damp long steps so Newton stays on the branch it started on
+            let len = (d[0] * d[0] + d[1] * d[1]).sqrt();
+            let k = if len > 0.3 { 0.3 / len } else { 1.0 };
+            uv[0] += k * d[0];
+            uv[1] += k * d[1];
+            s += k * d[2];
         }
         let (c, _) = self.surface(uv[0], uv[1]);
-        let e = [0, 1, 2].map(|k| c[k] - s * ray_obj[k]);
+        let e = [0, 1, 2].map(|k| c[k] - s * ray[k]);
         if dot(e, e).sqrt() > 1e-10 || s <= 0.0 || !(u0 < uv[0] && uv[0] < u1) {
-            return Err(HandError::Ray {
-                finger: f.name.clone(),
-                reason: format!(
-                    "Newton ended at (u, v) = {uv:?}, s = {s:.3}, residual {:.2e}",
-                    dot(e, e).sqrt()
-                ),
-            });
+            return Err(format!(
+                "Newton ended at (u, v) = {uv:?}, s = {s:.3}, residual {:.2e}",
+                dot(e, e).sqrt()
+            ));
         }
-        let _ = p;
         Ok(uv)
     }
 }
