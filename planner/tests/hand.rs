@@ -306,3 +306,13 @@ fn bottom_stratum_motions_satisfy_the_grasp_constraint() {
         assert!((f[0][2] + contacts[i].n[0]).abs() < 1e-12);
     }
 }
+
+#[test]
+fn the_egg_also_turns_in_five_larger_steps() {
+    // 72° per subsegment: the nominal contacts jump far between subsegments
+    let hand = with(&egg_text(), "subsegments = 10", "subsegments = 5");
+    let (model, p, layout) = plan(hand).unwrap();
+    let (r, worst_mu) = verify(&model, &layout, &p);
+    assert!(distance(&r, &IDENTITY) < 1e-6, "{r:?}");
+    assert!(p.contact_error < 1e-8 && worst_mu < model.hand.mu);
+}
