@@ -87,7 +87,9 @@ const E: [f64; 7] = [
 ];
 
 /// The starting step of Hairer, Nørsett & Wanner (II.4): from the sizes of `y0`, `f(y0)` and
-/// a difference quotient of `f`, so a step starts near what the tolerance allows.
+/// a difference quotient of `f` (`y1`, `f1` are scratch), so a step starts near what the
+/// tolerance allows.
+#[allow(clippy::too_many_arguments)]
 fn initial_step<F: FnMut(f64, &[f64], &mut [f64])>(
     f: &mut F,
     t0: f64,
@@ -95,21 +97,29 @@ fn initial_step<F: FnMut(f64, &[f64], &mut [f64])>(
     f0: &[f64],
     dir: f64,
     tol: &Tolerances,
+    y1: &mut [f64],
+    f1: &mut [f64],
 ) -> f64 {
     let n = y0.len().max(1) as f64;
-    let sc: Vec<f64> = y0.iter().map(|y| tol.atol + tol.rtol * y.abs()).collect();
+    let sc = |y: f64| tol.atol + tol.rtol * y.abs();
     let rms = |v: &mut dyn Iterator<Item = f64>| (v.map(|x| x * x).sum::<f64>() / n).sqrt();
-    let d0 = rms(&mut y0.iter().zip(&sc).map(|(y, s)| y / s));
-    let d1 = rms(&mut f0.iter().zip(&sc).map(|(y, s)| y / s));
+    let d0 = rms(&mut y0.iter().map(|y| y / sc(*y)));
+    let d1 = rms(&mut f0.iter().zip(y0).map(|(d, y)| d / sc(*y)));
     let h0 = if d0 < 1e-5 || d1 < 1e-5 {
         1e-6
     } else {
         0.01 * d0 / d1
     };
-    let y1: Vec<f64> = y0.iter().zip(f0).map(|(y, d)| y + dir * h0 * d).collect();
-    let mut f1 = vec![0.0; y0.len()];
-    f(t0 + dir * h0, &y1, &mut f1);
-    let d2 = rms(&mut f1.iter().zip(f0).zip(&sc).map(|((a, b), s)| (a - b) / s)) / h0;
+    for i in 0..y0.len() {
+        y1[i] = y0[i] + dir * h0 * f0[i];
+    }
+    f(t0 + dir * h0, y1, f1);
+    let d2 = rms(&mut f1
+        .iter()
+        .zip(f0)
+        .zip(y0)
+        .map(|((a, b), y)| (a - b) / sc(*y)))
+        / h0;
     let m = d1.max(d2);
     let h1 = if m <= 1e-15 {
         (h0 * 1e-3).max(1e-6)
@@ -138,7 +148,9 @@ pub fn dopri5<F: FnMut(f64, &[f64], &mut [f64])>(
     let mut k = vec![0.0; 7 * n];
     let mut ytmp = vec![0.0; n];
     f(t, &y, &mut k[..n]);
-    let mut h = dir * initial_step(&mut f, t0, &y, &k[..n], dir, &tol).min((t1 - t0).abs());
+    let (first, rest) = k.split_at_mut(n);
+    let h0 = initial_step(&mut f, t0, &y, first, dir, &tol, &mut ytmp, &mut rest[..n]);
+    let mut h = dir * h0.min((t1 - t0).abs());
     for _ in 0..tol.max_steps {
         if (t1 - t) * dir <= 0.0 {
             return Ok(y);
@@ -214,11 +226,15 @@ pub fn gbs<F: FnMut(f64, &[f64], &mut [f64])>(
     }
     let dir = (t1 - t0).signum();
     let mut t = t0;
-    let mut f0 = vec![0.0; n];
-    f(t, &y, &mut f0);
-    let mut big = (20.0 * initial_step(&mut f, t0, &y, &f0, dir, &tol)).min((t1 - t0).abs());
-    let mut table: Vec<Vec<f64>> = vec![vec![0.0; n]; COLUMNS];
-    let (mut z0, mut z1, mut fz) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    // one workspace: f(y), the tableau row (table[k·n .. (k+1)·n] holds T_{j,k}), midpoint state
+    let mut work = vec![0.0; (COLUMNS + 4) * n];
+    let (f0, rest) = work.split_at_mut(n);
+    let (table, rest) = rest.split_at_mut(COLUMNS * n);
+    let (z0, rest) = rest.split_at_mut(n);
+    let (z1, fz) = rest.split_at_mut(n);
+    f(t, &y, f0);
+    let h0 = initial_step(&mut f, t0, &y, f0, dir, &tol, z0, z1);
+    let mut big = (20.0 * h0).min((t1 - t0).abs());
     for _ in 0..tol.max_steps {
         if (t1 - t) * dir <= 0.0 {
             return Ok(y);
@@ -233,7 +249,7 @@ pub fn gbs<F: FnMut(f64, &[f64], &mut [f64])>(
                 z1[i] = y[i] + h * f0[i];
             }
             for step in 1..nj {
-                f(t + step as f64 * h, &z1, &mut fz);
+                f(t + step as f64 * h, z1, fz);
                 for i in 0..n {
                     let z2 = z0[i] + 2.0 * h * fz[i];
                     z0[i] = z1[i];
@@ -242,23 +258,25 @@ pub fn gbs<F: FnMut(f64, &[f64], &mut [f64])>(
             }
             // extrapolate in place: before, table[k] = T_{j−1,k}; after, table[k] = T_{j,k}
             // (T_{j,k} = T_{j,k−1} + (T_{j,k−1} − T_{j−1,k−1}) / ((n_j/n_{j−k})² − 1))
-            fz.copy_from_slice(&z1); // fz: T_{j,k−1}
+            fz.copy_from_slice(z1); // fz: T_{j,k−1}
             for k in 1..=j {
                 let ratio = (nj as f64 / (2 * (j - k + 1)) as f64).powi(2) - 1.0;
+                let row = &mut table[(k - 1) * n..k * n];
                 for i in 0..n {
-                    let next = fz[i] + (fz[i] - table[k - 1][i]) / ratio;
-                    table[k - 1][i] = fz[i];
+                    let next = fz[i] + (fz[i] - row[i]) / ratio;
+                    row[i] = fz[i];
                     fz[i] = next;
                 }
             }
-            table[j].copy_from_slice(&fz);
+            table[j * n..(j + 1) * n].copy_from_slice(fz);
             if j == 0 {
                 continue;
             }
             let mut err = 0.0f64;
             for i in 0..n {
-                let sc = tol.atol + tol.rtol * y[i].abs().max(table[j][i].abs());
-                err += ((table[j][i] - table[j - 1][i]) / sc).powi(2);
+                let (best, prev) = (table[j * n + i], table[(j - 1) * n + i]);
+                let sc = tol.atol + tol.rtol * y[i].abs().max(best.abs());
+                err += ((best - prev) / sc).powi(2);
             }
             let err = (err / n.max(1) as f64).sqrt();
             if !err.is_finite() {
@@ -272,11 +290,11 @@ pub fn gbs<F: FnMut(f64, &[f64], &mut [f64])>(
         match accepted {
             Some((j, err)) => {
                 t += big_h;
-                y.copy_from_slice(&table[j]);
+                y.copy_from_slice(&table[j * n..(j + 1) * n]);
                 if y.iter().any(|v| !v.is_finite()) {
                     return Err(IntegrateError::NonFinite(t));
                 }
-                f(t, &y, &mut f0);
+                f(t, &y, f0);
                 let grow = if err == 0.0 {
                     4.0
                 } else {
