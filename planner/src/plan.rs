@@ -448,11 +448,13 @@ impl<'a> Planner<'a> {
         };
         for pass in 0..self.config.max_iterations {
             // correction passes cover a tiny distance Δ; their error, ~ N (Δ/N)^{1+1/k} over N
-            // subsegments, hardly depends on N, so they use fewer
+            // subsegments, hardly depends on N, so they use just enough subsegments to keep
+            // each no longer than one of the first pass
             let k = if pass == 0 {
                 self.config.segments
             } else {
-                self.config.segments.div_ceil(8)
+                let first = dist(from) / self.config.segments as f64;
+                ((dist(&x) / first.max(1e-300)).ceil() as usize).clamp(1, self.config.segments)
             };
             // the nominal path of this pass as a polyline, cut into k subsegments per leg
             let mut corners: Vec<Vec<f64>> = vec![x.clone()];
