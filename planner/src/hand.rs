@@ -416,20 +416,18 @@ impl HandModel {
         (res, th)
     }
 
-    /// The nominal contact `(u, v)` of finger `i` for the object at `(p, r)`: where its ray from
-    /// the object centre meets the surface — by damped Newton from `guess`, and when that fails
+    /// The nominal contact `(u, v)` of finger `i` for the object at orientation `r`: where its
+    /// ray from the object centre meets the surface (in the object frame, so the object's
+    /// position does not enter) — by damped Newton from `guess`, and when that fails
     /// (a large step between calls), from a coarse search, with `v` then shifted by whole turns
     /// to the one nearest the guess where the surface is periodic in `v`.
     pub fn nominal_contact(
         &self,
         i: usize,
         r: &Mat3,
-        p: [f64; 3],
         guess: Option<[f64; 2]>,
     ) -> Result<[f64; 2], HandError> {
         let f = &self.hand.fingers[i];
-        // the object centre is p, so the ray from p is the object-frame ray from the origin
-        let _ = p;
         let ray_obj = apply(&transpose(r), f.ray);
         let from_guess = guess.map(|g| self.ray_newton(ray_obj, g));
         let uv = match from_guess {
@@ -636,7 +634,7 @@ pub fn plan_rotation(
     let mut x = vec![0.0; n];
     let mut joints: Vec<Vec<f64>> = Vec::new();
     for i in 0..nf {
-        let uv = model.nominal_contact(i, &r0, [0.0; 3], None)?;
+        let uv = model.nominal_contact(i, &r0, None)?;
         let s = Hand::finger_state(i);
         x[s] = uv[0];
         x[s + 1] = uv[1];
@@ -695,7 +693,7 @@ pub fn plan_rotation(
         goal[3..6].copy_from_slice(&q);
         for i in 0..nf {
             let s = Hand::finger_state(i);
-            let uv = model.nominal_contact(i, &target_r, [0.0; 3], Some([x[s], x[s + 1]]))?;
+            let uv = model.nominal_contact(i, &target_r, Some([x[s], x[s + 1]]))?;
             goal[s] = uv[0];
             goal[s + 1] = uv[1];
             goal[s + 2] = 0.0;
@@ -788,7 +786,7 @@ pub fn plan_rotation(
     let mut contact_error = 0.0f64;
     for i in 0..nf {
         let s = Hand::finger_state(i);
-        let uv = model.nominal_contact(i, &goal_r, [0.0; 3], Some([x[s], x[s + 1]]))?;
+        let uv = model.nominal_contact(i, &goal_r, Some([x[s], x[s + 1]]))?;
         contact_error = contact_error
             .max((uv[0] - x[s]).abs())
             .max((uv[1] - x[s + 1]).abs())

@@ -276,24 +276,18 @@ impl<'a> Planner<'a> {
     /// The fictitious inputs along `x + τ d` as a Chebyshev interpolant on 9, 17 or 33 points,
     /// accepted when it matches direct solves at three off-node points to 1e-11 (relative);
     /// `None` when none does (the caller then solves at every integrator stage). Also the
-    /// smallest singular value met and where.
-    #[allow(clippy::type_complexity)]
+    /// smallest singular value met.
     fn fictitious_interpolant(
         &self,
         x: &[f64],
         d: &[f64],
-    ) -> Result<Option<(crate::chebyshev::Chebyshev, f64, Vec<f64>)>, PlanError> {
+    ) -> Result<Option<(crate::chebyshev::Chebyshev, f64)>, PlanError> {
         let at = |tau: f64| -> Vec<f64> { x.iter().zip(d).map(|(a, b)| a + tau * b).collect() };
         for n in [9, 17, 33] {
             let mut sig = f64::INFINITY;
-            let mut worst = x.to_vec();
             let cheb = crate::chebyshev::Chebyshev::fit(n, |tau, out| {
-                let g = at(tau);
-                let (v, sigma) = self.fictitious(&g, d)?;
-                if sigma < sig {
-                    sig = sigma;
-                    worst = g;
-                }
+                let (v, sigma) = self.fictitious(&at(tau), d)?;
+                sig = sig.min(sigma);
                 *out = v;
                 Ok::<_, PlanError>(())
             })?;
@@ -315,7 +309,7 @@ impl<'a> Planner<'a> {
                 }
             }
             if ok {
-                return Ok(Some((cheb, sig, worst)));
+                return Ok(Some((cheb, sig)));
             }
         }
         Ok(None)
@@ -334,7 +328,7 @@ impl<'a> Planner<'a> {
         let mut sig = f64::INFINITY;
         let mut worst: Vec<f64> = x.to_vec();
         // v(τ) from a Chebyshev interpolant when one reproduces the direct solves
-        if let Some((cheb, sigma, at)) = self.fictitious_interpolant(x, &d)? {
+        if let Some((cheb, sigma)) = self.fictitious_interpolant(x, &d)? {
             let mut v = vec![0.0; s];
             let h = dopri5(
                 |tau, h, hdot| {
@@ -346,7 +340,6 @@ impl<'a> Planner<'a> {
                 &vec![0.0; s],
                 COORDINATE_TOLERANCES,
             )?;
-            let _ = at;
             *sigma_min = sigma_min.min(sigma);
             return self.real_inputs(&h);
         }

@@ -437,6 +437,7 @@ impl<'a> StratifiedPlanner<'a> {
     fn advance(&self, st: &mut State, w: &[f64], depth: usize) -> Result<(), PlanError> {
         let (gens, sigma) = self.planner.step(&st.x, w)?;
         let segs = self.gait(&gens);
+        // the states visited feed the eq. 15 bound, reported for the first pass only
         let mut visited = Vec::new();
         let (x1, psi) = simulate_strata_recording(
             self.strata,
@@ -446,7 +447,7 @@ impl<'a> StratifiedPlanner<'a> {
             &segs,
             self.psi,
             self.config.samples,
-            Some(&mut visited),
+            (st.pass == 0).then_some(&mut visited),
         )?;
         if psi <= 0.0 {
             if depth >= self.config.max_halvings {

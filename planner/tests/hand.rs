@@ -248,7 +248,7 @@ fn bottom_stratum_motions_satisfy_the_grasp_constraint() {
     let nf = model.hand.fingers.len();
     let mut x = vec![0.0; 6 + 3 * nf];
     for i in 0..nf {
-        let uv = model.nominal_contact(i, &IDENTITY, [0.0; 3], None).unwrap();
+        let uv = model.nominal_contact(i, &IDENTITY, None).unwrap();
         let s = Hand::finger_state(i);
         x[s..s + 2].copy_from_slice(&uv);
     }
