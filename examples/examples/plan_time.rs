@@ -1,7 +1,7 @@
 //! Minimum and median wall time of N plans of the car with two trailers (generated and
 //! interpreted), the target of issue 5 — min-of-N is steadier than a mean on a noisy machine.
 //!
-//! `cargo run --release -p strata-examples --example plan_time -- [N]`
+//! `cargo run --release -p strata-examples --example plan_time -- [N] [generated|interpreted]`
 
 use lie_core::eval::InterpretedSystem;
 use lie_core::system::System;
@@ -27,10 +27,14 @@ fn main() {
         ..Default::default()
     };
     let goal = [0.2, 0.1, 0.1, 0.05, 0.0];
+    let only = std::env::args().nth(2);
     for (kind, s) in [
         ("generated", generated.as_ref()),
         ("interpreted", &interp as _),
     ] {
+        if only.as_deref().is_some_and(|o| o != kind) {
+            continue;
+        }
         let planner = Planner::new(s, &p, config.clone()).unwrap();
         let mut times = Vec::new();
         let mut plan = None;

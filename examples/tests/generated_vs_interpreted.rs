@@ -34,6 +34,20 @@ fn agree(spec: &str, generated: &dyn SystemEval, interp: &dyn SystemEval, p: &[f
         (n, s, m, c),
         "{spec}"
     );
+    // the constant-field flags agree, and a field flagged constant is the same everywhere
+    let (mut g0, mut g1) = (vec![0.0; n * m], vec![0.0; n * m]);
+    interp.fields(&pseudo_random(n, 101), p, &mut g0);
+    interp.fields(&pseudo_random(n, 102), p, &mut g1);
+    for j in 0..m {
+        assert_eq!(
+            generated.field_is_constant(j),
+            interp.field_is_constant(j),
+            "{spec}: field {j} constant?"
+        );
+        if interp.field_is_constant(j) {
+            assert_eq!(g0[j * n..(j + 1) * n], g1[j * n..(j + 1) * n], "{spec}: field {j}");
+        }
+    }
     for seed in 0..50 {
         let x = pseudo_random(n, seed + 1);
         type Eval = fn(&dyn SystemEval, &[f64], &[f64], &mut [f64]);

@@ -197,6 +197,7 @@ pub fn generate(sys: &System, degree: usize, label: &str) -> Result<Generated, C
             t
         })
         .collect();
+    let constant = &outputs.constant_fields;
     let state_names: Vec<&str> = sys.states().iter().map(String::as_str).collect();
     let struct_doc = format!(" The `{name}` system ({n} states, {m} fields, brackets to degree {degree}: {s} extended fields).");
     let tokens = quote! {
@@ -215,6 +216,8 @@ pub fn generate(sys: &System, degree: usize, label: &str) -> Result<Generated, C
             pub const STATE_NAMES: [&str; #nl] = [#(#state_names),*];
             /// The extended fields, in Hall-basis order.
             pub const BRACKETS: [&str; #sl] = [#(#brackets),*];
+            /// Which fields are constant (their flow is `x + t g`).
+            pub const CONSTANT_FIELDS: [bool; #ml] = [#(#constant),*];
         }
 
         impl ::lie_core::eval::SystemEval for #ty {
@@ -225,6 +228,9 @@ pub fn generate(sys: &System, degree: usize, label: &str) -> Result<Generated, C
             fn extended_len(&self) -> usize { #sl }
             fn constraints_len(&self) -> usize { #cl }
             #methods
+            fn field_is_constant(&self, j: usize) -> bool {
+                Self::CONSTANT_FIELDS.get(j).copied().unwrap_or(false)
+            }
         }
     };
     let file: syn::File = syn::parse2(tokens).map_err(|e| CodegenError::Invalid(e.to_string()))?;

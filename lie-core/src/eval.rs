@@ -45,6 +45,12 @@ pub trait SystemEval {
     fn constraints(&self, x: &[f64], p: &[f64], out: &mut [f64]);
     /// Constraint gradients `dΦ_i` as an `n × c` matrix.
     fn constraint_gradients(&self, x: &[f64], p: &[f64], out: &mut [f64]);
+    /// Whether field `j` is constant (no component depends on a state), so that its flow is
+    /// exactly `x + t g_j`. Known symbolically; the default `false` is always safe.
+    fn field_is_constant(&self, j: usize) -> bool {
+        let _ = j;
+        false
+    }
 }
 
 /// All expressions a system exposes, in output order (shared by the interpreter and codegen).
@@ -62,6 +68,8 @@ pub struct SystemOutputs {
     pub constraints: Vec<Id>,
     /// Constraint gradients (n per constraint).
     pub gradients: Vec<Id>,
+    /// Which fields are constant (depend on no state), one flag per field.
+    pub constant_fields: Vec<bool>,
 }
 
 impl SystemOutputs {
@@ -99,8 +107,18 @@ impl SystemOutputs {
             .iter()
             .flat_map(|&phi| (0..n as u32).map(|i| pool.diff(phi, i)).collect::<Vec<_>>())
             .collect();
+        let constant_fields =
+            all.iter()
+                .map(|f| {
+                    let reached = pool.reachable(&f.0);
+                    !reached.iter().enumerate().any(|(id, &r)| {
+                        r && matches!(pool.node(id as Id), crate::expr::Node::State(_))
+                    })
+                })
+                .collect();
         Ok(SystemOutputs {
             basis,
+            constant_fields,
             fields: all.iter().flat_map(|f| f.0.iter().copied()).collect(),
             extended: ext.iter().flat_map(|f| f.0.iter().copied()).collect(),
             jacobians,
@@ -120,6 +138,7 @@ pub struct InterpretedSystem {
     s: usize,
     c: usize,
     tapes: [Tape; 5],
+    constant_fields: Vec<bool>,
 }
 
 impl InterpretedSystem {
@@ -145,6 +164,7 @@ impl InterpretedSystem {
             s: o.extended.len() / n,
             c: o.constraints.len(),
             tapes,
+            constant_fields: o.constant_fields,
         })
     }
 }
@@ -182,5 +202,8 @@ impl SystemEval for InterpretedSystem {
     }
     fn constraint_gradients(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
         self.tapes[4].eval(x, p, out)
+    }
+    fn field_is_constant(&self, j: usize) -> bool {
+        self.constant_fields.get(j).copied().unwrap_or(false)
     }
 }

@@ -35,6 +35,10 @@ pub struct TensorAlgebra {
     lyndon_rows: Vec<(usize, Vec<(usize, f64)>)>,
     /// Lyndon coordinates → this basis' coordinates (identity when the basis is Lyndon)
     to_basis: Option<Vec<Vec<(usize, f64)>>>,
+    /// per word index: its last letter (`u8::MAX` for the empty word) and the index of the
+    /// word without it, so that flows strip letters by table lookup, not division
+    last_letter: Vec<u8>,
+    prefix: Vec<u32>,
 }
 
 impl TensorAlgebra {
@@ -64,7 +68,10 @@ impl TensorAlgebra {
             expansions: Vec::new(),
             lyndon_rows: Vec::new(),
             to_basis: None,
+            last_letter: Vec::new(),
+            prefix: Vec::new(),
         };
+        (t.last_letter, t.prefix) = strip_tables(&t);
         t.expansions = expansions(&t, &t.basis);
         let lyn_exp = if kind == BasisKind::Lyndon {
             t.expansions.clone()
@@ -149,24 +156,33 @@ impl TensorAlgebra {
     pub fn mul_exp_generator(&self, x: &mut [f64], l: Letter, t: f64) {
         // (x e^{t g})_{w g^j} += x_w t^j / j!, processed from long words down so that updates
         // read only unmodified shorter entries
-        for d in (1..=self.k).rev() {
-            for idx in self.offset[d]..self.offset[d + 1] {
-                let code = idx - self.offset[d];
-                // strip trailing copies of letter l: w = w' l^j
-                let mut c = code;
-                let mut coef = 1.0;
-                let mut add = 0.0;
-                for j in 1..=d {
-                    if c % self.m != l as usize {
-                        break;
-                    }
-                    c /= self.m;
-                    coef *= t / j as f64;
-                    add += coef * x[self.offset[d - j] + c];
-                }
-                x[idx] += add;
+        for idx in (1..self.len()).rev() {
+            if self.last_letter[idx] != l {
+                continue;
             }
+            // strip trailing copies of letter l: w = w' l^j
+            let (mut c, mut coef, mut add, mut j) = (idx, 1.0, 0.0, 1.0);
+            loop {
+                c = self.prefix[c] as usize;
+                coef *= t / j;
+                add += coef * x[c];
+                if self.last_letter[c] != l {
+                    break;
+                }
+                j += 1.0;
+            }
+            x[idx] += add;
         }
+    }
+    /// The least degree `d ≥ 1` with a nonzero coefficient in `x` (`k + 1` when none).
+    fn low_degree(&self, x: &[f64]) -> usize {
+        (1..=self.k)
+            .find(|&d| {
+                x[self.offset[d]..self.offset[d + 1]]
+                    .iter()
+                    .any(|&v| v != 0.0)
+            })
+            .unwrap_or(self.k + 1)
     }
     /// Product of flows `e^{t_1 g_{l_1}} ⋯` (leftmost first), from the unit.
     pub fn flow_product(&self, flows: &[(Letter, f64)]) -> Vec<f64> {
@@ -180,7 +196,8 @@ impl TensorAlgebra {
     pub fn exp(&self, x: &[f64]) -> Vec<f64> {
         let mut result = self.one();
         let mut term = self.one();
-        for n in 1..=self.k {
+        // x^n has no terms below degree n·low: it vanishes in the truncation once n·low > k
+        for n in 1..=self.k / self.low_degree(x) {
             term = self.mul(&term, x);
             term.iter_mut().for_each(|v| *v /= n as f64);
             result.iter_mut().zip(&term).for_each(|(r, t)| *r += t);
@@ -193,7 +210,7 @@ impl TensorAlgebra {
         y[0] -= 1.0;
         let mut result = vec![0.0; self.len()];
         let mut power = self.one();
-        for n in 1..=self.k {
+        for n in 1..=self.k / self.low_degree(&y) {
             power = self.mul(&power, &y);
             let c = if n % 2 == 1 { 1.0 } else { -1.0 } / n as f64;
             result.iter_mut().zip(&power).for_each(|(r, p)| *r += c * p);
@@ -259,6 +276,20 @@ impl TensorAlgebra {
             self.mul(&acc, &self.exp_basis(i, x))
         })
     }
+}
+
+/// Last letter and prefix index of every word (see [`TensorAlgebra::mul_exp_generator`]).
+fn strip_tables(t: &TensorAlgebra) -> (Vec<u8>, Vec<u32>) {
+    let mut last = vec![u8::MAX; t.len()];
+    let mut prefix = vec![0u32; t.len()];
+    for d in 1..=t.k {
+        for idx in t.offset[d]..t.offset[d + 1] {
+            let code = idx - t.offset[d];
+            last[idx] = (code % t.m) as u8;
+            prefix[idx] = (t.offset[d - 1] + code / t.m) as u32;
+        }
+    }
+    (last, prefix)
 }
 
 fn expansions(t: &TensorAlgebra, basis: &Basis) -> Vec<Vec<f64>> {

@@ -212,39 +212,86 @@ pub fn dopri5<F: FnMut(f64, &[f64], &mut [f64])>(
 /// chosen by the first column whose estimate meets the tolerance (Hairer, Nørsett & Wanner
 /// II.9). High order makes tight tolerances cheap on smooth fields.
 pub fn gbs<F: FnMut(f64, &[f64], &mut [f64])>(
-    mut f: F,
+    f: F,
     t0: f64,
     t1: f64,
     y0: &[f64],
     tol: Tolerances,
 ) -> Result<Vec<f64>, IntegrateError> {
-    const COLUMNS: usize = 8;
-    let n = y0.len();
     let mut y = y0.to_vec();
-    if t1 == t0 {
-        return Ok(y);
+    Gbs::new(y0.len()).integrate(f, t0, t1, &mut y, tol)?;
+    Ok(y)
+}
+
+/// Columns of the extrapolation tableau (orders up to 16).
+const COLUMNS: usize = 8;
+
+/// A reusable [`gbs`] integrator: its workspace is allocated once, so integrating many short
+/// pieces (the segments of a plan) allocates nothing.
+#[derive(Clone, Debug)]
+pub struct Gbs {
+    work: Vec<f64>,
+}
+
+impl Gbs {
+    /// Workspace for systems of dimension `n`.
+    pub fn new(n: usize) -> Self {
+        Gbs {
+            work: vec![0.0; (COLUMNS + 4) * n],
+        }
     }
+
+    /// [`gbs`] in place: `y` (of the dimension given to [`Gbs::new`]) goes from `y(t0)` to
+    /// `y(t1)`.
+    pub fn integrate<F: FnMut(f64, &[f64], &mut [f64])>(
+        &mut self,
+        f: F,
+        t0: f64,
+        t1: f64,
+        y: &mut [f64],
+        tol: Tolerances,
+    ) -> Result<(), IntegrateError> {
+        if t1 == t0 {
+            return Ok(());
+        }
+        assert_eq!(
+            self.work.len(),
+            (COLUMNS + 4) * y.len(),
+            "Gbs workspace of another dimension"
+        );
+        gbs_steps(f, t0, t1, y, tol, &mut self.work)
+    }
+}
+
+fn gbs_steps<F: FnMut(f64, &[f64], &mut [f64])>(
+    mut f: F,
+    t0: f64,
+    t1: f64,
+    y: &mut [f64],
+    tol: Tolerances,
+    work: &mut [f64],
+) -> Result<(), IntegrateError> {
+    let n = y.len();
     let dir = (t1 - t0).signum();
     let mut t = t0;
     // one workspace: f(y), the tableau row (table[k·n .. (k+1)·n] holds T_{j,k}), midpoint state
-    let mut work = vec![0.0; (COLUMNS + 4) * n];
     let (f0, rest) = work.split_at_mut(n);
     let (table, rest) = rest.split_at_mut(COLUMNS * n);
     let (z0, rest) = rest.split_at_mut(n);
     let (z1, fz) = rest.split_at_mut(n);
-    f(t, &y, f0);
-    let h0 = initial_step(&mut f, t0, &y, f0, dir, &tol, z0, z1);
+    f(t, y, f0);
+    let h0 = initial_step(&mut f, t0, y, f0, dir, &tol, z0, z1);
     let mut big = (20.0 * h0).min((t1 - t0).abs());
     for _ in 0..tol.max_steps {
         if (t1 - t) * dir <= 0.0 {
-            return Ok(y);
+            return Ok(());
         }
         let big_h = dir * big.min((t1 - t).abs());
         let mut accepted = None;
         for j in 0..COLUMNS {
             let nj = 2 * (j + 1);
             let h = big_h / nj as f64;
-            z0.copy_from_slice(&y);
+            z0.copy_from_slice(y);
             for i in 0..n {
                 z1[i] = y[i] + h * f0[i];
             }
@@ -294,7 +341,7 @@ pub fn gbs<F: FnMut(f64, &[f64], &mut [f64])>(
                 if y.iter().any(|v| !v.is_finite()) {
                     return Err(IntegrateError::NonFinite(t));
                 }
-                f(t, &y, f0);
+                f(t, y, f0);
                 let grow = if err == 0.0 {
                     4.0
                 } else {

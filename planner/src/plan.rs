@@ -12,7 +12,7 @@
 //! Nilpotent systems (of step ≤ the degree) reach the goal in one pass; others are replanned
 //! from the state reached until `‖x − goal‖ ≤ tol`.
 
-use crate::integrate::{dopri5, gbs, IntegrateError, Tolerances};
+use crate::integrate::{dopri5, Gbs, IntegrateError, Tolerances};
 use lie_core::basis::truncated_dimension;
 use lie_core::coords::{backward_ode, BackwardOde};
 use lie_core::eval::SystemEval;
@@ -516,7 +516,9 @@ fn one_hot(real: &[(u8, f64)], m: usize) -> Vec<Segment> {
 }
 
 /// Simulate segments (`ẋ = Σ_j u_j g_j(x)` for each duration) with the adaptive
-/// Gragg–Bulirsch–Stoer integrator (tolerances 1e-12 relative, 1e-13 absolute).
+/// Gragg–Bulirsch–Stoer integrator (tolerances 1e-12 relative, 1e-13 absolute). A segment
+/// whose active fields are all constant ([`SystemEval::field_is_constant`]) is the exact
+/// flow `x + t Σ_j u_j g_j`.
 pub fn simulate(
     sys: &dyn SystemEval,
     params: &[f64],
@@ -526,6 +528,8 @@ pub fn simulate(
     let (n, m) = (sys.dim(), sys.inputs());
     let mut x = x0.to_vec();
     let mut g = vec![0.0; n * m];
+    let mut gbs = Gbs::new(n);
+    let constant: Vec<bool> = (0..m).map(|j| sys.field_is_constant(j)).collect();
     for seg in segments {
         if seg.u.len() != m || seg.duration.is_nan() || seg.duration < 0.0 {
             return Err(PlanError::Input(format!(
@@ -534,16 +538,28 @@ pub fn simulate(
                 seg.duration
             )));
         }
-        x = gbs(
-            |_, x, dx| {
-                sys.fields(x, params, &mut g);
-                for (i, d) in dx.iter_mut().enumerate() {
-                    *d = (0..m).map(|j| seg.u[j] * g[j * n + i]).sum();
-                }
-            },
+        let velocity = |x: &[f64], g: &mut [f64], dx: &mut [f64]| {
+            sys.fields(x, params, g);
+            for (i, d) in dx.iter_mut().enumerate() {
+                *d = (0..m).map(|j| seg.u[j] * g[j * n + i]).sum();
+            }
+        };
+        if (0..m).all(|j| seg.u[j] == 0.0 || constant[j]) {
+            let mut dx = vec![0.0; n];
+            velocity(&x, &mut g, &mut dx);
+            x.iter_mut()
+                .zip(&dx)
+                .for_each(|(a, d)| *a += seg.duration * d);
+            if x.iter().any(|v| !v.is_finite()) {
+                return Err(IntegrateError::NonFinite(seg.duration).into());
+            }
+            continue;
+        }
+        gbs.integrate(
+            |_, x, dx| velocity(x, &mut g, dx),
             0.0,
             seg.duration,
-            &x,
+            &mut x,
             Tolerances::default(),
         )?;
     }

@@ -427,3 +427,35 @@ fn user_path_and_parallel_parking() {
         .plan_via(&[0.0; 3], &[vec![0.0]], &goal, &mut |_| {})
         .is_err());
 }
+
+#[test]
+fn constant_fields_flow_exactly() {
+    // `slide` depends on a parameter only, so it is constant: its segments are the exact
+    // flow x + t g; mixed with a non-constant field the simulation still matches RK4
+    let sys = lie_core::system::SystemBuilder::new("slider")
+        .states(["x", "y", "z"])
+        .param("a", 0.7)
+        .field("slide", ["a", "0", "1"])
+        .field("lift", ["0", "1", "x"])
+        .build()
+        .unwrap();
+    let interp = InterpretedSystem::new(&sys, 2).unwrap();
+    assert!(interp.field_is_constant(0) && !interp.field_is_constant(1));
+    let p = sys.param_values();
+    let seg = |u: [f64; 2], duration| Segment {
+        u: u.to_vec(),
+        duration,
+    };
+    let x = planner::plan::simulate(&interp, &p, &[0.1, 0.2, 0.3], &[seg([-1.0, 0.0], 2.5)])
+        .unwrap();
+    assert_eq!(x, vec![0.1 - 0.7 * 2.5, 0.2, 0.3 - 2.5]);
+    let segs = [
+        seg([1.0, 0.0], 0.4),
+        seg([0.0, 1.0], 0.3),
+        seg([-1.0, 0.0], 0.4),
+        seg([0.5, -1.0], 0.3),
+    ];
+    let x0 = [0.0, 0.0, 0.0];
+    let x = planner::plan::simulate(&interp, &p, &x0, &segs).unwrap();
+    assert!(dist(&x, &rk4_segments(&interp, &p, &x0, &segs)) < 1e-11);
+}

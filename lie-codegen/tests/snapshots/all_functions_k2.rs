@@ -18,6 +18,8 @@ impl AllFunctions {
     pub const STATE_NAMES: [&str; 3] = ["a", "b", "c"];
     /// The extended fields, in Hall-basis order.
     pub const BRACKETS: [&str; 3] = ["f", "g", "[f,g]"];
+    /// Which fields are constant (their flow is `x + t g`).
+    pub const CONSTANT_FIELDS: [bool; 2] = [false, false];
 }
 impl ::lie_core::eval::SystemEval for AllFunctions {
     fn name(&self) -> &str {
@@ -412,5 +414,8 @@ impl ::lie_core::eval::SystemEval for AllFunctions {
             x.len() >= Self::DIM && p.len() >= Self::PARAMS,
             "wrong slice lengths for this system"
         );
+    }
+    fn field_is_constant(&self, j: usize) -> bool {
+        Self::CONSTANT_FIELDS.get(j).copied().unwrap_or(false)
     }
 }

@@ -18,6 +18,8 @@ impl BipedExtended {
     pub const STATE_NAMES: [&str; 5] = ["x", "a", "b", "h1", "h2"];
     /// The extended fields, in Hall-basis order.
     pub const BRACKETS: [&str; 3] = ["reach", "stroke", "[reach,stroke]"];
+    /// Which fields are constant (their flow is `x + t g`).
+    pub const CONSTANT_FIELDS: [bool; 2] = [true, false];
 }
 impl ::lie_core::eval::SystemEval for BipedExtended {
     fn name(&self) -> &str {
@@ -187,5 +189,8 @@ impl ::lie_core::eval::SystemEval for BipedExtended {
             x.len() >= Self::DIM && p.len() >= Self::PARAMS,
             "wrong slice lengths for this system"
         );
+    }
+    fn field_is_constant(&self, j: usize) -> bool {
+        Self::CONSTANT_FIELDS.get(j).copied().unwrap_or(false)
     }
 }

@@ -24,6 +24,8 @@ impl Unicycle {
         "[drive,[drive,turn]]",
         "[turn,[drive,turn]]",
     ];
+    /// Which fields are constant (their flow is `x + t g`).
+    pub const CONSTANT_FIELDS: [bool; 2] = [false, true];
 }
 impl ::lie_core::eval::SystemEval for Unicycle {
     fn name(&self) -> &str {
@@ -167,5 +169,8 @@ impl ::lie_core::eval::SystemEval for Unicycle {
             x.len() >= Self::DIM && p.len() >= Self::PARAMS,
             "wrong slice lengths for this system"
         );
+    }
+    fn field_is_constant(&self, j: usize) -> bool {
+        Self::CONSTANT_FIELDS.get(j).copied().unwrap_or(false)
     }
 }

@@ -18,6 +18,8 @@ impl Walker {
     pub const STATE_NAMES: [&str; 4] = ["x", "theta", "h1", "h2"];
     /// The extended fields, in Hall-basis order.
     pub const BRACKETS: [&str; 5] = ["push", "lift1", "swinpush", "lift2", "swinlift1"];
+    /// Which fields are constant (their flow is `x + t g`).
+    pub const CONSTANT_FIELDS: [bool; 5] = [false, true, false, true, false];
 }
 impl ::lie_core::eval::SystemEval for Walker {
     fn name(&self) -> &str {
@@ -230,5 +232,8 @@ impl ::lie_core::eval::SystemEval for Walker {
         out[5] = 0f64;
         out[6] = 0f64;
         out[7] = 1f64;
+    }
+    fn field_is_constant(&self, j: usize) -> bool {
+        Self::CONSTANT_FIELDS.get(j).copied().unwrap_or(false)
     }
 }
