@@ -23,7 +23,7 @@ fn main() {
     let interp = InterpretedSystem::new(&sys, degree_of(generated.as_ref())).unwrap();
     let p = sys.param_values();
     let config = PlannerConfig {
-        segments: 32,
+        segments: 24,
         ..Default::default()
     };
     let goal = [0.2, 0.1, 0.1, 0.05, 0.0];

@@ -292,27 +292,27 @@ fn gbs_steps<F: FnMut(f64, &[f64], &mut [f64])>(
             let nj = 2 * (j + 1);
             let h = big_h / nj as f64;
             z0.copy_from_slice(y);
-            for i in 0..n {
-                z1[i] = y[i] + h * f0[i];
+            for ((a, &b), &d) in z1.iter_mut().zip(&*y).zip(&*f0) {
+                *a = b + h * d;
             }
             for step in 1..nj {
                 f(t + step as f64 * h, z1, fz);
-                for i in 0..n {
-                    let z2 = z0[i] + 2.0 * h * fz[i];
-                    z0[i] = z1[i];
-                    z1[i] = z2;
+                for ((a, b), &d) in z0.iter_mut().zip(z1.iter_mut()).zip(&*fz) {
+                    let z2 = *a + 2.0 * h * d;
+                    *a = *b;
+                    *b = z2;
                 }
             }
             // extrapolate in place: before, table[k] = T_{j−1,k}; after, table[k] = T_{j,k}
             // (T_{j,k} = T_{j,k−1} + (T_{j,k−1} − T_{j−1,k−1}) / ((n_j/n_{j−k})² − 1))
             fz.copy_from_slice(z1); // fz: T_{j,k−1}
             for k in 1..=j {
-                let ratio = (nj as f64 / (2 * (j - k + 1)) as f64).powi(2) - 1.0;
+                let inv = 1.0 / ((nj as f64 / (2 * (j - k + 1)) as f64).powi(2) - 1.0);
                 let row = &mut table[(k - 1) * n..k * n];
-                for i in 0..n {
-                    let next = fz[i] + (fz[i] - row[i]) / ratio;
-                    row[i] = fz[i];
-                    fz[i] = next;
+                for (r, z) in row.iter_mut().zip(fz.iter_mut()) {
+                    let next = *z + (*z - *r) * inv;
+                    *r = *z;
+                    *z = next;
                 }
             }
             table[j * n..(j + 1) * n].copy_from_slice(fz);
@@ -340,6 +340,9 @@ fn gbs_steps<F: FnMut(f64, &[f64], &mut [f64])>(
                 y.copy_from_slice(&table[j * n..(j + 1) * n]);
                 if y.iter().any(|v| !v.is_finite()) {
                     return Err(IntegrateError::NonFinite(t));
+                }
+                if (t1 - t) * dir <= 0.0 {
+                    return Ok(()); // done: the next step's f(y) is not needed
                 }
                 f(t, y, f0);
                 let grow = if err == 0.0 {

@@ -283,7 +283,7 @@ impl<'a> Planner<'a> {
         d: &[f64],
     ) -> Result<Option<(crate::chebyshev::Chebyshev, f64)>, PlanError> {
         let at = |tau: f64| -> Vec<f64> { x.iter().zip(d).map(|(a, b)| a + tau * b).collect() };
-        for n in [9, 17, 33] {
+        for n in [5, 9, 17, 33] {
             let mut sig = f64::INFINITY;
             let cheb = crate::chebyshev::Chebyshev::fit(n, |tau, out| {
                 let (v, sigma) = self.fictitious(&at(tau), d)?;
@@ -538,13 +538,20 @@ pub fn simulate(
                 seg.duration
             )));
         }
+        let active: Vec<(usize, f64)> = (0..m)
+            .filter(|&j| seg.u[j] != 0.0)
+            .map(|j| (j, seg.u[j]))
+            .collect();
         let velocity = |x: &[f64], g: &mut [f64], dx: &mut [f64]| {
             sys.fields(x, params, g);
-            for (i, d) in dx.iter_mut().enumerate() {
-                *d = (0..m).map(|j| seg.u[j] * g[j * n + i]).sum();
+            dx.iter_mut().for_each(|d| *d = 0.0);
+            for &(j, u) in &active {
+                for (d, gj) in dx.iter_mut().zip(&g[j * n..(j + 1) * n]) {
+                    *d += u * gj;
+                }
             }
         };
-        if (0..m).all(|j| seg.u[j] == 0.0 || constant[j]) {
+        if active.iter().all(|&(j, _)| constant[j]) {
             let mut dx = vec![0.0; n];
             velocity(&x, &mut g, &mut dx);
             x.iter_mut()

@@ -209,28 +209,31 @@ fn more_examples() {
         coarse.plan(&[0.0; 5], &goal),
         Err(PlanError::Singular { .. })
     ));
-    let planner = Planner::new(
-        &interp,
-        &sys.param_values(),
-        PlannerConfig {
-            segments: 32,
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    let plan = planner.plan(&[0.0; 5], &goal).unwrap();
-    assert!(plan.error <= 1e-8, "{:?}", plan.errors);
-    assert!(
-        plan.errors.windows(2).all(|w| w[1] < w[0]),
-        "{:?}",
-        plan.errors
-    );
-    assert!(
-        dist(
-            &rk4_segments(&interp, &sys.param_values(), &[0.0; 5], &plan.segments),
-            &goal
-        ) < 1e-8
-    );
+    // 24 subsegments: the benchmarked configuration (`plan_time`); 32: more, shorter ones
+    for segments in [24, 32] {
+        let planner = Planner::new(
+            &interp,
+            &sys.param_values(),
+            PlannerConfig {
+                segments,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let plan = planner.plan(&[0.0; 5], &goal).unwrap();
+        assert!(plan.error <= 1e-8, "{segments}: {:?}", plan.errors);
+        assert!(
+            plan.errors.windows(2).all(|w| w[1] < w[0]),
+            "{segments}: {:?}",
+            plan.errors
+        );
+        assert!(
+            dist(
+                &rk4_segments(&interp, &sys.param_values(), &[0.0; 5], &plan.segments),
+                &goal
+            ) < 1e-8
+        );
+    }
 }
 
 /// Murray–Sastry sinusoids on the chained form: u1 = a sin ωt, u2 = b cos kωt over 2π/ω give
@@ -446,8 +449,8 @@ fn constant_fields_flow_exactly() {
         u: u.to_vec(),
         duration,
     };
-    let x = planner::plan::simulate(&interp, &p, &[0.1, 0.2, 0.3], &[seg([-1.0, 0.0], 2.5)])
-        .unwrap();
+    let x =
+        planner::plan::simulate(&interp, &p, &[0.1, 0.2, 0.3], &[seg([-1.0, 0.0], 2.5)]).unwrap();
     assert_eq!(x, vec![0.1 - 0.7 * 2.5, 0.2, 0.3 - 2.5]);
     let segs = [
         seg([1.0, 0.0], 0.4),
