@@ -45,7 +45,11 @@ fn agree(spec: &str, generated: &dyn SystemEval, interp: &dyn SystemEval, p: &[f
             "{spec}: field {j} constant?"
         );
         if interp.field_is_constant(j) {
-            assert_eq!(g0[j * n..(j + 1) * n], g1[j * n..(j + 1) * n], "{spec}: field {j}");
+            assert_eq!(
+                g0[j * n..(j + 1) * n],
+                g1[j * n..(j + 1) * n],
+                "{spec}: field {j}"
+            );
         }
     }
     for seed in 0..50 {
@@ -63,11 +67,12 @@ fn agree(spec: &str, generated: &dyn SystemEval, interp: &dyn SystemEval, p: &[f
             }),
         ];
         for (what, len, f) in cases {
-            let (mut a, mut b) = (vec![0.0; len], vec![0.0; len]);
+            // stale contents (NaN) must be overwritten: every entry is written on every call
+            let (mut a, mut b) = (vec![f64::NAN; len], vec![f64::NAN; len]);
             f(generated, &x, p, &mut a);
             f(interp, &x, p, &mut b);
             for (i, (u, v)) in a.iter().zip(&b).enumerate() {
-                let ok = (u - v).abs() <= 1e-12 * (1.0 + v.abs()) || (u.is_nan() && v.is_nan());
+                let ok = (u - v).abs() <= 1e-12 * (1.0 + v.abs());
                 assert!(
                     ok,
                     "{spec} {what}[{i}] at {x:?}: generated {u} vs interpreted {v}"

@@ -192,7 +192,19 @@ pub fn function_body(pool: &Pool, outputs: &[Id]) -> (TokenStream, OpCount) {
         body.extend(quote!(let #t: f64 = #expr;));
         names.insert(id, quote!(#t));
     }
+    // sparse outputs (most entries of a hand's field matrix are 0): one vectorised fill, then
+    // only the nonzero entries
+    let is_zero = |o: &Id| matches!(pool.node(*o), Node::Num(c) if c.signum() == 0);
+    let zeros = outputs.iter().filter(|o| is_zero(o)).count();
+    let fill = zeros >= 16 && 4 * zeros >= outputs.len();
+    if fill {
+        let len = Literal::usize_unsuffixed(outputs.len());
+        body.extend(quote!(out[..#len].fill(0.0);));
+    }
     for (i, o) in outputs.iter().enumerate() {
+        if fill && is_zero(o) {
+            continue;
+        }
         let v = match pool.node(*o) {
             Node::Num(c) if c.signum() < 0 => {
                 let l = Literal::f64_suffixed(rat(&c.abs()));
