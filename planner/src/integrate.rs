@@ -251,6 +251,21 @@ impl Gbs {
         y: &mut [f64],
         tol: Tolerances,
     ) -> Result<(), IntegrateError> {
+        self.integrate_hinted(f, t0, t1, y, tol, &mut None)
+    }
+
+    /// [`Gbs::integrate`] starting from the step size `hint` (when `Some`) instead of the
+    /// estimated one, and leaving in `hint` the step the controller proposes next: pieces of
+    /// one flow integrated one after another start where the last one left off.
+    pub fn integrate_hinted<F: FnMut(f64, &[f64], &mut [f64])>(
+        &mut self,
+        f: F,
+        t0: f64,
+        t1: f64,
+        y: &mut [f64],
+        tol: Tolerances,
+        hint: &mut Option<f64>,
+    ) -> Result<(), IntegrateError> {
         if t1 == t0 {
             return Ok(());
         }
@@ -259,7 +274,7 @@ impl Gbs {
             (COLUMNS + 4) * y.len(),
             "Gbs workspace of another dimension"
         );
-        gbs_steps(f, t0, t1, y, tol, &mut self.work)
+        gbs_steps(f, t0, t1, y, tol, &mut self.work, hint)
     }
 }
 
@@ -270,6 +285,7 @@ fn gbs_steps<F: FnMut(f64, &[f64], &mut [f64])>(
     y: &mut [f64],
     tol: Tolerances,
     work: &mut [f64],
+    hint: &mut Option<f64>,
 ) -> Result<(), IntegrateError> {
     let n = y.len();
     let dir = (t1 - t0).signum();
@@ -280,12 +296,15 @@ fn gbs_steps<F: FnMut(f64, &[f64], &mut [f64])>(
     let (z0, rest) = rest.split_at_mut(n);
     let (z1, fz) = rest.split_at_mut(n);
     f(t, y, f0);
-    let h0 = initial_step(&mut f, t0, y, f0, dir, &tol, z0, z1);
-    let mut big = (20.0 * h0).min((t1 - t0).abs());
+    let mut big = match *hint {
+        Some(h) if h > 0.0 && h.is_finite() => h,
+        _ => 20.0 * initial_step(&mut f, t0, y, f0, dir, &tol, z0, z1),
+    };
     for _ in 0..tol.max_steps {
         if (t1 - t) * dir <= 0.0 {
             return Ok(());
         }
+        let clipped = big > (t1 - t).abs();
         let big_h = dir * big.min((t1 - t).abs());
         let mut accepted = None;
         for j in 0..COLUMNS {
@@ -341,10 +360,6 @@ fn gbs_steps<F: FnMut(f64, &[f64], &mut [f64])>(
                 if y.iter().any(|v| !v.is_finite()) {
                     return Err(IntegrateError::NonFinite(t));
                 }
-                if (t1 - t) * dir <= 0.0 {
-                    return Ok(()); // done: the next step's f(y) is not needed
-                }
-                f(t, y, f0);
                 let grow = if err == 0.0 {
                     4.0
                 } else {
@@ -358,7 +373,14 @@ fn gbs_steps<F: FnMut(f64, &[f64], &mut [f64])>(
                 } else {
                     1.0
                 };
-                big = big_h.abs() * grow * bias;
+                let proposed = big_h.abs() * grow * bias;
+                // a step cut short by the end of the interval says little about the next one
+                big = if clipped { proposed.max(big) } else { proposed };
+                if (t1 - t) * dir <= 0.0 {
+                    *hint = Some(big);
+                    return Ok(()); // done: the next step's f(y) is not needed
+                }
+                f(t, y, f0);
             }
             None => big = big_h.abs() * 0.3,
         }
@@ -372,6 +394,55 @@ fn gbs_steps<F: FnMut(f64, &[f64], &mut [f64])>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn hinted_pieces_are_as_accurate_and_cheaper() {
+        // ten pieces of the pendulum-like flow ẏ = (y₁, −sin y₀): the hinted run starts each
+        // piece from the step the last one proposed, and ends where the exact flow does
+        let f = |calls: &mut usize, y: &[f64], d: &mut [f64]| {
+            *calls += 1;
+            d[0] = y[1];
+            d[1] = -y[0].sin();
+        };
+        let whole = gbs(
+            |_, y, d| f(&mut 0, y, d),
+            0.0,
+            3.0,
+            &[1.0, 0.0],
+            Tolerances::default(),
+        )
+        .unwrap();
+        let mut g = Gbs::new(2);
+        let (mut plain, mut hinted) = ([1.0, 0.0], [1.0, 0.0]);
+        let (mut c_plain, mut c_hinted) = (0usize, 0usize);
+        let mut hint = None;
+        for _ in 0..10 {
+            g.integrate(
+                |_, y, d| f(&mut c_plain, y, d),
+                0.0,
+                0.3,
+                &mut plain,
+                Tolerances::default(),
+            )
+            .unwrap();
+            g.integrate_hinted(
+                |_, y, d| f(&mut c_hinted, y, d),
+                0.0,
+                0.3,
+                &mut hinted,
+                Tolerances::default(),
+                &mut hint,
+            )
+            .unwrap();
+        }
+        for y in [plain, hinted] {
+            assert!((y[0] - whole[0]).abs() < 1e-11 && (y[1] - whole[1]).abs() < 1e-11);
+        }
+        assert!(
+            hint.is_some() && c_hinted < c_plain,
+            "{c_hinted} vs {c_plain}"
+        );
+    }
 
     #[test]
     fn harmonic_oscillator_and_backwards() {

@@ -529,6 +529,7 @@ pub fn simulate(
     let mut x = x0.to_vec();
     let mut g = vec![0.0; n * m];
     let mut gbs = Gbs::new(n);
+    let mut hints: Vec<Option<f64>> = vec![None; m];
     let constant: Vec<bool> = (0..m).map(|j| sys.field_is_constant(j)).collect();
     for seg in segments {
         if seg.u.len() != m || seg.duration.is_nan() || seg.duration < 0.0 {
@@ -562,12 +563,19 @@ pub fn simulate(
             }
             continue;
         }
-        gbs.integrate(
+        // one-hot segments on the same field start from the step its last segment proposed
+        let mut fresh = None;
+        let hint = match active[..] {
+            [(j, _)] => &mut hints[j],
+            _ => &mut fresh,
+        };
+        gbs.integrate_hinted(
             |_, x, dx| velocity(x, &mut g, dx),
             0.0,
             seg.duration,
             &mut x,
             Tolerances::default(),
+            hint,
         )?;
     }
     Ok(x)
