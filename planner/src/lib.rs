@@ -19,6 +19,7 @@ pub mod grasp;
 pub mod hand;
 pub mod hand_report;
 pub mod integrate;
+pub mod jacobi_svd;
 pub mod plan;
 pub mod rotation;
 pub mod stratified;

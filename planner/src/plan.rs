@@ -248,10 +248,8 @@ impl<'a> Planner<'a> {
         let (n, s) = (self.sys.dim(), self.sys.extended_len());
         let mut b = vec![0.0; n * s];
         self.sys.extended(x, &self.params, &mut b);
-        let bm = nalgebra::DMatrix::from_column_slice(n, s, &b);
-        let svd = bm.svd(true, true);
-        let mut sv: Vec<f64> = svd.singular_values.iter().copied().collect();
-        sv.sort_by(|a, b| b.total_cmp(a));
+        let svd = crate::jacobi_svd::JacobiSvd::new(&b, n, s);
+        let sv = svd.singular_values();
         let r = n - self.codim;
         let sigma = if r == 0 {
             f64::INFINITY
@@ -267,10 +265,7 @@ impl<'a> Planner<'a> {
                 degree: self.degree,
             });
         }
-        let v = svd
-            .solve(&nalgebra::DVector::from_column_slice(d), 1e-12 * sv[0])
-            .map_err(|e| PlanError::Input(format!("least squares: {e}")))?;
-        Ok((v.iter().copied().collect(), sigma))
+        Ok((svd.solve(d, 1e-12 * sv[0]), sigma))
     }
 
     /// The fictitious inputs along `x + τ d` as a Chebyshev interpolant on 9, 17 or 33 points,

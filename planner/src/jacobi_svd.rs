@@ -1,0 +1,213 @@
+//! Singular values and minimum-norm least squares for the small, wide matrices of the
+//! extended system (`n × s`, `n ≤ s`, a handful of rows), by one-sided Jacobi (Hestenes)
+//! rotations: the rows of `B` are rotated until mutually orthogonal, `B = U Σ Vᵀ` with `U`
+//! the accumulated rotations, `Σ` the row norms and `V` the normalised rows. It computes the
+//! singular values to high relative accuracy (Demmel & Veselić 1992) and, for a 5 × 8 matrix,
+//! takes a fraction of the time of a bidiagonalising SVD.
+//!
+//! ```
+//! use planner::jacobi_svd::JacobiSvd;
+//! // B = [[1, 0, 1], [0, 2, 0]]: σ = 2, √2; min-norm v with B v = (2, 2) is (1, 1, 1)
+//! let svd = JacobiSvd::new(&[1.0, 0.0, 0.0, 2.0, 1.0, 0.0], 2, 3);
+//! assert!((svd.singular_values()[0] - 2.0).abs() < 1e-15);
+//! assert!((svd.singular_values()[1] - 2f64.sqrt()).abs() < 1e-15);
+//! let v = svd.solve(&[2.0, 2.0], 1e-12);
+//! assert!(v.iter().all(|x| (x - 1.0).abs() < 1e-15));
+//! ```
+
+/// The decomposition `B = U Σ Vᵀ` of an `n × s` matrix.
+#[derive(Clone, Debug)]
+pub struct JacobiSvd {
+    n: usize,
+    s: usize,
+    /// rotated rows of B (row i at `rows[i*s..]`): `σ_i v_iᵀ`
+    rows: Vec<f64>,
+    /// accumulated rotations, column i (the left singular vector u_i) at `u[i*n..]`
+    u: Vec<f64>,
+    /// singular values in decreasing order, and the row each belongs to
+    sigma: Vec<f64>,
+    order: Vec<usize>,
+}
+
+impl JacobiSvd {
+    /// Decompose the column-major `n × s` matrix `b`.
+    pub fn new(b: &[f64], n: usize, s: usize) -> Self {
+        assert_eq!(b.len(), n * s, "matrix of the wrong size");
+        let mut rows = vec![0.0; n * s];
+        for j in 0..s {
+            for i in 0..n {
+                rows[i * s + j] = b[j * n + i];
+            }
+        }
+        let mut u = vec![0.0; n * n];
+        (0..n).for_each(|i| u[i * n + i] = 1.0);
+        for _sweep in 0..60 {
+            let mut rotated = false;
+            for i in 0..n {
+                for j in i + 1..n {
+                    rotated |= rotate_pair(&mut rows, s, i, j, &mut u, n);
+                }
+            }
+            if !rotated {
+                break;
+            }
+        }
+        let norms: Vec<f64> = (0..n).map(|i| norm(&rows[i * s..(i + 1) * s])).collect();
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by(|&a, &b| norms[b].total_cmp(&norms[a]));
+        let sigma = order.iter().map(|&i| norms[i]).collect();
+        JacobiSvd {
+            n,
+            s,
+            rows,
+            u,
+            sigma,
+            order,
+        }
+    }
+
+    /// Singular values, largest first (`n` of them).
+    pub fn singular_values(&self) -> &[f64] {
+        &self.sigma
+    }
+
+    /// The minimum-norm least-squares solution of `B v = d`, singular values below
+    /// `cutoff` treated as zero: `v = Σ_{σ_i > cutoff} v_i (u_iᵀ d) / σ_i`.
+    pub fn solve(&self, d: &[f64], cutoff: f64) -> Vec<f64> {
+        assert_eq!(d.len(), self.n, "right-hand side of the wrong size");
+        let mut v = vec![0.0; self.s];
+        for (&i, &sigma) in self.order.iter().zip(&self.sigma) {
+            if sigma <= cutoff || sigma == 0.0 {
+                continue;
+            }
+            let ud: f64 = self.u[i * self.n..(i + 1) * self.n]
+                .iter()
+                .zip(d)
+                .map(|(a, b)| a * b)
+                .sum();
+            // row i is σ_i v_iᵀ, so v_i (u_iᵀ d) / σ_i = row_i (u_iᵀ d) / σ_i²
+            let k = ud / (sigma * sigma);
+            for (x, r) in v.iter_mut().zip(&self.rows[i * self.s..(i + 1) * self.s]) {
+                *x += k * r;
+            }
+        }
+        v
+    }
+}
+
+fn norm(x: &[f64]) -> f64 {
+    x.iter().map(|v| v * v).sum::<f64>().sqrt()
+}
+
+/// One Jacobi rotation making rows `i` and `j` orthogonal (applied to `u`'s columns too);
+/// `false` when they already are, to working precision.
+fn rotate_pair(rows: &mut [f64], s: usize, i: usize, j: usize, u: &mut [f64], n: usize) -> bool {
+    let (head, tail) = rows.split_at_mut(j * s);
+    let (ri, rj) = (&mut head[i * s..(i + 1) * s], &mut tail[..s]);
+    let (mut a, mut b, mut c) = (0.0, 0.0, 0.0);
+    for (x, y) in ri.iter().zip(rj.iter()) {
+        a += x * x;
+        b += y * y;
+        c += x * y;
+    }
+    if c == 0.0 || c.abs() <= f64::EPSILON * (a * b).sqrt() {
+        return false;
+    }
+    let zeta = (b - a) / (2.0 * c);
+    let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+    let cs = 1.0 / (1.0 + t * t).sqrt();
+    let sn = cs * t;
+    for (x, y) in ri.iter_mut().zip(rj.iter_mut()) {
+        let (p, q) = (*x, *y);
+        *x = cs * p - sn * q;
+        *y = sn * p + cs * q;
+    }
+    let (uh, ut) = u.split_at_mut(j * n);
+    for (x, y) in uh[i * n..(i + 1) * n].iter_mut().zip(ut[..n].iter_mut()) {
+        let (p, q) = (*x, *y);
+        *x = cs * p - sn * q;
+        *y = sn * p + cs * q;
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pseudo_random(len: usize, seed: u64) -> Vec<f64> {
+        let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+        (0..len)
+            .map(|_| {
+                s ^= s << 13;
+                s ^= s >> 7;
+                s ^= s << 17;
+                (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+            })
+            .collect()
+    }
+
+    /// Singular values agree with nalgebra's SVD; min-norm solutions solve the system to
+    /// rounding (B v = d), lie in the row space (they equal Bᵀ (B Bᵀ)⁻¹ d of the rows that
+    /// are independent), also when a row is a combination of others or tiny.
+    #[test]
+    fn singular_values_and_min_norm_solutions() {
+        for seed in 0..300u64 {
+            let (n, s) = (1 + seed as usize % 6, 6 + seed as usize % 5);
+            let mut b = pseudo_random(n * s, seed + 1);
+            let mut d = pseudo_random(n, seed + 1000);
+            let deficient = seed % 3 == 0 && n > 2;
+            if deficient {
+                // row n−1 = row 0 + 2 row 1 (rank n − 1), and d consistent with it
+                for j in 0..s {
+                    b[j * n + n - 1] = b[j * n] + 2.0 * b[j * n + 1];
+                }
+                d[n - 1] = d[0] + 2.0 * d[1];
+            }
+            let tiny = seed % 5 == 0 && !deficient;
+            if tiny {
+                // one row scaled by 1e-9: a singular value ~1e-9
+                for j in 0..s {
+                    b[j * n] *= 1e-9;
+                }
+            }
+            let ours = JacobiSvd::new(&b, n, s);
+            let svd = nalgebra::DMatrix::from_column_slice(n, s, &b).svd(false, false);
+            let mut theirs: Vec<f64> = svd.singular_values.iter().copied().collect();
+            theirs.sort_by(|a, b| b.total_cmp(a));
+            for (x, y) in ours.singular_values().iter().zip(&theirs) {
+                assert!((x - y).abs() <= 1e-13 * theirs[0], "{seed}: {x} vs {y}");
+            }
+            let cutoff = 1e-12 * theirs[0];
+            let v = ours.solve(&d, cutoff);
+            let c = 4.0 * (n * s) as f64 * f64::EPSILON;
+            let vmax = v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            for i in 0..n {
+                let r: f64 = (0..s).map(|j| b[j * n + i] * v[j]).sum::<f64>() - d[i];
+                assert!(
+                    r.abs() <= c * (theirs[0] * vmax + 1.0),
+                    "{seed}: residual {r}"
+                );
+            }
+            if tiny {
+                continue; // κ ~ 1e9: the normal equations below would lose all digits
+            }
+            // independent rows: all but the last when deficient
+            let k = if deficient { n - 1 } else { n };
+            let bk = nalgebra::DMatrix::from_fn(k, s, |i, j| b[j * n + i]);
+            let y = (&bk * bk.transpose())
+                .lu()
+                .solve(&nalgebra::DVector::from_column_slice(&d[..k]))
+                .unwrap();
+            let w = bk.transpose() * y;
+            let kept = theirs[..k].last().unwrap();
+            let kappa = theirs[0] / kept;
+            for (x, y) in v.iter().zip(w.iter()) {
+                assert!(
+                    (x - y).abs() <= c * kappa * kappa * vmax,
+                    "{seed}: {x} vs {y}"
+                );
+            }
+        }
+    }
+}
