@@ -115,8 +115,21 @@ fn check_target(t_alg: &TensorAlgebra, z: &[f64]) -> Result<(), LieError> {
 pub fn realize(t_alg: &TensorAlgebra, z: &[f64]) -> Result<Plan, LieError> {
     check_target(t_alg, z)?;
     let minus_z: Vec<f64> = z.iter().map(|x| -x).collect();
+    realize_inverse(t_alg, t_alg.exp(&t_alg.from_coordinates(&minus_z)))
+}
+
+/// [`realize`] for a target given by backward coordinates, `e^{h_s B_s} ⋯ e^{h_1 B_1}` (as
+/// the coordinate ODE gives it), with no logarithm: its inverse is
+/// `e^{−h_1 B_1} ⋯ e^{−h_s B_s}`.
+pub fn realize_backward(t_alg: &TensorAlgebra, h: &[f64]) -> Result<Plan, LieError> {
+    check_target(t_alg, h)?;
+    let minus_h: Vec<f64> = h.iter().map(|x| -x).collect();
+    realize_inverse(t_alg, t_alg.from_forward(&minus_h))
+}
+
+/// The commutator synthesis of the target whose inverse is `q`.
+fn realize_inverse(t_alg: &TensorAlgebra, mut q: Vec<f64>) -> Result<Plan, LieError> {
     // q = e^{-Z} P; the remainder is R = -log q.
-    let mut q = t_alg.exp(&t_alg.from_coordinates(&minus_z));
     let mut seq: Vec<(Letter, f64)> = Vec::new();
     let basis = t_alg.basis();
     for d in 1..=t_alg.degree() {
@@ -341,6 +354,30 @@ mod tests {
         let z = product_coordinates(&t, &commutator_sequence(&t, 3, 0.5)); // [g1,[g1,g2]]
         assert!((z[3] - 0.125).abs() < 1e-15);
         assert!(z[..3].iter().all(|x| x.abs() < 1e-15));
+    }
+
+    #[test]
+    fn backward_targets_are_realised_exactly() {
+        // the flows realise e^{h_s B_s} ⋯ e^{h_1 B_1}: their product's coordinates equal the
+        // target's, computed the long way (dense products, logarithm)
+        for (m, k) in [(2, 4), (3, 3)] {
+            let t = TensorAlgebra::new(m, k, BasisKind::Hall).unwrap();
+            let h: Vec<f64> = (0..t.basis().len())
+                .map(|i| 0.3 * (1.7 * i as f64 + 0.4).sin())
+                .collect();
+            let plan = realize_backward(&t, &h).unwrap();
+            let want = t.hall_coordinates(&t.log(&t.from_backward(&h)));
+            let got = product_coordinates(&t, &plan.segments);
+            for (a, b) in got.iter().zip(&want) {
+                assert!((a - b).abs() < 1e-12, "{m} {k}: {a} vs {b}");
+            }
+            assert!(plan.residual < 1e-12);
+        }
+        let t = TensorAlgebra::new(2, 3, BasisKind::Hall).unwrap();
+        assert!(matches!(
+            realize_backward(&t, &[1.0, f64::INFINITY, 0.0, 0.0, 0.0]),
+            Err(LieError::NonFinite(_))
+        ));
     }
 
     #[test]

@@ -39,6 +39,9 @@ pub struct TensorAlgebra {
     /// word without it, so that flows strip letters by table lookup, not division
     last_letter: Vec<u8>,
     prefix: Vec<u32>,
+    /// per basis element `B`: for p = 1, 2, … while p·deg B ≤ k, the nonzero entries
+    /// `(code of word u, ⟨B^p, u⟩ / p!)` of `B^p / p!` (all of degree p·deg B)
+    exp_terms: Vec<Vec<Vec<(usize, f64)>>>,
 }
 
 impl TensorAlgebra {
@@ -70,9 +73,11 @@ impl TensorAlgebra {
             to_basis: None,
             last_letter: Vec::new(),
             prefix: Vec::new(),
+            exp_terms: Vec::new(),
         };
         (t.last_letter, t.prefix) = strip_tables(&t);
         t.expansions = expansions(&t, &t.basis);
+        t.exp_terms = exp_terms(&t);
         let lyn_exp = if kind == BasisKind::Lyndon {
             t.expansions.clone()
         } else {
@@ -259,23 +264,77 @@ impl TensorAlgebra {
             }
         }
     }
-    /// `e^{x B_i}` for one basis element.
-    fn exp_basis(&self, i: usize, x: f64) -> Vec<f64> {
-        let scaled: Vec<f64> = self.expansions[i].iter().map(|v| x * v).collect();
-        self.exp(&scaled)
+    /// `x · e^{t B_i}` in place, for basis element `i`: `e^{tB} = Σ_p t^p B^p / p!` has
+    /// few terms (`p·deg B ≤ k`) and few words, and `(x B^p)_{w u} = x_w (B^p)_u` reads only
+    /// words shorter than those it writes, so degrees are updated from the top down.
+    pub fn mul_exp_basis(&self, x: &mut [f64], i: usize, t: f64) {
+        let terms = &self.exp_terms[i];
+        let deg = self.basis.degree_of(i);
+        for d in (1..=self.k).rev() {
+            let mut tp = 1.0;
+            for (p, entries) in terms.iter().enumerate() {
+                tp *= t;
+                let dp = (p + 1) * deg;
+                if dp > d {
+                    break;
+                }
+                // words w of degree d − dp, times words u of degree dp
+                let (lw, nu) = (d - dp, self.m.pow(dp as u32));
+                for cw in 0..self.m.pow(lw as u32) {
+                    let xw = x[self.offset[lw] + cw];
+                    if xw == 0.0 {
+                        continue;
+                    }
+                    let base = self.offset[d] + cw * nu;
+                    for &(cu, c) in entries {
+                        x[base + cu] += tp * c * xw;
+                    }
+                }
+            }
+        }
     }
     /// `e^{x_s B_s} ⋯ e^{x_1 B_1}` (backward coordinates) as a group element.
     pub fn from_backward(&self, h: &[f64]) -> Vec<f64> {
-        h.iter().enumerate().rev().fold(self.one(), |acc, (i, &x)| {
-            self.mul(&acc, &self.exp_basis(i, x))
-        })
+        let mut g = self.one();
+        for (i, &x) in h.iter().enumerate().rev() {
+            self.mul_exp_basis(&mut g, i, x);
+        }
+        g
     }
     /// `e^{x_1 B_1} ⋯ e^{x_s B_s}` (forward coordinates) as a group element.
     pub fn from_forward(&self, c: &[f64]) -> Vec<f64> {
-        c.iter().enumerate().fold(self.one(), |acc, (i, &x)| {
-            self.mul(&acc, &self.exp_basis(i, x))
-        })
+        let mut g = self.one();
+        for (i, &x) in c.iter().enumerate() {
+            self.mul_exp_basis(&mut g, i, x);
+        }
+        g
     }
+}
+
+/// The sparse terms `B^p / p!` of every basis element (see [`TensorAlgebra::mul_exp_basis`]).
+fn exp_terms(t: &TensorAlgebra) -> Vec<Vec<Vec<(usize, f64)>>> {
+    (0..t.basis.len())
+        .map(|i| {
+            let deg = t.basis.degree_of(i);
+            let mut power = t.one();
+            let mut out = Vec::new();
+            for p in 1..=t.k / deg {
+                power = t.mul(&power, &t.expansions[i]);
+                power.iter_mut().for_each(|v| *v /= p as f64);
+                let d = p * deg;
+                let block = &power[t.offset[d]..t.offset[d + 1]];
+                out.push(
+                    block
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, &c)| c != 0.0)
+                        .map(|(u, &c)| (u, c))
+                        .collect(),
+                );
+            }
+            out
+        })
+        .collect()
 }
 
 /// Last letter and prefix index of every word (see [`TensorAlgebra::mul_exp_generator`]).
@@ -326,6 +385,39 @@ mod tests {
         let exact = bch::bch(2, 6, BasisKind::Hall).unwrap();
         for e in t.basis().iter() {
             assert!((z[e] - exact.coeff(e).to_f64()).abs() < 1e-14, "{e}");
+        }
+    }
+
+    #[test]
+    fn sparse_flows_match_dense_products() {
+        // x · e^{t B_i} in place = the dense product with exp(t B_i), for every element;
+        // x · e^{t g_l} likewise; on a dense x with a unit term
+        for (m, k) in [(2, 4), (2, 6), (3, 4)] {
+            let alg = TensorAlgebra::new(m, k, BasisKind::Hall).unwrap();
+            let x: Vec<f64> = (0..alg.len()).map(|i| (i as f64 * 0.61).cos()).collect();
+            for i in alg.basis().iter() {
+                let t = 0.3 + 0.1 * i as f64;
+                let scaled: Vec<f64> = alg.expansions[i].iter().map(|v| t * v).collect();
+                let dense = alg.mul(&x, &alg.exp(&scaled));
+                let mut sparse = x.clone();
+                alg.mul_exp_basis(&mut sparse, i, t);
+                for (a, b) in sparse.iter().zip(&dense) {
+                    assert!((a - b).abs() < 1e-13 * (1.0 + b.abs()), "{m} {k} {i}");
+                }
+            }
+            for l in 0..m as Letter {
+                let mut e = vec![0.0; alg.len()];
+                e[alg.word_index(&[l])] = -0.7;
+                let dense = alg.mul(&x, &alg.exp(&e));
+                let mut sparse = x.clone();
+                alg.mul_exp_generator(&mut sparse, l, -0.7);
+                for (a, b) in sparse.iter().zip(&dense) {
+                    assert!(
+                        (a - b).abs() < 1e-13 * (1.0 + b.abs()),
+                        "{m} {k} letter {l}"
+                    );
+                }
+            }
         }
     }
 

@@ -16,7 +16,7 @@ use crate::integrate::{dopri5, Gbs, IntegrateError, Tolerances};
 use lie_core::basis::truncated_dimension;
 use lie_core::coords::{backward_ode, BackwardOde};
 use lie_core::eval::SystemEval;
-use lie_core::synthesis::realize;
+use lie_core::synthesis::realize_backward;
 use lie_core::tensor::TensorAlgebra;
 use lie_core::BasisKind;
 
@@ -381,10 +381,7 @@ impl<'a> Planner<'a> {
 
     /// Real flows realising the backward coordinates `h` (in forward/first-kind form).
     fn real_inputs(&self, h: &[f64]) -> Result<Vec<(u8, f64)>, PlanError> {
-        let z = self
-            .group
-            .hall_coordinates(&self.group.log(&self.group.from_backward(h)));
-        Ok(realize(&self.group, &z)?.segments)
+        Ok(realize_backward(&self.group, h)?.segments)
     }
 
     /// Simulate real segments from `x` on the system's fields.
