@@ -39,40 +39,47 @@ pub struct Plan {
     pub residual: f64,
 }
 
-fn inverse(seq: &[(Letter, f64)]) -> Vec<(Letter, f64)> {
-    seq.iter().rev().map(|&(l, t)| (l, -t)).collect()
-}
-
 /// The commutator sequence of basis element `e` with scale `t`: its product is
 /// `exp(t^{deg e} B_e + higher-degree terms)`.
 pub fn commutator_sequence(t_alg: &TensorAlgebra, e: Elem, t: f64) -> Vec<(Letter, f64)> {
+    let mut out = Vec::new();
+    push_commutator(t_alg, e, t, false, &mut out);
+    out
+}
+
+/// Append the commutator sequence of `e` (its inverse when `inverse`): for `[a, b]`,
+/// `R_a R_b R_a⁻¹ R_b⁻¹`, whose inverse is `R_b R_a R_b⁻¹ R_a⁻¹`.
+fn push_commutator(
+    t_alg: &TensorAlgebra,
+    e: Elem,
+    t: f64,
+    inverse: bool,
+    out: &mut Vec<(Letter, f64)>,
+) {
     let node = t_alg.basis().node(e);
     match (node.letter, node.children) {
-        (Some(l), _) => vec![(l, t)],
+        (Some(l), _) => out.push((l, if inverse { -t } else { t })),
         (None, Some((a, b))) => {
-            let ra = commutator_sequence(t_alg, a, t);
-            let rb = commutator_sequence(t_alg, b, t);
-            let mut out = Vec::with_capacity(2 * (ra.len() + rb.len()));
-            out.extend_from_slice(&ra);
-            out.extend_from_slice(&rb);
-            out.extend(inverse(&ra));
-            out.extend(inverse(&rb));
-            out
+            let (x, y) = if inverse { (b, a) } else { (a, b) };
+            push_commutator(t_alg, x, t, false, out);
+            push_commutator(t_alg, y, t, false, out);
+            push_commutator(t_alg, x, t, true, out);
+            push_commutator(t_alg, y, t, true, out);
         }
         _ => unreachable!("node is a letter or a bracket"),
     }
 }
 
-/// A sequence realising `exp(r B_e + higher)`.
-fn realize_term(t_alg: &TensorAlgebra, e: Elem, r: f64) -> Vec<(Letter, f64)> {
+/// Append a sequence realising `exp(r B_e + higher)`.
+fn push_term(t_alg: &TensorAlgebra, e: Elem, r: f64, out: &mut Vec<(Letter, f64)>) {
     let p = t_alg.basis().degree_of(e) as i32;
     let t = r.abs().powf(1.0 / p as f64);
     if r >= 0.0 {
-        commutator_sequence(t_alg, e, t)
+        push_commutator(t_alg, e, t, false, out)
     } else if p % 2 == 1 {
-        commutator_sequence(t_alg, e, -t)
+        push_commutator(t_alg, e, -t, false, out)
     } else {
-        inverse(&commutator_sequence(t_alg, e, t))
+        push_commutator(t_alg, e, t, true, out)
     }
 }
 
@@ -133,13 +140,16 @@ fn realize_inverse(t_alg: &TensorAlgebra, mut q: Vec<f64>) -> Result<Plan, LieEr
     let mut seq: Vec<(Letter, f64)> = Vec::new();
     let basis = t_alg.basis();
     for d in 1..=t_alg.degree() {
-        let r = t_alg.hall_coordinates(&t_alg.log(&q));
+        // q has no terms of degree 1 … d−1 left, so the degree-d part of log q is that of q
+        // (powers of q − 1 start at degree 2d)
+        let r = t_alg.hall_coordinates(&q);
         for e in basis.of_degree(d) {
             let re = -r[e];
             if re != 0.0 {
-                for (l, t) in realize_term(t_alg, e, re) {
+                let start = seq.len();
+                push_term(t_alg, e, re, &mut seq);
+                for &(l, t) in &seq[start..] {
                     t_alg.mul_exp_generator(&mut q, l, t);
-                    seq.push((l, t));
                 }
             }
         }
