@@ -30,4 +30,18 @@ fn main() {
             std::process::exit(1);
         }
     }
+    // the degree-3 bracket set of the car with two trailers, for the codegen benchmark
+    // (issue 4's reference; planning needs degree 4)
+    let out = std::path::PathBuf::from(std::env::var("OUT_DIR").expect("cargo sets OUT_DIR"));
+    let degree3 = out.join("degree3");
+    std::fs::create_dir_all(&degree3).expect("creating OUT_DIR/degree3");
+    let result = lie_codegen::Config::new()
+        .system("specs/car_two_trailers.toml")
+        .degree(3)
+        .out_dir(&degree3)
+        .compile();
+    if let Err(e) = result {
+        eprintln!("{e}");
+        std::process::exit(1);
+    }
 }

@@ -13,22 +13,29 @@ fn compare(c: &mut Criterion) {
     g.sample_size(30)
         .measurement_time(std::time::Duration::from_secs(2))
         .warm_up_time(std::time::Duration::from_millis(500));
-    for (spec, generated) in generated_systems() {
-        if ![
-            "specs/car_two_trailers.toml",
-            "specs/car.toml",
-            "specs/chained6.toml",
-        ]
-        .contains(&spec)
-        {
-            continue;
-        }
+    let mut systems: Vec<(&str, Box<dyn SystemEval>)> = generated_systems()
+        .into_iter()
+        .filter(|(spec, _)| {
+            [
+                "specs/car_two_trailers.toml",
+                "specs/car.toml",
+                "specs/chained6.toml",
+            ]
+            .contains(spec)
+        })
+        .collect();
+    // issue 4's reference: the degree-3 bracket set of the car with two trailers
+    systems.push((
+        "specs/car_two_trailers.toml",
+        Box::new(strata_examples::car_two_trailers_degree3::CarTwoTrailers),
+    ));
+    for (spec, generated) in systems {
         let sys = System::from_file(&root.join(spec)).unwrap();
         let interp = InterpretedSystem::new(&sys, degree_of(generated.as_ref())).unwrap();
         let n = interp.dim();
         let x: Vec<f64> = (0..n).map(|i| 0.1 + 0.2 * i as f64).collect();
         let p = sys.param_values();
-        let name = sys.name().to_string();
+        let name = format!("{} k{}", sys.name(), degree_of(generated.as_ref()));
         let mut out = vec![0.0; n * interp.extended_len()];
         g.bench_function(format!("{name} generated"), |b| {
             b.iter(|| generated.extended(black_box(&x), &p, &mut out))
@@ -79,7 +86,7 @@ fn plans(c: &mut Criterion) {
         (
             "specs/car_two_trailers.toml",
             vec![0.2, 0.1, 0.1, 0.05, 0.0],
-            32,
+            24,
         ),
     ];
     for (spec, goal, segments) in cases {

@@ -57,6 +57,12 @@ generated_stratified!(
     ellipsoid_hand, ellipsoid_hand_extended => EllipsoidHand, EllipsoidHandExtended;
 );
 
+/// The car with two trailers generated with brackets to degree 3 only (5 extended fields;
+/// planning needs degree 4): the reference set of the codegen benchmark.
+pub mod car_two_trailers_degree3 {
+    include!(concat!(env!("OUT_DIR"), "/degree3/car_two_trailers.rs"));
+}
+
 /// The bracket degree a generated system was built with (its extended fields are the Hall
 /// basis of its fields up to that degree; see `build.rs`).
 pub fn degree_of(sys: &dyn SystemEval) -> usize {

@@ -93,6 +93,16 @@ fn generated_matches_interpreted_on_random_states() {
 }
 
 #[test]
+fn degree3_car_with_two_trailers_matches_interpreted() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let sys = System::from_file(&root.join("specs/car_two_trailers.toml")).unwrap();
+    let interp = InterpretedSystem::new(&sys, 3).unwrap();
+    let generated = strata_examples::car_two_trailers_degree3::CarTwoTrailers;
+    assert_eq!(degree_of(&generated), 3);
+    agree("car_two_trailers (degree 3)", &generated, &interp, &sys.param_values());
+}
+
+#[test]
 fn generated_strata_and_extended_systems_match_interpreted() {
     // stratified specs and hand specs: the strata's fields and constraints, and the stratified
     // extended system (parameters: the spec's, then the lift height)
