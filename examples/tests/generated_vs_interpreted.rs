@@ -99,7 +99,12 @@ fn degree3_car_with_two_trailers_matches_interpreted() {
     let interp = InterpretedSystem::new(&sys, 3).unwrap();
     let generated = strata_examples::car_two_trailers_degree3::CarTwoTrailers;
     assert_eq!(degree_of(&generated), 3);
-    agree("car_two_trailers (degree 3)", &generated, &interp, &sys.param_values());
+    agree(
+        "car_two_trailers (degree 3)",
+        &generated,
+        &interp,
+        &sys.param_values(),
+    );
 }
 
 #[test]
