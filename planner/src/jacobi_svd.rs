@@ -1,7 +1,7 @@
-//! Singular values and minimum-norm least squares for the small, wide matrices of the
-//! extended system (`n × s`, `n ≤ s`, a handful of rows), by one-sided Jacobi (Hestenes)
-//! rotations: the rows of `B` are rotated until mutually orthogonal, `B = U Σ Vᵀ` with `U`
-//! the accumulated rotations, `Σ` the row norms and `V` the normalised rows. It computes the
+//! Singular values and minimum-norm least squares for the small matrices of the extended
+//! system (`n × s`), by one-sided Jacobi (Hestenes) rotations: the rows of `B` (of `Bᵀ` when
+//! `n > s`) are rotated until mutually orthogonal, `B = U Σ Vᵀ` with `U` the accumulated
+//! rotations, `Σ` the row norms and `V` the normalised rows. It computes the
 //! singular values to high relative accuracy (Demmel & Veselić 1992) and, for a 5 × 8 matrix,
 //! takes a fraction of the time of a bidiagonalising SVD.
 //!
@@ -15,15 +15,18 @@
 //! assert!(v.iter().all(|x| (x - 1.0).abs() < 1e-15));
 //! ```
 
-/// The decomposition `B = U Σ Vᵀ` of an `n × s` matrix.
+/// The decomposition `B = U Σ Vᵀ` of an `n × s` matrix. The rotations act on the shorter
+/// side: the `n` rows of `B` when `n ≤ s`, otherwise the `s` rows of `Bᵀ` (its columns).
 #[derive(Clone, Debug)]
 pub struct JacobiSvd {
     n: usize,
     s: usize,
-    /// rotated rows of B (row i at `rows[i*s..]`): `σ_i v_iᵀ`
+    /// whether the rotated matrix `M` is `Bᵀ` (`n > s`) rather than `B`
+    transposed: bool,
+    /// `M`'s `r` rows of length `c`, rotated (row i at `rows[i*c..]`): `σ_i` times a unit vector
     rows: Vec<f64>,
-    /// accumulated rotations, column i (the left singular vector u_i) at `u[i*n..]`
-    u: Vec<f64>,
+    /// accumulated rotations (`r × r`), column i at `rot[i*r..]`
+    rot: Vec<f64>,
     /// singular values in decreasing order, and the row each belongs to
     sigma: Vec<f64>,
     order: Vec<usize>,
@@ -33,40 +36,50 @@ impl JacobiSvd {
     /// Decompose the column-major `n × s` matrix `b`.
     pub fn new(b: &[f64], n: usize, s: usize) -> Self {
         assert_eq!(b.len(), n * s, "matrix of the wrong size");
-        let mut rows = vec![0.0; n * s];
-        for j in 0..s {
-            for i in 0..n {
-                rows[i * s + j] = b[j * n + i];
+        let transposed = n > s;
+        let (r, c) = if transposed { (s, n) } else { (n, s) };
+        let rows = if transposed {
+            b.to_vec() // the rows of Bᵀ are B's columns, stored contiguously
+        } else {
+            let mut rows = vec![0.0; n * s];
+            for j in 0..s {
+                for i in 0..n {
+                    rows[i * s + j] = b[j * n + i];
+                }
             }
-        }
-        let mut u = vec![0.0; n * n];
-        (0..n).for_each(|i| u[i * n + i] = 1.0);
+            rows
+        };
+        let mut svd = JacobiSvd {
+            n,
+            s,
+            transposed,
+            rows,
+            rot: vec![0.0; r * r],
+            sigma: Vec::new(),
+            order: Vec::new(),
+        };
+        (0..r).for_each(|i| svd.rot[i * r + i] = 1.0);
         for _sweep in 0..60 {
             let mut rotated = false;
-            for i in 0..n {
-                for j in i + 1..n {
-                    rotated |= rotate_pair(&mut rows, s, i, j, &mut u, n);
+            for i in 0..r {
+                for j in i + 1..r {
+                    rotated |= rotate_pair(&mut svd.rows, c, i, j, &mut svd.rot, r);
                 }
             }
             if !rotated {
                 break;
             }
         }
-        let norms: Vec<f64> = (0..n).map(|i| norm(&rows[i * s..(i + 1) * s])).collect();
-        let mut order: Vec<usize> = (0..n).collect();
-        order.sort_by(|&a, &b| norms[b].total_cmp(&norms[a]));
-        let sigma = order.iter().map(|&i| norms[i]).collect();
-        JacobiSvd {
-            n,
-            s,
-            rows,
-            u,
-            sigma,
-            order,
-        }
+        let norms: Vec<f64> = (0..r)
+            .map(|i| norm(&svd.rows[i * c..(i + 1) * c]))
+            .collect();
+        svd.order = (0..r).collect();
+        svd.order.sort_by(|&a, &b| norms[b].total_cmp(&norms[a]));
+        svd.sigma = svd.order.iter().map(|&i| norms[i]).collect();
+        svd
     }
 
-    /// Singular values, largest first (`n` of them).
+    /// Singular values, largest first (`min(n, s)` of them).
     pub fn singular_values(&self) -> &[f64] {
         &self.sigma
     }
@@ -75,20 +88,30 @@ impl JacobiSvd {
     /// `cutoff` treated as zero: `v = Σ_{σ_i > cutoff} v_i (u_iᵀ d) / σ_i`.
     pub fn solve(&self, d: &[f64], cutoff: f64) -> Vec<f64> {
         assert_eq!(d.len(), self.n, "right-hand side of the wrong size");
+        let (r, c) = if self.transposed {
+            (self.s, self.n)
+        } else {
+            (self.n, self.s)
+        };
         let mut v = vec![0.0; self.s];
         for (&i, &sigma) in self.order.iter().zip(&self.sigma) {
             if sigma <= cutoff || sigma == 0.0 {
                 continue;
             }
-            let ud: f64 = self.u[i * self.n..(i + 1) * self.n]
-                .iter()
-                .zip(d)
-                .map(|(a, b)| a * b)
-                .sum();
-            // row i is σ_i v_iᵀ, so v_i (u_iᵀ d) / σ_i = row_i (u_iᵀ d) / σ_i²
-            let k = ud / (sigma * sigma);
-            for (x, r) in v.iter_mut().zip(&self.rows[i * self.s..(i + 1) * self.s]) {
-                *x += k * r;
+            let (row, rot) = (
+                &self.rows[i * c..(i + 1) * c],
+                &self.rot[i * r..(i + 1) * r],
+            );
+            let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+            // M = B: row i is σ_i v_iᵀ and rot's column i is u_i, so the term is
+            // row_i (u_iᵀ d) / σ_i²; M = Bᵀ: the roles swap, rot_i (row_iᵀ d) / σ_i²
+            let (k, dir) = if self.transposed {
+                (dot(row, d) / (sigma * sigma), rot)
+            } else {
+                (dot(rot, d) / (sigma * sigma), row)
+            };
+            for (x, y) in v.iter_mut().zip(dir) {
+                *x += k * y;
             }
         }
         v
@@ -99,7 +122,8 @@ fn norm(x: &[f64]) -> f64 {
     x.iter().map(|v| v * v).sum::<f64>().sqrt()
 }
 
-/// One Jacobi rotation making rows `i` and `j` orthogonal (applied to `u`'s columns too);
+/// One Jacobi rotation making rows `i` and `j` orthogonal (applied to `u`'s columns too, `u`
+/// being `n × n`);
 /// `false` when they already are, to working precision.
 fn rotate_pair(rows: &mut [f64], s: usize, i: usize, j: usize, u: &mut [f64], n: usize) -> bool {
     let (head, tail) = rows.split_at_mut(j * s);
@@ -145,6 +169,51 @@ mod tests {
                 (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
             })
             .collect()
+    }
+
+    /// Tall matrices (a hand's extended system: more states than fields): the least-squares
+    /// solution has a residual orthogonal to the columns (Bᵀ(Bv − d) = 0), and when the
+    /// columns are dependent it is the one orthogonal to the null space.
+    #[test]
+    fn tall_least_squares() {
+        for seed in 0..200u64 {
+            let (n, s) = (7 + seed as usize % 12, 2 + seed as usize % 5);
+            let mut b = pseudo_random(n * s, seed + 7);
+            let d = pseudo_random(n, seed + 2000);
+            let deficient = seed % 2 == 0 && s > 2;
+            if deficient {
+                // column s−1 = column 0 + 2 column 1: B z = 0 for z = e_{s−1} − e_0 − 2 e_1
+                for i in 0..n {
+                    b[(s - 1) * n + i] = b[i] + 2.0 * b[n + i];
+                }
+            }
+            let ours = JacobiSvd::new(&b, n, s);
+            let svd = nalgebra::DMatrix::from_column_slice(n, s, &b).svd(false, false);
+            let mut theirs: Vec<f64> = svd.singular_values.iter().copied().collect();
+            theirs.sort_by(|a, b| b.total_cmp(a));
+            assert_eq!(ours.singular_values().len(), s);
+            for (x, y) in ours.singular_values().iter().zip(&theirs) {
+                assert!((x - y).abs() <= 1e-13 * theirs[0], "{seed}: {x} vs {y}");
+            }
+            let v = ours.solve(&d, 1e-12 * theirs[0]);
+            let res: Vec<f64> = (0..n)
+                .map(|i| (0..s).map(|j| b[j * n + i] * v[j]).sum::<f64>() - d[i])
+                .collect();
+            let kept = if deficient {
+                theirs[s - 2]
+            } else {
+                theirs[s - 1]
+            };
+            let tol = 4.0 * (n * s) as f64 * f64::EPSILON * theirs[0] / kept;
+            for j in 0..s {
+                let g: f64 = (0..n).map(|i| b[j * n + i] * res[i]).sum();
+                assert!(g.abs() <= tol * theirs[0], "{seed}: (Bᵀr)_{j} = {g}");
+            }
+            if deficient {
+                let vz = v[s - 1] - v[0] - 2.0 * v[1];
+                assert!(vz.abs() <= tol, "{seed}: v · z = {vz}");
+            }
+        }
     }
 
     /// Singular values agree with nalgebra's SVD; min-norm solutions solve the system to
