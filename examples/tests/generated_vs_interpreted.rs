@@ -54,6 +54,19 @@ fn agree(spec: &str, generated: &dyn SystemEval, interp: &dyn SystemEval, p: &[f
     }
     for seed in 0..50 {
         let x = pseudo_random(n, seed + 1);
+        // each field alone equals its column of all fields, generated and interpreted
+        let mut all = vec![0.0; n * m];
+        interp.fields(&x, p, &mut all);
+        for j in 0..m {
+            for e in [generated, interp] {
+                let mut col = vec![f64::NAN; n];
+                e.field(j, &x, p, &mut col);
+                for (i, (u, v)) in col.iter().zip(&all[j * n..(j + 1) * n]).enumerate() {
+                    let ok = (u - v).abs() <= 1e-12 * (1.0 + v.abs());
+                    assert!(ok, "{spec} field {j}[{i}] at {x:?}: {u} vs {v}");
+                }
+            }
+        }
         type Eval = fn(&dyn SystemEval, &[f64], &[f64], &mut [f64]);
         let cases: [(&str, usize, Eval); 5] = [
             ("fields", n * m, |e, x, p, o| e.fields(x, p, o)),

@@ -164,6 +164,37 @@ pub fn generate(sys: &System, degree: usize, label: &str) -> Result<Generated, C
         });
         ops.push((name, count));
     }
+    // one field alone, for simulating a flow along it (its own CSE pass per field)
+    let mut arms = TokenStream::new();
+    let mut field_ops = Vec::with_capacity(m);
+    for j in 0..m {
+        let (body, count) = emit::function_body(pool, &outputs.fields[j * n..(j + 1) * n]);
+        let jl = Literal::usize_unsuffixed(j);
+        arms.extend(quote!(#jl => { #body }));
+        field_ops.push(count.total());
+    }
+    let field_doc = format!(
+        " Field `j` alone (n entries). After CSE, per field: {} ops.",
+        field_ops
+            .iter()
+            .map(|c| c.to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let nlen = Literal::usize_unsuffixed(n);
+    let mlen = Literal::usize_unsuffixed(m);
+    methods.extend(quote! {
+        #[doc = #field_doc]
+        #[inline]
+        #[allow(unused_variables, clippy::all)]
+        fn field(&self, j: usize, x: &[f64], p: &[f64], out: &mut [f64]) {
+            assert!(x.len() >= Self::DIM && p.len() >= Self::PARAMS && out.len() >= #nlen && j < #mlen, "wrong slice lengths or field index for this system");
+            match j {
+                #arms
+                _ => unreachable!("field index checked above"),
+            }
+        }
+    });
     let name = sys.name().to_string();
     let (nl, npl, ml, sl, cl) = [n, np, m, s, c].map(Literal::usize_unsuffixed).into();
     let defaults: Vec<TokenStream> = sys

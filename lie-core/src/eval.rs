@@ -45,6 +45,14 @@ pub trait SystemEval {
     fn constraints(&self, x: &[f64], p: &[f64], out: &mut [f64]);
     /// Constraint gradients `dΦ_i` as an `n × c` matrix.
     fn constraint_gradients(&self, x: &[f64], p: &[f64], out: &mut [f64]);
+    /// Field `j` alone (`n` entries): what simulating a flow along one field needs. The
+    /// default evaluates every field and copies column `j`.
+    fn field(&self, j: usize, x: &[f64], p: &[f64], out: &mut [f64]) {
+        let n = self.dim();
+        let mut all = vec![0.0; n * self.inputs()];
+        self.fields(x, p, &mut all);
+        out[..n].copy_from_slice(&all[j * n..(j + 1) * n]);
+    }
     /// Whether field `j` is constant (no component depends on a state), so that its flow is
     /// exactly `x + t g_j`. Known symbolically; the default `false` is always safe.
     fn field_is_constant(&self, j: usize) -> bool {
@@ -138,6 +146,8 @@ pub struct InterpretedSystem {
     s: usize,
     c: usize,
     tapes: [Tape; 5],
+    /// one tape per field
+    field_tapes: Vec<Tape>,
     constant_fields: Vec<bool>,
 }
 
@@ -156,6 +166,11 @@ impl InterpretedSystem {
             &o.gradients,
         ]
         .map(|ids| Tape::compile(pool, ids));
+        let field_tapes = o
+            .fields
+            .chunks(n.max(1))
+            .map(|ids| Tape::compile(pool, ids))
+            .collect();
         Ok(InterpretedSystem {
             name: sys.name().to_string(),
             n,
@@ -164,6 +179,7 @@ impl InterpretedSystem {
             s: o.extended.len() / n,
             c: o.constraints.len(),
             tapes,
+            field_tapes,
             constant_fields: o.constant_fields,
         })
     }
@@ -202,6 +218,9 @@ impl SystemEval for InterpretedSystem {
     }
     fn constraint_gradients(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
         self.tapes[4].eval(x, p, out)
+    }
+    fn field(&self, j: usize, x: &[f64], p: &[f64], out: &mut [f64]) {
+        self.field_tapes[j].eval(x, p, out)
     }
     fn field_is_constant(&self, j: usize) -> bool {
         self.constant_fields.get(j).copied().unwrap_or(false)

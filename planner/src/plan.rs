@@ -536,6 +536,12 @@ pub fn simulate(
             .map(|j| (j, seg.u[j]))
             .collect();
         let velocity = |x: &[f64], g: &mut [f64], dx: &mut [f64]| {
+            if let [(j, u)] = active[..] {
+                // one field (the usual one-hot segment): evaluate just that one
+                sys.field(j, x, params, dx);
+                dx.iter_mut().for_each(|d| *d *= u);
+                return;
+            }
             sys.fields(x, params, g);
             dx.iter_mut().for_each(|d| *d = 0.0);
             for &(j, u) in &active {

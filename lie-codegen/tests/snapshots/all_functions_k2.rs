@@ -415,6 +415,68 @@ impl ::lie_core::eval::SystemEval for AllFunctions {
             "wrong slice lengths for this system"
         );
     }
+    /// Field `j` alone (n entries). After CSE, per field: 32, 19 ops.
+    #[inline]
+    #[allow(unused_variables, clippy::all)]
+    fn field(&self, j: usize, x: &[f64], p: &[f64], out: &mut [f64]) {
+        assert!(
+            x.len() >= Self::DIM && p.len() >= Self::PARAMS && out.len() >= 3 && j < 2,
+            "wrong slice lengths or field index for this system"
+        );
+        match j {
+            0 => {
+                let t0: f64 = x[2] * p[0];
+                let t1: f64 = x[0] + x[1] - 0.3333333333333333f64 * t0 - p[1];
+                let t2: f64 = x[0].powi(3);
+                let t3: f64 = 1f64 / x[1].powi(2);
+                let t4: f64 = x[2].abs();
+                let t5: f64 = t4 + 2f64;
+                let t6: f64 = t5.powf(p[1]);
+                let t7: f64 = x[0].powi(2);
+                let t8: f64 = t7 + 1f64;
+                let t9: f64 = t8.powf(0.3f64);
+                let t10: f64 = t2 + t3 + t6 + t9;
+                let t11: f64 = x[1].powi(2);
+                let t12: f64 = t11 + 1f64;
+                let t13: f64 = 0.25f64 * x[0];
+                let t14: f64 = t13.exp();
+                let t15: f64 = t12.sqrt() * t14;
+                let t16: f64 = x[2].sin();
+                let t17: f64 = t16 + 3f64;
+                let t18: f64 = t17.ln();
+                let t19: f64 = x[0].cos();
+                let t20: f64 = 0.5f64 * x[1];
+                let t21: f64 = t20.tan();
+                let t22: f64 = t19 * t21;
+                let t23: f64 = t15 + t18 + t22;
+                out[0] = t1;
+                out[1] = t10;
+                out[2] = t23;
+            }
+            1 => {
+                let t0: f64 = x[1].powi(2);
+                let t1: f64 = 0.25f64 * x[0];
+                let t2: f64 = t1.asin();
+                let t3: f64 = 0.2f64 * x[1];
+                let t4: f64 = t3.acos();
+                let t5: f64 = x[2].atan();
+                let t6: f64 = t2 + t4 + t5;
+                let t7: f64 = x[0] + 2f64;
+                let t8: f64 = x[1].atan2(t7);
+                let t9: f64 = t0 + 3f64;
+                let t10: f64 = x[0].atan2(t9);
+                let t11: f64 = ::core::f64::consts::PI * ::core::f64::consts::E;
+                let t12: f64 = t8 + t10 + t11;
+                let t13: f64 = x[0] - x[1];
+                let t14: f64 = t13.abs();
+                let t15: f64 = 0.25f64 * x[2] + t14;
+                out[0] = t6;
+                out[1] = t12;
+                out[2] = t15;
+            }
+            _ => unreachable!("field index checked above"),
+        }
+    }
     fn field_is_constant(&self, j: usize) -> bool {
         Self::CONSTANT_FIELDS.get(j).copied().unwrap_or(false)
     }

@@ -117,6 +117,32 @@ impl ::lie_core::eval::SystemEval for BipedExtended {
             "wrong slice lengths for this system"
         );
     }
+    /// Field `j` alone (n entries). After CSE, per field: 0, 0 ops.
+    #[inline]
+    #[allow(unused_variables, clippy::all)]
+    fn field(&self, j: usize, x: &[f64], p: &[f64], out: &mut [f64]) {
+        assert!(
+            x.len() >= Self::DIM && p.len() >= Self::PARAMS && out.len() >= 5 && j < 2,
+            "wrong slice lengths or field index for this system"
+        );
+        match j {
+            0 => {
+                out[0] = 0f64;
+                out[1] = 1f64;
+                out[2] = 0f64;
+                out[3] = 0f64;
+                out[4] = 0f64;
+            }
+            1 => {
+                out[0] = x[1];
+                out[1] = 0f64;
+                out[2] = 1f64;
+                out[3] = 0f64;
+                out[4] = 0f64;
+            }
+            _ => unreachable!("field index checked above"),
+        }
+    }
     fn field_is_constant(&self, j: usize) -> bool {
         Self::CONSTANT_FIELDS.get(j).copied().unwrap_or(false)
     }

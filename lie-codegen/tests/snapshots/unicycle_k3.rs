@@ -132,6 +132,30 @@ impl ::lie_core::eval::SystemEval for Unicycle {
             "wrong slice lengths for this system"
         );
     }
+    /// Field `j` alone (n entries). After CSE, per field: 2, 0 ops.
+    #[inline]
+    #[allow(unused_variables, clippy::all)]
+    fn field(&self, j: usize, x: &[f64], p: &[f64], out: &mut [f64]) {
+        assert!(
+            x.len() >= Self::DIM && p.len() >= Self::PARAMS && out.len() >= 3 && j < 2,
+            "wrong slice lengths or field index for this system"
+        );
+        match j {
+            0 => {
+                let t0: f64 = x[2].cos();
+                let t1: f64 = x[2].sin();
+                out[0] = t0;
+                out[1] = t1;
+                out[2] = 0f64;
+            }
+            1 => {
+                out[0] = 0f64;
+                out[1] = 0f64;
+                out[2] = 1f64;
+            }
+            _ => unreachable!("field index checked above"),
+        }
+    }
     fn field_is_constant(&self, j: usize) -> bool {
         Self::CONSTANT_FIELDS.get(j).copied().unwrap_or(false)
     }

@@ -157,6 +157,53 @@ impl ::lie_core::eval::SystemEval for Walker {
         out[6] = 0f64;
         out[7] = 1f64;
     }
+    /// Field `j` alone (n entries). After CSE, per field: 1, 0, 2, 0, 2 ops.
+    #[inline]
+    #[allow(unused_variables, clippy::all)]
+    fn field(&self, j: usize, x: &[f64], p: &[f64], out: &mut [f64]) {
+        assert!(
+            x.len() >= Self::DIM && p.len() >= Self::PARAMS && out.len() >= 4 && j < 5,
+            "wrong slice lengths or field index for this system"
+        );
+        match j {
+            0 => {
+                let t0: f64 = x[1].cos();
+                out[0] = t0;
+                out[1] = 0f64;
+                out[2] = 0f64;
+                out[3] = 0f64;
+            }
+            1 => {
+                out[0] = 0f64;
+                out[1] = 0f64;
+                out[2] = 1f64;
+                out[3] = 0f64;
+            }
+            2 => {
+                let t0: f64 = x[1].sin();
+                let t1: f64 = p[0] * t0;
+                out[0] = t1;
+                out[1] = 1f64;
+                out[2] = 0f64;
+                out[3] = 0f64;
+            }
+            3 => {
+                out[0] = 0f64;
+                out[1] = 0f64;
+                out[2] = 0f64;
+                out[3] = 1f64;
+            }
+            4 => {
+                let t0: f64 = x[1].sin();
+                let t1: f64 = -(p[0] * t0);
+                out[0] = t1;
+                out[1] = -1f64;
+                out[2] = 0f64;
+                out[3] = 0f64;
+            }
+            _ => unreachable!("field index checked above"),
+        }
+    }
     fn field_is_constant(&self, j: usize) -> bool {
         Self::CONSTANT_FIELDS.get(j).copied().unwrap_or(false)
     }
