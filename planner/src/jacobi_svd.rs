@@ -59,11 +59,33 @@ impl JacobiSvd {
             order: Vec::new(),
         };
         (0..r).for_each(|i| svd.rot[i * r + i] = 1.0);
+        // which entries of each row may be nonzero (rows up to 128 long): rows with disjoint
+        // supports are exactly orthogonal and never need a rotation (a hand's extended system
+        // is block diagonal: the object's fields, and unit fields for each fingertip)
+        let mut support: Vec<u128> = (0..r)
+            .map(|i| {
+                svd.rows[i * c..(i + 1) * c]
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, &v)| v != 0.0)
+                    .fold(
+                        0u128,
+                        |m, (k, _)| if k < 128 { m | 1 << k } else { u128::MAX },
+                    )
+            })
+            .collect();
         for _sweep in 0..60 {
             let mut rotated = false;
             for i in 0..r {
                 for j in i + 1..r {
-                    rotated |= rotate_pair(&mut svd.rows, c, i, j, &mut svd.rot, r);
+                    if support[i] & support[j] == 0 {
+                        continue;
+                    }
+                    if rotate_pair(&mut svd.rows, c, i, j, &mut svd.rot, r) {
+                        rotated = true;
+                        support[i] |= support[j];
+                        support[j] = support[i];
+                    }
                 }
             }
             if !rotated {
@@ -169,6 +191,47 @@ mod tests {
                 (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
             })
             .collect()
+    }
+
+    /// Block-diagonal and unit rows (the structure the support test skips over) decompose
+    /// like dense ones: same singular values as nalgebra, exact solves.
+    #[test]
+    fn sparse_structure() {
+        for seed in 0..50u64 {
+            // 18 × 14 like the egg: a dense 6 × 6 block, then unit columns e_{6+k} for k < 8,
+            // the rest zero; and its transpose
+            let dense = pseudo_random(36, seed + 3);
+            let (n, s) = (18, 14);
+            let mut b = vec![0.0; n * s];
+            for j in 0..6 {
+                for i in 0..6 {
+                    b[j * n + i] = dense[j * 6 + i];
+                }
+            }
+            for k in 0..8 {
+                b[(6 + k) * n + 6 + k] = 1.0 + 0.1 * k as f64;
+            }
+            let bt: Vec<f64> = (0..n * s).map(|k| b[(k % s) * n + k / s]).collect();
+            for (m, rows, cols) in [(&b, n, s), (&bt, s, n)] {
+                let ours = JacobiSvd::new(m, rows, cols);
+                let svd = nalgebra::DMatrix::from_column_slice(rows, cols, m).svd(false, false);
+                let mut theirs: Vec<f64> = svd.singular_values.iter().copied().collect();
+                theirs.sort_by(|a, b| b.total_cmp(a));
+                for (x, y) in ours.singular_values().iter().zip(&theirs) {
+                    assert!((x - y).abs() <= 1e-13 * theirs[0], "{seed}: {x} vs {y}");
+                }
+                // a right-hand side in the range: B w for a random w
+                let w = pseudo_random(cols, seed + 11);
+                let d: Vec<f64> = (0..rows)
+                    .map(|i| (0..cols).map(|j| m[j * rows + i] * w[j]).sum())
+                    .collect();
+                let v = ours.solve(&d, 1e-12 * theirs[0]);
+                for (i, di) in d.iter().enumerate() {
+                    let bv: f64 = (0..cols).map(|j| m[j * rows + i] * v[j]).sum();
+                    assert!((bv - di).abs() < 1e-12, "{seed}: row {i}: {bv} vs {di}");
+                }
+            }
+        }
     }
 
     /// Tall matrices (a hand's extended system: more states than fields): the least-squares
