@@ -199,9 +199,9 @@ pub fn least_friction_warm(
             .collect()
     };
     let warm_best = warm.filter(|f| f.len() == cols_total).map(|f| {
-        let start = project(f);
-        let r = nelder_mead(&objective, &start, 0.05, 400 * d);
-        nelder_mead(&objective, &r.1, 0.005, 200 * d)
+        // Nelder–Mead restarted from its best point (plain Nelder–Mead stalls on the kinks
+        // of the min–max, up to 8 % above the optimum on the tests' grasps)
+        polish(&objective, project(f), 0.05, 600 * d)
     });
     let best = match warm_best.filter(|r| r.0.is_finite()) {
         Some(r) => r,
@@ -250,6 +250,9 @@ fn ratio(
         + if w == 4 { f[3] * f[3] / g2 } else { 0.0 };
     let sq = q.sqrt();
     if let Some(gr) = grad {
+        // ∂(√q / s) = ∂q / (2 √q s) − √q ∂s / s²
+        let inv_dq = if sq > 0.0 { 1.0 / (2.0 * sq * s) } else { 0.0 };
+        let inv_ds = sq / (s * s);
         for (j, gj) in gr.iter_mut().enumerate() {
             let col = |r: usize| rows[r * d + j];
             let ds = c.n[0] * col(0) + c.n[1] * col(1) + c.n[2] * col(2);
@@ -257,7 +260,7 @@ fn ratio(
             if w == 4 {
                 dq += 2.0 * f[3] * col(3) / g2;
             }
-            *gj = if sq > 0.0 { dq / (2.0 * sq * s) } else { 0.0 } - sq * ds / (s * s);
+            *gj = dq * inv_dq - ds * inv_ds;
         }
     }
     (sq / s, s)
@@ -313,14 +316,17 @@ fn ellipsoid_search(
     };
     // value and cut at y
     let mut grad = vec![0.0; d];
+    let mut lam = vec![0.0; d];
     let mut eval = |y: &[f64], cut: &mut Vec<f64>| -> f64 {
-        let lam = point(y);
+        for (j, l) in lam.iter_mut().enumerate() {
+            *l = lam0[j] + (0..n).map(|a| z[a][j] * y[a]).sum::<f64>();
+        }
+        let lam = &lam[..];
         let mut worst = (f64::NEG_INFINITY, usize::MAX);
         for (i, c) in contacts.iter().enumerate() {
-            let (r, s) = ratio(c, rows(i), d, w, torsion, &lam, None);
+            let (r, s) = ratio(c, rows(i), d, w, torsion, lam, None);
             if s <= 0.0 {
                 // infeasible: keep the side where f_n,i grows
-                ratio(c, rows(i), d, w, torsion, &lam, Some(&mut grad));
                 let r = rows(i);
                 for (a, ca) in cut.iter_mut().enumerate() {
                     *ca = -(0..d)
@@ -336,7 +342,7 @@ fn ellipsoid_search(
             }
         }
         let i = worst.1;
-        ratio(&contacts[i], rows(i), d, w, torsion, &lam, Some(&mut grad));
+        ratio(&contacts[i], rows(i), d, w, torsion, lam, Some(&mut grad));
         for (a, ca) in cut.iter_mut().enumerate() {
             *ca = (0..d).map(|j| z[a][j] * grad[j]).sum();
         }
