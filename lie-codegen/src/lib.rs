@@ -1,11 +1,13 @@
 //! # lie-codegen: specialised Rust for a control system
 //!
 //! From a system spec (DESIGN.md §4) and a bracket degree, emit a Rust module with a unit struct
-//! implementing [`lie_core::eval::SystemEval`]: the fields, every Hall bracket up to the degree
+//! implementing [`lie_core::eval::SystemEval`]: the fields (all at once, and each alone for
+//! simulating a flow along it), which fields are constant, every Hall bracket up to the degree
 //! (the extended system `[b_1(x) … b_s(x)]`), their Jacobians, the constraints `Φ_i` and their
 //! gradients `dΦ_i`. Expressions are built symbolically in `lie-core`, hash-consed (one
 //! common-subexpression pass over all outputs of each function), printed as SSA temporaries with
-//! typed `f64` literals, assembled with `quote`, validated by parsing with `syn` and formatted
+//! typed `f64` literals (a mostly-zero output is zero-filled once, then only its nonzero
+//! entries are written), assembled with `quote`, validated by parsing with `syn` and formatted
 //! with `prettyplease`. Output is deterministic: same spec, same bytes.
 //!
 //! Use it from `build.rs` like prost-build:
