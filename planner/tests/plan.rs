@@ -462,3 +462,68 @@ fn constant_fields_flow_exactly() {
     let x = planner::plan::simulate(&interp, &p, &x0, &segs).unwrap();
     assert!(dist(&x, &rk4_segments(&interp, &p, &x0, &segs)) < 1e-11);
 }
+
+/// A user's own `SystemEval` with only the required methods (no per-field evaluation, no
+/// constant-field flags) plans exactly like the interpreted system it wraps.
+#[test]
+fn required_methods_suffice() {
+    struct Minimal<'a>(&'a dyn SystemEval);
+    impl SystemEval for Minimal<'_> {
+        fn name(&self) -> &str {
+            self.0.name()
+        }
+        fn dim(&self) -> usize {
+            self.0.dim()
+        }
+        fn params(&self) -> usize {
+            self.0.params()
+        }
+        fn inputs(&self) -> usize {
+            self.0.inputs()
+        }
+        fn extended_len(&self) -> usize {
+            self.0.extended_len()
+        }
+        fn constraints_len(&self) -> usize {
+            self.0.constraints_len()
+        }
+        fn fields(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+            self.0.fields(x, p, out)
+        }
+        fn extended(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+            self.0.extended(x, p, out)
+        }
+        fn extended_jacobians(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+            self.0.extended_jacobians(x, p, out)
+        }
+        fn constraints(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+            self.0.constraints(x, p, out)
+        }
+        fn constraint_gradients(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+            self.0.constraint_gradients(x, p, out)
+        }
+    }
+    let (sys, interp) = load("unicycle", 2);
+    let minimal = Minimal(&interp);
+    assert!(!minimal.field_is_constant(1) && interp.field_is_constant(1));
+    let mut col = [0.0; 3];
+    minimal.field(0, &[0.0, 0.0, 0.3], &[], &mut col);
+    assert_eq!(col, [0.3f64.cos(), 0.3f64.sin(), 0.0]);
+    let config = PlannerConfig {
+        segments: 4,
+        ..Default::default()
+    };
+    let p = sys.param_values();
+    let goal = [0.3, 0.4, 0.2];
+    let a = Planner::new(&interp, &p, config.clone())
+        .unwrap()
+        .plan(&[0.0; 3], &goal)
+        .unwrap();
+    let b = Planner::new(&minimal, &p, config)
+        .unwrap()
+        .plan(&[0.0; 3], &goal)
+        .unwrap();
+    assert_eq!(a.segments.len(), b.segments.len());
+    assert!(a.error <= 1e-8 && b.error <= 1e-8);
+    assert!(dist(&a.final_state, &b.final_state) < 1e-12);
+}
