@@ -225,47 +225,6 @@ pub fn least_friction_warm(
     Ok((best.0, force_of(&best.1)))
 }
 
-/// The ratio `r_i = ‖(f_t, τ/γ)‖ / f_n` of contact `i` for internal-force coordinates `lam`,
-/// its normal force `f_n`, and (with `grad`) its gradient in `lam`.
-fn ratio(
-    c: &Contact,
-    rows: &[f64],
-    d: usize,
-    w: usize,
-    torsion: Option<f64>,
-    lam: &[f64],
-    grad: Option<&mut [f64]>,
-) -> (f64, f64) {
-    let mut f = [0.0f64; 4];
-    for (r, fr) in f.iter_mut().enumerate().take(w) {
-        *fr = rows[r * d..(r + 1) * d]
-            .iter()
-            .zip(lam)
-            .map(|(a, b)| a * b)
-            .sum();
-    }
-    let s = f[0] * c.n[0] + f[1] * c.n[1] + f[2] * c.n[2];
-    let g2 = torsion.map_or(1.0, |g| g * g);
-    let q = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2] - s * s).max(0.0)
-        + if w == 4 { f[3] * f[3] / g2 } else { 0.0 };
-    let sq = q.sqrt();
-    if let Some(gr) = grad {
-        // ∂(√q / s) = ∂q / (2 √q s) − √q ∂s / s²
-        let inv_dq = if sq > 0.0 { 1.0 / (2.0 * sq * s) } else { 0.0 };
-        let inv_ds = sq / (s * s);
-        for (j, gj) in gr.iter_mut().enumerate() {
-            let col = |r: usize| rows[r * d + j];
-            let ds = c.n[0] * col(0) + c.n[1] * col(1) + c.n[2] * col(2);
-            let mut dq = 2.0 * (f[0] * col(0) + f[1] * col(1) + f[2] * col(2)) - 2.0 * s * ds;
-            if w == 4 {
-                dq += 2.0 * f[3] * col(3) / g2;
-            }
-            *gj = dq * inv_dq - ds * inv_ds;
-        }
-    }
-    (sq / s, s)
-}
-
 /// μ* by the central-cut ellipsoid method for quasi-convex functions: on the plane
 /// `Σ_i f_n,i = 1` of internal forces, a point where some `f_n,i ≤ 0` is cut by that
 /// constraint, a feasible one by the gradient of its largest ratio (every better point lies
@@ -314,39 +273,78 @@ fn ellipsoid_search(
             .map(|j| lam0[j] + (0..n).map(|a| z[a][j] * y[a]).sum::<f64>())
             .collect()
     };
-    // value and cut at y
-    let mut grad = vec![0.0; d];
-    let mut lam = vec![0.0; d];
-    let mut eval = |y: &[f64], cut: &mut Vec<f64>| -> f64 {
-        for (j, l) in lam.iter_mut().enumerate() {
-            *l = lam0[j] + (0..n).map(|a| z[a][j] * y[a]).sum::<f64>();
+    // in the coordinates y of the plane, contact i's force is affine: row r of it is
+    // c0[i][r] + A[i][r]·y (A = rows·Z, c0 = rows·λ0), its normal force s0[i] + sa[i]·y
+    let (mut c0, mut amat) = (vec![0.0; k * w], vec![0.0; k * w * n]);
+    for i in 0..k {
+        let r = rows(i);
+        for row in 0..w {
+            let rr = &r[row * d..(row + 1) * d];
+            c0[i * w + row] = rr.iter().zip(&lam0).map(|(x, y)| x * y).sum();
+            for (a, za) in z.iter().enumerate() {
+                amat[(i * w + row) * n + a] = rr.iter().zip(za).map(|(x, y)| x * y).sum();
+            }
         }
-        let lam = &lam[..];
-        let mut worst = (f64::NEG_INFINITY, usize::MAX);
-        for (i, c) in contacts.iter().enumerate() {
-            let (r, s) = ratio(c, rows(i), d, w, torsion, lam, None);
+    }
+    let (mut s0, mut sa) = (vec![0.0; k], vec![0.0; k * n]);
+    for (i, c) in contacts.iter().enumerate() {
+        for row in 0..3 {
+            s0[i] += c.n[row] * c0[i * w + row];
+            for a in 0..n {
+                sa[i * n + a] += c.n[row] * amat[(i * w + row) * n + a];
+            }
+        }
+    }
+    let inv_g2 = torsion.map_or(1.0, |g| 1.0 / (g * g));
+    // contact i's force rows at y
+    let forces = |i: usize, y: &[f64]| -> [f64; 4] {
+        let mut f = [0.0f64; 4];
+        for (row, fr) in f.iter_mut().enumerate().take(w) {
+            let ar = &amat[(i * w + row) * n..(i * w + row + 1) * n];
+            *fr = c0[i * w + row] + ar.iter().zip(y).map(|(x, y)| x * y).sum::<f64>();
+        }
+        f
+    };
+    // ratio r_i = √q / s with q = |f|² − s² (+ τ²/γ²), s the normal force
+    let ratio_at = |i: usize, f: &[f64; 4]| -> (f64, f64, f64) {
+        let c = &contacts[i];
+        let s = f[0] * c.n[0] + f[1] * c.n[1] + f[2] * c.n[2];
+        let q = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2] - s * s).max(0.0)
+            + if w == 4 { f[3] * f[3] * inv_g2 } else { 0.0 };
+        (q.sqrt() / s, s, q.sqrt())
+    };
+    // value and cut at y: an infeasible point (some s_i ≤ 0) is cut by that constraint, a
+    // feasible one by the gradient of its largest ratio
+    let eval = |y: &[f64], cut: &mut Vec<f64>| -> f64 {
+        let mut worst = (f64::NEG_INFINITY, usize::MAX, [0.0f64; 4], 0.0, 0.0);
+        for i in 0..k {
+            let f = forces(i, y);
+            let (r, s, sq) = ratio_at(i, &f);
             if s <= 0.0 {
-                // infeasible: keep the side where f_n,i grows
-                let r = rows(i);
-                for (a, ca) in cut.iter_mut().enumerate() {
-                    *ca = -(0..d)
-                        .map(|j| {
-                            z[a][j] * (c.n[0] * r[j] + c.n[1] * r[d + j] + c.n[2] * r[2 * d + j])
-                        })
-                        .sum::<f64>();
+                // keep the side where s_i grows
+                for (ca, g) in cut.iter_mut().zip(&sa[i * n..(i + 1) * n]) {
+                    *ca = -g;
                 }
                 return f64::INFINITY;
             }
             if r > worst.0 {
-                worst = (r, i);
+                worst = (r, i, f, s, sq);
             }
         }
-        let i = worst.1;
-        ratio(&contacts[i], rows(i), d, w, torsion, lam, Some(&mut grad));
+        let (r, i, f, s, sq) = worst;
+        // ∂(√q/s) = ∂q / (2 √q s) − √q ∂s / s², ∂q = 2 Σ f_row A_row − 2 s ∂s (+ 2 τ A_τ/γ²)
+        let inv_dq = if sq > 0.0 { 1.0 / (2.0 * sq * s) } else { 0.0 };
+        let inv_ds = sq / (s * s);
         for (a, ca) in cut.iter_mut().enumerate() {
-            *ca = (0..d).map(|j| z[a][j] * grad[j]).sum();
+            let ds = sa[i * n + a];
+            let mut dq = -2.0 * s * ds;
+            for (row, fr) in f.iter().enumerate().take(w) {
+                let g = if row == 3 { inv_g2 } else { 1.0 };
+                dq += 2.0 * fr * amat[(i * w + row) * n + a] * g;
+            }
+            *ca = dq * inv_dq - ds * inv_ds;
         }
-        worst.0
+        r
     };
     let scale = (1.0 / bb).sqrt();
     let radius = 100.0 * scale * (k as f64);
