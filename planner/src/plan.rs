@@ -268,7 +268,7 @@ impl<'a> Planner<'a> {
         Ok((svd.solve(d, 1e-12 * sv[0]), sigma))
     }
 
-    /// The fictitious inputs along `x + τ d` as a Chebyshev interpolant on 9, 17 or 33 points,
+    /// The fictitious inputs along `x + τ d` as a Chebyshev interpolant on 5, 9, 17 or 33 points,
     /// accepted when it matches direct solves at three off-node points to 1e-11 (relative);
     /// `None` when none does (the caller then solves at every integrator stage). Also the
     /// smallest singular value met.
