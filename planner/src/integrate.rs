@@ -1,6 +1,9 @@
-//! An adaptive, error-controlled integrator: Dormand–Prince 5(4) with the standard step-size
-//! controller (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4). Used to simulate real inputs
-//! independently of the planner's own bookkeeping.
+//! Adaptive, error-controlled integrators: Dormand–Prince 5(4) with the standard step-size
+//! controller (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4), used for the coordinate
+//! ODE; and Gragg–Bulirsch–Stoer extrapolation ([`gbs`], [`Gbs`], §II.9), used to simulate
+//! real inputs independently of the planner's own bookkeeping — high order makes the tight
+//! tolerance cheap, and [`Gbs::integrate_hinted`] carries the step size from one segment of a
+//! flow to the next.
 //!
 //! ```
 //! use planner::integrate::{dopri5, Tolerances};

@@ -8,8 +8,9 @@
 //! | stratified planning: gaits, stability step control (seed §§3–4) | [`stratified`] |
 //! | grasp map, least friction coefficient μ* (seed eq. 17) | [`grasp`] |
 //! | hands: kinematics, nominal contacts, the finger-gaiting task (seed §5) | [`hand`], [`hand_report`] |
-//! | adaptive Dormand–Prince integration | [`integrate`] |
+//! | adaptive integration: Dormand–Prince 5(4), Gragg–Bulirsch–Stoer with step hints | [`integrate`] |
 //! | Chebyshev interpolation of fictitious inputs | [`chebyshev`] |
+//! | one-sided Jacobi SVD, minimum-norm least squares | [`jacobi_svd`] |
 //! | rotations, Cayley chart | [`rotation`] |
 //! | SVG plots | [`svg`] |
 
