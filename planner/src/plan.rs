@@ -248,6 +248,14 @@ impl<'a> Planner<'a> {
         let (n, s) = (self.sys.dim(), self.sys.extended_len());
         let mut b = vec![0.0; n * s];
         self.sys.extended(x, &self.params, &mut b);
+        if let Some(k) = b.iter().position(|v| !v.is_finite()) {
+            return Err(PlanError::Input(format!(
+                "extended field {} is not finite at {x:?} (component {}: {}): the state left the fields' domain",
+                k / n.max(1) + 1,
+                k % n.max(1) + 1,
+                b[k]
+            )));
+        }
         let svd = crate::jacobi_svd::JacobiSvd::new(&b, n, s);
         let sv = svd.singular_values();
         let r = n - self.codim;

@@ -124,6 +124,19 @@ fn bad_input_and_singularities() {
         Err(PlanError::Singular { .. })
     ));
     assert!(Planner::new(&interp, &[1.0], PlannerConfig::default()).is_err());
+    // fields undefined on the path (sqrt of a negative number): a located error, not NaN inputs
+    let sys = lie_core::system::SystemBuilder::new("root")
+        .states(["x", "y", "z"])
+        .field("g1", ["1", "0", "0"])
+        .field("g2", ["0", "1", "sqrt(x)"])
+        .build()
+        .unwrap();
+    let root = InterpretedSystem::new(&sys, 2).unwrap();
+    let planner = Planner::new(&root, &[], PlannerConfig::default()).unwrap();
+    match planner.plan(&[0.5, 0.0, 0.0], &[-1.0, 0.0, 0.0]) {
+        Err(PlanError::Input(msg)) => assert!(msg.contains("not finite"), "{msg}"),
+        other => panic!("expected a non-finite error, got {other:?}"),
+    }
 }
 
 #[test]
