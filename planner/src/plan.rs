@@ -525,13 +525,45 @@ pub fn simulate(
     x0: &[f64],
     segments: &[Segment],
 ) -> Result<Vec<f64>, PlanError> {
-    let (n, m) = (sys.dim(), sys.inputs());
     let mut x = x0.to_vec();
-    let mut g = vec![0.0; n * m];
-    let mut gbs = Gbs::new(n);
-    let mut hints: Vec<Option<f64>> = vec![None; m];
-    let constant: Vec<bool> = (0..m).map(|j| sys.field_is_constant(j)).collect();
+    let mut sim = Simulator::new(sys, params);
     for seg in segments {
+        sim.run(&mut x, seg)?;
+    }
+    Ok(x)
+}
+
+/// [`simulate`] one segment at a time, keeping what carries from one segment to the next: the
+/// integrator's workspace and, per field, the step its last one-hot segment proposed.
+pub struct Simulator<'a> {
+    sys: &'a dyn SystemEval,
+    params: &'a [f64],
+    gbs: Gbs,
+    hints: Vec<Option<f64>>,
+    constant: Vec<bool>,
+    g: Vec<f64>,
+    dx: Vec<f64>,
+}
+
+impl<'a> Simulator<'a> {
+    /// A simulator of `sys`'s fields with parameter values `params`.
+    pub fn new(sys: &'a dyn SystemEval, params: &'a [f64]) -> Self {
+        let (n, m) = (sys.dim(), sys.inputs());
+        Simulator {
+            sys,
+            params,
+            gbs: Gbs::new(n),
+            hints: vec![None; m],
+            constant: (0..m).map(|j| sys.field_is_constant(j)).collect(),
+            g: vec![0.0; n * m],
+            dx: vec![0.0; n],
+        }
+    }
+
+    /// Flow `x` (of the system's dimension) along one segment.
+    pub fn run(&mut self, x: &mut [f64], seg: &Segment) -> Result<(), PlanError> {
+        let (sys, params) = (self.sys, self.params);
+        let (n, m) = (sys.dim(), sys.inputs());
         if seg.u.len() != m || seg.duration.is_nan() || seg.duration < 0.0 {
             return Err(PlanError::Input(format!(
                 "segment with {} inputs and duration {}",
@@ -539,52 +571,53 @@ pub fn simulate(
                 seg.duration
             )));
         }
-        let active: Vec<(usize, f64)> = (0..m)
-            .filter(|&j| seg.u[j] != 0.0)
-            .map(|j| (j, seg.u[j]))
-            .collect();
-        let velocity = |x: &[f64], g: &mut [f64], dx: &mut [f64]| {
-            if let [(j, u)] = active[..] {
+        let active = || (0..m).filter(|&j| seg.u[j] != 0.0);
+        let one_hot = match (active().next(), active().nth(1)) {
+            (Some(j), None) => Some(j),
+            _ => None,
+        };
+        let g = &mut self.g;
+        let mut velocity = |x: &[f64], dx: &mut [f64]| {
+            if let Some(j) = one_hot {
                 // one field (the usual one-hot segment): evaluate just that one
                 sys.field(j, x, params, dx);
-                dx.iter_mut().for_each(|d| *d *= u);
+                dx.iter_mut().for_each(|d| *d *= seg.u[j]);
                 return;
             }
             sys.fields(x, params, g);
             dx.iter_mut().for_each(|d| *d = 0.0);
-            for &(j, u) in &active {
+            for j in active() {
                 for (d, gj) in dx.iter_mut().zip(&g[j * n..(j + 1) * n]) {
-                    *d += u * gj;
+                    *d += seg.u[j] * gj;
                 }
             }
         };
-        if active.iter().all(|&(j, _)| constant[j]) {
-            let mut dx = vec![0.0; n];
-            velocity(&x, &mut g, &mut dx);
+        if active().all(|j| self.constant[j]) {
+            velocity(x, &mut self.dx);
             x.iter_mut()
-                .zip(&dx)
+                .zip(&self.dx)
                 .for_each(|(a, d)| *a += seg.duration * d);
             if x.iter().any(|v| !v.is_finite()) {
                 return Err(IntegrateError::NonFinite(seg.duration).into());
             }
-            continue;
+            return Ok(());
         }
         // one-hot segments on the same field start from the step its last segment proposed
         let mut fresh = None;
-        let hint = match active[..] {
-            [(j, _)] => &mut hints[j],
-            _ => &mut fresh,
+        let hint = match one_hot {
+            Some(j) => &mut self.hints[j],
+            None => &mut fresh,
         };
-        gbs.integrate_hinted(
-            |_, x, dx| velocity(x, &mut g, dx),
+        self.gbs.integrate_hinted(
+            |_, x, dx| velocity(x, dx),
             0.0,
             seg.duration,
-            &mut x,
+            x,
             Tolerances::default(),
             hint,
         )?;
+        Ok(())
     }
-    Ok(x)
 }
 
 /// One sample of a simulated trajectory.

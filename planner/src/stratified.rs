@@ -16,7 +16,7 @@
 //! whose simulated real motion (every segment end and `samples` points inside) reaches
 //! `Ψ ≤ 0` is halved, up to `max_halvings` times; the plan reports the least `Ψ` met.
 
-use crate::plan::{simulate, PlanError, Planner, PlannerConfig, Segment};
+use crate::plan::{PlanError, Planner, PlannerConfig, Segment, Simulator};
 use lie_core::eval::SystemEval;
 use lie_core::stratified::{StratifiedExtension, Transfer};
 use lie_core::system::System;
@@ -643,6 +643,7 @@ fn simulate_strata_recording(
 ) -> Result<(Vec<f64>, f64), PlanError> {
     let m = strata.inputs();
     let mut x = x0.to_vec();
+    let mut sim = Simulator::new(strata, params);
     let mut min_psi = f64::INFINITY;
     if let (Some(p), Some(r)) = (psi, record.as_deref_mut()) {
         r.push((x.clone(), p(&x)));
@@ -667,7 +668,7 @@ fn simulate_strata_recording(
                 u: u.clone(),
                 duration: s.duration / pieces as f64,
             };
-            x = simulate(strata, params, &x, std::slice::from_ref(&piece))?;
+            sim.run(&mut x, &piece)?;
             if let Some(p) = psi {
                 let v = p(&x);
                 min_psi = min_psi.min(v);
