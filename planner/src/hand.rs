@@ -8,13 +8,13 @@
 //! orientation reached, with `Ψ = μ − μ*` (force closure with margin) as the stability
 //! function, so every finger lift keeps the remaining fingers in force closure.
 
-use crate::grasp::{least_friction_warm, Contact, GraspError};
+use crate::grasp::{least_friction_with, Contact, GraspError};
 use crate::plan::PlanError;
 use crate::rotation::{apply, cayley, cayley_inv, cross, dot, mul, rodrigues, transpose, Mat3};
 use crate::stratified::{Layout, StratPlan, StratSegment, StratifiedConfig, StratifiedPlanner};
 use lie_core::eval::SystemEval;
 use lie_core::expr::Id;
-use lie_core::hand::{ContactModel, Hand};
+use lie_core::hand::Hand;
 use lie_core::tape::Tape;
 use std::cell::RefCell;
 use std::collections::HashMap;
@@ -239,13 +239,6 @@ impl HandModel {
             .collect()
     }
 
-    fn torsion(&self) -> Option<f64> {
-        match self.hand.model {
-            ContactModel::Point => None,
-            ContactModel::Soft { torsion } => Some(torsion),
-        }
-    }
-
     /// Least friction coefficient μ* for force closure of the fingers touching the object in
     /// `x`, with the hand's contact model (the full search; memoised on the contact
     /// coordinates).
@@ -255,7 +248,7 @@ impl HandModel {
             return r.clone();
         }
         let t0 = Instant::now();
-        let r = least_friction_warm(&self.contacts(x), self.torsion(), None).map(|(m, _)| m);
+        let r = least_friction_with(&self.contacts(x), self.hand.model).map(|(m, _)| m);
         *self.closure_time.borrow_mut() += t0.elapsed();
         self.cache.borrow_mut().insert(key, r.clone());
         r
