@@ -179,6 +179,19 @@ pub enum Command {
         #[arg(short, long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
+    /// Force closure of a grasp: the least friction coefficient μ*, the rank of the grasp map
+    /// and the internal (squeeze) forces (the JSON file of DESIGN.md §4).
+    Grasp {
+        /// The grasp (JSON: model, torsion, contacts with points and outward normals).
+        file: PathBuf,
+        /// Also decide force closure at this friction coefficient (and give the forces with the
+        /// largest cone margin at it).
+        #[arg(long)]
+        mu: Option<f64>,
+        /// Output format (text or json).
+        #[arg(short, long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+    },
     /// Piecewise-constant real inputs realising a group element given in coordinates.
     Realize {
         /// Shared options.

@@ -66,6 +66,23 @@ fn run(cli: Cli) -> Result<(), String> {
             let text = bch_render(&z, symmetric, a.format);
             write_output(a.output.as_deref(), &text).map_err(|e| format!("writing output: {e}"))
         }
+        Command::Grasp { file, mu, format } => {
+            let text =
+                std::fs::read_to_string(&file).map_err(|e| format!("{}: {e}", file.display()))?;
+            let grasp = planner::grasp::document::GraspFile::parse(&text)
+                .map_err(|e| format!("{}: {e}", file.display()))?;
+            let report = grasp
+                .analyse(mu)
+                .map_err(|e| format!("{}: {e}", file.display()))?;
+            let out = match format {
+                planner::cli::Format::Json => {
+                    serde_json::to_string_pretty(&report).map_err(|e| e.to_string())? + "\n"
+                }
+                _ => report.text(mu),
+            };
+            print!("{out}");
+            Ok(())
+        }
         Command::Check {
             spec,
             at,

@@ -43,6 +43,7 @@
 //! ```
 
 mod cones;
+pub mod document;
 mod ellipsoid;
 mod map;
 
@@ -242,6 +243,25 @@ pub fn squeeze(
     })
 }
 
+/// A normal of unit length (within 1e-6), or an error that suggests the unit vector.
+pub(crate) fn check_unit(index: usize, n: [f64; 3]) -> Result<(), GraspError> {
+    let length = n.iter().map(|v| v * v).sum::<f64>().sqrt();
+    if (length - 1.0).abs() <= 1e-6 {
+        return Ok(());
+    }
+    let hint = if length > 0.0 {
+        let u = n.map(|v| v / length);
+        format!(" (did you mean [{:.6}, {:.6}, {:.6}]?)", u[0], u[1], u[2])
+    } else {
+        ": a zero normal has no direction".to_string()
+    };
+    Err(GraspError::NotUnit {
+        index,
+        length,
+        hint,
+    })
+}
+
 fn prepare(contacts: &[Contact], model: ContactModel) -> Result<Scaled, GraspError> {
     if contacts.len() < 2 {
         return Err(GraspError::TooFew(contacts.len()));
@@ -260,20 +280,7 @@ fn prepare(contacts: &[Contact], model: ContactModel) -> Result<Scaled, GraspErr
                 what: "normal",
             });
         }
-        let length = c.n.iter().map(|v| v * v).sum::<f64>().sqrt();
-        if (length - 1.0).abs() > 1e-6 {
-            let hint = if length > 0.0 {
-                let u = c.n.map(|v| v / length);
-                format!(" (did you mean [{:.6}, {:.6}, {:.6}]?)", u[0], u[1], u[2])
-            } else {
-                ": a zero normal has no direction".to_string()
-            };
-            return Err(GraspError::NotUnit {
-                index,
-                length,
-                hint,
-            });
-        }
+        check_unit(index, c.n)?;
     }
     let torsion = match model {
         ContactModel::Point => None,
