@@ -8,7 +8,7 @@
 //! orientation reached, with `Ψ = μ − μ*` (force closure with margin) as the stability
 //! function, so every finger lift keeps the remaining fingers in force closure.
 
-use crate::grasp::{least_friction_with, Contact, GraspError};
+use crate::grasp::{least_friction_with, squeeze, Contact, ContactForce, GraspError};
 use crate::plan::PlanError;
 use crate::rotation::{apply, cayley, cayley_inv, cross, dot, mul, rodrigues, transpose, Mat3};
 use crate::stratified::{Layout, StratPlan, StratSegment, StratifiedConfig, StratifiedPlanner};
@@ -54,14 +54,17 @@ pub enum HandError {
         source: GraspError,
     },
     /// Force closure needs more friction than the hand has.
-    #[error("force closure is lost {when}: it needs μ > {needed:.4}, the contacts have μ = {mu}")]
+    #[error("force closure is lost {when}: μ* = {seen:.4} there, the contacts have μ = {mu}; {}", suggestion(*least))]
     Friction {
         /// When.
         when: String,
-        /// μ* needed.
-        needed: f64,
+        /// μ* where it was lost.
+        seen: f64,
         /// μ available.
         mu: f64,
+        /// The least μ (4 significant digits, rounded up) with which the task plans — found by
+        /// re-planning — or `None` if no μ up to 10 does.
+        least: Option<f64>,
     },
     /// The hand has no task.
     #[error("the hand spec has no [task]")]
@@ -76,6 +79,13 @@ pub enum HandError {
     },
 }
 
+fn suggestion(least: Option<f64>) -> String {
+    match least {
+        Some(m) => format!("the least μ with which this task plans is {m} (set `mu` in [contact])"),
+        None => "no friction coefficient up to 10 makes this task plan".into(),
+    }
+}
+
 /// The numeric model of a hand: compiled surface and kinematics.
 pub struct HandModel {
     /// The spec.
@@ -86,6 +96,7 @@ pub struct HandModel {
     kin: Vec<(Tape, Tape)>,
     cache: RefCell<HashMap<Vec<u64>, Result<f64, GraspError>>>,
     closure_time: RefCell<Duration>,
+    mu: std::cell::Cell<f64>,
 }
 
 impl std::fmt::Debug for HandModel {
@@ -134,7 +145,9 @@ impl HandModel {
             kin,
             cache: RefCell::new(HashMap::new()),
             closure_time: RefCell::new(Duration::ZERO),
+            mu: std::cell::Cell::new(0.0),
         };
+        m.mu.set(m.hand.mu);
         m.orient = m.outward_sign();
         m
     }
@@ -254,6 +267,20 @@ impl HandModel {
         r
     }
 
+    /// The internal force with the largest cone margin at the hand's μ among the fingers
+    /// touching the object in `x` (see [`squeeze`]), spread over all fingers (`None` lifted).
+    pub fn squeeze(&self, x: &[f64]) -> Result<Vec<Option<ContactForce>>, GraspError> {
+        let t0 = Instant::now();
+        let cert = squeeze(&self.contacts(x), self.hand.model, self.mu());
+        *self.closure_time.borrow_mut() += t0.elapsed();
+        let mut forces = cert?.forces.into_iter();
+        Ok(self
+            .in_contact(x)
+            .iter()
+            .map(|&c| if c { forces.next() } else { None })
+            .collect())
+    }
+
     /// `Ψ(x) = μ − μ*(x)`: positive only where the grasp is force closure with the hand's μ.
     ///
     /// Adding a contact never needs more friction (its force may be taken arbitrarily small),
@@ -269,15 +296,26 @@ impl HandModel {
                 y[h] = 1.0;
                 let known = self.cache.borrow().get(&self.contact_key(&y)).cloned();
                 y[h] = x[h];
-                if let Some(Ok(m)) = known.filter(|r| r.as_ref().is_ok_and(|m| *m < self.hand.mu)) {
-                    return self.hand.mu - m;
+                if let Some(Ok(m)) = known.filter(|r| r.as_ref().is_ok_and(|m| *m < self.mu())) {
+                    return self.mu() - m;
                 }
             }
         }
         match self.mu_star(x) {
-            Ok(m) => self.hand.mu - m,
+            Ok(m) => self.mu() - m,
             Err(_) => -1.0,
         }
+    }
+
+    /// The friction coefficient the model plans with (the spec's `mu` unless changed).
+    pub fn mu(&self) -> f64 {
+        self.mu.get()
+    }
+
+    /// Plan with another friction coefficient (μ* values already computed are kept: they do
+    /// not depend on μ).
+    pub fn set_mu(&self, mu: f64) {
+        self.mu.set(mu);
     }
 
     /// Time spent in force-closure computations so far.
@@ -525,6 +563,10 @@ pub struct Frame {
     pub joints: Vec<Vec<f64>>,
     /// μ* of the fingers in contact.
     pub mu_star: f64,
+    /// The squeeze that certifies force closure at the hand's μ: per finger, its contact force
+    /// (object frame, normal components summing to 1 over the fingers in contact; `None` for a
+    /// lifted finger) and, for soft fingers, the torsional moment.
+    pub forces: Vec<Option<ContactForce>>,
     /// Stratum of the segment that ended here (the bottom for the start).
     pub stratum: usize,
 }
@@ -590,7 +632,85 @@ pub struct PieceReport {
 /// With `trace`, every segment end is recorded as a [`Frame`] (inverse kinematics of every
 /// finger and the exact μ*); without, only the plan is made (force closure checked through Ψ,
 /// reachability at the end of every subsegment).
+///
+/// Where force closure is lost, the error names the least μ with which the task plans
+/// ([`least_friction_for_task`]).
 pub fn plan_rotation(
+    model: &HandModel,
+    strata: &dyn SystemEval,
+    ext: &dyn SystemEval,
+    layout: &Layout,
+    trace: bool,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<HandPlan, HandError> {
+    match plan_once(model, strata, ext, layout, trace, progress) {
+        Err(HandError::Friction { when, seen, mu, .. }) => {
+            let least = least_friction_for_task(model, strata, ext, layout)?;
+            Err(HandError::Friction {
+                when,
+                seen,
+                mu,
+                least,
+            })
+        }
+        r => r,
+    }
+}
+
+/// The least friction coefficient with which the hand's task plans, to 4 significant digits
+/// rounded up (re-planned with it, it plans; with 1 % less it does not), or `None` if it does
+/// not plan with μ = 10. Found by bisection over whole plans: where the planner meets a lost
+/// grasp it halves its step and tries other motions, so the answer is a property of the
+/// planner's search, not of one motion. The model's μ is left as it was.
+pub fn least_friction_for_task(
+    model: &HandModel,
+    strata: &dyn SystemEval,
+    ext: &dyn SystemEval,
+    layout: &Layout,
+) -> Result<Option<f64>, HandError> {
+    let original = model.mu();
+    let plans = |mu: f64| -> Result<bool, HandError> {
+        model.set_mu(mu);
+        match plan_once(model, strata, ext, layout, false, &mut |_, _| {}) {
+            Ok(_) => Ok(true),
+            Err(HandError::Friction { .. }) => Ok(false),
+            Err(e) => Err(e),
+        }
+    };
+    let result = (|| {
+        let mut lo = original;
+        let mut hi = original;
+        loop {
+            hi = (hi * 1.25).max(hi + 0.01);
+            if hi > 10.0 {
+                return Ok(None);
+            }
+            if plans(hi)? {
+                break;
+            }
+            lo = hi;
+        }
+        while hi - lo > 1e-5 * hi {
+            let m = 0.5 * (lo + hi);
+            if plans(m)? {
+                hi = m;
+            } else {
+                lo = m;
+            }
+        }
+        // 4 significant digits, rounded up, as the user will type it, and checked
+        let decimals = (3 - hi.log10().floor() as i32).max(0) as usize;
+        let unit = 10f64.powi(-(decimals as i32));
+        let rounded: f64 = format!("{:.*}", decimals, (hi / unit).ceil() * unit)
+            .parse()
+            .unwrap_or(hi);
+        Ok(Some(if plans(rounded)? { rounded } else { hi }))
+    })();
+    model.set_mu(original);
+    result
+}
+
+fn plan_once(
     model: &HandModel,
     strata: &dyn SystemEval,
     ext: &dyn SystemEval,
@@ -640,11 +760,12 @@ pub fn plan_rotation(
         when: "at the start".into(),
         source: e,
     })?;
-    if mu0 >= model.hand.mu {
+    if mu0 >= model.mu() {
         return Err(HandError::Friction {
             when: "at the start".into(),
-            needed: mu0,
-            mu: model.hand.mu,
+            seen: mu0,
+            mu: model.mu(),
+            least: None,
         });
     }
     kin_time += t_kin.elapsed();
@@ -656,6 +777,14 @@ pub fn plan_rotation(
         fingers: finger_coordinates(&x, nf),
         joints: joints.clone(),
         mu_star: mu0,
+        forces: if trace {
+            model.squeeze(&x).map_err(|e| HandError::Closure {
+                when: "at the start".into(),
+                source: e,
+            })?
+        } else {
+            Vec::new()
+        },
         stratum: layout.bottom,
     }];
     let mut segments = Vec::new();
@@ -700,8 +829,9 @@ pub fn plan_rotation(
                     "in subsegment {} while a finger is lifted (even after {halvings} halvings of the step)",
                     k + 1
                 ),
-                needed: model.hand.mu - psi,
-                mu: model.hand.mu,
+                seen: model.mu() - psi,
+                mu: model.mu(),
+                least: None,
             },
             e => HandError::Plan {
                 subsegment: k + 1,
@@ -757,6 +887,10 @@ pub fn plan_rotation(
                 fingers: finger_coordinates(&y, nf),
                 joints: joints.clone(),
                 mu_star: mu,
+                forces: model.squeeze(&y).map_err(|e| HandError::Closure {
+                    when: format!("in subsegment {}", k + 1),
+                    source: e,
+                })?,
                 stratum: seg.stratum,
             });
         }
@@ -788,7 +922,7 @@ pub fn plan_rotation(
     let mu_max = if trace {
         frames.iter().map(|f| f.mu_star).fold(0.0, f64::max)
     } else {
-        model.hand.mu - min_psi
+        model.mu() - min_psi
     };
     Ok(HandPlan {
         segments,
@@ -797,7 +931,7 @@ pub fn plan_rotation(
         rotation_error: crate::rotation::distance(&r0, &goal_r),
         contact_error,
         mu_max,
-        min_psi: model.hand.mu - mu_max,
+        min_psi: model.mu() - mu_max,
         traced: trace,
         frames,
         pieces,

@@ -30,15 +30,21 @@ pub fn plan_json(model: &HandModel, layout: &Layout, states: &[String], plan: &H
     }
     final_state[..3].copy_from_slice(&last.p);
     let iterations: usize = plan.pieces.iter().map(|p| p.iterations).sum();
+    let soft = matches!(model.hand.model, lie_core::hand::ContactModel::Soft { .. });
     json!({
         "system": model.hand.name, "states": states, "from": first, "to": first,
         "segments": segs, "final_state": final_state,
         "error": plan.rotation_error.max(plan.contact_error), "iterations": iterations,
         "charts": plan.charts, "chart_states": plan.chart_states,
         "rotation_error": plan.rotation_error, "contact_error": plan.contact_error,
-        "mu": model.hand.mu, "mu_max": plan.mu_max, "min_psi": plan.min_psi,
+        "mu": model.mu(), "mu_max": plan.mu_max, "min_psi": plan.min_psi,
         "final_rotation": last.r,
         "mu_star": plan.frames.iter().map(|f| json!({"t": f.t, "mu_star": f.mu_star})).collect::<Vec<_>>(),
+        "contact_forces": plan.frames.iter().map(|f| json!({
+            "t": f.t,
+            "forces": f.forces.iter().map(|c| c.map(|c| if soft { json!([c.force[0], c.force[1], c.force[2], c.torsion]) } else { json!(c.force) })).collect::<Vec<_>>(),
+            "margins": f.forces.iter().map(|c| c.map(|c| c.margin)).collect::<Vec<_>>(),
+        })).collect::<Vec<_>>(),
         "subsegments": plan.pieces.iter().map(|p| json!({
             "iterations": p.iterations, "error": p.error, "lifts": p.lifts, "halvings": p.halvings,
             "conservative_step": p.conservative_step, "step": p.step})).collect::<Vec<_>>(),
@@ -70,7 +76,8 @@ pub fn contacts_svg(model: &HandModel, plan: &HandPlan) -> String {
     ])
 }
 
-/// μ*(t) of the fingers in contact, with the hand's μ and the seed's 0.40.
+/// μ*(t) of the fingers in contact, with the hand's μ and the seed's 0.40; below it, each
+/// finger's share of the squeeze that certifies force closure.
 pub fn mu_svg(model: &HandModel, plan: &HandPlan) -> String {
     let t1 = plan.frames.last().map_or(1.0, |f| f.t);
     let flat = |label: &str, v: f64| Curve {
@@ -87,11 +94,38 @@ pub fn mu_svg(model: &HandModel, plan: &HandPlan) -> String {
                 label: "μ*(t)".into(),
                 points: plan.frames.iter().map(|f| (f.t, f.mu_star)).collect(),
             },
-            flat(&format!("μ = {}", model.hand.mu), model.hand.mu),
+            flat(&format!("μ = {}", model.mu()), model.mu()),
             flat("seed: 0.40", 0.40),
         ],
         false,
+    ), (
+        "share of the total normal force each finger carries in the certifying squeeze (0: lifted)".into(),
+        model
+            .hand
+            .fingers
+            .iter()
+            .enumerate()
+            .map(|(i, f)| Curve {
+                label: f.name.clone(),
+                points: plan
+                    .frames
+                    .iter()
+                    .filter(|fr| !fr.forces.is_empty())
+                    .map(|fr| (fr.t, share(model, fr, i)))
+                    .collect(),
+            })
+            .collect(),
+        false,
     )])
+}
+
+/// Finger `i`'s share of the total normal force in frame `fr` (0 while lifted).
+fn share(model: &HandModel, fr: &Frame, i: usize) -> f64 {
+    fr.forces[i].map_or(0.0, |c| {
+        // the surface's normal is outward; the finger pushes inward
+        let (_, n) = model.surface(fr.fingers[i][0], fr.fingers[i][1]);
+        -(0..3).map(|r| c.force[r] * n[r]).sum::<f64>()
+    })
 }
 
 /// Orthographic view: world point → (x, y) on the page (y down).
@@ -294,7 +328,7 @@ pub fn run_hand(
     );
     s += &format!(
         "force closure: max mu* = {:.4} along the motion (every stratum visited), mu = {}, min Psi = {:.4}\n",
-        plan.mu_max, model.hand.mu, plan.min_psi
+        plan.mu_max, model.mu(), plan.min_psi
     );
     s += &format!(
         "step control: {halvings} halvings; conservative step of seed eq. 15: {cons:.3e} (steps taken up to {:.3})\n",

@@ -100,7 +100,7 @@ fn margin(contacts: &[Contact], torsion: Option<f64>, mu: f64) -> Option<f64> {
             row[w * i + 3] = -1.0 / g;
             rows.push(row);
         }
-        b.extend(std::iter::repeat(0.0).take(1 + w));
+        b.extend(std::iter::repeat_n(0.0, 1 + w));
         cones.push(SupportedConeT::SecondOrderConeT(1 + w));
     }
     let a = CscMatrix::from(&rows);

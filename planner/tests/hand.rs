@@ -172,11 +172,48 @@ fn a_hand_that_cannot_reach_is_refused() {
 }
 
 #[test]
-fn a_task_that_loses_force_closure_is_refused() {
+fn a_task_that_loses_force_closure_names_the_least_mu_that_plans() {
     let hand = with(&egg_text(), "mu = 0.65", "mu = 0.5");
+    let e = plan(hand).unwrap_err();
+    let planner::hand::HandError::Friction {
+        least: Some(least), ..
+    } = e
+    else {
+        panic!("{e}");
+    };
+    let text = e.to_string();
+    assert!(
+        text.contains("force closure is lost")
+            && text.contains(&format!(
+                "the least μ with which this task plans is {least}"
+            )),
+        "{text}"
+    );
+    // with the suggested μ, as printed, the task plans (and keeps force closure throughout)
+    let printed: f64 = format!("{least}").parse().unwrap();
+    let hand = with(&egg_text(), "mu = 0.65", &format!("mu = {printed}"));
+    let (model, p, layout) = plan(hand).unwrap();
+    let (_, worst_mu) = verify(&model, &layout, &p);
+    assert!(worst_mu < printed && p.min_psi > 0.0);
+    // 1 % less is refused, and asks for the same μ
+    let hand = with(
+        &egg_text(),
+        "mu = 0.65",
+        &format!("mu = {}", 0.99 * printed),
+    );
+    match plan(hand) {
+        Err(planner::hand::HandError::Friction { least: l, .. }) => assert_eq!(l, Some(least)),
+        other => panic!("{:?}", other.map(|_| ())),
+    }
+}
+
+#[test]
+fn too_little_friction_at_the_start_is_refused_with_the_least_mu() {
+    let hand = with(&egg_text(), "mu = 0.65", "mu = 0.05");
     let e = plan(hand).unwrap_err().to_string();
     assert!(
-        e.contains("force closure is lost") && e.contains("needs μ >"),
+        e.contains("force closure is lost at the start")
+            && e.contains("the least μ with which this task plans is 0.5922"),
         "{e}"
     );
 }
