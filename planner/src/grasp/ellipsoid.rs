@@ -85,12 +85,7 @@ pub(crate) fn minimise(n: usize, s: Settings, eval: &mut Eval<'_>) -> Option<(f6
 type Visit<'a> = dyn FnMut(&[f64], &mut f64, &mut [f64]) -> f64 + 'a;
 
 /// The ellipsoid `{y + L u : ‖u‖ ≤ 1}` kept in square-root form (it stays positive definite).
-fn shrink(
-    n: usize,
-    s: Settings,
-    level: &mut f64,
-    visit: &mut Visit<'_>,
-) {
+fn shrink(n: usize, s: Settings, level: &mut f64, visit: &mut Visit<'_>) {
     let nf = n as f64;
     let mut l = vec![0.0; n * n];
     for a in 0..n {

@@ -20,13 +20,13 @@
 //!
 //! a quasi-convex problem in five variables whatever the number of contacts, exact with closed
 //! cones (a contact at rest, `y_i = 0`, is simply inside its dual cone). [`least_friction`]
-//! solves it by the ellipsoid method ([`ellipsoid`] — every sublevel set is an intersection of
+//! solves it by the ellipsoid method (`grasp/ellipsoid.rs` — every sublevel set is an intersection of
 //! second-order cones). For three point contacts the primal has only two variables: there it
 //! is solved first with every normal force at least 10⁻⁴ of the total, and its answer is
 //! exact whenever that floor is not active (a strictly feasible optimum of the floored
 //! problem is the optimum of the open one: quasi-convexity); otherwise the dual decides.
 //!
-//! Everything runs in the scale-free form of [`map`] (moments about the centroid divided by the
+//! Everything runs in the scale-free form of `grasp/map.rs` (moments about the centroid divided by the
 //! contacts' radius), so results do not depend on the object's size or position.
 //!
 //! ```
