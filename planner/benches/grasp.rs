@@ -5,24 +5,12 @@
 //! `cargo bench -p planner --bench grasp`
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use planner::grasp::{least_friction_dual, least_friction_with, squeeze, Contact, ContactModel};
+use planner::grasp::{least_friction_dual, least_friction_with, squeeze, ContactModel};
 use std::hint::black_box;
 
-fn egg_grasps() -> Vec<Vec<Contact>> {
-    include_str!("data/egg_grasps.txt")
-        .lines()
-        .filter(|l| !l.starts_with('#'))
-        .map(|l| {
-            let v: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
-            v.chunks(6)
-                .map(|c| Contact {
-                    p: [c[0], c[1], c[2]],
-                    n: [c[3], c[4], c[5]],
-                })
-                .collect()
-        })
-        .collect()
-}
+#[path = "data/egg_grasps.rs"]
+mod egg_data;
+use egg_data::egg_grasps;
 
 fn bench(c: &mut Criterion) {
     let grasps = egg_grasps();

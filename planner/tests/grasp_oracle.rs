@@ -18,6 +18,10 @@ use clarabel::solver::{
 };
 use planner::grasp::{least_friction_with, Contact, ContactModel, GraspError};
 
+#[path = "../benches/data/egg_grasps.rs"]
+mod egg_data;
+use egg_data::egg_grasps;
+
 /// The largest least margin at μ (`None` if the solver fails). Moments are taken about the
 /// contacts' centroid and divided by their largest distance from it (the solver's tolerances
 /// are absolute), torsional moments likewise.
@@ -313,22 +317,6 @@ fn grasp(rng: &mut Lcg, family: usize, k: usize, egg: &[Vec<Contact>]) -> Vec<Co
         ci.p = [0, 1, 2].map(|r| scale * ci.p[r] + shift[r]);
     }
     c
-}
-
-fn egg_grasps() -> Vec<Vec<Contact>> {
-    include_str!("../benches/data/egg_grasps.txt")
-        .lines()
-        .filter(|l| !l.starts_with('#'))
-        .map(|l| {
-            let v: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
-            v.chunks(6)
-                .map(|c| Contact {
-                    p: [c[0], c[1], c[2]],
-                    n: [c[3], c[4], c[5]],
-                })
-                .collect()
-        })
-        .collect()
 }
 
 #[test]
