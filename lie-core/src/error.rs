@@ -27,6 +27,14 @@ pub enum LieError {
         /// Limit in bytes.
         limit: u128,
     },
+    /// Symbolic work ran past the expression pool's budget.
+    #[error("symbolic work ran out of its budget of {budget} expression nodes computing {what}; try a lower bracket degree (or raise STRATA_NODE_BUDGET)")]
+    Budget {
+        /// What was being computed (a field and its bracket degree).
+        what: String,
+        /// The budget.
+        budget: usize,
+    },
     /// Text that does not parse.
     #[error("parse error: {0}")]
     Parse(String),

@@ -115,6 +115,12 @@ impl SystemOutputs {
             .iter()
             .flat_map(|&phi| (0..n as u32).map(|i| pool.diff(phi, i)).collect::<Vec<_>>())
             .collect();
+        if pool.exhausted() {
+            return Err(LieError::Budget {
+                what: format!("the Jacobians of the degree-{degree} extended system"),
+                budget: pool.budget(),
+            });
+        }
         let constant_fields =
             all.iter()
                 .map(|f| {

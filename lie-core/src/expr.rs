@@ -117,18 +117,64 @@ pub enum Node {
     Atan2(Id, Id),
 }
 
+/// The default budget of a [`Pool`]: total size of its nodes (one per node plus one per term
+/// or factor of sums and products), about 1 GB of memory at the limit. Overridden by the
+/// `STRATA_NODE_BUDGET` environment variable or [`Pool::set_budget`].
+pub const DEFAULT_NODE_BUDGET: usize = 8_000_000;
+
 /// The node list and its hash-consing index.
-#[derive(Clone, Debug, Default)]
+///
+/// Symbolic work is bounded: once the nodes' total size would pass the pool's budget the pool
+/// is *exhausted* — it stops growing, every new node is answered with a placeholder, and the
+/// caller that started the work (bracket fields, Jacobians, pull-backs, code generation) turns
+/// [`Pool::exhausted`] into an error that names what it was computing. Results computed after
+/// exhaustion are never used.
+#[derive(Clone, Debug)]
 pub struct Pool {
     nodes: Vec<Node>,
     index: HashMap<Node, Id>,
     diff_memo: HashMap<(Id, u32), Id>,
+    weight: usize,
+    budget: usize,
+    exhausted: bool,
+}
+
+impl Default for Pool {
+    fn default() -> Self {
+        let budget = std::env::var("STRATA_NODE_BUDGET")
+            .ok()
+            .and_then(|v| v.trim().parse().ok())
+            .unwrap_or(DEFAULT_NODE_BUDGET);
+        Pool {
+            nodes: Vec::new(),
+            index: HashMap::default(),
+            diff_memo: HashMap::default(),
+            weight: 0,
+            budget,
+            exhausted: false,
+        }
+    }
 }
 
 impl Pool {
     /// An empty pool.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// Set the budget (see [`DEFAULT_NODE_BUDGET`]).
+    pub fn set_budget(&mut self, budget: usize) {
+        self.budget = budget;
+    }
+
+    /// The budget.
+    pub fn budget(&self) -> usize {
+        self.budget
+    }
+
+    /// Whether the budget ran out: every result since is a placeholder.
+    pub fn exhausted(&self) -> bool {
+        self.exhausted
     }
 
     /// Number of nodes.
@@ -148,6 +194,15 @@ impl Pool {
         if let Some(&id) = self.index.get(&n) {
             return id;
         }
+        let w = 1 + match &n {
+            Node::Add(_, t) | Node::Mul(_, t) => t.len(),
+            _ => 0,
+        };
+        if self.exhausted || (self.weight + w > self.budget && !self.nodes.is_empty()) {
+            self.exhausted = true;
+            return 0;
+        }
+        self.weight += w;
         let id = self.nodes.len() as Id;
         self.nodes.push(n.clone());
         self.index.insert(n, id);

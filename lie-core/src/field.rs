@@ -135,7 +135,18 @@ pub fn basis_fields(
             None => fields[e].clone(),
             Some((a, b)) => {
                 let (fa, fb) = (out[a].clone(), out[b].clone());
-                bracket(pool, &fa, &fb)
+                let v = bracket(pool, &fa, &fb);
+                if pool.exhausted() {
+                    return Err(LieError::Budget {
+                        what: format!(
+                            "the field of bracket {} (degree {})",
+                            basis.tree(e),
+                            basis.degree_of(e)
+                        ),
+                        budget: pool.budget(),
+                    });
+                }
+                v
             }
         };
         out.push(v);

@@ -183,6 +183,9 @@ pub struct Finger {
     pub guess: Option<Vec<f64>>,
 }
 
+/// The most subsegments a task may have.
+pub const MAX_SUBSEGMENTS: usize = 10_000;
+
 /// A rotation task: turn the object by `angle` about `axis` in `subsegments` pieces.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Task {
@@ -249,7 +252,11 @@ fn three(
         out[k] = parse_expr(pool, c, states, params).map_err(|e| {
             err(
                 file,
-                format!("{loc}, component {} ({c:?})", k + 1),
+                format!(
+                    "{loc}, component {} ({})",
+                    k + 1,
+                    crate::parse::quote(c)
+                ),
                 e.to_string(),
             )
         })?;
@@ -430,6 +437,16 @@ impl Hand {
                         file,
                         "task",
                         "needs a nonzero axis, a finite angle and subsegments ≥ 1",
+                    ));
+                }
+                if t.subsegments > MAX_SUBSEGMENTS {
+                    return Err(err(
+                        file,
+                        "task subsegments",
+                        &format!(
+                            "{} is over the limit of {MAX_SUBSEGMENTS} (each is a stratified plan of its own, about 1 ms; a full turn needs 10)",
+                            t.subsegments
+                        ),
                     ));
                 }
                 Some(Task {

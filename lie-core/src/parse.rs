@@ -48,6 +48,76 @@ fn col(e: &impl Spanned) -> usize {
     e.span().start().column + 1
 }
 
+/// The longest expression accepted, in bytes. Hand-written component expressions are far
+/// shorter; a longer one is refused before it is parsed, with this limit named.
+pub const MAX_EXPR_LEN: usize = 4096;
+
+/// The deepest nesting accepted: parentheses and brackets, prefix operators in a row, and
+/// method calls in one chain (`x.sin().cos()…`) each count as a level. Parsing, lowering and
+/// every later symbolic pass recurse over nesting, so this bound keeps them far from any stack
+/// limit; past it the error names the limit and the column.
+pub const MAX_DEPTH: usize = 64;
+
+/// `text` for an error message: whole when short, else its first 48 characters and its length.
+pub fn quote(text: &str) -> String {
+    if text.chars().count() <= 60 {
+        format!("{text:?}")
+    } else {
+        let head: String = text.chars().take(48).collect();
+        format!("{head:?}… ({} bytes)", text.len())
+    }
+}
+
+/// Refuse texts longer than [`MAX_EXPR_LEN`] or nested deeper than [`MAX_DEPTH`].
+fn limits(text: &str) -> Result<(), ExprError> {
+    if text.len() > MAX_EXPR_LEN {
+        return Err(err(
+            MAX_EXPR_LEN + 1,
+            format!(
+                "the expression is {} bytes long; the limit is {MAX_EXPR_LEN}",
+                text.len()
+            ),
+            Some("name repeated parts as parameters, or split the field".into()),
+        ));
+    }
+    let b = text.as_bytes();
+    let (mut depth, mut prefix, mut chain) = (0usize, 0usize, 0usize);
+    let mut prev = b' ';
+    for (i, &c) in b.iter().enumerate() {
+        match c {
+            b'(' | b'[' => depth += 1,
+            b')' | b']' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+        // prefix operators in a row: `-`/`!` after an operator, an opening bracket or the start
+        if (c == b'-' || c == b'!') && matches!(prev, b' ' | b'(' | b'[' | b',' | b'+' | b'-' | b'*' | b'/' | b'!') {
+            prefix += 1;
+        } else if !c.is_ascii_whitespace() {
+            if c != b'(' {
+                prefix = 0;
+            }
+        }
+        // a method call on a call's result continues a chain: `).name`
+        if c == b'.' && prev == b')' && b.get(i + 1).is_some_and(|d| d.is_ascii_alphabetic()) {
+            chain += 1;
+        } else if matches!(c, b'+' | b'-' | b'*' | b'/' | b',') {
+            chain = 0;
+        }
+        let level = depth + prefix + chain;
+        if level > MAX_DEPTH {
+            return Err(err(
+                i + 1,
+                format!("the expression nests deeper than {MAX_DEPTH} levels (parentheses, prefix operators, chained calls)"),
+                Some("name inner parts as parameters, or simplify the expression".into()),
+            ));
+        }
+        if !c.is_ascii_whitespace() {
+            prev = c;
+        }
+    }
+    Ok(())
+}
+
 /// Catch the common mistakes before `syn` reads them as something else.
 fn precheck(text: &str) -> Result<(), ExprError> {
     let b = text.as_bytes();
@@ -160,6 +230,7 @@ pub fn parse_expr(
             Some("write 0 for a zero component".into()),
         ));
     }
+    limits(text)?;
     precheck(text)?;
     let expr: Expr = syn::parse_str(text).map_err(|e| {
         err(

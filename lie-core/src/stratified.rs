@@ -241,7 +241,14 @@ impl StratifiedExtension {
                         phi = Some(lift_map(pool, &s.fields, &lift_ids, eps, n, &label)?);
                     }
                     let map = phi.as_ref().expect("just built");
-                    (pull_back(pool, &f.field, map)?, Transfer::PullBack)
+                    let pulled = pull_back(pool, &f.field, map)?;
+                    if pool.exhausted() {
+                        return Err(LieError::Budget {
+                            what: format!("the pull-back of `{}` along the lift", f.name),
+                            budget: pool.budget(),
+                        });
+                    }
+                    (pulled, Transfer::PullBack)
                 };
                 let mut tangency: Vec<(usize, Id)> = Vec::new();
                 for &j in &bottom_c {
@@ -274,6 +281,12 @@ impl StratifiedExtension {
         let states = sys.states().to_vec();
         let name = format!("{}_extended", sys.name());
         let pool = sys.pool().clone();
+        if pool.exhausted() {
+            return Err(LieError::Budget {
+                what: "the stratified extended system".into(),
+                budget: pool.budget(),
+            });
+        }
         let system = System::from_fields(&name, states, params, pool, fields)
             .map_err(|e| LieError::Dimension(e.to_string()))?;
         Ok(StratifiedExtension {

@@ -373,7 +373,11 @@ impl SystemBuilder {
         for (i, c) in comps.iter().enumerate() {
             let id = parse_expr(pool, c, &self.states, params).map_err(|e: ExprError| {
                 self.error(
-                    format!("field `{name}`, component {} ({c:?})", i + 1),
+                    format!(
+                        "field `{name}`, component {} ({})",
+                        i + 1,
+                        crate::parse::quote(c)
+                    ),
                     e.to_string(),
                 )
             })?;
@@ -426,10 +430,10 @@ impl SystemBuilder {
         let mut constraints = Vec::new();
         for (name, phi) in &self.constraints {
             let id = parse_expr(&mut pool, phi, &self.states, &params)
-                .map_err(|e| self.error(format!("constraint `{name}` ({phi:?})"), e.to_string()))?;
+                .map_err(|e| self.error(format!("constraint `{name}` ({})", crate::parse::quote(phi)), e.to_string()))?;
             if !(0..self.states.len() as u32).any(|i| pool.depends_on(id, i)) {
                 return Err(self.error(
-                    format!("constraint `{name}` ({phi:?})"),
+                    format!("constraint `{name}` ({})", crate::parse::quote(phi)),
                     "names no state: φ must depend on the configuration",
                 ));
             }

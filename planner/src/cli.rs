@@ -13,7 +13,6 @@ use lie_core::bch::{self, LieSeries, Progress};
 use lie_core::lie::format_terms;
 use lie_core::{Basis, BasisKind, LieError};
 use serde_json::json;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// Output format.
@@ -1027,41 +1026,9 @@ pub fn bch_render(z: &LieSeries, symmetric: bool, format: Format) -> String {
     }
 }
 
-/// Write `text` to `path` atomically (temporary file in the same directory, then rename), or to
-/// standard output when `path` is `None`.
+/// Write `text` to `path` atomically, or to standard output ([`crate::atomic::write`]).
 pub fn write_output(path: Option<&Path>, text: &str) -> std::io::Result<()> {
-    match path {
-        None => {
-            let mut out = std::io::stdout().lock();
-            out.write_all(text.as_bytes())?;
-            if !text.ends_with('\n') {
-                out.write_all(b"\n")?;
-            }
-            out.flush()
-        }
-        Some(p) => {
-            let dir = p
-                .parent()
-                .filter(|d| !d.as_os_str().is_empty())
-                .unwrap_or(Path::new("."));
-            let name = p
-                .file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_else(|| "out".into());
-            let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
-            {
-                let mut f = std::fs::File::create(&tmp)?;
-                f.write_all(text.as_bytes())?;
-                if !text.ends_with('\n') {
-                    f.write_all(b"\n")?;
-                }
-                f.sync_all()?;
-            }
-            std::fs::rename(&tmp, p).inspect_err(|_| {
-                let _ = std::fs::remove_file(&tmp);
-            })
-        }
-    }
+    crate::atomic::write(path, text)
 }
 
 #[cfg(test)]

@@ -282,7 +282,7 @@ pub fn run_hand(
     if let Some(dir) = out {
         std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
         let write = |name: &str, text: &str| {
-            crate::cli::write_output(Some(&dir.join(name)), text)
+            crate::atomic::write(Some(&dir.join(name)), text)
                 .map_err(|e| format!("writing {name}: {e}"))
         };
         write("plan.json", &doc)?;

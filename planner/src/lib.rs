@@ -13,7 +13,9 @@
 //! | one-sided Jacobi SVD, minimum-norm least squares | [`jacobi_svd`] |
 //! | rotations, Cayley chart | [`rotation`] |
 //! | SVG plots | [`svg`] |
+//! | atomic output files, removed on failure and on SIGINT/SIGTERM | [`atomic`] |
 
+pub mod atomic;
 pub mod chebyshev;
 pub mod cli;
 pub mod grasp;

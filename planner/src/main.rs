@@ -11,6 +11,12 @@ use std::process::ExitCode;
 use std::sync::Mutex;
 
 fn main() -> ExitCode {
+    // an interrupted write leaves no temporary file behind (the target is never touched)
+    let _ = ctrlc::set_handler(|| {
+        planner::atomic::remove_temporaries();
+        eprintln!("error: interrupted");
+        std::process::exit(130);
+    });
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,

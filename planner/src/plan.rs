@@ -90,6 +90,9 @@ pub struct Plan {
     pub conditioning: f64,
 }
 
+/// The most subsegments per pass a planner accepts.
+pub const MAX_SEGMENTS: usize = 10_000;
+
 /// Why planning failed.
 #[derive(Debug, thiserror::Error)]
 pub enum PlanError {
@@ -180,6 +183,12 @@ impl<'a> Planner<'a> {
         }
         if config.segments == 0 {
             return Err(PlanError::Input("segments must be at least 1".into()));
+        }
+        if config.segments > MAX_SEGMENTS {
+            return Err(PlanError::Input(format!(
+                "{} subsegments per pass is over the limit of {MAX_SEGMENTS} (each costs a least-squares solve and a simulation per pass; a few dozen are enough for any path, and --via gives a finer one)",
+                config.segments
+            )));
         }
         Ok(Planner {
             sys,
