@@ -787,6 +787,31 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_budget_stops_growth_and_is_reported() {
+        let mut p = Pool::new();
+        p.set_budget(200);
+        let x = p.state(0);
+        // the derivative of a product of 40 linear factors has 40 terms of 39 factors each
+        let factors: Vec<Id> = (0..40)
+            .map(|i| {
+                let c = p.int(i);
+                p.add(x, c)
+            })
+            .collect();
+        assert!(!p.exhausted());
+        let prod = p.product(&factors);
+        let before = p.len();
+        let _ = p.diff(prod, 0);
+        assert!(p.exhausted());
+        assert!(
+            p.len() <= before + 200,
+            "the pool kept growing: {}",
+            p.len()
+        );
+        assert_eq!(p.budget(), 200);
+    }
+
+    #[test]
     fn canonical_forms() {
         let mut p = Pool::new();
         let (x, y) = (p.state(0), p.state(1));

@@ -252,11 +252,7 @@ fn three(
         out[k] = parse_expr(pool, c, states, params).map_err(|e| {
             err(
                 file,
-                format!(
-                    "{loc}, component {} ({})",
-                    k + 1,
-                    crate::parse::quote(c)
-                ),
+                format!("{loc}, component {} ({})", k + 1, crate::parse::quote(c)),
                 e.to_string(),
             )
         })?;
@@ -443,7 +439,7 @@ impl Hand {
                     return Err(err(
                         file,
                         "task subsegments",
-                        &format!(
+                        format!(
                             "{} is over the limit of {MAX_SUBSEGMENTS} (each is a stratified plan of its own, about 1 ms; a full turn needs 10)",
                             t.subsegments
                         ),

@@ -90,12 +90,15 @@ fn limits(text: &str) -> Result<(), ExprError> {
             _ => {}
         }
         // prefix operators in a row: `-`/`!` after an operator, an opening bracket or the start
-        if (c == b'-' || c == b'!') && matches!(prev, b' ' | b'(' | b'[' | b',' | b'+' | b'-' | b'*' | b'/' | b'!') {
+        if (c == b'-' || c == b'!')
+            && matches!(
+                prev,
+                b' ' | b'(' | b'[' | b',' | b'+' | b'-' | b'*' | b'/' | b'!'
+            )
+        {
             prefix += 1;
-        } else if !c.is_ascii_whitespace() {
-            if c != b'(' {
-                prefix = 0;
-            }
+        } else if !c.is_ascii_whitespace() && c != b'(' {
+            prefix = 0;
         }
         // a method call on a call's result continues a chain: `).name`
         if c == b'.' && prev == b')' && b.get(i + 1).is_some_and(|d| d.is_ascii_alphabetic()) {
@@ -461,6 +464,39 @@ mod tests {
 
     fn names() -> Vec<String> {
         vec!["x".into(), "y".into(), "theta".into()]
+    }
+
+    #[test]
+    fn length_and_nesting_limits_name_themselves() {
+        let mut p = Pool::new();
+        let n = names();
+        let deep = format!("{}x{}", "(".repeat(65), ")".repeat(65));
+        let e = parse_expr(&mut p, &deep, &n, &[]).unwrap_err();
+        assert!(
+            e.message.contains("nests deeper than 64") && e.column == 65,
+            "{e}"
+        );
+        let ok = format!("{}x{}", "(".repeat(64), ")".repeat(64));
+        assert!(parse_expr(&mut p, &ok, &n, &[]).is_ok());
+        let long = vec!["x"; 3000].join(" + ");
+        let e = parse_expr(&mut p, &long, &n, &[]).unwrap_err();
+        assert!(e.message.contains("the limit is 4096"), "{e}");
+        // the longest accepted sum lowers without exhausting a 2 MB test-thread stack
+        let sum = vec!["x"; 2000].join("+");
+        assert!(sum.len() <= MAX_EXPR_LEN);
+        assert!(parse_expr(&mut p, &sum, &n, &[]).is_ok());
+        let chain = format!("x{}", ".sin()".repeat(66));
+        assert!(parse_expr(&mut p, &chain, &n, &[])
+            .unwrap_err()
+            .message
+            .contains("nests deeper"));
+        let minus = format!("{}x", "-".repeat(70));
+        assert!(parse_expr(&mut p, &minus, &n, &[])
+            .unwrap_err()
+            .message
+            .contains("nests deeper"));
+        assert_eq!(quote("short"), "\"short\"");
+        assert!(quote(&"y".repeat(100)).ends_with("… (100 bytes)"));
     }
 
     #[test]

@@ -429,8 +429,12 @@ impl SystemBuilder {
         self.check_names("constraints", &cnames)?;
         let mut constraints = Vec::new();
         for (name, phi) in &self.constraints {
-            let id = parse_expr(&mut pool, phi, &self.states, &params)
-                .map_err(|e| self.error(format!("constraint `{name}` ({})", crate::parse::quote(phi)), e.to_string()))?;
+            let id = parse_expr(&mut pool, phi, &self.states, &params).map_err(|e| {
+                self.error(
+                    format!("constraint `{name}` ({})", crate::parse::quote(phi)),
+                    e.to_string(),
+                )
+            })?;
             if !(0..self.states.len() as u32).any(|i| pool.depends_on(id, i)) {
                 return Err(self.error(
                     format!("constraint `{name}` ({})", crate::parse::quote(phi)),
