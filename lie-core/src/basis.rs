@@ -170,10 +170,41 @@ pub fn check_size(
 /// Default memory ceiling for refusing oversized requests (16 GiB).
 pub const DEFAULT_MEMORY_LIMIT: u128 = 16 << 30;
 
+/// The memory ceiling in force: [`DEFAULT_MEMORY_LIMIT`], or less where the process may use
+/// less — 80 % of its address-space limit (`ulimit -v`) or of the memory available now (Linux:
+/// `/proc/self/limits`, `/proc/meminfo`) — so a request is refused with its estimate instead of
+/// aborting on an allocation.
+pub fn memory_limit() -> u128 {
+    let mut limit = DEFAULT_MEMORY_LIMIT;
+    if let Ok(text) = std::fs::read_to_string("/proc/self/limits") {
+        if let Some(line) = text.lines().find(|l| l.starts_with("Max address space")) {
+            if let Some(v) = line
+                .split_whitespace()
+                .nth(3)
+                .and_then(|v| v.parse::<u128>().ok())
+            {
+                limit = limit.min(v / 5 * 4);
+            }
+        }
+    }
+    if let Ok(text) = std::fs::read_to_string("/proc/meminfo") {
+        if let Some(line) = text.lines().find(|l| l.starts_with("MemAvailable:")) {
+            if let Some(kb) = line
+                .split_whitespace()
+                .nth(1)
+                .and_then(|v| v.parse::<u128>().ok())
+            {
+                limit = limit.min(kb * 1024 / 5 * 4);
+            }
+        }
+    }
+    limit
+}
+
 impl Basis {
     /// Enumerate the basis for `m` generators up to degree `k`.
     pub fn new(kind: BasisKind, m: usize, k: usize) -> Result<Self, LieError> {
-        check_size(m, k, 64, DEFAULT_MEMORY_LIMIT)?;
+        check_size(m, k, 64, memory_limit())?;
         if m > 254 {
             return Err(LieError::TooManyGenerators(m));
         }

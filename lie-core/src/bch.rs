@@ -33,7 +33,7 @@
 //! ```
 
 use crate::assoc::Series;
-use crate::basis::{check_size, Basis, BasisKind, Elem, DEFAULT_MEMORY_LIMIT};
+use crate::basis::{check_size, memory_limit, Basis, BasisKind, Elem};
 use crate::exact_int::ExactInt;
 use crate::lie::{LieAlgebra, LieElement};
 use crate::lie_series::Numerators;
@@ -93,7 +93,7 @@ pub fn log_of_exponentials(
     kind: BasisKind,
     progress: Option<Progress>,
 ) -> Result<LieSeries, LieError> {
-    check_size(m, k, 96, DEFAULT_MEMORY_LIMIT)?;
+    check_size(m, k, 96, memory_limit())?;
     if seq.is_empty() || seq.iter().any(|&l| l as usize >= m) {
         return Err(LieError::Dimension(format!(
             "factor sequence {seq:?} must name generators below {m}"
@@ -104,7 +104,7 @@ pub fn log_of_exponentials(
             what: format!("BCH to degree {k}"),
             elements: crate::basis::truncated_dimension(m, k).unwrap_or(u128::MAX),
             bytes: u128::MAX,
-            limit: DEFAULT_MEMORY_LIMIT,
+            limit: memory_limit(),
         });
     }
     let lyndon = Basis::new(BasisKind::Lyndon, m, k)?;

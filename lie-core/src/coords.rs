@@ -63,15 +63,16 @@ pub const COORDS_MEMORY_LIMIT: u64 = 2 << 30;
 /// at 1377, 500 MiB at 2538, i.e. m = 2 to degree 12, 13, 14; the time like `s^2.2`, 8.6 s at
 /// 2538), so m = 2 stops at degree 15 and m = 4 at degree 7.
 pub fn backward_ode(m: usize, k: usize, kind: BasisKind) -> Result<BackwardOde, LieError> {
-    crate::basis::check_size(m, k, 1 << 12, crate::basis::DEFAULT_MEMORY_LIMIT)?;
+    crate::basis::check_size(m, k, 1 << 12, crate::basis::memory_limit())?;
     let s = crate::basis::truncated_dimension(m, k).unwrap_or(u128::MAX);
     let estimate = 820.0 * (s as f64).powf(1.7);
-    if estimate > COORDS_MEMORY_LIMIT as f64 {
+    let limit = (COORDS_MEMORY_LIMIT as u128).min(crate::basis::memory_limit());
+    if estimate > limit as f64 {
         return Err(LieError::TooLarge {
             what: format!("the coordinate ODE for {m} generators to degree {k}"),
             elements: s,
             bytes: estimate.min(u128::MAX as f64) as u128,
-            limit: COORDS_MEMORY_LIMIT as u128,
+            limit,
         });
     }
     let mut alg = LieAlgebra::with(kind, m, k)?;

@@ -27,6 +27,18 @@ pub enum LieError {
         /// Limit in bytes.
         limit: u128,
     },
+    /// An extended system with more brackets than symbolic work can bound.
+    #[error("the extended system of {fields} fields to bracket degree {degree} has {brackets} brackets, over the limit of {limit}; use a lower degree (planning needs only the least degree at which the rank condition holds: `strata check` finds it)")]
+    TooManyBrackets {
+        /// Number of fields.
+        fields: usize,
+        /// Bracket degree asked for.
+        degree: usize,
+        /// Brackets it would have.
+        brackets: u128,
+        /// The limit.
+        limit: usize,
+    },
     /// Symbolic work ran past the expression pool's budget.
     #[error("symbolic work ran out of its budget of {budget} expression nodes computing {what}; try a lower bracket degree (or raise STRATA_NODE_BUDGET)")]
     Budget {

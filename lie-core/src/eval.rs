@@ -61,6 +61,11 @@ pub trait SystemEval {
     }
 }
 
+/// The most bracket fields an extended system may have (the car with two trailers has 373 at
+/// degree 11, generated in about 6 s; the next degree doubles the count and quadruples the
+/// time).
+pub const MAX_EXTENDED_FIELDS: usize = 500;
+
 /// All expressions a system exposes, in output order (shared by the interpreter and codegen).
 #[derive(Clone, Debug)]
 pub struct SystemOutputs {
@@ -97,6 +102,15 @@ impl SystemOutputs {
         };
         let n = sys.states().len();
         let degree = if sys.is_stratified() { 1 } else { degree };
+        let size = crate::basis::truncated_dimension(all.len(), degree).unwrap_or(u128::MAX);
+        if size > MAX_EXTENDED_FIELDS as u128 {
+            return Err(LieError::TooManyBrackets {
+                fields: all.len(),
+                degree,
+                brackets: size,
+                limit: MAX_EXTENDED_FIELDS,
+            });
+        }
         let basis = Basis::new(BasisKind::Hall, all.len(), degree)?;
         let pool = sys.pool_mut();
         let ext = basis_fields(pool, &all, &basis)?;

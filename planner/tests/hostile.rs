@@ -242,6 +242,29 @@ fn absurd_counts_are_refused_up_front() {
         "MiB limit",
     );
     refused("hall m255 k30", &["hall", "-m", "255", "-k", "30"], "MiB");
+    refused("hall m2 k30", &["hall", "-m", "2", "-k", "30"], "MiB limit");
+    refused("bch m2 k30", &["bch", "-m", "2", "-k", "30"], "MiB limit");
+    let car = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/specs/car_two_trailers.toml"
+    );
+    refused(
+        "gen car k12",
+        &["gen", car, "-k", "12"],
+        "over the limit of 500",
+    );
+    refused(
+        "gen unicycle k30",
+        &["gen", unicycle, "-k", "30"],
+        "over the limit of 500",
+    );
+    refused(
+        "plan unicycle k30",
+        &[
+            "plan", unicycle, "--from", "0,0,0", "--to", "1,0,0", "-k", "30",
+        ],
+        "over the limit of 500",
+    );
     refused("bch m9 k30", &["bch", "-m", "9", "-k", "30"], "MiB");
     let d = dir();
     let egg = std::fs::read_to_string(concat!(
