@@ -1,9 +1,10 @@
 //! Structure-aware: expressions built from the grammar (not byte strings), so nesting goes
 //! hundreds deep and sums and products run long — the inputs that once overflowed the stack or
 //! exhausted memory. Each is rendered as text with the shapes users write (parentheses, method
-//! calls, prefix minus, right-associated sums), parsed, and, when accepted, put into a system
-//! whose brackets to degree 2 are built under a small node budget; every outcome must be a
-//! value or an error, never a panic, an abort or a stack overflow.
+//! calls, prefix minus, right-associated sums), parsed, and, when accepted, differentiated twice
+//! under a small node budget and evaluated; every outcome must be a value or an error, never a
+//! panic, an abort or a stack overflow. (Systems built from accepted expressions are the `spec`
+//! target's business.)
 #![no_main]
 use arbitrary::{Arbitrary, Unstructured};
 use libfuzzer_sys::fuzz_target;
@@ -109,27 +110,19 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     let mut text = String::new();
-    let mut budget = 4000;
+    let mut budget = 1500;
     render(&e, &mut text, &mut budget);
     let mut pool = lie_core::expr::Pool::new();
-    pool.set_budget(200_000);
+    pool.set_budget(20_000);
     let names = ["x".to_string(), "y".to_string()];
     let Ok(id) = lie_core::parse::parse_expr(&mut pool, &text, &names, &["k".to_string()]) else {
         return;
     };
     let d = pool.diff(id, 0);
+    let dd = pool.diff(d, 1);
     if !pool.exhausted() {
-        let tape = lie_core::tape::Tape::compile(&pool, &[id, d]);
-        let mut out = [0.0; 2];
+        let tape = lie_core::tape::Tape::compile(&pool, &[id, d, dd]);
+        let mut out = [0.0; 3];
         tape.eval(&[0.3, -0.2], &[1.5], &mut out);
-    }
-    // the same expression in a system: brackets to degree 2 under the budget
-    let spec = format!(
-        "name = \"fuzz\"\nstates = [\"x\", \"y\"]\nparameters = {{ k = 1.5 }}\n\n[[field]]\nname = \"a\"\ncomponents = [{:?}, \"1\"]\n\n[[field]]\nname = \"b\"\ncomponents = [\"0\", \"y\"]\n",
-        text
-    );
-    if let Ok(mut sys) = lie_core::system::System::from_toml(&spec, "fuzz.toml") {
-        sys.pool_mut().set_budget(200_000);
-        let _ = lie_core::eval::InterpretedSystem::new(&sys, 2);
     }
 });

@@ -486,6 +486,10 @@ impl Pool {
 
     /// `∂ id / ∂ x_i`, exactly (memoised).
     pub fn diff(&mut self, id: Id, i: u32) -> Id {
+        if self.exhausted {
+            // the budget ran out: nothing computed from here on is used
+            return 0;
+        }
         if let Some(&d) = self.diff_memo.get(&(id, i)) {
             return d;
         }
@@ -515,6 +519,9 @@ impl Pool {
             Node::Mul(c, factors) => {
                 let mut parts = Vec::new();
                 for (j, (b, e)) in factors.iter().enumerate() {
+                    if self.exhausted {
+                        break;
+                    }
                     let db = self.diff(*b, i);
                     if self.as_num(db).is_some_and(|r| r.is_zero()) {
                         continue;
@@ -602,6 +609,9 @@ impl Pool {
     }
 
     fn subst_rec(&mut self, id: Id, subs: &[Id], memo: &mut HashMap<Id, Id>) -> Id {
+        if self.exhausted {
+            return 0;
+        }
         if let Some(&r) = memo.get(&id) {
             return r;
         }

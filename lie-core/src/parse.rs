@@ -402,10 +402,20 @@ impl Lower<'_> {
                 let x = self.lower(args[0])?;
                 let n = self.lower(args[1])?;
                 match self.pool.as_num(n).cloned() {
-                    Some(r) if r.is_integer() => self
-                        .pool
-                        .pow_rational(x, &r)
-                        .ok_or_else(|| err(column, "0 to a negative power", None)),
+                    Some(r) if r.is_integer() => self.pool.pow_rational(x, &r).ok_or_else(|| {
+                        if self.pool.as_num(x).is_some_and(|c| c.is_zero()) {
+                            err(column, "0 to a negative power", None)
+                        } else {
+                            err(
+                                column,
+                                format!(
+                                    "this power of a constant needs more than {} bits exactly (or an exponent beyond 32 bits)",
+                                    crate::rational::MAX_POW_BITS
+                                ),
+                                Some("use a parameter for the constant".into()),
+                            )
+                        }
+                    }),
                     _ => Err(err(
                         col(args[1]),
                         "powi needs an integer literal exponent",
@@ -496,6 +506,17 @@ mod tests {
             .message
             .contains("nests deeper"));
         assert_eq!(quote("short"), "\"short\"");
+        // found by the structure-aware fuzz target: exact powers of powers of constants
+        let tower = "(2 * PI).powi(100).powi(100).powi(100) * x";
+        let t0 = std::time::Instant::now();
+        let e = parse_expr(&mut p, tower, &n, &[]).unwrap_err();
+        assert!(e.message.contains("more than 65536 bits"), "{e}");
+        assert!(t0.elapsed().as_secs_f64() < 1.0);
+        let tower = "(7 * x).powi(1000).powi(100)";
+        assert!(parse_expr(&mut p, tower, &n, &[])
+            .unwrap_err()
+            .message
+            .contains("bits"));
         assert!(quote(&"y".repeat(100)).ends_with("… (100 bytes)"));
     }
 

@@ -24,6 +24,9 @@ use std::fmt;
 use std::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
 use std::str::FromStr;
 
+/// The most bits an integer power of a constant may have ([`Rational::pow`]).
+pub const MAX_POW_BITS: u64 = 1 << 16;
+
 /// An exact rational number; see the [module docs](self).
 #[derive(Clone, PartialEq, Eq, Hash)]
 pub struct Rational(Repr);
@@ -211,8 +214,14 @@ impl Rational {
         })
     }
 
-    /// Integer power (negative exponents invert; `0^negative` is `None`).
+    /// Integer power (negative exponents invert; `0^negative` is `None`; `None` too when the
+    /// result would need more than [`MAX_POW_BITS`] bits — exact, but no longer a constant
+    /// anyone can use: `2.powi(100).powi(100).powi(100)`).
     pub fn pow(&self, e: i32) -> Option<Self> {
+        let bits = self.numer().bits().max(self.denom().bits());
+        if bits > 1 && bits.saturating_mul(e.unsigned_abs() as u64) > MAX_POW_BITS {
+            return None;
+        }
         let base = if e < 0 { self.recip()? } else { self.clone() };
         let mut result = Self::one();
         let mut b = base;
