@@ -330,10 +330,18 @@ pub fn run_hand(
         "force closure: max mu* = {:.4} along the motion (every stratum visited), mu = {}, min Psi = {:.4}\n",
         plan.mu_max, model.mu(), plan.min_psi
     );
-    s += &format!(
-        "step control: {halvings} halvings; conservative step of seed eq. 15: {cons:.3e} (steps taken up to {:.3})\n",
-        plan.pieces.iter().map(|p| p.step).fold(0.0, f64::max)
-    );
+    let largest = plan.pieces.iter().map(|p| p.step).fold(0.0, f64::max);
+    s += &if cons.is_finite() {
+        format!(
+            "step control: {halvings} halvings; conservative step of seed eq. 15: {cons:.3e} (steps taken up to {largest:.3})\n"
+        )
+    } else {
+        // eq. 15 bounds the step by Ψ over its rate of change; where Ψ does not change along
+        // the motion (no turn, or nothing that moves the grasp) there is no bound to report
+        format!(
+            "step control: {halvings} halvings; seed eq. 15 sets no bound here (Ψ does not change along the motion; steps taken up to {largest:.3})\n"
+        )
+    };
     s += &format!(
         "time: {:.1} ms (kinematics {:.1} ms, planning {:.1} ms, force closure {:.1} ms)\n",
         elapsed.as_secs_f64() * 1e3,
