@@ -112,6 +112,9 @@ fuzz_target!(|data: &[u8]| {
     let mut text = String::new();
     let mut budget = 1500;
     render(&e, &mut text, &mut budget);
+    if std::env::var_os("STRATA_FUZZ_PRINT").is_some() {
+        eprintln!("{text}");
+    }
     let mut pool = lie_core::expr::Pool::new();
     pool.set_budget(20_000);
     let names = ["x".to_string(), "y".to_string()];

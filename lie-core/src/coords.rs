@@ -63,6 +63,22 @@ pub const COORDS_MEMORY_LIMIT: u64 = 2 << 30;
 /// at 1377, 500 MiB at 2538, i.e. m = 2 to degree 12, 13, 14; the time like `s^2.2`, 8.6 s at
 /// 2538), so m = 2 stops at degree 15 and m = 4 at degree 7.
 pub fn backward_ode(m: usize, k: usize, kind: BasisKind) -> Result<BackwardOde, LieError> {
+    backward_ode_with(m, k, kind, None)
+}
+
+/// [`backward_ode`], reporting `(stage, done, total)` to `progress` as it goes (the adjoint
+/// rows, then the triangular solve; the `strata coords` progress bar).
+pub fn backward_ode_with(
+    m: usize,
+    k: usize,
+    kind: BasisKind,
+    progress: Option<crate::bch::Progress>,
+) -> Result<BackwardOde, LieError> {
+    let report = |stage: &str, done: usize, total: usize| {
+        if let Some(p) = progress {
+            p(stage, done as u64, total as u64);
+        }
+    };
     crate::basis::check_size(m, k, 1 << 12, crate::basis::memory_limit())?;
     let s = crate::basis::truncated_dimension(m, k).unwrap_or(u128::MAX);
     let estimate = 820.0 * (s as f64).powf(1.7);
@@ -78,9 +94,15 @@ pub fn backward_ode(m: usize, k: usize, kind: BasisKind) -> Result<BackwardOde, 
     let mut alg = LieAlgebra::with(kind, m, k)?;
     let s = alg.basis().len();
     // p[j][k]
-    let p: Vec<PolyLie> = (0..s).map(|j| adjoint_row(&mut alg, j)).collect();
+    let p: Vec<PolyLie> = (0..s)
+        .map(|j| {
+            report("adjoint rows", j, s);
+            adjoint_row(&mut alg, j)
+        })
+        .collect();
     let mut a: Vec<Vec<Poly>> = Vec::with_capacity(s);
     for kk in 0..s {
+        report("triangular solve", kk, s);
         let mut row = vec![Poly::zero(); s];
         row[kk] = Poly::one();
         for (j, pj) in p.iter().enumerate().take(kk) {

@@ -40,7 +40,7 @@ pub enum LieError {
         limit: usize,
     },
     /// Symbolic work ran past the expression pool's budget.
-    #[error("symbolic work ran out of its budget of {budget} expression nodes computing {what}; try a lower bracket degree (or raise STRATA_NODE_BUDGET)")]
+    #[error("symbolic work ran out of its budget of {budget} expression nodes (or met an exact constant over 4096 bits) computing {what}; try a lower bracket degree (or raise STRATA_NODE_BUDGET)")]
     Budget {
         /// What was being computed (a field and its bracket degree).
         what: String,

@@ -117,6 +117,14 @@ pub enum Node {
     Atan2(Id, Id),
 }
 
+/// Products with at least this many factors are differentiated in linear size
+/// (`Pool::diff_long_product`).
+const LONG_PRODUCT: usize = 12;
+
+/// The most bits an exact constant of an expression may have; a larger one exhausts the pool
+/// like the node budget does (exact arithmetic on such numbers makes every later step slow).
+pub const MAX_CONSTANT_BITS: u64 = 4096;
+
 /// The default budget of a [`Pool`]: total size of its nodes (one per node plus one per term
 /// or factor of sums and products), about 1 GB of memory at the limit. Overridden by the
 /// `STRATA_NODE_BUDGET` environment variable or [`Pool::set_budget`].
@@ -198,7 +206,15 @@ impl Pool {
             Node::Add(_, t) | Node::Mul(_, t) => t.len(),
             _ => 0,
         };
-        if self.exhausted || (self.weight + w > self.budget && !self.nodes.is_empty()) {
+        let huge = match &n {
+            Node::Num(c) => c.big_bits() > MAX_CONSTANT_BITS,
+            Node::Add(c, t) | Node::Mul(c, t) => {
+                c.big_bits() > MAX_CONSTANT_BITS
+                    || t.iter().any(|(_, k)| k.big_bits() > MAX_CONSTANT_BITS)
+            }
+            _ => false,
+        };
+        if self.exhausted || huge || (self.weight + w > self.budget && !self.nodes.is_empty()) {
             self.exhausted = true;
             return 0;
         }
@@ -516,6 +532,9 @@ impl Pool {
                     .collect();
                 self.sum(&parts)
             }
+            Node::Mul(c, factors) if factors.len() >= LONG_PRODUCT => {
+                self.diff_long_product(&c, &factors, i)
+            }
             Node::Mul(c, factors) => {
                 let mut parts = Vec::new();
                 for (j, (b, e)) in factors.iter().enumerate() {
@@ -561,6 +580,53 @@ impl Pool {
                 self.mul(num, inv)
             }
         }
+    }
+
+    /// `∂/∂x_i` of `c Π b_j^{e_j}` with many factors in linear size: each term
+    /// `c e_j b_j^{e_j−1} b_j' · P_j · S_j` uses the prefix product `P_j = p_0 ⋯ p_{j−1}` and
+    /// the suffix product `S_j = p_{j+1} ⋯ p_{n−1}` (`p_j = b_j^{e_j}`), each built as a product
+    /// of two factors — the previous prefix (suffix) and one more power — and shared by all
+    /// terms. The flat form would repeat n − 1 factors in each of n terms.
+    fn diff_long_product(&mut self, c: &Rational, factors: &[(Id, Rational)], i: u32) -> Id {
+        let n = factors.len();
+        let one = self.int(1);
+        let powers: Vec<Id> = factors
+            .iter()
+            .map(|(b, e)| self.make_mul(Rational::one(), vec![(*b, e.clone())]))
+            .collect();
+        let pair = |p: &mut Pool, a: Id, b: Id| -> Id {
+            if a == one {
+                b
+            } else if b == one {
+                a
+            } else {
+                p.make_mul(
+                    Rational::one(),
+                    vec![(a, Rational::one()), (b, Rational::one())],
+                )
+            }
+        };
+        let mut prefix = vec![one; n];
+        for j in 1..n {
+            prefix[j] = pair(self, prefix[j - 1], powers[j - 1]);
+        }
+        let mut suffix = vec![one; n];
+        for j in (0..n.saturating_sub(1)).rev() {
+            suffix[j] = pair(self, powers[j + 1], suffix[j + 1]);
+        }
+        let mut parts = Vec::new();
+        for (j, (b, e)) in factors.iter().enumerate() {
+            if self.exhausted {
+                break;
+            }
+            let db = self.diff(*b, i);
+            if self.as_num(db).is_some_and(|r| r.is_zero()) {
+                continue;
+            }
+            let inner = self.make_mul(c * e, vec![(*b, e - &Rational::one())]);
+            parts.push(self.product(&[inner, db, prefix[j], suffix[j]]));
+        }
+        self.sum(&parts)
     }
 
     fn func_derivative(&mut self, f: Func, a: Id) -> Id {
@@ -795,6 +861,41 @@ pub fn pow_f64(x: f64, e: &Rational) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn long_products_differentiate_in_linear_size_and_agree() {
+        for n in [5usize, 12, 40, 300] {
+            let mut p = Pool::new();
+            let (x, y) = (p.state(0), p.state(1));
+            let factors: Vec<Id> = (0..n)
+                .map(|k| {
+                    let c = p.num(Rational::new(k as i64 + 1, 3 * n as i64));
+                    let t = p.mul(c, y);
+                    let s = p.add(x, t);
+                    if k % 3 == 0 {
+                        p.pow_rational(s, &Rational::int(2)).unwrap()
+                    } else {
+                        s
+                    }
+                })
+                .collect();
+            let prod = p.product(&factors);
+            let before = p.len();
+            let d = p.diff(prod, 0);
+            let grown = p.len() - before;
+            assert!(grown < 12 * n + 40, "{n} factors: {grown} new nodes");
+            // against central differences of the product itself, also at a (simple) root of a
+            // factor, where the logarithmic-derivative shortcut would divide by zero
+            for pt in [[0.3, -0.7], [-2.0 / (3.0 * n as f64), 1.0]] {
+                let h = 1e-6;
+                let f = |x0: f64| p.eval(prod, &[x0, pt[1]], &[]);
+                let fd = (f(pt[0] + h) - f(pt[0] - h)) / (2.0 * h);
+                let exact = p.eval(d, &pt, &[]);
+                let scale = fd.abs().max(exact.abs());
+                assert!((fd - exact).abs() <= 1e-5 * scale, "{n}: {fd} vs {exact}");
+            }
+        }
+    }
 
     #[test]
     fn the_budget_stops_growth_and_is_reported() {

@@ -510,7 +510,14 @@ mod tests {
         let tower = "(2 * PI).powi(100).powi(100).powi(100) * x";
         let t0 = std::time::Instant::now();
         let e = parse_expr(&mut p, tower, &n, &[]).unwrap_err();
-        assert!(e.message.contains("more than 65536 bits"), "{e}");
+        assert!(e.message.contains("more than 4096 bits"), "{e}");
+        assert!(t0.elapsed().as_secs_f64() < 1.0);
+        // the structure-aware target's timeout (fuzz/regressions/): a long product times
+        // (101/82)^6806 — once 2 minutes and a stack overflow, now refused in milliseconds
+        let found = include_str!("testdata/fuzz_timeout_product_tower.txt").trim();
+        let t0 = std::time::Instant::now();
+        let e = parse_expr(&mut p, found, &n, &[]).unwrap_err();
+        assert!(e.message.contains("4096 bits"), "{e}");
         assert!(t0.elapsed().as_secs_f64() < 1.0);
         let tower = "(7 * x).powi(1000).powi(100)";
         assert!(parse_expr(&mut p, tower, &n, &[])

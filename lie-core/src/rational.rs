@@ -25,7 +25,7 @@ use std::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
 use std::str::FromStr;
 
 /// The most bits an integer power of a constant may have ([`Rational::pow`]).
-pub const MAX_POW_BITS: u64 = 1 << 16;
+pub const MAX_POW_BITS: u64 = 4096;
 
 /// An exact rational number; see the [module docs](self).
 #[derive(Clone, PartialEq, Eq, Hash)]
@@ -212,6 +212,15 @@ impl Rational {
             Repr::Medium(m) => Self::from_i128(m.1, m.0),
             Repr::Big(b) => Self::from_big(b.recip()),
         })
+    }
+
+    /// The larger of the numerator's and the denominator's bit lengths, or 0 for numbers in
+    /// the fixed-width fast paths (at most 128 bits each).
+    pub fn big_bits(&self) -> u64 {
+        match &self.0 {
+            Repr::Big(b) => b.numer().bits().max(b.denom().bits()),
+            _ => 0,
+        }
     }
 
     /// Integer power (negative exponents invert; `0^negative` is `None`; `None` too when the

@@ -214,8 +214,9 @@ pub fn coords_output(
     k: usize,
     kind: BasisKind,
     format: Format,
+    progress: Option<Progress>,
 ) -> Result<String, LieError> {
-    let ode = lie_core::coords::backward_ode(m, k, kind)?;
+    let ode = lie_core::coords::backward_ode_with(m, k, kind, progress)?;
     let basis = ode.algebra().basis();
     Ok(match format {
         Format::Json => {
@@ -1072,16 +1073,17 @@ mod tests {
 
     #[test]
     fn coords_json_matches_design() {
-        let v: serde_json::Value =
-            serde_json::from_str(&coords_output(2, 3, BasisKind::Hall, Format::Json).unwrap())
-                .unwrap();
+        let v: serde_json::Value = serde_json::from_str(
+            &coords_output(2, 3, BasisKind::Hall, Format::Json, None).unwrap(),
+        )
+        .unwrap();
         assert_eq!(v["basis"][2], "[g1,g2]");
         // ḣ4 = 1/2 h1^2 v2 + h1 v3 + v4
         assert_eq!(
             v["hdot"][3][0],
             json!({"coeff": "1/2", "v": 2, "h": [[1, 2]]})
         );
-        let text = coords_output(2, 3, BasisKind::Hall, Format::Text).unwrap();
+        let text = coords_output(2, 3, BasisKind::Hall, Format::Text, None).unwrap();
         assert!(text.contains("h5' = h1 h2 v2 + h2 v3 + v5"));
     }
 

@@ -35,29 +35,8 @@ fn run(cli: Cli) -> Result<(), String> {
             write_output(a.output.as_deref(), &text).map_err(|e| format!("writing output: {e}"))
         }
         Command::Bch { args: a, symmetric } => {
-            let show = !a.quiet && std::io::stderr().is_terminal() && a.degree >= 14;
-            let bar = Mutex::new(None::<(String, ProgressBar)>);
-            let progress = |stage: &str, done: u64, total: u64| {
-                if !show {
-                    return;
-                }
-                let mut guard = bar.lock().unwrap_or_else(|e| e.into_inner());
-                if guard.as_ref().map(|(s, _)| s != stage).unwrap_or(true) {
-                    if let Some((_, old)) = guard.take() {
-                        old.finish_and_clear();
-                    }
-                    let pb = ProgressBar::new(total);
-                    pb.set_style(
-                        ProgressStyle::with_template("{msg:>30} [{bar:40}] {pos}/{len} {elapsed}")
-                            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-                    );
-                    pb.set_message(stage.to_string());
-                    *guard = Some((stage.to_string(), pb));
-                }
-                if let Some((_, pb)) = guard.as_ref() {
-                    pb.set_position(done);
-                }
-            };
+            let bars = Bars::new(!a.quiet && std::io::stderr().is_terminal() && a.degree >= 14);
+            let progress = |stage: &str, done: u64, total: u64| bars.report(stage, done, total);
             let z = bch_series(
                 a.generators,
                 a.degree,
@@ -66,9 +45,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 Some(&progress),
             )
             .map_err(|e| e.to_string())?;
-            if let Some((_, pb)) = bar.lock().unwrap_or_else(|e| e.into_inner()).take() {
-                pb.finish_and_clear();
-            }
+            bars.finish();
             let text = bch_render(&z, symmetric, a.format);
             write_output(a.output.as_deref(), &text).map_err(|e| format!("writing output: {e}"))
         }
@@ -86,8 +63,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 }
                 _ => report.text(mu),
             };
-            print!("{out}");
-            Ok(())
+            write_output(None, &out).map_err(|e| format!("writing output: {e}"))
         }
         Command::Check {
             spec,
@@ -200,8 +176,20 @@ fn run(cli: Cli) -> Result<(), String> {
             write_output(output.as_deref(), &g.source).map_err(|e| format!("writing output: {e}"))
         }
         Command::Coords(a) => {
-            let text = coords_output(a.generators, a.degree, a.basis.into(), a.format)
-                .map_err(|e| e.to_string())?;
+            // from degree 12 at two generators the derivation takes seconds to minutes
+            let long = lie_core::basis::truncated_dimension(a.generators, a.degree)
+                .is_some_and(|s| s >= 700);
+            let bars = Bars::new(!a.quiet && std::io::stderr().is_terminal() && long);
+            let progress = |stage: &str, done: u64, total: u64| bars.report(stage, done, total);
+            let text = coords_output(
+                a.generators,
+                a.degree,
+                a.basis.into(),
+                a.format,
+                Some(&progress),
+            )
+            .map_err(|e| e.to_string())?;
+            bars.finish();
             write_output(a.output.as_deref(), &text).map_err(|e| format!("writing output: {e}"))
         }
         Command::Realize {
@@ -222,6 +210,49 @@ fn run(cli: Cli) -> Result<(), String> {
             )
             .map_err(|e| e.to_string())?;
             write_output(a.output.as_deref(), &text).map_err(|e| format!("writing output: {e}"))
+        }
+    }
+}
+
+/// One progress bar per stage of a long computation (none when `show` is false).
+struct Bars {
+    show: bool,
+    bar: Mutex<Option<(String, ProgressBar)>>,
+}
+
+impl Bars {
+    fn new(show: bool) -> Bars {
+        Bars {
+            show,
+            bar: Mutex::new(None),
+        }
+    }
+
+    fn report(&self, stage: &str, done: u64, total: u64) {
+        if !self.show {
+            return;
+        }
+        let mut guard = self.bar.lock().unwrap_or_else(|e| e.into_inner());
+        if guard.as_ref().map(|(s, _)| s != stage).unwrap_or(true) {
+            if let Some((_, old)) = guard.take() {
+                old.finish_and_clear();
+            }
+            let pb = ProgressBar::new(total);
+            pb.set_style(
+                ProgressStyle::with_template("{msg:>30} [{bar:40}] {pos}/{len} {elapsed}")
+                    .unwrap_or_else(|_| ProgressStyle::default_bar()),
+            );
+            pb.set_message(stage.to_string());
+            *guard = Some((stage.to_string(), pb));
+        }
+        if let Some((_, pb)) = guard.as_ref() {
+            pb.set_position(done);
+        }
+    }
+
+    fn finish(&self) {
+        if let Some((_, pb)) = self.bar.lock().unwrap_or_else(|e| e.into_inner()).take() {
+            pb.finish_and_clear();
         }
     }
 }
