@@ -300,6 +300,23 @@ pub fn load(path: &Path) -> Result<System, CodegenError> {
     }
 }
 
+/// Every module a spec generates, with the suffix of its file name: the system itself (`""`)
+/// and, for a stratified system or a hand, its stratified extended system on the bottom
+/// stratum (`"_extended"`), which the planner plans on.
+pub fn generate_modules(
+    sys: &System,
+    degree: usize,
+    label: &str,
+) -> Result<Vec<(&'static str, Generated)>, CodegenError> {
+    let mut outputs = vec![("", generate(sys, degree, label)?)];
+    if sys.is_stratified() {
+        let ext =
+            lie_core::stratified::StratifiedExtension::new(sys, None).map_err(CodegenError::Lie)?;
+        outputs.push(("_extended", generate(&ext.system, degree, label)?));
+    }
+    Ok(outputs)
+}
+
 /// Build-script configuration, in the style of `prost-build`.
 #[derive(Clone, Debug, Default)]
 pub struct Config {
@@ -366,18 +383,8 @@ impl Config {
                 .file_stem()
                 .map(|f| f.to_string_lossy().into_owned())
                 .unwrap_or_else(|| sys.name().into());
-            let mut outputs = vec![(stem.clone(), generate(&sys, degree, &label)?)];
-            if sys.is_stratified() {
-                // the stratified extended system on the bottom stratum, for the planner
-                let ext = lie_core::stratified::StratifiedExtension::new(&sys, None)
-                    .map_err(CodegenError::Lie)?;
-                outputs.push((
-                    format!("{stem}_extended"),
-                    generate(&ext.system, degree, &label)?,
-                ));
-            }
-            for (name, g) in outputs {
-                let target = out.join(format!("{name}.rs"));
+            for (suffix, g) in generate_modules(&sys, degree, &label)? {
+                let target = out.join(format!("{stem}{suffix}.rs"));
                 // write only when changed, so dependants are not rebuilt needlessly
                 if std::fs::read_to_string(&target).ok().as_deref() != Some(g.source.as_str()) {
                     std::fs::write(&target, &g.source).map_err(CodegenError::Io)?;

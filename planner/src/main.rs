@@ -71,7 +71,8 @@ fn run(cli: Cli) -> Result<(), String> {
             degree,
             format,
         } => {
-            let sys = lie_core::system::System::from_file(&spec).map_err(|e| e.to_string())?;
+            // every kind of spec (smooth, stratified, hand) through the one loader
+            let sys = lie_codegen::load(&spec).map_err(|e| e.to_string())?;
             let at = at
                 .map(|t| parse_numbers(&t, "--at"))
                 .transpose()
@@ -164,16 +165,29 @@ fn run(cli: Cli) -> Result<(), String> {
             degree,
             output,
         } => {
-            let sys = lie_core::system::System::from_file(&spec).map_err(|e| e.to_string())?;
+            let sys = lie_codegen::load(&spec).map_err(|e| e.to_string())?;
             let label = spec
                 .file_name()
                 .map(|f| f.to_string_lossy().into_owned())
                 .unwrap_or_default();
-            let g = lie_codegen::generate(&sys, degree, &label).map_err(|e| e.to_string())?;
-            for (f, ops) in &g.ops {
-                eprintln!("{f}: {ops}");
+            let modules =
+                lie_codegen::generate_modules(&sys, degree, &label).map_err(|e| e.to_string())?;
+            let stem = spec
+                .file_stem()
+                .map(|f| f.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            let mut text = String::new();
+            for (suffix, g) in &modules {
+                for (f, ops) in &g.ops {
+                    eprintln!("{stem}{suffix}: {f}: {ops}");
+                }
+                if modules.len() > 1 {
+                    // what build.rs writes as separate files
+                    text += &format!("// ===== {stem}{suffix}.rs =====\n");
+                }
+                text += &g.source;
             }
-            write_output(output.as_deref(), &g.source).map_err(|e| format!("writing output: {e}"))
+            write_output(output.as_deref(), &text).map_err(|e| format!("writing output: {e}"))
         }
         Command::Coords(a) => {
             // from degree 12 at two generators the derivation takes seconds to minutes
