@@ -26,10 +26,13 @@
 //! | `name`, `parameters` | hand name; named constants usable in every expression |
 //! | `[object] surface` | `c(u, v)`: three expressions over `u`, `v` and the parameters (object frame) |
 //! | `[object] u` | `[low, high]`: the open range of `u` inside which the chart is regular (default ±1.5) |
-//! | `[[kinematics]]` | `name`, `joints`, `tip` (fingertip in the base frame), optional `links` (intermediate points, for drawing) |
-//! | `[[finger]]` | `name`, `kinematics`, `base` (world position), `yaw` (base rotation about z), `ray` (world direction from the object centre on which its nominal contact lies), optional `guess` (joint angles to start inverse kinematics) |
-//! | `[contact]` | `model = "point"` (point contact with friction) or `"soft"` with `torsion = γ`; `mu`; `lift` (height ε of a finger lift) |
-//! | `[task]` | optional: rotate by `angle` about `axis` in `subsegments` pieces |
+//! | `[[kinematics]]` | `name`, `joints` (at least three for a fingertip to reach points in space), `tip` (fingertip in the base frame), optional `links` (intermediate points, for drawing) |
+//! | `[[finger]]` | `name`, `kinematics`, `base` (world position), `yaw` (base rotation about z, radians), `ray` (world direction from the object centre on which its nominal contact lies), optional `guess` (joint angles, radians, where inverse kinematics starts: it selects the branch, e.g. elbow up or down) |
+//! | `[contact]` | `model = "point"` (point contact with friction) or `"soft"` with `torsion = γ` (a length); `mu` (> 0); `lift` (height ε of a finger lift, a length) |
+//! | `[task]` | optional: rotate by `angle` (radians) about `axis` in `subsegments` pieces (1 to 10 000) |
+//!
+//! Lengths are in the units of the surface expression. Each expression is at most
+//! [`crate::parse::MAX_EXPR_LEN`] bytes and [`crate::parse::MAX_DEPTH`] levels deep.
 //!
 //! Every error names the file and the entry (`finger \`f2\``, `object surface, component 3`, …).
 //!
