@@ -7,10 +7,34 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-fn dir() -> PathBuf {
-    let d = std::env::temp_dir().join(format!("strata-hostile-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// A scratch directory of one test, removed when dropped.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(test: &str) -> Scratch {
+        let d = std::env::temp_dir().join(format!("strata-hostile-{}-{test}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        Scratch(d)
+    }
+}
+
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl AsRef<Path> for Scratch {
+    fn as_ref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
 }
 
 /// Run `strata args…` under `ulimit -v` 3 GB; returns (status, stderr, seconds).
@@ -98,7 +122,7 @@ fn nested(open: &str, core: &str, close: &str, n: usize) -> String {
 
 #[test]
 fn deep_and_huge_expressions_are_refused_with_the_limit() {
-    let d = dir();
+    let d = Scratch::new("expressions");
     let cases: Vec<(&str, String, &str)> = vec![
         (
             "parentheses 3000 deep",
@@ -157,7 +181,7 @@ fn deep_and_huge_expressions_are_refused_with_the_limit() {
 
 #[test]
 fn symbolic_blow_up_stops_at_the_budget_or_finishes() {
-    let d = dir();
+    let d = Scratch::new("blow_up");
     // within the length and depth limits, but with derivatives that grow fast
     let cases = [
         (
@@ -266,7 +290,7 @@ fn absurd_counts_are_refused_up_front() {
         "over the limit of 500",
     );
     refused("bch m9 k30", &["bch", "-m", "9", "-k", "30"], "MiB");
-    let d = dir();
+    let d = Scratch::new("counts");
     let egg = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../examples/specs/egg_hand.toml"
@@ -306,7 +330,7 @@ fn absurd_counts_are_refused_up_front() {
 
 #[test]
 fn failed_writes_leave_no_temporary_files() {
-    let d = dir().join("writes");
+    let d = Scratch::new("writes");
     std::fs::create_dir_all(d.join("target.txt").join("inside")).unwrap();
     let target = d.join("target.txt");
     refused(
