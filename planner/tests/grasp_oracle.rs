@@ -22,12 +22,10 @@ use planner::grasp::{least_friction_with, Contact, ContactModel, GraspError};
 mod egg_data;
 use egg_data::egg_grasps;
 
-/// The largest least margin at μ (`None` if the solver fails). Moments are taken about the
-/// contacts' centroid and divided by their largest distance from it (the solver's tolerances
-/// are absolute), torsional moments likewise.
-fn margin(contacts: &[Contact], torsion: Option<f64>, mu: f64) -> Option<f64> {
-    let k = contacts.len();
-    let centre = [0, 1, 2].map(|r| contacts.iter().map(|c| c.p[r]).sum::<f64>() / k as f64);
+/// The contacts' centroid and their largest distance from it.
+fn centre_and_size(contacts: &[Contact]) -> ([f64; 3], f64) {
+    let k = contacts.len() as f64;
+    let centre = [0, 1, 2].map(|r| contacts.iter().map(|c| c.p[r]).sum::<f64>() / k);
     let size = contacts
         .iter()
         .map(|c| {
@@ -37,6 +35,15 @@ fn margin(contacts: &[Contact], torsion: Option<f64>, mu: f64) -> Option<f64> {
                 .sqrt()
         })
         .fold(0.0, f64::max);
+    (centre, size)
+}
+
+/// The largest least margin at μ (`None` if the solver fails). Moments are taken about the
+/// contacts' centroid and divided by their largest distance from it (the solver's tolerances
+/// are absolute), torsional moments likewise.
+fn margin(contacts: &[Contact], torsion: Option<f64>, mu: f64) -> Option<f64> {
+    let k = contacts.len();
+    let (centre, size) = centre_and_size(contacts);
     let contacts: Vec<Contact> = contacts
         .iter()
         .map(|c| Contact {
@@ -170,17 +177,7 @@ fn certified(contacts: &[Contact], model: ContactModel, torsion: Option<f64>, mu
     let Ok(cert) = planner::grasp::squeeze(contacts, model, mu) else {
         return false;
     };
-    let k = contacts.len() as f64;
-    let centre = [0, 1, 2].map(|r| contacts.iter().map(|c| c.p[r]).sum::<f64>() / k);
-    let size = contacts
-        .iter()
-        .map(|c| {
-            (0..3)
-                .map(|r| (c.p[r] - centre[r]).powi(2))
-                .sum::<f64>()
-                .sqrt()
-        })
-        .fold(0.0, f64::max);
+    let (centre, size) = centre_and_size(contacts);
     let mut wrench = [0.0; 6];
     let mut least = f64::INFINITY;
     for (c, f) in contacts.iter().zip(&cert.forces) {
