@@ -175,30 +175,21 @@ pub const DEFAULT_MEMORY_LIMIT: u128 = 16 << 30;
 /// `/proc/self/limits`, `/proc/meminfo`) — so a request is refused with its estimate instead of
 /// aborting on an allocation.
 pub fn memory_limit() -> u128 {
-    let mut limit = DEFAULT_MEMORY_LIMIT;
-    if let Ok(text) = std::fs::read_to_string("/proc/self/limits") {
-        if let Some(line) = text.lines().find(|l| l.starts_with("Max address space")) {
-            if let Some(v) = line
-                .split_whitespace()
-                .nth(3)
-                .and_then(|v| v.parse::<u128>().ok())
-            {
-                limit = limit.min(v / 5 * 4);
-            }
-        }
-    }
-    if let Ok(text) = std::fs::read_to_string("/proc/meminfo") {
-        if let Some(line) = text.lines().find(|l| l.starts_with("MemAvailable:")) {
-            if let Some(kb) = line
-                .split_whitespace()
-                .nth(1)
-                .and_then(|v| v.parse::<u128>().ok())
-            {
-                limit = limit.min(kb * 1024 / 5 * 4);
-            }
-        }
-    }
-    limit
+    let address_space = proc_number("/proc/self/limits", "Max address space", 3);
+    let available = proc_number("/proc/meminfo", "MemAvailable:", 1).map(|kb| kb * 1024);
+    [address_space, available]
+        .into_iter()
+        .flatten()
+        .map(|bytes| bytes / 5 * 4)
+        .fold(DEFAULT_MEMORY_LIMIT, u128::min)
+}
+
+/// The number in whitespace-separated column `column` of the first line of `path` that starts
+/// with `key` (`None` where the file, the line or a number is missing, e.g. "unlimited").
+fn proc_number(path: &str, key: &str, column: usize) -> Option<u128> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let line = text.lines().find(|l| l.starts_with(key))?;
+    line.split_whitespace().nth(column)?.parse().ok()
 }
 
 impl Basis {

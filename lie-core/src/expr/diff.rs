@@ -50,10 +50,9 @@ impl Pool {
                     if self.exhausted {
                         break;
                     }
-                    let db = self.diff(*b, i);
-                    if self.as_num(db).is_some_and(|r| r.is_zero()) {
+                    let Some(db) = self.nonzero_diff(*b, i) else {
                         continue;
-                    }
+                    };
                     let mut rest: Vec<(Id, Rational)> = factors.clone();
                     rest[j].1 = e - &Rational::one();
                     let rest = self.make_mul(&c * e, rest);
@@ -89,6 +88,12 @@ impl Pool {
                 self.mul(num, inv)
             }
         }
+    }
+
+    /// `∂ b / ∂ x_i` unless it is zero (a factor the product rule skips).
+    fn nonzero_diff(&mut self, b: Id, i: u32) -> Option<Id> {
+        let db = self.diff(b, i);
+        (!self.as_num(db).is_some_and(|r| r.is_zero())).then_some(db)
     }
 
     /// `∂/∂x_i` of `c Π b_j^{e_j}` with many factors in linear size: each term
@@ -128,10 +133,9 @@ impl Pool {
             if self.exhausted {
                 break;
             }
-            let db = self.diff(*b, i);
-            if self.as_num(db).is_some_and(|r| r.is_zero()) {
+            let Some(db) = self.nonzero_diff(*b, i) else {
                 continue;
-            }
+            };
             let inner = self.make_mul(c * e, vec![(*b, e - &Rational::one())]);
             parts.push(self.product(&[inner, db, prefix[j], suffix[j]]));
         }
