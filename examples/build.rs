@@ -1,8 +1,12 @@
 //! Generates a planner module for every example system, exactly as a user's crate would.
 
 fn main() {
-    // (spec, bracket degree): the least degree at which each system's rank condition holds
-    let specs = [
+    // hands and the biped: the degree is found (the least at which the hand is stratified
+    // manipulable at its nominal grasp, or the biped at the origin)
+    let found = ["biped", "egg_hand", "ellipsoid_hand"];
+    // smooth systems at a chosen degree (at or above the least that works; the benchmarks and
+    // tests compare generated against interpreted code at these)
+    let chosen = [
         ("unicycle", 3),
         ("brockett", 3),
         ("car", 3),
@@ -14,34 +18,39 @@ fn main() {
         ("model3", 3),
         ("ball_plate", 3),
         ("walker", 1),
-        ("biped", 2),
-        ("egg_hand", 1),
-        ("ellipsoid_hand", 1),
         ("all_functions", 3),
     ];
-    for (spec, degree) in specs {
-        let result = lie_codegen::Config::new()
-            .system(format!("specs/{spec}.toml"))
-            .degree(degree)
-            .compile();
-        if let Err(e) = result {
+    let out = std::path::PathBuf::from(std::env::var("OUT_DIR").expect("cargo sets OUT_DIR"));
+    let mut configs: Vec<lie_codegen::Config> = found
+        .iter()
+        .map(|s| lie_codegen::Config::new().system(format!("specs/{s}.toml")))
+        .collect();
+    configs.extend(chosen.iter().map(|(s, k)| {
+        lie_codegen::Config::new()
+            .system(format!("specs/{s}.toml"))
+            .degree(*k)
+    }));
+    for config in configs {
+        if let Err(e) = config.compile() {
             // the located message was already printed as cargo::error=
             eprintln!("{e}");
             std::process::exit(1);
         }
     }
-    // the degree-3 bracket set of the car with two trailers, for the codegen benchmark
-    // (issue 4's reference; planning needs degree 4)
-    let out = std::path::PathBuf::from(std::env::var("OUT_DIR").expect("cargo sets OUT_DIR"));
+    // the degree-3 bracket set of the car with two trailers, for the codegen benchmark (issue
+    // 4's reference): not a planner (planning needs degree 4, so `Config` refuses degree 3),
+    // only its `SystemEval`, from the bare system generator
     let degree3 = out.join("degree3");
     std::fs::create_dir_all(&degree3).expect("creating OUT_DIR/degree3");
-    let result = lie_codegen::Config::new()
-        .system("specs/car_two_trailers.toml")
-        .degree(3)
-        .out_dir(&degree3)
-        .compile();
-    if let Err(e) = result {
-        eprintln!("{e}");
-        std::process::exit(1);
+    let generated = lie_codegen::load(std::path::Path::new("specs/car_two_trailers.toml"))
+        .and_then(|spec| spec.system())
+        .and_then(|sys| lie_codegen::generate(&sys, 3, "car_two_trailers.toml"));
+    match generated {
+        Ok(g) => std::fs::write(degree3.join("car_two_trailers.rs"), g.source)
+            .expect("writing OUT_DIR/degree3"),
+        Err(e) => {
+            eprintln!("{e}");
+            std::process::exit(1);
+        }
     }
 }

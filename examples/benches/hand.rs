@@ -5,10 +5,8 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use lie_core::eval::{InterpretedSystem, SystemEval};
-use lie_core::hand::Hand;
 use lie_core::stratified::StratifiedExtension;
-use planner::hand::{plan_rotation, HandModel};
-use planner::stratified::Layout;
+use planner::hand::{HandPlanner, HandSpec};
 use std::path::PathBuf;
 
 fn hands(c: &mut Criterion) {
@@ -21,10 +19,9 @@ fn hands(c: &mut Criterion) {
             continue;
         }
         let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(spec);
-        let hand = Hand::from_file(&path).unwrap();
+        let hand = HandSpec::from_file(&path).unwrap().hand;
         let sys = hand.system().unwrap();
         let extension = StratifiedExtension::new(&sys, None).unwrap();
-        let layout = Layout::new(&sys, &extension);
         let is = InterpretedSystem::new(&sys, 1).unwrap();
         let ie = InterpretedSystem::new(&extension.system, 1).unwrap();
         let name = sys.name().to_string();
@@ -48,32 +45,25 @@ fn hands(c: &mut Criterion) {
         g.bench_function(format!("{name}/extended/interpreted"), |b| {
             b.iter(|| ie.extended(std::hint::black_box(&x), &pe, &mut oe))
         });
-        let variants: [(&str, &dyn SystemEval, &dyn SystemEval); 2] = [
-            ("generated", strata.as_ref(), ext.as_ref()),
-            ("interpreted", &is, &ie),
-        ];
-        for (kind, s, e) in variants {
-            g.bench_function(format!("{name}/plan/{kind}"), |b| {
-                b.iter(|| {
-                    // a fresh model: no force-closure results carried between runs
-                    let model = HandModel::new(hand.clone());
-                    plan_rotation(&model, s, e, &layout, false, &mut |_, _| {}).unwrap()
-                })
-            });
-        }
-        g.bench_function(format!("{name}/plan+trace/generated"), |b| {
+        let generated = match spec {
+            "specs/egg_hand.toml" => strata_examples::egg_hand::planner,
+            _ => strata_examples::ellipsoid_hand::planner,
+        };
+        let interpreted = HandPlanner::from_file(&path).unwrap();
+        let task = interpreted.task().unwrap();
+        g.bench_function(format!("{name}/plan/generated"), |b| {
+            // a fresh planner (generated: no I/O, no symbolic work): no force-closure results
+            // carried between runs
+            b.iter(|| generated().plan_with(&task, false, &mut |_, _| {}).unwrap())
+        });
+        g.bench_function(format!("{name}/plan/interpreted"), |b| {
             b.iter(|| {
-                let model = HandModel::new(hand.clone());
-                plan_rotation(
-                    &model,
-                    strata.as_ref(),
-                    ext.as_ref(),
-                    &layout,
-                    true,
-                    &mut |_, _| {},
-                )
-                .unwrap()
+                interpreted.model().clear_cache();
+                interpreted.plan_with(&task, false, &mut |_, _| {}).unwrap()
             })
+        });
+        g.bench_function(format!("{name}/plan+trace/generated"), |b| {
+            b.iter(|| generated().plan(&task).unwrap())
         });
     }
     g.finish();

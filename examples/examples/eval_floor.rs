@@ -63,7 +63,10 @@ fn main() {
         if !spec.contains("egg") {
             continue;
         }
-        let sys = lie_codegen::load(&root.join(spec)).unwrap();
+        let sys = lie_codegen::load(&root.join(spec))
+            .unwrap()
+            .system()
+            .unwrap();
         let interp = InterpretedSystem::new(&sys, 1).unwrap();
         let n = interp.dim();
         let x: Vec<f64> = (0..n).map(|i| 0.05 + 0.03 * i as f64).collect();

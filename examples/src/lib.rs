@@ -28,15 +28,11 @@ macro_rules! generated {
 }
 
 macro_rules! generated_stratified {
-    ($($name:ident, $ext:ident => $ty:ident, $ety:ident);* $(;)?) => {
+    ($($name:ident => $ty:ident, $ety:ident);* $(;)?) => {
         $(
             #[allow(missing_docs)]
             pub mod $name {
                 include!(concat!(env!("OUT_DIR"), "/", stringify!($name), ".rs"));
-            }
-            #[allow(missing_docs)]
-            pub mod $ext {
-                include!(concat!(env!("OUT_DIR"), "/", stringify!($ext), ".rs"));
             }
         )*
         /// Every stratified example and hand: its spec path, the generated strata (all strata's
@@ -45,16 +41,16 @@ macro_rules! generated_stratified {
             vec![$((
                 concat!("specs/", stringify!($name), ".toml"),
                 Box::new($name::$ty) as Box<dyn SystemEval>,
-                Box::new($ext::$ety) as Box<dyn SystemEval>,
+                Box::new($name::$ety) as Box<dyn SystemEval>,
             )),*]
         }
     };
 }
 
 generated_stratified!(
-    biped, biped_extended => Biped, BipedExtended;
-    egg_hand, egg_hand_extended => EggHand, EggHandExtended;
-    ellipsoid_hand, ellipsoid_hand_extended => EllipsoidHand, EllipsoidHandExtended;
+    biped => Biped, BipedExtended;
+    egg_hand => EggHand, EggHandExtended;
+    ellipsoid_hand => EllipsoidHand, EllipsoidHandExtended;
 );
 
 /// The car with two trailers generated with brackets to degree 3 only (5 extended fields;

@@ -126,7 +126,10 @@ fn generated_strata_and_extended_systems_match_interpreted() {
     // extended system (parameters: the spec's, then the lift height)
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     for (spec, strata, ext) in strata_examples::generated_stratified() {
-        let sys = lie_codegen::load(&root.join(spec)).unwrap();
+        let sys = lie_codegen::load(&root.join(spec))
+            .unwrap()
+            .system()
+            .unwrap();
         let interp = InterpretedSystem::new(&sys, 1).unwrap();
         agree(spec, strata.as_ref(), &interp, &sys.param_values());
         let extension = lie_core::stratified::StratifiedExtension::new(&sys, None).unwrap();

@@ -20,7 +20,6 @@
 //! | vector fields, Lie brackets, controllability | [`field`] |
 //! | expression parsing, system specs (TOML and builder) | [`parse`], [`system`] |
 //! | numeric system interface, interpreted systems | [`eval`] |
-//! | hand specs: object surface, finger chains, contact model → stratified system | [`hand`] |
 //! | stratified extended system: lifts, decoupling, pull-back, tangency | [`stratified`] |
 //!
 //! Conventions (bracket sign, flow order, Hall order) are those of `DESIGN.md` §2: the bracket
@@ -35,30 +34,17 @@
 //! assert_eq!(text, ["1 g1", "1 g2", "1/2 [g1,g2]", "1/12 [g1,[g1,g2]]", "-1/12 [g2,[g1,g2]]"]);
 //! ```
 
-pub mod assoc;
-pub mod basis;
-pub mod bch;
-pub mod coords;
+mod algebra;
+mod coordinates;
 mod error;
-pub mod eval;
-mod exact_int;
-pub mod expr;
-pub mod field;
-mod fxhash;
-pub mod hand;
-pub mod lie;
-pub mod lie_series;
-pub mod parse;
-pub mod poly;
-pub mod poly_lie;
-pub mod rational;
-pub mod stratified;
-pub mod synthesis;
-pub mod system;
-pub mod tape;
-pub mod tensor;
-pub mod tree;
-pub mod word;
+#[cfg(feature = "systems")]
+mod systems;
+
+pub use algebra::{assoc, basis, bch, lie, lie_series, rational, tree, word};
+pub(crate) use algebra::{exact_int, fxhash};
+pub use coordinates::{coords, poly, poly_lie, synthesis, tensor};
+#[cfg(feature = "systems")]
+pub use systems::{controllability, eval, expr, field, parse, stratified, system, tape};
 
 pub use assoc::Series;
 pub use basis::{Basis, BasisKind, Elem};

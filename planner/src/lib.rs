@@ -1,14 +1,15 @@
 //! # planner
 //!
-//! Numerical planning and the `strata` command-line program ([`cli`]).
+//! Numerical planning: smooth and stratified systems, hands and grasps. The `strata`
+//! command-line program is its own crate (`planner/cli`); nothing here depends on it.
 //!
 //! | concept | module |
 //! |---|---|
+//! | the owned planners of a system, generated or run-time | [`front`] |
 //! | Lafferriere–Sussmann planning for smooth systems (seed §2) | [`plan`] |
 //! | stratified planning: gaits, stability step control (seed §§3–4) | [`stratified`] |
 //! | grasp map, least friction coefficient μ* (seed eq. 17) | [`grasp`] |
-//! | hands: kinematics, nominal contacts, force closure | [`hand`] |
-//! | the finger-gaiting task (seed §5), the least μ that plans | [`hand_task`], [`hand_report`] |
+//! | hands: spec, kinematics, nominal contacts, force closure, the finger-gaiting task (seed §5), its planner | [`hand`] |
 //! | adaptive integration: Dormand–Prince 5(4), Gragg–Bulirsch–Stoer with step hints | [`integrate`] |
 //! | Chebyshev interpolation of fictitious inputs | [`chebyshev`] |
 //! | one-sided Jacobi SVD, minimum-norm least squares | [`jacobi_svd`] |
@@ -18,14 +19,14 @@
 
 pub mod atomic;
 pub mod chebyshev;
-pub mod cli;
+pub mod front;
 pub mod grasp;
 pub mod hand;
-pub mod hand_report;
-pub mod hand_task;
 pub mod integrate;
 pub mod jacobi_svd;
 pub mod plan;
 pub mod rotation;
 pub mod stratified;
 pub mod svg;
+
+pub use front::{FrontError, StratifiedSystemPlanner, SystemPlanner};

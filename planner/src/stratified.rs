@@ -17,10 +17,10 @@
 //! `Ψ ≤ 0` is halved, up to `max_halvings` times; the plan reports the least `Ψ` met.
 
 use crate::plan::{PlanError, Planner, PlannerConfig, Segment, Simulator};
+use lie_core::controllability::{manipulability, Manipulability};
 use lie_core::eval::SystemEval;
 use lie_core::stratified::{StratifiedExtension, Transfer};
 use lie_core::system::System;
-use lie_core::tape::Tape;
 
 /// The shape of a stratified system, as the planner needs it.
 #[derive(Clone, Debug)]
@@ -33,8 +33,10 @@ pub struct Layout {
     pub bottom: usize,
     /// Generators `(stratum, field, transfer)` of the extended system, in order.
     pub generators: Vec<(usize, usize, Transfer)>,
-    /// `⟨dΦ_j, b_i⟩` where not identically zero, checked numerically on the path.
-    pub tangency: Option<(Tape, Vec<(usize, usize)>)>,
+    /// Pairs `(i, j)` (generator, constraint) where `⟨dΦ_j, b_i⟩` is not identically zero
+    /// (seed eq. 14), checked numerically on the path from the constraint gradients and the
+    /// generator fields.
+    pub tangency: Vec<(usize, usize)>,
 }
 
 /// One stratum of a [`Layout`].
@@ -71,12 +73,6 @@ impl Layout {
             .enumerate()
             .flat_map(|(i, g)| g.tangency.iter().map(move |&(j, _)| (i, j)))
             .collect();
-        let ids: Vec<_> = ext
-            .generators
-            .iter()
-            .flat_map(|g| g.tangency.iter().map(|&(_, id)| id))
-            .collect();
-        let tangency = (!ids.is_empty()).then(|| (Tape::compile(ext.system.pool(), &ids), pairs));
         Layout {
             constraints,
             strata,
@@ -86,7 +82,7 @@ impl Layout {
                 .iter()
                 .map(|g| (g.stratum, g.field, g.transfer))
                 .collect(),
-            tangency,
+            tangency: pairs,
         }
     }
 
@@ -240,12 +236,12 @@ impl<'a> StratifiedPlanner<'a> {
         self.planner.degree()
     }
 
-    /// Stratified manipulability at `x`.
+    /// Stratified manipulability at `x` ([`lie_core::controllability::manipulability`]).
     pub fn manipulability(&self, x: &[f64]) -> Manipulability {
         manipulability(
             self.strata,
             self.planner.system(),
-            self.layout,
+            &self.layout.strata[self.layout.bottom].contacts,
             &self.params,
             &self.ext_params,
             x,
@@ -275,10 +271,19 @@ impl<'a> StratifiedPlanner<'a> {
     }
 
     fn check_tangency(&self, x: &[f64]) -> Result<(), PlanError> {
-        if let Some((tape, pairs)) = &self.layout.tangency {
-            let mut out = vec![0.0; pairs.len()];
-            tape.eval(x, &self.ext_params, &mut out);
-            for (v, &(i, j)) in out.iter().zip(pairs) {
+        let pairs = &self.layout.tangency;
+        if !pairs.is_empty() {
+            let (n, c) = (self.strata.dim(), self.strata.constraints_len());
+            let mut grad = vec![0.0; n * c];
+            self.strata.constraint_gradients(x, &self.params, &mut grad);
+            let mut b = vec![0.0; n];
+            for &(i, j) in pairs {
+                self.planner.system().field(i, x, &self.ext_params, &mut b);
+                let v: f64 = grad[j * n..(j + 1) * n]
+                    .iter()
+                    .zip(&b)
+                    .map(|(g, f)| g * f)
+                    .sum();
                 if v.abs() > 1e-9 {
                     let (k, f, _) = self.layout.generators[i];
                     return Err(PlanError::Input(format!(
@@ -508,91 +513,6 @@ impl<'a> StratifiedPlanner<'a> {
         let k_bound = g.chunks(n).map(norm).fold(0.0f64, f64::max).max(1e-300);
         let c = 1.0 / sigma;
         (r / (flows.max(1) as f64 * k_bound * c)).powi(self.degree() as i32)
-    }
-}
-
-/// Stratified manipulability at a point (seed §3): whether the stratified extended system spans
-/// the tangent space of the bottom stratum.
-#[derive(Clone, Debug)]
-pub struct Manipulability {
-    /// Dimension of the bottom stratum, `n − c`.
-    pub dim: usize,
-    /// Rank of the extended system there.
-    pub rank: usize,
-    /// Orthonormal directions of the bottom stratum's tangent space that no field reaches.
-    pub missing: Vec<Vec<f64>>,
-}
-
-/// [`Manipulability`] of the extended system `ext` at `x` on the bottom stratum of `layout`.
-pub fn manipulability(
-    strata: &dyn SystemEval,
-    ext: &dyn SystemEval,
-    layout: &Layout,
-    params: &[f64],
-    ext_params: &[f64],
-    x: &[f64],
-) -> Manipulability {
-    use nalgebra::DMatrix;
-    let n = strata.dim();
-    let c = strata.constraints_len();
-    let mut grad = vec![0.0; n * c];
-    strata.constraint_gradients(x, params, &mut grad);
-    let bottom = &layout.strata[layout.bottom].contacts;
-    // orthonormal basis of ker dΦ_B (the tangent space), from the SVD of the gradients
-    let d = DMatrix::from_fn(n, bottom.len(), |i, j| grad[bottom[j] * n + i]);
-    let tangent = complement(&d, n);
-    let s = ext.extended_len();
-    let mut b = vec![0.0; n * s];
-    ext.extended(x, ext_params, &mut b);
-    let bm = DMatrix::from_column_slice(n, s, &b);
-    let scale = bm.iter().fold(1.0f64, |a, v| a.max(v.abs()));
-    // the span of the fields, then what of the tangent space lies outside it
-    let svd = bm.clone().svd(true, false);
-    let u = svd.u.expect("computed");
-    let span: Vec<usize> = (0..svd.singular_values.len())
-        .filter(|&i| svd.singular_values[i] > 1e-9 * scale)
-        .collect();
-    let us = DMatrix::from_fn(n, span.len(), |i, j| u[(i, span[j])]);
-    let rest = &tangent - &us * (us.transpose() * &tangent);
-    let rsvd = rest.svd(true, false);
-    let ru = rsvd.u.expect("computed");
-    let missing: Vec<Vec<f64>> = (0..rsvd.singular_values.len())
-        .filter(|&i| rsvd.singular_values[i] > 1e-6)
-        .map(|i| ru.column(i).iter().copied().collect())
-        .collect();
-    Manipulability {
-        dim: tangent.ncols(),
-        rank: tangent.ncols() - missing.len(),
-        missing,
-    }
-}
-
-/// Orthonormal basis (columns) of the orthogonal complement of the columns of `d` in `Rⁿ`.
-fn complement(d: &nalgebra::DMatrix<f64>, n: usize) -> nalgebra::DMatrix<f64> {
-    let mut ortho: Vec<Vec<f64>> = Vec::new();
-    for c in d.column_iter() {
-        push_orthonormal(&mut ortho, c.iter().copied().collect(), 1e-12);
-    }
-    let spanned = ortho.len();
-    for k in 0..n {
-        let mut e = vec![0.0; n];
-        e[k] = 1.0;
-        push_orthonormal(&mut ortho, e, 1e-8);
-    }
-    let basis = &ortho[spanned..];
-    nalgebra::DMatrix::from_fn(n, basis.len(), |i, j| basis[j][i])
-}
-
-/// Gram–Schmidt: add `v`, orthogonalised against `ortho`, when what is left exceeds `tol`.
-fn push_orthonormal(ortho: &mut Vec<Vec<f64>>, mut v: Vec<f64>, tol: f64) {
-    for q in ortho.iter() {
-        let t: f64 = v.iter().zip(q).map(|(a, b)| a * b).sum();
-        v.iter_mut().zip(q).for_each(|(a, b)| *a -= t * b);
-    }
-    let nv = norm(&v);
-    if nv > tol {
-        v.iter_mut().for_each(|a| *a /= nv);
-        ortho.push(v);
     }
 }
 

@@ -2,10 +2,7 @@
 //! integrated as a rotation matrix (`Ṙ = ω̂ R`, RK4), not in the planner's Cayley chart, and
 //! every fingertip by its own field; contacts, sliding and force closure are checked per segment.
 
-use lie_core::eval::InterpretedSystem;
-use lie_core::hand::Hand;
-use lie_core::stratified::StratifiedExtension;
-use planner::hand::{plan_rotation, HandModel, HandPlan};
+use planner::hand::{Hand, HandModel, HandPlan, HandPlanner, HandSpec};
 use planner::rotation::{distance, hat, mul, rodrigues, Mat3, IDENTITY};
 use planner::stratified::Layout;
 
@@ -16,15 +13,12 @@ fn spec(name: &str) -> String {
     )
 }
 
-fn plan(hand: Hand) -> Result<(HandModel, HandPlan, Layout), planner::hand::HandError> {
-    let sys = hand.system().unwrap();
-    let ext = StratifiedExtension::new(&sys, None).unwrap();
-    let strata = InterpretedSystem::new(&sys, 1).unwrap();
-    let gen = InterpretedSystem::new(&ext.system, 1).unwrap();
-    let layout = Layout::new(&sys, &ext);
-    let model = HandModel::new(hand);
-    let p = plan_rotation(&model, &strata, &gen, &layout, true, &mut |_, _| {})?;
-    Ok((model, p, layout))
+/// Plan the spec's task with the run-time planner.
+fn plan(spec: HandSpec) -> Result<(HandPlanner, HandPlan), planner::hand::HandError> {
+    let planner = HandPlanner::from_spec(&spec)?;
+    let task = planner.task().ok_or(planner::hand::HandError::NoTask)?;
+    let p = planner.plan(&task)?;
+    Ok((planner, p))
 }
 
 /// Re-simulate the plan's segments on the physical model: the object as a rotation matrix and
@@ -114,9 +108,10 @@ fn verify(model: &HandModel, layout: &Layout, p: &HandPlan) -> (Mat3, f64) {
 
 #[test]
 fn egg_full_turn_in_ten_subsegments() {
-    let hand = Hand::from_file(std::path::Path::new(&spec("egg_hand"))).unwrap();
-    let (model, p, layout) = plan(hand).unwrap();
-    let (r, worst_mu) = verify(&model, &layout, &p);
+    let hand = HandSpec::from_file(std::path::Path::new(&spec("egg_hand"))).unwrap();
+    let (planner, p) = plan(hand).unwrap();
+    let (model, layout) = (planner.model(), planner.layout());
+    let (r, worst_mu) = verify(model, layout, &p);
     // full turn: the object is back where it started
     assert!(distance(&r, &IDENTITY) < 1e-6, "{r:?}");
     assert!(
@@ -133,19 +128,20 @@ fn egg_text() -> String {
     std::fs::read_to_string(spec("egg_hand")).unwrap()
 }
 
-fn with(text: &str, old: &str, new: &str) -> Hand {
+fn with(text: &str, old: &str, new: &str) -> HandSpec {
     assert!(text.contains(old), "{old}");
-    Hand::from_toml(&text.replace(old, new), "variant.toml").unwrap()
+    HandSpec::from_toml(&text.replace(old, new), "variant.toml").unwrap()
 }
 
 #[test]
 fn a_second_hand_from_its_spec_alone() {
     // three soft fingers (spherical joint + prismatic link) on an ellipsoid
-    let hand = Hand::from_file(std::path::Path::new(&spec("ellipsoid_hand"))).unwrap();
-    assert_eq!(hand.fingers.len(), 3);
-    let task = hand.task.unwrap();
-    let (model, p, layout) = plan(hand).unwrap();
-    let (r, worst_mu) = verify(&model, &layout, &p);
+    let hand = HandSpec::from_file(std::path::Path::new(&spec("ellipsoid_hand"))).unwrap();
+    assert_eq!(hand.hand.fingers.len(), 3);
+    let task = hand.hand.task.unwrap();
+    let (planner, p) = plan(hand).unwrap();
+    let (model, layout) = (planner.model(), planner.layout());
+    let (r, worst_mu) = verify(model, layout, &p);
     let goal = rodrigues(task.axis, task.angle);
     assert!(distance(&r, &goal) < 1e-6, "{r:?}");
     assert!(p.contact_error < 1e-8);
@@ -192,8 +188,9 @@ fn a_task_that_loses_force_closure_names_the_least_mu_that_plans() {
     // with the suggested μ, as printed, the task plans (and keeps force closure throughout)
     let printed: f64 = format!("{least}").parse().unwrap();
     let hand = with(&egg_text(), "mu = 0.65", &format!("mu = {printed}"));
-    let (model, p, layout) = plan(hand).unwrap();
-    let (_, worst_mu) = verify(&model, &layout, &p);
+    let (planner, p) = plan(hand).unwrap();
+    let (model, layout) = (planner.model(), planner.layout());
+    let (_, worst_mu) = verify(model, layout, &p);
     assert!(worst_mu < printed && p.min_psi > 0.0);
     // 1 % less is refused, and asks for the same μ
     let hand = with(
@@ -264,7 +261,7 @@ fn hand_spec_errors_say_where() {
     ];
     for (old, new, want) in cases {
         assert!(text.contains(old), "{old}");
-        let e = Hand::from_toml(&text.replace(old, new), "egg.toml")
+        let e = HandSpec::from_toml(&text.replace(old, new), "egg.toml")
             .unwrap_err()
             .to_string();
         assert!(
@@ -280,8 +277,8 @@ fn bottom_stratum_motions_satisfy_the_grasp_constraint() {
     // every fingertip with the contact point it touches (joint rates by finite differences of
     // the inverse kinematics; Gᵀ V from the grasp map)
     use planner::grasp::grasp_map;
-    let hand = Hand::from_file(std::path::Path::new(&spec("egg_hand"))).unwrap();
-    let model = HandModel::new(hand);
+    let hand = HandSpec::from_file(std::path::Path::new(&spec("egg_hand"))).unwrap();
+    let model = HandModel::from_spec(&hand);
     let nf = model.hand.fingers.len();
     let mut x = vec![0.0; 6 + 3 * nf];
     for i in 0..nf {
@@ -348,8 +345,9 @@ fn bottom_stratum_motions_satisfy_the_grasp_constraint() {
 fn the_egg_also_turns_in_five_larger_steps() {
     // 72° per subsegment: the nominal contacts jump far between subsegments
     let hand = with(&egg_text(), "subsegments = 10", "subsegments = 5");
-    let (model, p, layout) = plan(hand).unwrap();
-    let (r, worst_mu) = verify(&model, &layout, &p);
+    let (planner, p) = plan(hand).unwrap();
+    let (model, layout) = (planner.model(), planner.layout());
+    let (r, worst_mu) = verify(model, layout, &p);
     assert!(distance(&r, &IDENTITY) < 1e-6, "{r:?}");
     assert!(p.contact_error < 1e-8 && worst_mu < model.hand.mu);
 }

@@ -140,9 +140,9 @@ fn example_specs_parse_and_are_controllable() {
             continue;
         }
         let text = std::fs::read_to_string(&path).unwrap();
-        if lie_core::hand::Hand::is_hand_spec(&text) {
+        if planner::hand::HandSpec::is_hand_spec(&text) {
             // a hand spec: its stratified system is tested in planner/tests/hand.rs
-            lie_core::hand::Hand::from_toml(&text, "hand").unwrap();
+            planner::hand::HandSpec::from_toml(&text, "hand").unwrap();
             continue;
         }
         let mut sys = System::from_file(&path).unwrap();

@@ -8,11 +8,8 @@
 //! (`specs/ellipsoid_hand.toml`); `--interpreted` uses the run-time tapes instead; `--time N`
 //! only plans (no figures), N times, and prints the median time split by stage.
 
-use lie_core::eval::{InterpretedSystem, SystemEval};
-use lie_core::hand::Hand;
-use lie_core::stratified::StratifiedExtension;
-use planner::hand::HandModel;
-use planner::stratified::Layout;
+use planner::hand::HandPlanner;
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -48,46 +45,39 @@ fn run() -> Result<String, String> {
                 )
             }
             "-h" | "--help" => {
-                return Ok("usage: egg [--out DIR] [--spec specs/egg_hand.toml|specs/ellipsoid_hand.toml] [--interpreted]\n".into())
+                return Ok(concat!(
+                    "usage: egg [--out DIR] [--spec specs/egg_hand.toml|specs/ellipsoid_hand.toml] [--interpreted] [--time N]\n",
+                    "  --out DIR      write plan.json and the figures here (default out/egg)\n",
+                    "  --spec FILE    the hand to plan (generated: the egg and the ellipsoid)\n",
+                    "  --interpreted  read the spec and plan with run-time tapes instead of the generated code\n",
+                    "  --time N       plan only (no figures), N times, and print the median time by stage\n"
+                ).into())
             }
             other => return Err(format!("unknown argument `{other}` (try --help)")),
         }
     }
-    let generated = strata_examples::generated_stratified();
-    let (_, strata, ext) = generated
-        .into_iter()
-        .find(|(p, _, _)| *p == spec)
-        .ok_or_else(|| {
-            format!("`{spec}` is not a generated hand; generated: specs/egg_hand.toml, specs/ellipsoid_hand.toml")
-        })?;
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(&spec);
-    let hand = Hand::from_file(&path).map_err(|e| e.to_string())?;
-    let sys = hand.system().map_err(|e| e.to_string())?;
-    let extension = StratifiedExtension::new(&sys, None).map_err(|e| e.to_string())?;
-    let layout = Layout::new(&sys, &extension);
-    let (strata, ext): (Box<dyn SystemEval>, Box<dyn SystemEval>) = if interpreted {
-        (
-            Box::new(InterpretedSystem::new(&sys, 1).map_err(|e| e.to_string())?),
-            Box::new(InterpretedSystem::new(&extension.system, 1).map_err(|e| e.to_string())?),
-        )
+    let planner = if interpreted {
+        // the run-time path: read the spec, derive, compile tapes
+        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(&spec);
+        HandPlanner::from_file(&path).map_err(|e| e.to_string())?
     } else {
-        (strata, ext)
+        match spec.as_str() {
+            "specs/egg_hand.toml" => strata_examples::egg_hand::planner(),
+            "specs/ellipsoid_hand.toml" => strata_examples::ellipsoid_hand::planner(),
+            _ => return Err(format!(
+                "`{spec}` is not a generated hand; generated: specs/egg_hand.toml, specs/ellipsoid_hand.toml (or add --interpreted)"
+            )),
+        }
     };
     if let Some(n) = repeat {
-        return time_plans(&hand, strata.as_ref(), ext.as_ref(), &layout, n);
+        return time_plans(&planner, n);
     }
-    let model = HandModel::new(hand);
-    let mut text = planner::hand_report::run_hand(
-        &model,
-        strata.as_ref(),
-        ext.as_ref(),
-        &layout,
-        sys.states(),
-        Some(&out),
-        false,
-        &mut |k, n| eprint!("\rsubsegment {k}/{n}"),
-    )?;
-    eprintln!();
+    let mut progress = Progress::new();
+    let mut text = planner::hand::report::run_hand(&planner, Some(&out), false, &mut |k, n| {
+        progress.update(k, n)
+    })
+    .map_err(|e| e.to_string())?;
+    progress.finish();
     text += &format!(
         "evaluation: {} code\n",
         if interpreted {
@@ -99,19 +89,51 @@ fn run() -> Result<String, String> {
     Ok(text)
 }
 
+/// Subsegment progress: a bar on a terminal, one line per subsegment otherwise.
+struct Progress {
+    bar: Option<indicatif::ProgressBar>,
+}
+
+impl Progress {
+    fn new() -> Progress {
+        let bar = std::io::stderr().is_terminal().then(|| {
+            let pb = indicatif::ProgressBar::new(0);
+            pb.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "{bar:30} subsegment {pos}/{len} {elapsed}",
+                )
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            pb
+        });
+        Progress { bar }
+    }
+
+    fn update(&mut self, k: usize, n: usize) {
+        match &self.bar {
+            Some(pb) => {
+                pb.set_length(n as u64);
+                pb.set_position(k as u64);
+            }
+            None => eprintln!("subsegment {k}/{n}"),
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(pb) = &self.bar {
+            pb.finish_and_clear();
+        }
+    }
+}
+
 /// Plan `n` times (fresh models, no trace) and report the median split.
-fn time_plans(
-    hand: &Hand,
-    strata: &dyn SystemEval,
-    ext: &dyn SystemEval,
-    layout: &Layout,
-    n: usize,
-) -> Result<String, String> {
+fn time_plans(planner: &HandPlanner, n: usize) -> Result<String, String> {
+    let task = planner.task().unwrap_or_default();
     let mut runs = Vec::new();
     for _ in 0..n.max(1) {
-        let model = HandModel::new(hand.clone());
         let t0 = std::time::Instant::now();
-        let plan = planner::hand::plan_rotation(&model, strata, ext, layout, false, &mut |_, _| {})
+        let plan = planner
+            .plan_with(&task, false, &mut |_, _| {})
             .map_err(|e| e.to_string())?;
         runs.push((t0.elapsed(), plan.times));
     }
@@ -120,7 +142,7 @@ fn time_plans(
     let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
     Ok(format!(
         "{}: plan (no trace) median of {}: {:.2} ms — kinematics {:.2} ms, planning {:.2} ms, force closure {:.2} ms\n",
-        hand.name,
+        planner.model().hand.name,
         runs.len(),
         ms(total),
         ms(t.kinematics),

@@ -49,9 +49,9 @@ mod ellipsoid;
 mod map;
 mod primal;
 
+pub use crate::hand::ContactModel;
 use dual::{dual, unloaded_limit};
 use ellipsoid::Settings;
-pub use lie_core::hand::ContactModel;
 use map::Scaled;
 pub use map::{grasp_map, grasp_map_soft};
 use primal::{primal, Internal, Primal};

@@ -2,11 +2,11 @@
 //! grasp data), the contact coordinates over the motion (seed Figure 6), snapshots of hand and
 //! object (seed Figure 7) and μ*(t), as SVG.
 
-use crate::hand::{Frame, HandModel, HandPlan};
+use crate::hand::Hand;
+use crate::hand::{Frame, HandError, HandModel, HandPlan, HandPlanner};
 use crate::rotation::apply;
 use crate::stratified::Layout;
 use crate::svg::{document, Curve};
-use lie_core::hand::Hand;
 use serde_json::json;
 
 /// The plan as JSON: DESIGN.md §4 fields (`segments` with the contact names of each segment's
@@ -30,7 +30,7 @@ pub fn plan_json(model: &HandModel, layout: &Layout, states: &[String], plan: &H
     }
     final_state[..3].copy_from_slice(&last.p);
     let iterations: usize = plan.pieces.iter().map(|p| p.iterations).sum();
-    let soft = matches!(model.hand.model, lie_core::hand::ContactModel::Soft { .. });
+    let soft = matches!(model.hand.model, crate::hand::ContactModel::Soft { .. });
     json!({
         "system": model.hand.name, "states": states, "from": first, "to": first,
         "segments": segs, "final_state": final_state,
@@ -260,30 +260,66 @@ pub fn snapshots_svg(model: &HandModel, plan: &HandPlan, count: usize) -> String
     s
 }
 
-/// Plan a hand's task over `strata`/`ext` (generated or interpreted), write `plan.json`,
+/// What stops [`run_hand`].
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// The spec has no task to plan.
+    #[error("{hand}: the hand spec has no [task] to plan")]
+    NoTask {
+        /// The hand.
+        hand: String,
+    },
+    /// Planning failed.
+    #[error("{hand}: {source}")]
+    Plan {
+        /// The hand.
+        hand: String,
+        /// Why.
+        #[source]
+        source: HandError,
+    },
+    /// Writing an output failed.
+    #[error("writing {path}: {source}")]
+    Io {
+        /// The file or directory.
+        path: std::path::PathBuf,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+/// Plan the spec's task with `planner` (generated or run-time), write `plan.json`,
 /// `contacts.svg`, `snapshots.svg` and `mu.svg` into `out` (when given), and return the text
 /// summary (or the JSON with `json`).
-#[allow(clippy::too_many_arguments)]
 pub fn run_hand(
-    model: &HandModel,
-    strata: &dyn lie_core::eval::SystemEval,
-    ext: &dyn lie_core::eval::SystemEval,
-    layout: &Layout,
-    states: &[String],
+    planner: &HandPlanner,
     out: Option<&std::path::Path>,
     json: bool,
     progress: &mut dyn FnMut(usize, usize),
-) -> Result<String, String> {
+) -> Result<String, ReportError> {
+    let (model, layout) = (planner.model(), planner.layout());
+    let task = planner.task().ok_or_else(|| ReportError::NoTask {
+        hand: model.hand.name.clone(),
+    })?;
     let t0 = std::time::Instant::now();
-    let plan = crate::hand::plan_rotation(model, strata, ext, layout, true, progress)
-        .map_err(|e| format!("{}: {e}", model.hand.name))?;
+    let plan = planner
+        .plan_with(&task, true, progress)
+        .map_err(|source| ReportError::Plan {
+            hand: model.hand.name.clone(),
+            source,
+        })?;
     let elapsed = t0.elapsed();
-    let doc = plan_json(model, layout, states, &plan);
+    let doc = plan_json(model, layout, planner.states(), &plan);
     if let Some(dir) = out {
-        std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir).map_err(|source| ReportError::Io {
+            path: dir.to_path_buf(),
+            source,
+        })?;
         let write = |name: &str, text: &str| {
-            crate::atomic::write(Some(&dir.join(name)), text)
-                .map_err(|e| format!("writing {name}: {e}"))
+            let path = dir.join(name);
+            crate::atomic::write(Some(&path), text)
+                .map_err(|source| ReportError::Io { path, source })
         };
         write("plan.json", &doc)?;
         write("contacts.svg", &contacts_svg(model, &plan))?;
@@ -293,7 +329,6 @@ pub fn run_hand(
     if json {
         return Ok(doc);
     }
-    let task = model.hand.task.expect("planned, so it has a task");
     let lifts: usize = plan.pieces.iter().map(|p| p.lifts).sum();
     let passes: Vec<String> = plan
         .pieces

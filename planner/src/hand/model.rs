@@ -1,14 +1,12 @@
-//! Grasp mechanics of a hand spec ([`lie_core::hand`]): surface points and normals, contact
+//! Grasp mechanics of a hand spec ([`super::spec`]): surface points and normals, contact
 //! frames, forward and inverse kinematics (hand Jacobian), nominal contacts on rays and force
-//! closure along the motion; the task driver of seed §5 is [`crate::hand_task`] (re-exported
-//! here).
+//! closure along the motion.
 
+use super::geometry::{HandGeometry, TapeGeometry};
+use super::spec::{Hand, HandSpec};
 use crate::grasp::{least_friction_with, squeeze, Contact, ContactForce, GraspError};
 use crate::plan::PlanError;
 use crate::rotation::{apply, cayley, cross, dot, mul, rodrigues, transpose, Mat3};
-use lie_core::expr::Id;
-use lie_core::hand::Hand;
-use lie_core::tape::Tape;
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::time::{Duration, Instant};
@@ -62,6 +60,25 @@ pub enum HandError {
     /// The hand has no task.
     #[error("the hand spec has no [task]")]
     NoTask,
+    /// The task is invalid.
+    #[error(transparent)]
+    Task(#[from] super::spec::TaskError),
+    /// The hand spec is invalid.
+    #[error(transparent)]
+    Spec(#[from] lie_core::system::SpecError),
+    /// The symbolic work on the spec (the stratified extended system) failed.
+    #[error("{0}")]
+    Lie(#[from] lie_core::LieError),
+    /// The strata are not manipulable at the nominal grasp.
+    #[error("the hand is not stratified manipulable at its nominal grasp: rank {rank} of {dim} with brackets up to degree {degree} (the fingers' rays or the object leave directions no finger motion can produce)")]
+    NotManipulable {
+        /// Highest degree tried.
+        degree: usize,
+        /// Rank reached.
+        rank: usize,
+        /// Dimension of the bottom stratum.
+        dim: usize,
+    },
     /// Planning failed.
     #[error("subsegment {subsegment}: {source}")]
     Plan {
@@ -84,9 +101,8 @@ pub struct HandModel {
     /// The spec.
     pub hand: Hand,
     pub(crate) params: Vec<f64>,
-    surface: Tape,
+    geometry: Box<dyn HandGeometry>,
     orient: f64,
-    kin: Vec<(Tape, Tape)>,
     cache: RefCell<HashMap<Vec<u64>, Result<f64, GraspError>>>,
     closure_time: RefCell<Duration>,
     mu: std::cell::Cell<f64>,
@@ -104,38 +120,20 @@ impl std::fmt::Debug for HandModel {
 const CONTACT_TOL: f64 = 1e-9;
 
 impl HandModel {
-    /// Compile `hand`.
-    pub fn new(hand: Hand) -> HandModel {
+    /// The model of a hand spec, evaluated by tapes compiled from its expressions.
+    pub fn from_spec(spec: &HandSpec) -> HandModel {
+        HandModel::new(spec.hand.clone(), Box::new(TapeGeometry::new(spec)))
+    }
+
+    /// The model of `hand` with its surface and chains evaluated by `geometry` (generated code
+    /// or [`TapeGeometry`]).
+    pub fn new(hand: Hand, geometry: Box<dyn HandGeometry>) -> HandModel {
         let params: Vec<f64> = hand.params.iter().map(|p| p.1).collect();
-        let ids: Vec<Id> = hand.surface.iter().flatten().copied().collect();
-        let surface = Tape::compile(&hand.surface_pool, &ids);
-        let kin = hand
-            .kinematics
-            .iter()
-            .map(|k| {
-                let mut pool = k.pool.clone();
-                let pts: Vec<Id> = k
-                    .links
-                    .iter()
-                    .flatten()
-                    .chain(k.tip.iter())
-                    .copied()
-                    .collect();
-                let mut jac = Vec::new();
-                for j in 0..k.joints.len() as u32 {
-                    for &c in &k.tip {
-                        jac.push(pool.diff(c, j));
-                    }
-                }
-                (Tape::compile(&pool, &pts), Tape::compile(&pool, &jac))
-            })
-            .collect();
         let mut m = HandModel {
             hand,
             params,
-            surface,
+            geometry,
             orient: 1.0,
-            kin,
             cache: RefCell::new(HashMap::new()),
             closure_time: RefCell::new(Duration::ZERO),
             mu: std::cell::Cell::new(0.0),
@@ -175,7 +173,7 @@ impl HandModel {
 
     fn raw(&self, u: f64, v: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
         let mut o = [0.0; 9];
-        self.surface.eval(&[u, v], &self.params, &mut o);
+        self.geometry.surface(u, v, &self.params, &mut o);
         ([o[0], o[1], o[2]], [o[3], o[4], o[5]], [o[6], o[7], o[8]])
     }
 
@@ -324,9 +322,9 @@ impl HandModel {
     /// Forward kinematics of finger `i`: base, link points and tip in the world.
     pub fn forward(&self, i: usize, theta: &[f64]) -> Vec<[f64; 3]> {
         let (r, b) = self.base_frame(i);
-        let (tape, _) = &self.kin[self.hand.fingers[i].kinematics];
-        let mut o = vec![0.0; tape.outputs()];
-        tape.eval(theta, &self.params, &mut o);
+        let k = self.hand.fingers[i].kinematics;
+        let mut o = vec![0.0; 3 * (self.hand.kinematics[k].links + 1)];
+        self.geometry.chain_points(k, theta, &self.params, &mut o);
         std::iter::once(b)
             .chain(o.chunks(3).map(|p| {
                 let w = apply(&r, [p[0], p[1], p[2]]);
@@ -383,10 +381,10 @@ impl HandModel {
     /// 3 × (joints) matrix (the finger's block of `J_h` in seed eq. 16).
     pub fn hand_jacobian(&self, i: usize, theta: &[f64]) -> nalgebra::DMatrix<f64> {
         let (r, _) = self.base_frame(i);
-        let (_, jtape) = &self.kin[self.hand.fingers[i].kinematics];
+        let k = self.hand.fingers[i].kinematics;
         let nj = theta.len();
         let mut jv = vec![0.0; 3 * nj];
-        jtape.eval(theta, &self.params, &mut jv);
+        self.geometry.tip_jacobian(k, theta, &self.params, &mut jv);
         let local = nalgebra::DMatrix::from_column_slice(3, nj, &jv);
         let rm = nalgebra::Matrix3::from_fn(|a, b| r[a][b]);
         nalgebra::DMatrix::from_fn(3, nj, |a, c| {
@@ -409,20 +407,20 @@ impl HandModel {
     fn newton_ik(&self, i: usize, target: [f64; 3], mut th: Vec<f64>) -> (f64, Vec<f64>) {
         let (r, b) = self.base_frame(i);
         let local = apply(&transpose(&r), [0, 1, 2].map(|k| target[k] - b[k]));
-        let (tape, jtape) = &self.kin[self.hand.fingers[i].kinematics];
+        let k = self.hand.fingers[i].kinematics;
         let nj = th.len();
-        let mut o = vec![0.0; tape.outputs()];
+        let mut o = vec![0.0; 3 * (self.hand.kinematics[k].links + 1)];
         let mut jv = vec![0.0; 3 * nj];
         let mut res = f64::INFINITY;
         for _ in 0..60 {
-            tape.eval(&th, &self.params, &mut o);
+            self.geometry.chain_points(k, &th, &self.params, &mut o);
             let tip = &o[o.len() - 3..];
             let e = [0, 1, 2].map(|k| local[k] - tip[k]);
             res = dot(e, e).sqrt();
             if res < 1e-13 {
                 break;
             }
-            jtape.eval(&th, &self.params, &mut jv);
+            self.geometry.tip_jacobian(k, &th, &self.params, &mut jv);
             let j = nalgebra::DMatrix::from_column_slice(3, nj, &jv);
             let jt = j.transpose();
             let lambda = 1e-6 + 1e-3 * res.min(1.0);
@@ -478,6 +476,26 @@ impl HandModel {
         Ok(uv)
     }
 
+    /// Forget the μ* results cached so far and the force-closure time (for timing repeated
+    /// plans).
+    pub fn clear_cache(&self) {
+        self.cache.borrow_mut().clear();
+        *self.closure_time.borrow_mut() = Duration::ZERO;
+    }
+
+    /// The nominal grasp: object at rest at the origin with the identity orientation, every
+    /// finger on its nominal contact (`h = 0`).
+    pub fn nominal_state(&self) -> Result<Vec<f64>, HandError> {
+        let nf = self.hand.fingers.len();
+        let mut x = vec![0.0; 6 + 3 * nf];
+        for i in 0..nf {
+            let uv = self.nominal_contact(i, &crate::rotation::IDENTITY, None)?;
+            let s = Hand::finger_state(i);
+            x[s..s + 2].copy_from_slice(&uv);
+        }
+        Ok(x)
+    }
+
     /// The surface point of a coarse grid best aligned with `ray` (object frame).
     fn ray_start(&self, ray: [f64; 3]) -> [f64; 2] {
         let [u0, u1] = self.hand.u_range;
@@ -530,7 +548,3 @@ impl HandModel {
         Ok(uv)
     }
 }
-
-pub use crate::hand_task::{
-    least_friction_for_task, plan_rotation, Frame, HandPlan, PieceReport, StageTimes,
-};

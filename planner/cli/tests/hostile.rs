@@ -208,13 +208,14 @@ fn symbolic_blow_up_stops_at_the_budget_or_finishes() {
 fn the_node_budget_names_the_bracket_and_suggests_a_lower_degree() {
     let car = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../examples/specs/car_two_trailers.toml"
+        "/../../examples/specs/car_two_trailers.toml"
     );
     let (code, err, _) = strata_with(&["gen", car, "-k", "5"], Some("500"));
     assert_eq!(code, Some(2), "{err}");
+    // the budget runs out in the check of the degree (the rank test at the least degree, 4)
     assert!(
         err.contains("ran out of its budget of 500 expression nodes")
-            && err.contains("(degree 5)")
+            && err.contains("the degree-4 extended system")
             && err.contains("lower bracket degree"),
         "{err}"
     );
@@ -225,7 +226,7 @@ fn the_node_budget_names_the_bracket_and_suggests_a_lower_degree() {
 fn absurd_counts_are_refused_up_front() {
     let unicycle = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../examples/specs/unicycle.toml"
+        "/../../examples/specs/unicycle.toml"
     );
     fn plan<'a>(unicycle: &'a str, segments: &'a str) -> Vec<&'a str> {
         vec![
@@ -270,7 +271,7 @@ fn absurd_counts_are_refused_up_front() {
     refused("bch m2 k30", &["bch", "-m", "2", "-k", "30"], "MiB limit");
     let car = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../examples/specs/car_two_trailers.toml"
+        "/../../examples/specs/car_two_trailers.toml"
     );
     refused(
         "gen car k12",
@@ -293,7 +294,7 @@ fn absurd_counts_are_refused_up_front() {
     let d = Scratch::new("counts");
     let egg = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../examples/specs/egg_hand.toml"
+        "/../../examples/specs/egg_hand.toml"
     ))
     .unwrap();
     let hand = d.join("many.toml");

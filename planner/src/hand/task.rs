@@ -9,13 +9,14 @@
 //! `Ψ = μ − μ*` (force closure with margin) as the stability function, so every finger lift
 //! keeps the remaining fingers in force closure.
 
+use super::planner::HandPlanner;
+use super::spec::Task;
 use crate::grasp::ContactForce;
+use crate::hand::Hand;
 use crate::hand::{HandError, HandModel};
 use crate::plan::PlanError;
 use crate::rotation::{cayley_inv, mul, rodrigues, transpose, Mat3};
-use crate::stratified::{Layout, StratPlan, StratSegment, StratifiedConfig, StratifiedPlanner};
-use lie_core::eval::SystemEval;
-use lie_core::hand::Hand;
+use crate::stratified::{StratPlan, StratSegment, StratifiedConfig, StratifiedPlanner};
 use std::time::{Duration, Instant};
 
 /// `(u_i, v_i, h_i)` of the `nf` fingers in state `x`.
@@ -116,16 +117,14 @@ pub struct PieceReport {
 /// Where force closure is lost, the error names the least μ with which the task plans
 /// ([`least_friction_for_task`]).
 pub fn plan_rotation(
-    model: &HandModel,
-    strata: &dyn SystemEval,
-    ext: &dyn SystemEval,
-    layout: &Layout,
+    planner: &HandPlanner,
+    task: &Task,
     trace: bool,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<HandPlan, HandError> {
-    match plan_once(model, strata, ext, layout, trace, progress) {
+    match plan_once(planner, task, trace, progress) {
         Err(HandError::Friction { when, seen, mu, .. }) => {
-            let least = least_friction_for_task(model, strata, ext, layout)?;
+            let least = least_friction_for_task(planner, task)?;
             Err(HandError::Friction {
                 when,
                 seen,
@@ -143,15 +142,14 @@ pub fn plan_rotation(
 /// grasp it halves its step and tries other motions, so the answer is a property of the
 /// planner's search, not of one motion. The model's μ is left as it was.
 pub fn least_friction_for_task(
-    model: &HandModel,
-    strata: &dyn SystemEval,
-    ext: &dyn SystemEval,
-    layout: &Layout,
+    planner: &HandPlanner,
+    task: &Task,
 ) -> Result<Option<f64>, HandError> {
+    let model = planner.model();
     let original = model.mu();
     let plans = |mu: f64| -> Result<bool, HandError> {
         model.set_mu(mu);
-        match plan_once(model, strata, ext, layout, false, &mut |_, _| {}) {
+        match plan_once(planner, task, false, &mut |_, _| {}) {
             Ok(_) => Ok(true),
             Err(HandError::Friction { .. }) => Ok(false),
             Err(e) => Err(e),
@@ -191,17 +189,16 @@ pub fn least_friction_for_task(
 }
 
 fn plan_once(
-    model: &HandModel,
-    strata: &dyn SystemEval,
-    ext: &dyn SystemEval,
-    layout: &Layout,
+    hand_planner: &HandPlanner,
+    task: &Task,
     trace: bool,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<HandPlan, HandError> {
+    let (model, layout) = (hand_planner.model(), hand_planner.layout());
+    let (strata, ext) = hand_planner.systems();
+    task.check()?;
     let mut min_psi = f64::INFINITY;
-    let task = model.hand.task.ok_or(HandError::NoTask)?;
     let nf = model.hand.fingers.len();
-    let n = 6 + 3 * nf;
     let params = model.params.clone();
     let psi = |x: &[f64]| model.psi(x);
     let cfg = StratifiedConfig {
@@ -224,14 +221,8 @@ fn plan_once(
     let closure0 = model.closure_time();
     let mut kin_time = Duration::ZERO;
     let mut r0 = crate::rotation::IDENTITY;
-    let mut x = vec![0.0; n];
+    let mut x = model.nominal_state()?;
     let mut joints: Vec<Vec<f64>> = Vec::new();
-    for i in 0..nf {
-        let uv = model.nominal_contact(i, &r0, None)?;
-        let s = Hand::finger_state(i);
-        x[s] = uv[0];
-        x[s + 1] = uv[1];
-    }
     for i in 0..nf {
         let target = model.tip_world(&x, &r0, i);
         joints.push(model.inverse(i, target, None, "its nominal contact at the start")?);

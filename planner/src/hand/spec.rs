@@ -17,7 +17,7 @@
 //! tubular chart: `lift_i = ∂h_i` (the lift) and `slide_u_i = ∂u_i`, `slide_v_i = ∂v_i`. These
 //! commute with the lift, so they decouple (seed eq. 11) — the seed's own simplification of
 //! taking fingertip velocities as inputs, away from finger singularities. Joint angles follow
-//! by inverse kinematics (`planner::hand`), which also checks reachability.
+//! by inverse kinematics ([`crate::hand::HandModel`]), which also checks reachability.
 //!
 //! **Spec fields** (TOML; expressions in the syntax of `DESIGN.md` §4):
 //!
@@ -32,7 +32,7 @@
 //! | `[task]` | optional: rotate by `angle` (radians) about `axis` in `subsegments` pieces (1 to 10 000) |
 //!
 //! Lengths are in the units of the surface expression. Each expression is at most
-//! [`crate::parse::MAX_EXPR_LEN`] bytes and [`crate::parse::MAX_DEPTH`] levels deep.
+//! [`lie_core::parse::MAX_EXPR_LEN`] bytes and [`lie_core::parse::MAX_DEPTH`] levels deep.
 //!
 //! Every error names the file and the entry (`finger \`f2\``, `object surface, component 3`, …).
 //!
@@ -56,9 +56,9 @@
 //! mu = 0.5
 //! ```
 
-use crate::expr::{Id, Pool};
-use crate::parse::parse_expr;
-use crate::system::{SpecError, System, SystemBuilder};
+use lie_core::expr::{Id, Pool};
+use lie_core::parse::parse_expr;
+use lie_core::system::{SpecError, System, SystemBuilder};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
@@ -153,24 +153,32 @@ pub enum ContactModel {
     },
 }
 
-/// A finger's kinematic chain: joint names, fingertip and link points as expressions over the
-/// joints and the hand's parameters (in the finger's base frame).
-#[derive(Clone, Debug)]
+/// A finger's kinematic chain as the planner sees it: its joints and how many intermediate
+/// link points it has (evaluated by a [`super::HandGeometry`]).
+#[derive(Clone, Debug, PartialEq)]
 pub struct Kinematics {
     /// Name.
     pub name: String,
-    /// Joint names (the pool's states).
+    /// Joint names.
     pub joints: Vec<String>,
-    /// Expression pool over the joints and parameters.
+    /// Number of intermediate link points, base to tip.
+    pub links: usize,
+}
+
+/// A kinematic chain's expressions: fingertip and link points over the joints and the hand's
+/// parameters (in the finger's base frame).
+#[derive(Clone, Debug)]
+pub struct ChainExprs {
+    /// Expression pool over the joints (its states) and parameters.
     pub pool: Pool,
     /// Fingertip position.
     pub tip: [Id; 3],
-    /// Intermediate link points, base to tip (for drawing).
+    /// Intermediate link points, base to tip (for drawing and clearance).
     pub links: Vec<[Id; 3]>,
 }
 
 /// A finger: a kinematic chain at a base pose, with its nominal contact ray.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Finger {
     /// Name.
     pub name: String,
@@ -190,6 +198,15 @@ pub struct Finger {
 pub const MAX_SUBSEGMENTS: usize = 10_000;
 
 /// A rotation task: turn the object by `angle` about `axis` in `subsegments` pieces.
+///
+/// ```
+/// use planner::hand::Task;
+/// let seed = Task::default(); // seed §5: 2π about (1, 1, 1)/√3 in 10 pieces
+/// assert_eq!(seed.subsegments, 10);
+/// let quarter = Task::new([0.0, 0.0, 2.0], std::f64::consts::FRAC_PI_2, 2).unwrap();
+/// assert_eq!(quarter.axis, [0.0, 0.0, 1.0]);
+/// assert!(Task::new([0.0; 3], 1.0, 2).is_err());
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Task {
     /// Unit axis (world).
@@ -200,17 +217,93 @@ pub struct Task {
     pub subsegments: usize,
 }
 
-/// A parsed, checked hand.
+/// Why a [`Task`] is refused.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum TaskError {
+    /// Zero or non-finite axis, non-finite angle, or no subsegments.
+    #[error("a task needs a nonzero finite axis, a finite angle and subsegments ≥ 1 (got axis {axis:?}, angle {angle}, subsegments {subsegments})")]
+    Invalid {
+        /// The axis given.
+        axis: [f64; 3],
+        /// The angle given.
+        angle: f64,
+        /// The subsegments given.
+        subsegments: usize,
+    },
+    /// Too many subsegments.
+    #[error("{0} subsegments is over the limit of {MAX_SUBSEGMENTS} (each is a stratified plan of its own, about 1 ms; a full turn needs 10)")]
+    TooManySubsegments(usize),
+}
+
+impl Task {
+    /// The task with `axis` normalised, checked.
+    pub fn new(axis: [f64; 3], angle: f64, subsegments: usize) -> Result<Task, TaskError> {
+        let n = axis.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if !(n > 0.0 && n.is_finite() && angle.is_finite()) || subsegments == 0 {
+            return Err(TaskError::Invalid {
+                axis,
+                angle,
+                subsegments,
+            });
+        }
+        if subsegments > MAX_SUBSEGMENTS {
+            return Err(TaskError::TooManySubsegments(subsegments));
+        }
+        Ok(Task {
+            axis: axis.map(|v| v / n),
+            angle,
+            subsegments,
+        })
+    }
+
+    /// Check a task built field by field (the fields are public).
+    pub fn check(&self) -> Result<(), TaskError> {
+        let t = Task::new(self.axis, self.angle, self.subsegments)?;
+        if (0..3).any(|k| (t.axis[k] - self.axis[k]).abs() > 1e-12) {
+            return Err(TaskError::Invalid {
+                axis: self.axis,
+                angle: self.angle,
+                subsegments: self.subsegments,
+            });
+        }
+        Ok(())
+    }
+}
+
+impl Default for Task {
+    /// The seed's task (§5): a full turn about `(1, 1, 1)/√3` in 10 subsegments.
+    fn default() -> Task {
+        let a = 1.0 / 3f64.sqrt();
+        Task {
+            axis: [a, a, a],
+            angle: 2.0 * std::f64::consts::PI,
+            subsegments: 10,
+        }
+    }
+}
+
+/// A parsed, checked hand spec: the numeric [`Hand`] and the expressions of its surface and
+/// chains.
 #[derive(Clone, Debug)]
+pub struct HandSpec {
+    /// Everything but the expressions.
+    pub hand: Hand,
+    /// Surface pool over `u, v` and the parameters.
+    pub surface_pool: Pool,
+    /// `c(u, v)` and its partial derivatives `c_u`, `c_v`.
+    pub surface: [[Id; 3]; 3],
+    /// The expressions of every chain, in the order of [`Hand::kinematics`].
+    pub chains: Vec<ChainExprs>,
+}
+
+/// A hand: what planning needs besides the evaluation of its surface and chains (a
+/// [`super::HandGeometry`]) — names, parameters, fingers, contact model, friction, task.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Hand {
     /// Name.
     pub name: String,
     /// Parameters and values.
     pub params: Vec<(String, f64)>,
-    /// Surface pool over `u, v` and the parameters.
-    pub surface_pool: Pool,
-    /// `c(u, v)` and its partial derivatives `c_u`, `c_v`.
-    pub surface: [[Id; 3]; 3],
     /// Range of `u` (open) inside which the chart is used.
     pub u_range: [f64; 2],
     /// Kinematic chains.
@@ -255,7 +348,7 @@ fn three(
         out[k] = parse_expr(pool, c, states, params).map_err(|e| {
             err(
                 file,
-                format!("{loc}, component {} ({})", k + 1, crate::parse::quote(c)),
+                format!("{loc}, component {} ({})", k + 1, lie_core::parse::quote(c)),
                 e.to_string(),
             )
         })?;
@@ -263,9 +356,9 @@ fn three(
     Ok(out)
 }
 
-impl Hand {
+impl HandSpec {
     /// Read a hand from TOML text; `file` labels errors.
-    pub fn from_toml(text: &str, file: &str) -> Result<Hand, SpecError> {
+    pub fn from_toml(text: &str, file: &str) -> Result<HandSpec, SpecError> {
         let raw: RawHand = toml::from_str(text).map_err(|e| {
             err(
                 file,
@@ -304,6 +397,7 @@ impl Hand {
             return Err(err(file, "object u", "needs [low, high] with low < high"));
         }
         let mut kinematics = Vec::new();
+        let mut chains = Vec::new();
         for k in &raw.kinematics {
             let loc = format!("kinematics `{}`", k.name);
             if k.joints.is_empty() {
@@ -335,10 +429,9 @@ impl Hand {
             kinematics.push(Kinematics {
                 name: k.name.clone(),
                 joints: k.joints.clone(),
-                pool,
-                tip,
-                links,
+                links: links.len(),
             });
+            chains.push(ChainExprs { pool, tip, links });
         }
         if raw.finger.len() < 2 {
             return Err(err(file, "finger", "a hand needs at least two fingers"));
@@ -423,43 +516,21 @@ impl Hand {
         if !(raw.contact.mu > 0.0 && raw.contact.mu.is_finite()) {
             return Err(err(file, "contact mu", "must be positive"));
         }
-        let lift = raw.contact.lift.unwrap_or(crate::stratified::DEFAULT_LIFT);
+        let lift = raw
+            .contact
+            .lift
+            .unwrap_or(lie_core::stratified::DEFAULT_LIFT);
         if !(lift > 0.0 && lift.is_finite()) {
             return Err(err(file, "contact lift", "must be positive"));
         }
-        let task = match raw.task {
-            None => None,
-            Some(t) => {
-                let n = t.axis.iter().map(|v| v * v).sum::<f64>().sqrt();
-                if !(n > 0.0 && n.is_finite() && t.angle.is_finite()) || t.subsegments == 0 {
-                    return Err(err(
-                        file,
-                        "task",
-                        "needs a nonzero axis, a finite angle and subsegments ≥ 1",
-                    ));
-                }
-                if t.subsegments > MAX_SUBSEGMENTS {
-                    return Err(err(
-                        file,
-                        "task subsegments",
-                        format!(
-                            "{} is over the limit of {MAX_SUBSEGMENTS} (each is a stratified plan of its own, about 1 ms; a full turn needs 10)",
-                            t.subsegments
-                        ),
-                    ));
-                }
-                Some(Task {
-                    axis: t.axis.map(|v| v / n),
-                    angle: t.angle,
-                    subsegments: t.subsegments,
-                })
-            }
-        };
-        Ok(Hand {
+        let task = raw
+            .task
+            .map(|t| Task::new(t.axis, t.angle, t.subsegments))
+            .transpose()
+            .map_err(|e| err(file, "task", e.to_string()))?;
+        let hand = Hand {
             name: raw.name,
             params,
-            surface_pool,
-            surface: [c, cu, cv],
             u_range: raw.object.u,
             kinematics,
             fingers,
@@ -467,11 +538,17 @@ impl Hand {
             mu: raw.contact.mu,
             lift,
             task,
+        };
+        Ok(HandSpec {
+            hand,
+            surface_pool,
+            surface: [c, cu, cv],
+            chains,
         })
     }
 
     /// Read a hand from a file.
-    pub fn from_file(path: &std::path::Path) -> Result<Hand, SpecError> {
+    pub fn from_file(path: &std::path::Path) -> Result<HandSpec, SpecError> {
         let label = path.display().to_string();
         let text = std::fs::read_to_string(path)
             .map_err(|e| err(&label, "", format!("cannot read: {e}")))?;
@@ -482,7 +559,9 @@ impl Hand {
     pub fn is_hand_spec(text: &str) -> bool {
         toml::from_str::<toml::Table>(text).is_ok_and(|t| t.contains_key("object"))
     }
+}
 
+impl Hand {
     /// Index of the first state of finger `i` (`u_i`; then `v_i`, `h_i`).
     pub fn finger_state(i: usize) -> usize {
         6 + 3 * i

@@ -1,0 +1,251 @@
+//! The planner-side items of a stratified or hand module: the layout of the stratified system
+//! as data, and for a hand its geometry (surface `c, c_u, c_v`; every chain's points and
+//! fingertip Jacobian) as generated code, its numeric description and its `planner()`.
+
+use crate::emit::{function_body, OpCount};
+use lie_core::expr::Id;
+use planner::hand::{ContactModel, Finger, Hand, HandSpec, Kinematics, Task};
+use planner::stratified::Layout;
+use proc_macro2::{Ident, Literal, TokenStream};
+use quote::{format_ident, quote};
+
+fn f(x: f64) -> TokenStream {
+    let l = Literal::f64_suffixed(x.abs());
+    if x < 0.0 {
+        quote!(-#l)
+    } else {
+        quote!(#l)
+    }
+}
+
+fn u(k: usize) -> Literal {
+    Literal::usize_unsuffixed(k)
+}
+
+fn strings(v: &[String]) -> TokenStream {
+    quote!(vec![#(#v.to_string()),*])
+}
+
+fn usizes(v: &[usize]) -> TokenStream {
+    let v = v.iter().map(|&k| u(k));
+    quote!(vec![#(#v),*])
+}
+
+fn f3(v: [f64; 3]) -> TokenStream {
+    let [a, b, c] = v.map(f);
+    quote!([#a, #b, #c])
+}
+
+/// `pub fn layout() -> Layout`: the stratified system's shape as data.
+pub(crate) fn layout_fn(l: &Layout) -> TokenStream {
+    let constraints = strings(&l.constraints);
+    let strata = l.strata.iter().map(|s| {
+        let (c, fl, li, o) = (
+            usizes(&s.contacts),
+            strings(&s.fields),
+            usizes(&s.lifts),
+            u(s.offset),
+        );
+        quote!(::planner::stratified::StratumLayout { contacts: #c, fields: #fl, lifts: #li, offset: #o })
+    });
+    let gens = l.generators.iter().map(|(k, i, t)| {
+        let (k, i) = (u(*k), u(*i));
+        let t = format_ident!("{}", format!("{t:?}"));
+        quote!((#k, #i, ::lie_core::stratified::Transfer::#t))
+    });
+    let tang = l.tangency.iter().map(|(i, j)| {
+        let (i, j) = (u(*i), u(*j));
+        quote!((#i, #j))
+    });
+    let bottom = u(l.bottom);
+    quote! {
+        /// The layout of the stratified system: fields per stratum, lifts, how each generator
+        /// was brought to the bottom stratum, and where tangency is checked (seed eq. 14).
+        pub fn layout() -> ::planner::stratified::Layout {
+            ::planner::stratified::Layout {
+                constraints: #constraints,
+                strata: vec![#(#strata),*],
+                bottom: #bottom,
+                generators: vec![#(#gens),*],
+                tangency: vec![#(#tang),*],
+            }
+        }
+    }
+}
+
+fn kinematics(k: &Kinematics) -> TokenStream {
+    let (n, j, l) = (&k.name, strings(&k.joints), u(k.links));
+    quote!(::planner::hand::Kinematics { name: #n.to_string(), joints: #j, links: #l })
+}
+
+fn finger(x: &Finger) -> TokenStream {
+    let (n, k, b, y, r) = (&x.name, u(x.kinematics), f3(x.base), f(x.yaw), f3(x.ray));
+    let g = match &x.guess {
+        Some(g) => {
+            let g = g.iter().map(|v| f(*v));
+            quote!(Some(vec![#(#g),*]))
+        }
+        None => quote!(None),
+    };
+    quote!(::planner::hand::Finger { name: #n.to_string(), kinematics: #k, base: #b, yaw: #y, ray: #r, guess: #g })
+}
+
+fn task(t: &Task) -> TokenStream {
+    let (a, g, s) = (f3(t.axis), f(t.angle), u(t.subsegments));
+    quote!(::planner::hand::Task { axis: #a, angle: #g, subsegments: #s })
+}
+
+fn hand_fn(h: &Hand) -> TokenStream {
+    let name = &h.name;
+    let params = h.params.iter().map(|(n, v)| {
+        let v = f(*v);
+        quote!((#n.to_string(), #v))
+    });
+    let [u0, u1] = h.u_range.map(f);
+    let kin = h.kinematics.iter().map(kinematics);
+    let fingers = h.fingers.iter().map(finger);
+    let model = match h.model {
+        ContactModel::Point => quote!(::planner::hand::ContactModel::Point),
+        ContactModel::Soft { torsion } => {
+            let t = f(torsion);
+            quote!(::planner::hand::ContactModel::Soft { torsion: #t })
+        }
+    };
+    let (mu, lift) = (f(h.mu), f(h.lift));
+    let t = match &h.task {
+        Some(t) => {
+            let t = task(t);
+            quote!(Some(#t))
+        }
+        None => quote!(None),
+    };
+    quote! {
+        /// The hand: names, parameters, fingers, contact model, friction and task.
+        #[allow(clippy::all)]
+        pub fn hand() -> ::planner::hand::Hand {
+            ::planner::hand::Hand {
+                name: #name.to_string(),
+                params: vec![#(#params),*],
+                u_range: [#u0, #u1],
+                kinematics: vec![#(#kin),*],
+                fingers: vec![#(#fingers),*],
+                model: #model,
+                mu: #mu,
+                lift: #lift,
+                task: #t,
+            }
+        }
+    }
+}
+
+/// A `match k { … }` over chains, one arm per chain with its own CSE pass.
+fn chain_match(arms: Vec<(TokenStream, OpCount)>, ops: &mut OpCount) -> TokenStream {
+    let arms = arms.into_iter().enumerate().map(|(k, (body, c))| {
+        ops.add += c.add;
+        ops.mul += c.mul;
+        ops.div += c.div;
+        ops.call += c.call;
+        let k = u(k);
+        quote!(#k => { #body })
+    });
+    quote! {
+        match k {
+            #(#arms)*
+            _ => panic!("chain index {k} out of range"),
+        }
+    }
+}
+
+/// The geometry struct, `hand()`, `task()` and `planner()` of a hand module.
+pub(crate) fn hand_items(
+    spec: &HandSpec,
+    strata: &Ident,
+    ext: &Ident,
+    states: &[String],
+) -> (TokenStream, Vec<(&'static str, OpCount)>) {
+    let h = &spec.hand;
+    let geo = format_ident!("{}Geometry", crate::type_name(&h.name));
+    let surface: Vec<Id> = spec.surface.iter().flatten().copied().collect();
+    let (sbody, sops) = function_body(&spec.surface_pool, &surface);
+    let (mut pops, mut jops) = (OpCount::default(), OpCount::default());
+    let mut points = Vec::new();
+    let mut jacobians = Vec::new();
+    for (c, k) in spec.chains.iter().zip(&h.kinematics) {
+        let ids: Vec<Id> = c
+            .links
+            .iter()
+            .flatten()
+            .chain(c.tip.iter())
+            .copied()
+            .collect();
+        points.push(function_body(&c.pool, &ids));
+        let mut pool = c.pool.clone();
+        let jac: Vec<Id> = (0..k.joints.len() as u32)
+            .flat_map(|j| c.tip.map(|t| (t, j)))
+            .map(|(t, j)| pool.diff(t, j))
+            .collect();
+        jacobians.push(function_body(&pool, &jac));
+    }
+    let points = chain_match(points, &mut pops);
+    let jacobians = chain_match(jacobians, &mut jops);
+    let hand = hand_fn(h);
+    let task = match &h.task {
+        Some(t) => task(t),
+        None => quote!(::planner::hand::Task::default()),
+    };
+    let sdoc = format!(
+        " The surface and chains of `{}`, as generated code.",
+        h.name
+    );
+    let tokens = quote! {
+        #[doc = #sdoc]
+        #[derive(Clone, Copy, Debug, Default)]
+        pub struct #geo;
+
+        impl ::planner::hand::HandGeometry for #geo {
+            #[allow(unused_variables, clippy::all)]
+            fn surface(&self, u: f64, v: f64, p: &[f64], out: &mut [f64; 9]) {
+                let x = [u, v];
+                #sbody
+            }
+            #[allow(unused_variables, clippy::all)]
+            fn chain_points(&self, k: usize, x: &[f64], p: &[f64], out: &mut [f64]) {
+                #points
+            }
+            #[allow(unused_variables, clippy::all)]
+            fn tip_jacobian(&self, k: usize, x: &[f64], p: &[f64], out: &mut [f64]) {
+                #jacobians
+            }
+        }
+
+        #hand
+
+        /// The spec's task (the seed's when the spec has none).
+        #[allow(clippy::all)]
+        pub fn task() -> ::planner::hand::Task {
+            #task
+        }
+
+        /// The hand's planner: everything generated, nothing read or derived at run time.
+        pub fn planner() -> ::planner::hand::HandPlanner {
+            ::planner::hand::HandPlanner::generated(::planner::hand::GeneratedHand {
+                hand: hand(),
+                geometry: Box::new(#geo),
+                strata: Box::new(#strata),
+                extended: Box::new(#ext),
+                layout: layout(),
+                states: vec![#(#states.to_string()),*],
+                degree: DEGREE,
+                fingerprint: FINGERPRINT,
+            })
+        }
+    };
+    (
+        tokens,
+        vec![
+            ("surface", sops),
+            ("chain_points", pops),
+            ("tip_jacobian", jops),
+        ],
+    )
+}

@@ -1,0 +1,16 @@
+//! `strata gen`: the module `build.rs` would generate for a spec, on standard output.
+
+use crate::common::write_output;
+use std::path::Path;
+use std::process::ExitCode;
+
+/// Generate `spec`'s module(s) at `degree` (the least that works when `None`); op counts go
+/// to standard error.
+pub fn run(spec: &Path, degree: Option<usize>, output: Option<&Path>) -> Result<ExitCode, String> {
+    let generated = lie_codegen::generate_spec(spec, degree).map_err(|e| e.to_string())?;
+    for (f, ops) in &generated.ops {
+        eprintln!("{}: {f}: {ops}", generated.stem);
+    }
+    write_output(output, &generated.source)?;
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,34 @@
+//! `strata hand`: plan a hand spec's task (finger gaiting, seed §5) at run time and write its
+//! figures.
+
+use crate::common::{write_output, Format};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::Path;
+use std::process::ExitCode;
+
+/// Plan `spec`'s task (interpreted evaluation), print the summary or the plan JSON, and write
+/// the plan and figures into `out`.
+pub fn run(spec: &Path, out: Option<&Path>, format: Format) -> Result<ExitCode, String> {
+    let planner = planner::hand::HandPlanner::from_file(spec).map_err(|e| e.to_string())?;
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let pb = ProgressBar::new(0);
+        pb.set_style(
+            ProgressStyle::with_template("{bar:30} subsegment {pos}/{len} {elapsed}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        pb
+    });
+    let text =
+        planner::hand::report::run_hand(&planner, out, format == Format::Json, &mut |k, n| {
+            if let Some(pb) = &bar {
+                pb.set_length(n as u64);
+                pb.set_position(k as u64);
+            }
+        });
+    if let Some(pb) = &bar {
+        pb.finish_and_clear();
+    }
+    write_output(None, &text.map_err(|e| e.to_string())?)?;
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,84 @@
+//! `strata`: the command-line front door. See `strata --help` and the README.
+//!
+//! One file per command; each turns its options into a call of the libraries (`lie_core`,
+//! `lie_codegen`, `planner`) and renders the result. Nothing here is called by library code.
+
+mod args;
+mod bch;
+mod check;
+mod common;
+mod coords;
+mod gen;
+mod grasp;
+mod hall;
+mod hand;
+mod plan;
+mod realize;
+#[cfg(test)]
+mod tests;
+
+use args::{Cli, Command};
+use clap::Parser;
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    // an interrupted write leaves no temporary file behind (the target is never touched)
+    let _ = ctrlc::set_handler(|| {
+        planner::atomic::remove_temporaries();
+        eprintln!("error: interrupted");
+        std::process::exit(130);
+    });
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Hall(a) => hall::run(a),
+        Command::Bch { args, symmetric } => bch::run(args, symmetric),
+        Command::Coords(a) => coords::run(a),
+        Command::Realize {
+            args,
+            target,
+            kind,
+            method,
+        } => realize::run(args, &target, kind, method),
+        Command::Check {
+            spec,
+            at,
+            degree,
+            format,
+        } => check::run(&spec, at.as_deref(), degree, format),
+        Command::Plan {
+            spec,
+            from,
+            to,
+            degree,
+            segments,
+            tol,
+            via,
+            format,
+            out,
+        } => plan::run(plan::PlanOptions {
+            spec,
+            from,
+            to,
+            degree,
+            segments,
+            tol,
+            via,
+            format,
+            out,
+        }),
+        Command::Hand { spec, out, format } => hand::run(&spec, out.as_deref(), format),
+        Command::Gen {
+            spec,
+            degree,
+            output,
+        } => gen::run(&spec, degree, output.as_deref()),
+        Command::Grasp { file, mu, format } => grasp::run(&file, mu, format),
+    };
+    match result {
+        Ok(code) => code,
+        Err(msg) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,398 @@
+//! `strata plan`: plan real inputs (Lafferriere–Sussmann, stratified gaits), verify by
+//! simulation, render.
+
+use crate::common::*;
+use serde_json::json;
+use std::path::{Path, PathBuf};
+
+/// Options of `strata plan`.
+pub struct PlanArgs<'a> {
+    /// Start.
+    pub from: &'a [f64],
+    /// Goal.
+    pub to: &'a [f64],
+    /// Degree, or the least that works.
+    pub degree: Option<usize>,
+    /// Subsegments per pass.
+    pub segments: usize,
+    /// Tolerance.
+    pub tol: f64,
+    /// Intermediate points of a user path.
+    pub via: &'a [Vec<f64>],
+    /// Output format.
+    pub format: Format,
+    /// Directory for files.
+    pub out: Option<&'a Path>,
+}
+
+/// The least bracket degree at which the rank condition holds at every point of `points`
+/// (the one search: [`planner::front::least_degree`]).
+pub fn least_degree(sys: &lie_core::system::System, points: &[&[f64]]) -> Result<usize, String> {
+    let points: Vec<Vec<f64>> = points.iter().map(|x| x.to_vec()).collect();
+    planner::front::least_degree(sys, &points).map_err(|e| e.to_string())
+}
+
+/// `strata plan`: plan, verify by simulation, and render.
+pub fn plan_output(sys: &lie_core::system::System, a: &PlanArgs) -> Result<String, String> {
+    use lie_core::eval::{InterpretedSystem, SystemEval};
+    use planner::plan::{sample_trajectory, Planner, PlannerConfig};
+    if sys.is_stratified() {
+        return stratified_plan_output(sys, a);
+    }
+    let n = sys.states().len();
+    for (what, x) in [("--from", a.from), ("--to", a.to)] {
+        if x.len() != n {
+            return Err(format!(
+                "{what} has {} numbers but {} has {n} states ({})",
+                x.len(),
+                sys.name(),
+                sys.states().join(", ")
+            ));
+        }
+    }
+    let degree = match a.degree {
+        Some(k) => k,
+        None => least_degree(sys, &[a.from, a.to])?,
+    };
+    let interp = InterpretedSystem::new(sys, degree).map_err(|e| e.to_string())?;
+    let params = sys.param_values();
+    let config = PlannerConfig {
+        segments: a.segments,
+        tol: a.tol,
+        ..Default::default()
+    };
+    let planner = Planner::new(&interp, &params, config).map_err(|e| e.to_string())?;
+    let bar = (std::io::IsTerminal::is_terminal(&std::io::stderr())).then(|| {
+        let pb = indicatif::ProgressBar::new_spinner();
+        pb.set_style(
+            indicatif::ProgressStyle::with_template("{spinner} {msg} {elapsed}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
+        );
+        pb
+    });
+    for (i, v) in a.via.iter().enumerate() {
+        if v.len() != n {
+            return Err(format!(
+                "--via point {} has {} numbers but {} has {n} states",
+                i + 1,
+                v.len(),
+                sys.name()
+            ));
+        }
+    }
+    let plan = planner
+        .plan_via(a.from, a.via, a.to, &mut |p| {
+            if let Some(pb) = &bar {
+                pb.set_message(format!(
+                    "pass {} subsegment {}/{}: error {:.3e}",
+                    p.pass, p.subsegment, p.subsegments, p.error
+                ));
+                pb.tick();
+            }
+        })
+        .map_err(|e| e.to_string());
+    if let Some(pb) = &bar {
+        pb.finish_and_clear();
+    }
+    let plan = plan?;
+    let total: f64 = plan.segments.iter().map(|s| s.duration).sum();
+    let segs: Vec<_> = plan
+        .segments
+        .iter()
+        .map(|s| json!({"stratum": [], "u": s.u, "duration": s.duration}))
+        .collect();
+    let doc = json!({
+        "system": sys.name(), "from": a.from, "to": a.to, "segments": segs,
+        "final_state": plan.final_state, "error": plan.error, "iterations": plan.iterations,
+        "errors": plan.errors, "degree": degree, "total_time": total, "conditioning": plan.conditioning,
+    });
+    if let Some(dir) = a.out {
+        std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
+        write_output(Some(&dir.join("plan.json")), &doc.to_string()).map_err(|e| e.to_string())?;
+        let samples = sample_trajectory(&interp, &params, a.from, &plan.segments, 16)
+            .map_err(|e| e.to_string())?;
+        let mut csv = format!(
+            "t,{},{}\n",
+            sys.states().join(","),
+            sys.fields()
+                .iter()
+                .map(|f| format!("u_{}", f.name))
+                .collect::<Vec<_>>()
+                .join(",")
+        );
+        for smp in &samples {
+            let row: Vec<String> = std::iter::once(smp.t)
+                .chain(smp.x.iter().copied())
+                .chain(smp.u.iter().copied())
+                .map(|v| v.to_string())
+                .collect();
+            csv.push_str(&row.join(","));
+            csv.push('\n');
+        }
+        write_output(Some(&dir.join("trajectory.csv")), &csv).map_err(|e| e.to_string())?;
+        let states: Vec<planner::svg::Curve> = (0..n)
+            .map(|i| planner::svg::Curve {
+                label: sys.states()[i].clone(),
+                points: samples.iter().map(|s| (s.t, s.x[i])).collect(),
+            })
+            .collect();
+        let inputs: Vec<planner::svg::Curve> = (0..interp.inputs())
+            .map(|j| planner::svg::Curve {
+                label: sys.fields()[j].name.clone(),
+                points: samples.iter().map(|s| (s.t, s.u[j])).collect(),
+            })
+            .collect();
+        let mut panels = vec![
+            (format!("{}: states", sys.name()), states, false),
+            ("inputs".to_string(), inputs, false),
+        ];
+        if n >= 2 && sys.states()[0] == "x" && sys.states()[1] == "y" {
+            let path = vec![planner::svg::Curve {
+                label: "path".into(),
+                points: samples.iter().map(|s| (s.x[0], s.x[1])).collect(),
+            }];
+            panels.push(("path in the plane (x, y)".to_string(), path, true));
+        }
+        write_output(
+            Some(&dir.join("plot.svg")),
+            &planner::svg::document(&panels),
+        )
+        .map_err(|e| e.to_string())?;
+    }
+    Ok(match a.format {
+        Format::Json => doc.to_string(),
+        _ => format!(
+            "# {}: {} segments, total time {total:.6}, degree {degree}, {} pass(es), error {:.3e}\n# error after each pass: {}\n# smallest singular value on the path: {:.3e}\nfinal state: ({})\n",
+            sys.name(),
+            plan.segments.len(),
+            plan.iterations,
+            plan.error,
+            plan.errors.iter().map(|e| format!("{e:.3e}")).collect::<Vec<_>>().join(", "),
+            plan.conditioning,
+            plan.final_state.iter().map(|v| format!("{v:.10}")).collect::<Vec<_>>().join(", ")
+        ),
+    })
+}
+
+/// `strata plan` for a stratified spec: the stratified extended system on the bottom stratum
+/// (its least manipulable degree unless given), gaits with lift/flow/place segments.
+fn stratified_plan_output(sys: &lie_core::system::System, a: &PlanArgs) -> Result<String, String> {
+    use lie_core::eval::InterpretedSystem;
+    use lie_core::stratified::StratifiedExtension;
+    use planner::plan::PlannerConfig;
+    use planner::stratified::{Layout, StratifiedConfig, StratifiedPlanner};
+    let ext = StratifiedExtension::new(sys, None).map_err(|e| e.to_string())?;
+    let strata = InterpretedSystem::new(sys, 1).map_err(|e| e.to_string())?;
+    let layout = Layout::new(sys, &ext);
+    let params = sys.param_values();
+    let config = StratifiedConfig {
+        planner: PlannerConfig {
+            segments: a.segments,
+            tol: a.tol,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let degrees: Vec<usize> = match a.degree {
+        Some(k) => vec![k],
+        None => (1..=6).collect(),
+    };
+    let mut last = String::new();
+    for degree in degrees {
+        let gen = InterpretedSystem::new(&ext.system, degree).map_err(|e| e.to_string())?;
+        let planner = StratifiedPlanner::new(&strata, &gen, &layout, &params, config.clone())
+            .map_err(|e| e.to_string())?;
+        let plan = match planner.plan_via(a.from, a.via, a.to) {
+            Ok(p) => p,
+            Err(e @ planner::plan::PlanError::NotManipulable { .. }) if a.degree.is_none() => {
+                last = e.to_string();
+                continue;
+            }
+            Err(e) => return Err(e.to_string()),
+        };
+        let total: f64 = plan.segments.iter().map(|s| s.duration).sum();
+        let segs: Vec<_> = plan
+            .segments
+            .iter()
+            .map(|s| json!({"stratum": layout.contact_names(s.stratum), "u": s.u, "duration": s.duration, "role": s.role}))
+            .collect();
+        let doc = json!({
+            "system": sys.name(), "from": a.from, "to": a.to, "segments": segs,
+            "final_state": plan.final_state, "error": plan.error, "iterations": plan.iterations,
+            "errors": plan.errors, "degree": degree, "total_time": total, "lifts": plan.lifts,
+            "generators": ext.generators.iter().map(|g| json!({"field": g.name, "stratum": layout.contact_names(g.stratum), "transfer": format!("{:?}", g.transfer)})).collect::<Vec<_>>(),
+        });
+        if let Some(dir) = a.out {
+            std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
+            write_output(Some(&dir.join("plan.json")), &doc.to_string())
+                .map_err(|e| e.to_string())?;
+            write_output(
+                Some(&dir.join("plot.svg")),
+                &gait_svg(sys, &layout, &strata, &params, a.from, &plan.segments)?,
+            )
+            .map_err(|e| e.to_string())?;
+        }
+        if a.format == Format::Json {
+            return Ok(doc.to_string());
+        }
+        let mut text = format!(
+            "# {} (stratified): {} segments ({} lifts), total time {total:.6}, degree {degree}, {} pass(es), error {:.3e}\n",
+            sys.name(), plan.segments.len(), plan.lifts, plan.iterations, plan.error
+        );
+        for g in &ext.generators {
+            text += &format!(
+                "# generator {} from stratum [{}]: {:?}\n",
+                g.name,
+                layout.contact_names(g.stratum).join(", "),
+                g.transfer
+            );
+        }
+        text += "# gait (stratum: role field × duration)\n";
+        for s in &plan.segments {
+            let st = &layout.strata[s.stratum];
+            let j = s.u.iter().position(|&v| v != 0.0).unwrap_or(0);
+            text += &format!(
+                "[{}] {} {}{} for {:.6}\n",
+                layout.contact_names(s.stratum).join(", "),
+                s.role,
+                if s.u[j] < 0.0 { "-" } else { "" },
+                st.fields[j],
+                s.duration
+            );
+        }
+        text += &format!(
+            "final state: ({})\n",
+            plan.final_state
+                .iter()
+                .map(|v| format!("{v:.10}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        return Ok(text);
+    }
+    Err(last)
+}
+
+/// States along a stratified plan, and how many contacts hold in each segment: the gait.
+fn gait_svg(
+    sys: &lie_core::system::System,
+    layout: &planner::stratified::Layout,
+    strata: &dyn lie_core::eval::SystemEval,
+    params: &[f64],
+    from: &[f64],
+    segments: &[planner::stratified::StratSegment],
+) -> Result<String, String> {
+    let (mut t, mut x) = (0.0, from.to_vec());
+    let mut pts: Vec<(f64, Vec<f64>, usize)> =
+        vec![(0.0, x.clone(), layout.strata[layout.bottom].contacts.len())];
+    for seg in segments {
+        let piece = planner::stratified::StratSegment {
+            duration: seg.duration / 8.0,
+            ..seg.clone()
+        };
+        for _ in 0..8 {
+            x = planner::stratified::simulate_strata(
+                strata,
+                layout,
+                params,
+                &x,
+                std::slice::from_ref(&piece),
+                None,
+                0,
+            )
+            .map_err(|e| e.to_string())?
+            .0;
+            t += piece.duration;
+            let mut phi = vec![0.0; strata.constraints_len()];
+            strata.constraints(&x, params, &mut phi);
+            let down = phi.iter().filter(|v| v.abs() <= 1e-9).count();
+            pts.push((t, x.clone(), down));
+        }
+    }
+    let states: Vec<planner::svg::Curve> = sys
+        .states()
+        .iter()
+        .enumerate()
+        .map(|(i, name)| planner::svg::Curve {
+            label: name.clone(),
+            points: pts.iter().map(|p| (p.0, p.1[i])).collect(),
+        })
+        .collect();
+    let contacts = vec![planner::svg::Curve {
+        label: "contacts".into(),
+        points: pts.iter().map(|p| (p.0, p.2 as f64)).collect(),
+    }];
+    Ok(planner::svg::document(&[
+        (
+            format!("{}: states along the gait", sys.name()),
+            states,
+            false,
+        ),
+        (
+            "contacts that hold (Φ = 0): lifts and placements".into(),
+            contacts,
+            false,
+        ),
+    ]))
+}
+
+/// The options of `strata plan`, as parsed.
+pub struct PlanOptions {
+    /// The spec.
+    pub spec: PathBuf,
+    /// Start, comma-separated.
+    pub from: String,
+    /// Goal, comma-separated.
+    pub to: String,
+    /// Degree.
+    pub degree: Option<usize>,
+    /// Subsegments per pass.
+    pub segments: usize,
+    /// Tolerance.
+    pub tol: f64,
+    /// Intermediate points.
+    pub via: Option<String>,
+    /// Format.
+    pub format: Format,
+    /// Output directory.
+    pub out: Option<PathBuf>,
+}
+
+/// `strata plan`: any system spec through the one loader (a hand is planned by `strata hand`).
+pub fn run(o: PlanOptions) -> Result<std::process::ExitCode, String> {
+    let via: Vec<Vec<f64>> = o
+        .via
+        .as_deref()
+        .map(|t| {
+            t.split(';')
+                .map(|p| parse_numbers(p, "--via"))
+                .collect::<Result<_, _>>()
+        })
+        .transpose()
+        .map_err(|e| e.to_string())?
+        .unwrap_or_default();
+    let sys = match lie_codegen::load(&o.spec).map_err(|e| e.to_string())? {
+        lie_codegen::Spec::System(s) => s,
+        lie_codegen::Spec::Hand(_) => {
+            return Err(format!(
+                "{} is a hand spec: plan its task with `strata hand {}`",
+                o.spec.display(),
+                o.spec.display()
+            ))
+        }
+    };
+    let from = parse_numbers(&o.from, "--from").map_err(|e| e.to_string())?;
+    let to = parse_numbers(&o.to, "--to").map_err(|e| e.to_string())?;
+    let args = PlanArgs {
+        from: &from,
+        to: &to,
+        degree: o.degree,
+        segments: o.segments,
+        tol: o.tol,
+        via: &via,
+        format: o.format,
+        out: o.out.as_deref(),
+    };
+    write_output(None, &plan_output(&sys, &args)?)?;
+    Ok(std::process::ExitCode::SUCCESS)
+}

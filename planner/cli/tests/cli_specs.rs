@@ -1,0 +1,80 @@
+//! `strata check` and `strata gen` read every kind of spec through the one loader
+//! (`lie_codegen::load`): smooth, stratified, and hand specs.
+
+use std::process::Command;
+
+fn strata(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_strata"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+const EGG: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../examples/specs/egg_hand.toml"
+);
+
+#[test]
+fn check_reports_a_hands_stratified_manipulability() {
+    let (code, out, err) = strata(&["check", EGG]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("(stratified)") && out.contains("stratified manipulable"),
+        "{out}"
+    );
+}
+
+#[test]
+fn check_names_the_nominal_grasp_and_the_degree() {
+    let (code, out, err) = strata(&["check", EGG]);
+    assert_eq!(code, 0, "{err}");
+    // the nominal grasp: fingers on their rays' contacts, not the origin of the chart
+    assert!(
+        out.contains("(dimension 14): rank 14 with brackets up to degree 1"),
+        "{out}"
+    );
+}
+
+#[test]
+fn gen_prints_a_hands_whole_planner() {
+    let (code, out, err) = strata(&["gen", EGG]);
+    assert_eq!(code, 0, "{err}");
+    for item in [
+        "(hand, degree 1,",
+        "impl ::lie_core::eval::SystemEval for EggHandExtended",
+        "impl ::planner::hand::HandGeometry for EggHandGeometry",
+        "pub fn planner() -> ::planner::hand::HandPlanner",
+    ] {
+        assert!(
+            out.contains(item),
+            "missing `{item}` in {}",
+            &out[..out.len().min(2000)]
+        );
+    }
+}
+
+#[test]
+fn gen_refuses_a_wrong_degree_for_a_hand() {
+    let (code, _, err) = strata(&["gen", EGG, "-k", "3"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("bracket degree 3") && err.contains(".degree(1)"),
+        "{err}"
+    );
+}
+
+#[test]
+fn plan_sends_a_hand_to_strata_hand() {
+    let (code, _, err) = strata(&["plan", EGG, "--from", "0", "--to", "1"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("is a hand spec") && err.contains("strata hand"),
+        "{err}"
+    );
+}

@@ -1,0 +1,25 @@
+//! Hands: the spec (object surface, finger chains, contact model → stratified system), the
+//! numeric model (kinematics, nominal contacts, force closure), the finger-gaiting task of seed
+//! §5 and its outputs.
+//!
+//! | concept | module |
+//! |---|---|
+//! | hand specs → stratified system | [`spec`] |
+//! | numeric evaluation of surface and chains (tapes or generated) | [`geometry`] |
+//! | surface, contact frames, kinematics, μ* along the motion | [`model`] |
+//! | the planner of a hand, generated or run-time | [`planner`] |
+//! | the rotation task, the least μ that plans | [`task`] |
+//! | plan JSON and figures | [`report`] |
+
+pub mod geometry;
+pub mod model;
+pub mod planner;
+pub mod report;
+pub mod spec;
+pub mod task;
+
+pub use geometry::{HandGeometry, TapeGeometry};
+pub use model::{HandError, HandModel};
+pub use planner::{GeneratedHand, HandPlanner};
+pub use spec::{ChainExprs, ContactModel, Finger, Hand, HandSpec, Kinematics, Task, TaskError};
+pub use task::{least_friction_for_task, plan_rotation, Frame, HandPlan, PieceReport, StageTimes};

@@ -1,0 +1,188 @@
+//! [`HandPlanner`]: everything planning a hand's task needs, behind one type — the strata's
+//! fields, the stratified extended system, its layout and the hand's numeric model — built at
+//! run time from a spec ([`HandPlanner::from_file`], interpreted tapes) or by the code
+//! `lie-codegen` generates for the hand ([`HandPlanner::generated`], nothing read or derived at
+//! run time). Both plan with the same code.
+//!
+//! ```no_run
+//! // in a crate whose build.rs runs lie_codegen::Config::new().system("my_hand.toml").compile():
+//! // mod my_hand { include!(concat!(env!("OUT_DIR"), "/my_hand.rs")); }
+//! // let plan = my_hand::planner().plan(&my_hand::task())?;
+//! // and at run time from the spec instead:
+//! let planner = planner::hand::HandPlanner::from_file("examples/specs/egg_hand.toml".as_ref())?;
+//! let plan = planner.plan(&planner.task().unwrap_or_default())?;
+//! println!("{} segments, rotation error {:.1e}", plan.segments.len(), plan.rotation_error);
+//! # Ok::<(), planner::hand::HandError>(())
+//! ```
+
+use super::geometry::HandGeometry;
+use super::model::{HandError, HandModel};
+use super::spec::{Hand, HandSpec, Task};
+use super::task::{least_friction_for_task, plan_rotation, HandPlan};
+use crate::stratified::Layout;
+use lie_core::controllability::least_controllable_degree;
+use lie_core::eval::{InterpretedSystem, SystemEval};
+use lie_core::stratified::StratifiedExtension;
+use std::path::Path;
+
+/// The parts of a generated hand planner, as the generated module passes them (see
+/// [`HandPlanner::generated`]).
+pub struct GeneratedHand {
+    /// The hand (names, parameters, fingers, contact model, friction, task).
+    pub hand: Hand,
+    /// Its surface and chains, evaluated by generated code.
+    pub geometry: Box<dyn HandGeometry>,
+    /// All strata's fields and the contact constraints (generated).
+    pub strata: Box<dyn SystemEval>,
+    /// The stratified extended system on the bottom stratum (generated).
+    pub extended: Box<dyn SystemEval>,
+    /// Fields per stratum, lifts, transfers.
+    pub layout: Layout,
+    /// State names.
+    pub states: Vec<String>,
+    /// The bracket degree of the extended system.
+    pub degree: usize,
+    /// Fingerprint of the spec it was generated from.
+    pub fingerprint: u64,
+}
+
+/// A hand's planner (see the module docs).
+pub struct HandPlanner {
+    model: HandModel,
+    strata: Box<dyn SystemEval>,
+    ext: Box<dyn SystemEval>,
+    layout: Layout,
+    states: Vec<String>,
+    degree: usize,
+    generated: Option<u64>,
+}
+
+impl std::fmt::Debug for HandPlanner {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("HandPlanner")
+            .field("hand", &self.model.hand.name)
+            .field("degree", &self.degree)
+            .field("generated", &self.generated.is_some())
+            .finish_non_exhaustive()
+    }
+}
+
+/// The highest bracket degree the degree search tries.
+pub const MAX_DEGREE: usize = 4;
+
+impl HandPlanner {
+    /// Read, derive and compile a hand spec at run time (interpreted evaluation).
+    pub fn from_file(path: &Path) -> Result<HandPlanner, HandError> {
+        HandPlanner::from_spec(&HandSpec::from_file(path)?)
+    }
+
+    /// Derive the stratified system of `spec`, its extended system at the least degree of
+    /// stratified manipulability ([`HandPlanner::least_degree`]), and compile both to tapes.
+    pub fn from_spec(spec: &HandSpec) -> Result<HandPlanner, HandError> {
+        let model = HandModel::from_spec(spec);
+        let degree = Self::least_degree_of(&model)?;
+        let sys = spec.hand.system()?;
+        let ext = StratifiedExtension::new(&sys, None)?;
+        let layout = Layout::new(&sys, &ext);
+        Ok(HandPlanner {
+            strata: Box::new(InterpretedSystem::new(&sys, 1)?),
+            ext: Box::new(InterpretedSystem::new(&ext.system, degree)?),
+            layout,
+            states: sys.states().to_vec(),
+            degree,
+            generated: None,
+            model,
+        })
+    }
+
+    /// The planner from generated parts (called by the module `lie-codegen` emits for a hand).
+    pub fn generated(parts: GeneratedHand) -> HandPlanner {
+        HandPlanner {
+            model: HandModel::new(parts.hand, parts.geometry),
+            strata: parts.strata,
+            ext: parts.extended,
+            layout: parts.layout,
+            states: parts.states,
+            degree: parts.degree,
+            generated: Some(parts.fingerprint),
+        }
+    }
+
+    /// The least bracket degree at which the hand's stratified extended system spans the
+    /// bottom stratum's tangent space at the nominal grasp (every finger on its ray's contact,
+    /// object at rest): the degree a hand plans at.
+    pub fn least_degree(spec: &HandSpec) -> Result<usize, HandError> {
+        Self::least_degree_of(&HandModel::from_spec(spec))
+    }
+
+    fn least_degree_of(model: &HandModel) -> Result<usize, HandError> {
+        let x = model.nominal_state()?;
+        let sys = model.hand.system()?;
+        let found = least_controllable_degree(&sys, &[x], MAX_DEGREE)?;
+        found.degree.ok_or_else(|| {
+            let m = &found.reports[0];
+            HandError::NotManipulable {
+                degree: found.tried,
+                rank: m.rank,
+                dim: m.dim,
+            }
+        })
+    }
+
+    /// Plan `task` with every segment end traced (world frames, joint angles, exact μ*, the
+    /// certifying squeeze).
+    pub fn plan(&self, task: &Task) -> Result<HandPlan, HandError> {
+        self.plan_with(task, true, &mut |_, _| {})
+    }
+
+    /// Plan `task`; with `trace`, every segment end is recorded (see [`HandPlan::frames`]);
+    /// `progress(k, n)` is called as subsegment `k` of `n` starts.
+    pub fn plan_with(
+        &self,
+        task: &Task,
+        trace: bool,
+        progress: &mut dyn FnMut(usize, usize),
+    ) -> Result<HandPlan, HandError> {
+        plan_rotation(self, task, trace, progress)
+    }
+
+    /// The least friction coefficient with which `task` plans ([`least_friction_for_task`]).
+    pub fn least_friction(&self, task: &Task) -> Result<Option<f64>, HandError> {
+        least_friction_for_task(self, task)
+    }
+
+    /// The spec's task, if it has one.
+    pub fn task(&self) -> Option<Task> {
+        self.model.hand.task
+    }
+
+    /// The hand's numeric model.
+    pub fn model(&self) -> &HandModel {
+        &self.model
+    }
+
+    /// The layout of the stratified system.
+    pub fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
+    /// The strata's fields and the extended system.
+    pub fn systems(&self) -> (&dyn SystemEval, &dyn SystemEval) {
+        (self.strata.as_ref(), self.ext.as_ref())
+    }
+
+    /// State names.
+    pub fn states(&self) -> &[String] {
+        &self.states
+    }
+
+    /// Bracket degree of the extended system.
+    pub fn degree(&self) -> usize {
+        self.degree
+    }
+
+    /// The fingerprint of the spec when generated; `None` for a run-time planner.
+    pub fn fingerprint(&self) -> Option<u64> {
+        self.generated
+    }
+}
