@@ -25,7 +25,11 @@ fn an_external_crate_plans_a_hand_generated_in_build_rs() {
         .output()
         .unwrap();
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     // the ellipsoid hand's plan, as the workspace's own generated planner makes it
     let want = planner_summary();
     assert_eq!(text.trim(), want, "external: {text}");
@@ -34,8 +38,9 @@ fn an_external_crate_plans_a_hand_generated_in_build_rs() {
 /// The same summary from the run-time planner of the same spec.
 fn planner_summary() -> String {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let p = planner::hand::HandPlanner::from_file(&root.join("../examples/specs/ellipsoid_hand.toml"))
-        .unwrap();
+    let p =
+        planner::hand::HandPlanner::from_file(&root.join("../examples/specs/ellipsoid_hand.toml"))
+            .unwrap();
     let plan = p.plan(&p.task().unwrap()).unwrap();
     format!(
         "{} segments, rotation error {:.1e}, max mu* {:.4}",

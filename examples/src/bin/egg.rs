@@ -131,6 +131,8 @@ fn time_plans(planner: &HandPlanner, n: usize) -> Result<String, String> {
     let task = planner.task().unwrap_or_default();
     let mut runs = Vec::new();
     for _ in 0..n.max(1) {
+        // as a fresh planner would: no force-closure results carried between runs
+        planner.model().clear_cache();
         let t0 = std::time::Instant::now();
         let plan = planner
             .plan_with(&task, false, &mut |_, _| {})

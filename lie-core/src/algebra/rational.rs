@@ -326,9 +326,20 @@ impl fmt::Debug for Rational {
 }
 
 /// Error from parsing a rational.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("invalid rational {0:?}: expected an integer or \"p/q\" with q != 0")]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ParseRationalError(pub String);
+
+impl fmt::Display for ParseRationalError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "invalid rational {:?}: expected an integer or \"p/q\" with q != 0",
+            self.0
+        )
+    }
+}
+
+impl std::error::Error for ParseRationalError {}
 
 impl FromStr for Rational {
     type Err = ParseRationalError;

@@ -76,27 +76,32 @@ pub fn contacts_svg(model: &HandModel, plan: &HandPlan) -> String {
     ])
 }
 
-/// μ*(t) of the fingers in contact, with the hand's μ and the seed's 0.40; below it, each
-/// finger's share of the squeeze that certifies force closure.
+/// μ*(t) of the fingers in contact, with the hand's μ (and, for the seed's own egg
+/// `egg_hand`, the seed's 0.40); below it, each finger's share of the squeeze that certifies
+/// force closure.
 pub fn mu_svg(model: &HandModel, plan: &HandPlan) -> String {
     let t1 = plan.frames.last().map_or(1.0, |f| f.t);
     let flat = |label: &str, v: f64| Curve {
         label: label.into(),
         points: vec![(0.0, v), (t1, v)],
     };
+    let mut curves = vec![
+        Curve {
+            label: "μ*(t)".into(),
+            points: plan.frames.iter().map(|f| (f.t, f.mu_star)).collect(),
+        },
+        flat(&format!("μ = {}", model.mu()), model.mu()),
+    ];
+    if model.hand.name == "egg_hand" {
+        // the seed's value is for its own egg only (§5)
+        curves.push(flat("seed: 0.40", 0.40));
+    }
     document(&[(
         format!(
             "{}: least friction coefficient μ* for force closure (max {:.3})",
             model.hand.name, plan.mu_max
         ),
-        vec![
-            Curve {
-                label: "μ*(t)".into(),
-                points: plan.frames.iter().map(|f| (f.t, f.mu_star)).collect(),
-            },
-            flat(&format!("μ = {}", model.mu()), model.mu()),
-            flat("seed: 0.40", 0.40),
-        ],
+        curves,
         false,
     ), (
         "share of the total normal force each finger carries in the certifying squeeze (0: lifted)".into(),

@@ -1,0 +1,33 @@
+//! The egg's summary is pinned: a snapshot of the lines the README quotes (segments and lifts,
+//! passes, rotation and contact error, max μ*), and the README must quote them verbatim — so
+//! the output and the docs cannot drift apart.
+
+fn summary_lines() -> Vec<String> {
+    let planner = strata_examples::egg_hand::planner();
+    let text = planner::hand::report::run_hand(&planner, None, false, &mut |_, _| {}).unwrap();
+    text.lines()
+        .filter(|l| {
+            [
+                "segments:",
+                "passes per subsegment:",
+                "final orientation error:",
+                "force closure:",
+            ]
+            .iter()
+            .any(|p| l.starts_with(p))
+        })
+        .map(String::from)
+        .collect()
+}
+
+#[test]
+fn the_egg_summary_is_pinned_and_the_readme_quotes_it() {
+    let lines = summary_lines();
+    assert_eq!(lines.len(), 4, "{lines:?}");
+    insta::assert_snapshot!("egg_summary", lines.join("\n"));
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md")).unwrap();
+    for l in &lines {
+        assert!(readme.contains(l.as_str()), "README does not quote `{l}`");
+    }
+}
