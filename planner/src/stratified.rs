@@ -101,6 +101,35 @@ impl Layout {
     }
 }
 
+/// What a segment of a stratified plan does.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Role {
+    /// Leave the bottom stratum: the lift fields of a higher stratum for `+ε`.
+    Lift,
+    /// Flow along one field (on the bottom stratum or on a lifted one).
+    Flow,
+    /// Return to the bottom stratum: the lift fields for `−ε`, in reverse order.
+    Place,
+}
+
+impl Role {
+    /// `lift`, `flow` or `place` (as in the plan JSON).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Role::Lift => "lift",
+            Role::Flow => "flow",
+            Role::Place => "place",
+        }
+    }
+}
+
+impl std::fmt::Display for Role {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 /// A piece of a stratified plan: constant inputs `u` over the fields of `stratum` (declared
 /// order) for `duration ≥ 0`.
 #[derive(Clone, Debug, PartialEq)]
@@ -111,8 +140,8 @@ pub struct StratSegment {
     pub u: Vec<f64>,
     /// Duration.
     pub duration: f64,
-    /// What the segment does: `"flow"`, `"lift"` or `"place"`.
-    pub role: &'static str,
+    /// What the segment does.
+    pub role: Role,
 }
 
 /// Flows on higher strata shorter than this are dropped rather than lifted for.
@@ -313,7 +342,7 @@ impl<'a> StratifiedPlanner<'a> {
         };
         let place = |k: usize, out: &mut Vec<StratSegment>| {
             for &li in l.strata[k].lifts.iter().rev() {
-                out.push(one(k, li, -1.0, self.config.lift, "place"));
+                out.push(one(k, li, -1.0, self.config.lift, Role::Place));
             }
         };
         for g in gens {
@@ -331,11 +360,11 @@ impl<'a> StratifiedPlanner<'a> {
             }
             if k != l.bottom && lifted.is_none() {
                 for &li in &l.strata[k].lifts {
-                    out.push(one(k, li, 1.0, self.config.lift, "lift"));
+                    out.push(one(k, li, 1.0, self.config.lift, Role::Lift));
                 }
                 lifted = Some(k);
             }
-            out.push(one(k, f, g.u[j], g.duration, "flow"));
+            out.push(one(k, f, g.u[j], g.duration, Role::Flow));
         }
         if let Some(k) = lifted {
             place(k, &mut out);
@@ -416,7 +445,7 @@ impl<'a> StratifiedPlanner<'a> {
             }
             errors.push(dist(&st.x));
             if dist(&st.x) <= cfg.tol {
-                let lifts = st.segments.iter().filter(|s| s.role == "lift").count();
+                let lifts = st.segments.iter().filter(|s| s.role == Role::Lift).count();
                 return Ok(StratPlan {
                     error: dist(&st.x),
                     final_state: st.x,

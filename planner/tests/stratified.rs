@@ -130,7 +130,12 @@ fn biped_body_advances_only_by_the_bracket_of_two_strata() {
     let x = resimulate(&s.sys, &[0.0; 5], &plan.segments);
     assert!(dist(&x, &goal) < 1e-9, "{x:?}");
     // the gait alternates strata: lift, flow, place on S_2, then on S_1, …
-    let roles: Vec<&str> = plan.segments.iter().take(6).map(|s| s.role).collect();
+    let roles: Vec<&str> = plan
+        .segments
+        .iter()
+        .take(6)
+        .map(|s| s.role.as_str())
+        .collect();
     assert_eq!(roles, ["lift", "flow", "place", "lift", "flow", "place"]);
     assert_ne!(plan.segments[0].stratum, plan.segments[3].stratum);
     // no segment flows on the bottom stratum (nothing moves there)
