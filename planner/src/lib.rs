@@ -6,6 +6,7 @@
 //! | concept | module |
 //! |---|---|
 //! | the owned planners of a system, generated or run-time | [`front`] |
+//! | the plan document of DESIGN.md §4 (serde) | [`document`] |
 //! | Lafferriere–Sussmann planning for smooth systems (seed §2) | [`plan`] |
 //! | stratified planning: gaits, stability step control (seed §§3–4) | [`stratified`] |
 //! | grasp map, least friction coefficient μ* (seed eq. 17) | [`grasp`] |
@@ -19,6 +20,7 @@
 
 pub mod atomic;
 pub mod chebyshev;
+pub mod document;
 pub mod front;
 pub mod grasp;
 pub mod hand;

@@ -132,33 +132,20 @@ fn stratified_check(
     max_degree: usize,
     format: Format,
 ) -> Result<CheckOutcome, String> {
-    use lie_core::controllability::manipulability;
-    use lie_core::eval::InterpretedSystem;
+    use lie_core::controllability::least_controllable_degree;
     use lie_core::stratified::StratifiedExtension;
     use planner::stratified::Layout;
     let ext = StratifiedExtension::new(sys, None).map_err(|e| e.to_string())?;
     let layout = Layout::new(sys, &ext);
-    let strata = InterpretedSystem::new(sys, 1).map_err(|e| e.to_string())?;
-    let params = sys.param_values();
-    let ext_params = ext.system.param_values();
-    let mut found = None;
-    for k in 1..=max_degree {
-        let gen = InterpretedSystem::new(&ext.system, k).map_err(|e| e.to_string())?;
-        let m = manipulability(
-            &strata,
-            &gen,
-            &layout.strata[layout.bottom].contacts,
-            &params,
-            &ext_params,
-            x,
-        );
-        let done = m.rank == m.dim;
-        found = Some((k, m));
-        if done {
-            break;
-        }
-    }
-    let (k, m) = found.expect("max_degree >= 1");
+    // the one degree search (the rank test of the stratified extended system at x)
+    let found = least_controllable_degree(sys, &[x.to_vec()], max_degree.max(1))
+        .map_err(|e| e.to_string())?;
+    let k = found.tried;
+    let m = found
+        .reports
+        .into_iter()
+        .next()
+        .ok_or_else(|| format!("a field of {} is not finite at {x:?}", sys.name()))?;
     let ok = m.rank == m.dim;
     let bottom = layout.contact_names(layout.bottom).join(", ");
     let mut text = format!(

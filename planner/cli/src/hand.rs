@@ -10,7 +10,19 @@ use std::process::ExitCode;
 /// Plan `spec`'s task (interpreted evaluation), print the summary or the plan JSON, and write
 /// the plan and figures into `out`.
 pub fn run(spec: &Path, out: Option<&Path>, format: Format) -> Result<ExitCode, String> {
-    let planner = planner::hand::HandPlanner::from_file(spec).map_err(|e| e.to_string())?;
+    // every kind of spec through the one loader
+    let planner = match lie_codegen::load(spec).map_err(|e| e.to_string())? {
+        lie_codegen::Spec::Hand(h) => {
+            planner::hand::HandPlanner::from_spec(&h).map_err(|e| e.to_string())?
+        }
+        lie_codegen::Spec::System(_) => {
+            return Err(format!(
+                "{} is a system spec, not a hand spec (no [object] table): plan it with `strata plan {}`",
+                spec.display(),
+                spec.display()
+            ))
+        }
+    };
     let bar = std::io::stderr().is_terminal().then(|| {
         let pb = ProgressBar::new(0);
         pb.set_style(

@@ -2,7 +2,6 @@
 //! simulation, render.
 
 use crate::common::*;
-use serde_json::json;
 use std::path::{Path, PathBuf};
 
 /// Options of `strata plan`.
@@ -34,8 +33,7 @@ pub fn least_degree(sys: &lie_core::system::System, points: &[&[f64]]) -> Result
 
 /// `strata plan`: plan, verify by simulation, and render.
 pub fn plan_output(sys: &lie_core::system::System, a: &PlanArgs) -> Result<String, String> {
-    use lie_core::eval::{InterpretedSystem, SystemEval};
-    use planner::plan::{sample_trajectory, Planner, PlannerConfig};
+    use planner::plan::{sample_trajectory, PlannerConfig};
     if sys.is_stratified() {
         return stratified_plan_output(sys, a);
     }
@@ -54,14 +52,14 @@ pub fn plan_output(sys: &lie_core::system::System, a: &PlanArgs) -> Result<Strin
         Some(k) => k,
         None => least_degree(sys, &[a.from, a.to])?,
     };
-    let interp = InterpretedSystem::new(sys, degree).map_err(|e| e.to_string())?;
-    let params = sys.param_values();
-    let config = PlannerConfig {
+    let mut front = planner::SystemPlanner::interpreted(sys, degree).map_err(|e| e.to_string())?;
+    front.config = PlannerConfig {
         segments: a.segments,
         tol: a.tol,
         ..Default::default()
     };
-    let planner = Planner::new(&interp, &params, config).map_err(|e| e.to_string())?;
+    let (interp, params) = (front.system(), front.params());
+    let planner = front.planner().map_err(|e| e.to_string())?;
     let bar = (std::io::IsTerminal::is_terminal(&std::io::stderr())).then(|| {
         let pb = indicatif::ProgressBar::new_spinner();
         pb.set_style(
@@ -96,20 +94,12 @@ pub fn plan_output(sys: &lie_core::system::System, a: &PlanArgs) -> Result<Strin
     }
     let plan = plan?;
     let total: f64 = plan.segments.iter().map(|s| s.duration).sum();
-    let segs: Vec<_> = plan
-        .segments
-        .iter()
-        .map(|s| json!({"stratum": [], "u": s.u, "duration": s.duration}))
-        .collect();
-    let doc = json!({
-        "system": sys.name(), "from": a.from, "to": a.to, "segments": segs,
-        "final_state": plan.final_state, "error": plan.error, "iterations": plan.iterations,
-        "errors": plan.errors, "degree": degree, "total_time": total, "conditioning": plan.conditioning,
-    });
+    let doc =
+        planner::document::PlanDocument::smooth(sys.name(), a.from, a.to, &plan, degree).to_json();
     if let Some(dir) = a.out {
         std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
-        write_output(Some(&dir.join("plan.json")), &doc.to_string()).map_err(|e| e.to_string())?;
-        let samples = sample_trajectory(&interp, &params, a.from, &plan.segments, 16)
+        write_output(Some(&dir.join("plan.json")), &doc)?;
+        let samples = sample_trajectory(interp, params, a.from, &plan.segments, 16)
             .map_err(|e| e.to_string())?;
         let mut csv = format!(
             "t,{},{}\n",
@@ -160,7 +150,7 @@ pub fn plan_output(sys: &lie_core::system::System, a: &PlanArgs) -> Result<Strin
         .map_err(|e| e.to_string())?;
     }
     Ok(match a.format {
-        Format::Json => doc.to_string(),
+        Format::Json => doc,
         _ => format!(
             "# {}: {} segments, total time {total:.6}, degree {degree}, {} pass(es), error {:.3e}\n# error after each pass: {}\n# smallest singular value on the path: {:.3e}\nfinal state: ({})\n",
             sys.name(),
@@ -177,100 +167,78 @@ pub fn plan_output(sys: &lie_core::system::System, a: &PlanArgs) -> Result<Strin
 /// `strata plan` for a stratified spec: the stratified extended system on the bottom stratum
 /// (its least manipulable degree unless given), gaits with lift/flow/place segments.
 fn stratified_plan_output(sys: &lie_core::system::System, a: &PlanArgs) -> Result<String, String> {
-    use lie_core::eval::InterpretedSystem;
-    use lie_core::stratified::StratifiedExtension;
     use planner::plan::PlannerConfig;
-    use planner::stratified::{Layout, StratifiedConfig, StratifiedPlanner};
-    let ext = StratifiedExtension::new(sys, None).map_err(|e| e.to_string())?;
-    let strata = InterpretedSystem::new(sys, 1).map_err(|e| e.to_string())?;
-    let layout = Layout::new(sys, &ext);
-    let params = sys.param_values();
-    let config = StratifiedConfig {
-        planner: PlannerConfig {
-            segments: a.segments,
-            tol: a.tol,
-            ..Default::default()
-        },
+    let mut front = planner::StratifiedSystemPlanner::interpreted(
+        sys,
+        a.degree,
+        &[a.from.to_vec(), a.to.to_vec()],
+    )
+    .map_err(|e| e.to_string())?;
+    front.config.planner = PlannerConfig {
+        segments: a.segments,
+        tol: a.tol,
         ..Default::default()
     };
-    let degrees: Vec<usize> = match a.degree {
-        Some(k) => vec![k],
-        None => (1..=6).collect(),
-    };
-    let mut last = String::new();
-    for degree in degrees {
-        let gen = InterpretedSystem::new(&ext.system, degree).map_err(|e| e.to_string())?;
-        let planner = StratifiedPlanner::new(&strata, &gen, &layout, &params, config.clone())
-            .map_err(|e| e.to_string())?;
-        let plan = match planner.plan_via(a.from, a.via, a.to) {
-            Ok(p) => p,
-            Err(e @ planner::plan::PlanError::NotManipulable { .. }) if a.degree.is_none() => {
-                last = e.to_string();
-                continue;
-            }
-            Err(e) => return Err(e.to_string()),
-        };
-        let total: f64 = plan.segments.iter().map(|s| s.duration).sum();
-        let segs: Vec<_> = plan
-            .segments
-            .iter()
-            .map(|s| json!({"stratum": layout.contact_names(s.stratum), "u": s.u, "duration": s.duration, "role": s.role}))
-            .collect();
-        let doc = json!({
-            "system": sys.name(), "from": a.from, "to": a.to, "segments": segs,
-            "final_state": plan.final_state, "error": plan.error, "iterations": plan.iterations,
-            "errors": plan.errors, "degree": degree, "total_time": total, "lifts": plan.lifts,
-            "generators": ext.generators.iter().map(|g| json!({"field": g.name, "stratum": layout.contact_names(g.stratum), "transfer": format!("{:?}", g.transfer)})).collect::<Vec<_>>(),
-        });
-        if let Some(dir) = a.out {
-            std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
-            write_output(Some(&dir.join("plan.json")), &doc.to_string())
-                .map_err(|e| e.to_string())?;
-            write_output(
-                Some(&dir.join("plot.svg")),
-                &gait_svg(sys, &layout, &strata, &params, a.from, &plan.segments)?,
-            )
-            .map_err(|e| e.to_string())?;
-        }
-        if a.format == Format::Json {
-            return Ok(doc.to_string());
-        }
-        let mut text = format!(
-            "# {} (stratified): {} segments ({} lifts), total time {total:.6}, degree {degree}, {} pass(es), error {:.3e}\n",
-            sys.name(), plan.segments.len(), plan.lifts, plan.iterations, plan.error
-        );
-        for g in &ext.generators {
-            text += &format!(
-                "# generator {} from stratum [{}]: {:?}\n",
-                g.name,
-                layout.contact_names(g.stratum).join(", "),
-                g.transfer
-            );
-        }
-        text += "# gait (stratum: role field × duration)\n";
-        for s in &plan.segments {
-            let st = &layout.strata[s.stratum];
-            let j = s.u.iter().position(|&v| v != 0.0).unwrap_or(0);
-            text += &format!(
-                "[{}] {} {}{} for {:.6}\n",
-                layout.contact_names(s.stratum).join(", "),
-                s.role,
-                if s.u[j] < 0.0 { "-" } else { "" },
-                st.fields[j],
-                s.duration
-            );
-        }
-        text += &format!(
-            "final state: ({})\n",
-            plan.final_state
-                .iter()
-                .map(|v| format!("{v:.10}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
-        return Ok(text);
+    let (layout, degree, params) = (front.layout(), front.degree(), front.params());
+    let (strata, _) = front.systems();
+    let plan = front
+        .planner()
+        .and_then(|p| p.plan_via(a.from, a.via, a.to))
+        .map_err(|e| e.to_string())?;
+    let total: f64 = plan.segments.iter().map(|s| s.duration).sum();
+    let doc = planner::document::PlanDocument::stratified(
+        sys.name(),
+        a.from,
+        a.to,
+        &plan,
+        layout,
+        degree,
+    )
+    .to_json();
+    if let Some(dir) = a.out {
+        std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
+        write_output(Some(&dir.join("plan.json")), &doc)?;
+        write_output(
+            Some(&dir.join("plot.svg")),
+            &gait_svg(sys, layout, strata, params, a.from, &plan.segments)?,
+        )?;
     }
-    Err(last)
+    if a.format == Format::Json {
+        return Ok(doc);
+    }
+    let mut text = format!(
+        "# {} (stratified): {} segments ({} lifts), total time {total:.6}, degree {degree}, {} pass(es), error {:.3e}\n",
+        sys.name(), plan.segments.len(), plan.lifts, plan.iterations, plan.error
+    );
+    for &(k, f, t) in &layout.generators {
+        text += &format!(
+            "# generator {} from stratum [{}]: {t:?}\n",
+            layout.strata[k].fields[f],
+            layout.contact_names(k).join(", "),
+        );
+    }
+    text += "# gait (stratum: role field × duration)\n";
+    for s in &plan.segments {
+        let st = &layout.strata[s.stratum];
+        let j = s.u.iter().position(|&v| v != 0.0).unwrap_or(0);
+        text += &format!(
+            "[{}] {} {}{} for {:.6}\n",
+            layout.contact_names(s.stratum).join(", "),
+            s.role,
+            if s.u[j] < 0.0 { "-" } else { "" },
+            st.fields[j],
+            s.duration
+        );
+    }
+    text += &format!(
+        "final state: ({})\n",
+        plan.final_state
+            .iter()
+            .map(|v| format!("{v:.10}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    Ok(text)
 }
 
 /// States along a stratified plan, and how many contacts hold in each segment: the gait.

@@ -78,3 +78,37 @@ fn plan_sends_a_hand_to_strata_hand() {
         "{err}"
     );
 }
+
+#[test]
+fn hand_sends_a_system_spec_to_strata_plan() {
+    let car = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/specs/car.toml");
+    let (code, _, err) = strata(&["hand", car]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("not a hand spec") && err.contains("strata plan"),
+        "{err}"
+    );
+}
+
+#[test]
+fn an_unknown_key_lists_the_keys_of_the_kind_read() {
+    let dir = std::env::temp_dir().join(format!("strata-keys-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let hand = std::fs::read_to_string(EGG)
+        .unwrap()
+        .replace("[contact]", "[contact]\nfriction = 1");
+    let system = "name = \"s\"\nstates = [\"x\"]\nfeilds = []\n";
+    let (ph, ps) = (dir.join("hand.toml"), dir.join("system.toml"));
+    std::fs::write(&ph, hand).unwrap();
+    std::fs::write(&ps, system).unwrap();
+    let (code, _, err) = strata(&["check", ph.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("friction") && err.contains("`mu`") && err.contains("`model`"),
+        "{err}"
+    );
+    let (code, _, err) = strata(&["check", ps.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("feilds") && err.contains("`field`"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -2,55 +2,9 @@
 //! grasp data), the contact coordinates over the motion (seed Figure 6), snapshots of hand and
 //! object (seed Figure 7) and μ*(t), as SVG.
 
-use crate::hand::Hand;
 use crate::hand::{Frame, HandError, HandModel, HandPlan, HandPlanner};
 use crate::rotation::apply;
-use crate::stratified::Layout;
 use crate::svg::{document, Curve};
-use serde_json::json;
-
-/// The plan as JSON: DESIGN.md §4 fields (`segments` with the contact names of each segment's
-/// stratum) plus `role` per segment, `charts` (segment indices where the Cayley chart is
-/// re-centred: set `q = 0` there), the grasp summary and the frames' μ*.
-pub fn plan_json(model: &HandModel, layout: &Layout, states: &[String], plan: &HandPlan) -> String {
-    let segs: Vec<_> = plan
-        .segments
-        .iter()
-        .map(|s| {
-            json!({"stratum": layout.contact_names(s.stratum), "fields": layout.strata[s.stratum].fields,
-                   "u": s.u, "duration": s.duration, "role": s.role})
-        })
-        .collect();
-    let last = plan.frames.last().expect("a plan has frames");
-    let first = &plan.chart_states[0];
-    let mut final_state = first.clone();
-    for (i, f) in last.fingers.iter().enumerate() {
-        let s = Hand::finger_state(i);
-        final_state[s..s + 3].copy_from_slice(f);
-    }
-    final_state[..3].copy_from_slice(&last.p);
-    let iterations: usize = plan.pieces.iter().map(|p| p.iterations).sum();
-    let soft = matches!(model.hand.model, crate::hand::ContactModel::Soft { .. });
-    json!({
-        "system": model.hand.name, "states": states, "from": first, "to": first,
-        "segments": segs, "final_state": final_state,
-        "error": plan.rotation_error.max(plan.contact_error), "iterations": iterations,
-        "charts": plan.charts, "chart_states": plan.chart_states,
-        "rotation_error": plan.rotation_error, "contact_error": plan.contact_error,
-        "mu": model.mu(), "mu_max": plan.mu_max, "min_psi": plan.min_psi,
-        "final_rotation": last.r,
-        "mu_star": plan.frames.iter().map(|f| json!({"t": f.t, "mu_star": f.mu_star})).collect::<Vec<_>>(),
-        "contact_forces": plan.frames.iter().map(|f| json!({
-            "t": f.t,
-            "forces": f.forces.iter().map(|c| c.map(|c| if soft { json!([c.force[0], c.force[1], c.force[2], c.torsion]) } else { json!(c.force) })).collect::<Vec<_>>(),
-            "margins": f.forces.iter().map(|c| c.map(|c| c.margin)).collect::<Vec<_>>(),
-        })).collect::<Vec<_>>(),
-        "subsegments": plan.pieces.iter().map(|p| json!({
-            "iterations": p.iterations, "error": p.error, "lifts": p.lifts, "halvings": p.halvings,
-            "conservative_step": p.conservative_step, "step": p.step})).collect::<Vec<_>>(),
-    })
-    .to_string()
-}
 
 /// Contact coordinates `(u_i, v_i)` of every finger against time (seed Figure 6).
 pub fn contacts_svg(model: &HandModel, plan: &HandPlan) -> String {
@@ -303,7 +257,7 @@ pub fn run_hand(
     json: bool,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<String, ReportError> {
-    let (model, layout) = (planner.model(), planner.layout());
+    let model = planner.model();
     let task = planner.task().ok_or_else(|| ReportError::NoTask {
         hand: model.hand.name.clone(),
     })?;
@@ -315,7 +269,7 @@ pub fn run_hand(
             source,
         })?;
     let elapsed = t0.elapsed();
-    let doc = plan_json(model, layout, planner.states(), &plan);
+    let doc = crate::document::PlanDocument::hand(planner, &plan).to_json();
     if let Some(dir) = out {
         std::fs::create_dir_all(dir).map_err(|source| ReportError::Io {
             path: dir.to_path_buf(),
