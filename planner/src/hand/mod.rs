@@ -4,7 +4,8 @@
 //!
 //! | concept | module |
 //! |---|---|
-//! | hand specs → stratified system | [`spec`] |
+//! | hand specs | [`spec`] |
+//! | the stratified system of a hand | [`strata`] |
 //! | numeric evaluation of surface and chains (tapes or generated) | [`geometry`] |
 //! | surface, contact frames, kinematics, μ* along the motion | [`model`] |
 //! | the planner of a hand, generated or run-time | [`planner`] |
@@ -16,6 +17,7 @@ pub mod model;
 pub mod planner;
 pub mod report;
 pub mod spec;
+pub mod strata;
 pub mod task;
 
 pub use geometry::{HandGeometry, TapeGeometry};
