@@ -1,5 +1,18 @@
-//! Minimal SVG line plots (no dependencies): states and inputs over time, and a path in the
-//! plane. Enough to look at a plan; not a plotting library.
+//! Line plots as SVG, drawn with plotters (its SVG backend: no fonts needed): stacked panels,
+//! each with a title, axis titles with units, round tick values and a legend; every label is
+//! escaped (user-given names go through plotters' text escaping).
+//!
+//! ```
+//! use planner::svg::{document, Curve, Panel};
+//! let panel = Panel::new("a <title>", "time", "value", vec![Curve {
+//!     label: "x & y".into(),
+//!     points: vec![(0.0, 0.0), (1.0, 0.139), (2.0, -0.393)],
+//! }]);
+//! let svg = document(&[panel]);
+//! assert!(svg.starts_with("<svg") && svg.contains("a &lt;title&gt;") && svg.contains("x &amp; y"));
+//! ```
+
+use plotters::prelude::*;
 
 /// One curve: a label and its points.
 pub struct Curve {
@@ -9,12 +22,59 @@ pub struct Curve {
     pub points: Vec<(f64, f64)>,
 }
 
-const COLORS: [&str; 8] = [
-    "#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf",
+/// One panel of a figure.
+pub struct Panel {
+    /// Title.
+    pub title: String,
+    /// Title of the x axis, with its unit.
+    pub x_label: String,
+    /// Title of the y axis, with its unit.
+    pub y_label: String,
+    /// The curves.
+    pub curves: Vec<Curve>,
+    /// Equal scales on both axes (a path in the plane).
+    pub equal: bool,
+}
+
+impl Panel {
+    /// A panel with independent axis scales.
+    pub fn new(title: &str, x_label: &str, y_label: &str, curves: Vec<Curve>) -> Panel {
+        Panel {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            curves,
+            equal: false,
+        }
+    }
+
+    /// The same panel with equal axis scales.
+    pub fn equal_axes(mut self) -> Panel {
+        self.equal = true;
+        self
+    }
+}
+
+const COLORS: [RGBColor; 8] = [
+    RGBColor(0x1f, 0x77, 0xb4),
+    RGBColor(0xd6, 0x27, 0x28),
+    RGBColor(0x2c, 0xa0, 0x2c),
+    RGBColor(0xff, 0x7f, 0x0e),
+    RGBColor(0x94, 0x67, 0xbd),
+    RGBColor(0x8c, 0x56, 0x4b),
+    RGBColor(0xe3, 0x77, 0xc2),
+    RGBColor(0x17, 0xbe, 0xcf),
 ];
 
-fn bounds(curves: &[Curve]) -> (f64, f64, f64, f64) {
-    let pts = curves.iter().flat_map(|c| c.points.iter());
+const WIDTH: u32 = 760;
+const HEIGHT: u32 = 300;
+
+/// The data range of `curves`, widened by 5 % (and to a unit interval when flat).
+fn bounds(curves: &[Curve], equal: bool) -> ((f64, f64), (f64, f64)) {
+    let pts = curves
+        .iter()
+        .flat_map(|c| c.points.iter())
+        .filter(|p| p.0.is_finite() && p.1.is_finite());
     let (mut x0, mut x1, mut y0, mut y1) = (
         f64::INFINITY,
         f64::NEG_INFINITY,
@@ -22,89 +82,154 @@ fn bounds(curves: &[Curve]) -> (f64, f64, f64, f64) {
         f64::NEG_INFINITY,
     );
     for &(x, y) in pts {
-        x0 = x0.min(x);
-        x1 = x1.max(x);
-        y0 = y0.min(y);
-        y1 = y1.max(y);
+        (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
     }
-    if x1.partial_cmp(&x0) != Some(std::cmp::Ordering::Greater) {
-        x1 = x0 + 1.0;
-    }
-    if y1.partial_cmp(&y0) != Some(std::cmp::Ordering::Greater) {
-        y0 -= 0.5;
-        y1 += 0.5;
-    }
-    (x0, x1, y0, y1)
-}
-
-/// A panel of curves with axes, tick labels and a legend, `w × h` pixels, at offset `oy`.
-fn panel(title: &str, curves: &[Curve], w: f64, h: f64, oy: f64, equal: bool) -> String {
-    let (mut x0, mut x1, mut y0, mut y1) = bounds(curves);
-    let (l, r, t, b) = (60.0, 140.0, 30.0, 40.0);
-    let (pw, ph) = (w - l - r, h - t - b);
+    let widen = |a: f64, b: f64| {
+        if !(a.is_finite() && b.is_finite()) {
+            (0.0, 1.0)
+        } else if b - a <= 1e-12 * a.abs().max(b.abs()).max(1e-300) {
+            (a - 0.5, b + 0.5)
+        } else {
+            (a - 0.05 * (b - a), b + 0.05 * (b - a))
+        }
+    };
+    let (mut x, mut y) = (widen(x0, x1), widen(y0, y1));
     if equal {
-        let s = ((x1 - x0) / pw).max((y1 - y0) / ph);
-        let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
-        (x0, x1, y0, y1) = (
-            cx - s * pw / 2.0,
-            cx + s * pw / 2.0,
-            cy - s * ph / 2.0,
-            cy + s * ph / 2.0,
-        );
+        // the plot area is about (WIDTH − 60) × (HEIGHT − 70) pixels
+        let aspect = (WIDTH as f64 - 60.0) / (HEIGHT as f64 - 70.0);
+        let (wx, wy) = (x.1 - x.0, y.1 - y.0);
+        if wx / wy < aspect {
+            let c = 0.5 * (x.0 + x.1);
+            x = (c - 0.5 * wy * aspect, c + 0.5 * wy * aspect);
+        } else {
+            let c = 0.5 * (y.0 + y.1);
+            y = (c - 0.5 * wx / aspect, c + 0.5 * wx / aspect);
+        }
     }
-    let sx = |x: f64| l + (x - x0) / (x1 - x0) * pw;
-    let sy = |y: f64| oy + t + ph - (y - y0) / (y1 - y0) * ph;
-    let mut s = format!(
-        "<text x=\"{}\" y=\"{}\" font-size=\"14\" font-family=\"sans-serif\">{title}</text>\n<rect x=\"{l}\" y=\"{}\" width=\"{pw}\" height=\"{ph}\" fill=\"none\" stroke=\"#888\"/>\n",
-        l,
-        oy + 18.0,
-        oy + t
-    );
-    for i in 0..=4 {
-        let (fx, fy) = (
-            x0 + (x1 - x0) * i as f64 / 4.0,
-            y0 + (y1 - y0) * i as f64 / 4.0,
-        );
-        s.push_str(&format!(
-            "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"10\" text-anchor=\"middle\" font-family=\"sans-serif\">{fx:.3}</text>\n<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"10\" text-anchor=\"end\" font-family=\"sans-serif\">{fy:.3}</text>\n",
-            sx(fx),
-            oy + t + ph + 15.0,
-            l - 5.0,
-            sy(fy) + 3.0
-        ));
-    }
-    for (i, c) in curves.iter().enumerate() {
-        let color = COLORS[i % COLORS.len()];
-        let pts: Vec<String> = c
-            .points
-            .iter()
-            .map(|&(x, y)| format!("{:.2},{:.2}", sx(x), sy(y)))
-            .collect();
-        s.push_str(&format!(
-            "<polyline fill=\"none\" stroke=\"{color}\" stroke-width=\"1.5\" points=\"{}\"/>\n",
-            pts.join(" ")
-        ));
-        s.push_str(&format!(
-            "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"12\" fill=\"{color}\" font-family=\"sans-serif\">{}</text>\n",
-            l + pw + 10.0,
-            oy + t + 15.0 + 16.0 * i as f64,
-            c.label
-        ));
-    }
-    s
+    (x, y)
 }
 
-/// An SVG document with stacked panels `(title, curves, equal_axes)`.
-pub fn document(panels: &[(String, Vec<Curve>, bool)]) -> String {
-    let (w, h) = (800.0, 300.0);
-    let mut s = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{}\" viewBox=\"0 0 {w} {}\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
-        h * panels.len() as f64,
-        h * panels.len() as f64
-    );
-    for (i, (title, curves, equal)) in panels.iter().enumerate() {
-        s.push_str(&panel(title, curves, w, h, h * i as f64, *equal));
+/// A tick value as people write it: `0.3`, not `0.30000000000000004`; no negative zero.
+fn tick(v: &f64) -> String {
+    let v = *v;
+    if v != 0.0 && !(1e-4..1e6).contains(&v.abs()) {
+        return format!("{v:.2e}");
     }
-    s.push_str("</svg>\n");
-    s
+    let s = format!("{v:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".into()
+    } else {
+        s.into()
+    }
+}
+
+fn panel(area: &DrawingArea<SVGBackend, plotters::coord::Shift>, p: &Panel) -> Result<(), String> {
+    let ((x0, x1), (y0, y1)) = bounds(&p.curves, p.equal);
+    let mut chart = ChartBuilder::on(area)
+        .caption(&p.title, ("sans-serif", 15))
+        .margin(8)
+        .x_label_area_size(34)
+        .y_label_area_size(64)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc(&p.x_label)
+        .y_desc(&p.y_label)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
+        .light_line_style(RGBColor(0xee, 0xee, 0xee))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    for (i, c) in p.curves.iter().enumerate() {
+        let color = COLORS[i % COLORS.len()];
+        chart
+            .draw_series(LineSeries::new(
+                c.points.iter().copied(),
+                color.stroke_width(2),
+            ))
+            .map_err(|e| e.to_string())?
+            .label(&c.label)
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+            });
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(RGBColor(0xcc, 0xcc, 0xcc))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+/// `text` with `&`, `<`, `>` and quotes escaped for SVG text and attributes (for the figures
+/// drawn by hand, such as the hand snapshots).
+pub fn escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// An SVG document with one panel per entry, stacked vertically.
+pub fn document(panels: &[Panel]) -> String {
+    let mut out = String::new();
+    {
+        let height = HEIGHT * panels.len().max(1) as u32;
+        let root = SVGBackend::with_string(&mut out, (WIDTH, height)).into_drawing_area();
+        let drawn = root.fill(&WHITE).map_err(|e| e.to_string()).and_then(|_| {
+            let areas = root.split_evenly((panels.len().max(1), 1));
+            panels.iter().zip(&areas).try_for_each(|(p, a)| panel(a, p))
+        });
+        if let Err(e) = drawn.and_then(|_| root.present().map_err(|e| e.to_string())) {
+            // plotters only fails on a backend error, which an in-memory string cannot have
+            return format!("<svg xmlns=\"http://www.w3.org/2000/svg\"><text y=\"20\">plot failed: {}</text></svg>\n", e.replace('<', "&lt;"));
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_are_written_as_people_write_them() {
+        assert_eq!(tick(&0.30000000000000004), "0.3");
+        assert_eq!(tick(&-0.0), "0");
+        assert_eq!(tick(&-1e-17), "-1.00e-17");
+        assert_eq!(tick(&45.0), "45");
+        assert_eq!(tick(&0.035), "0.035");
+        assert_eq!(tick(&2.5e6), "2.50e6");
+    }
+
+    #[test]
+    fn user_names_are_escaped_in_every_figure() {
+        let p = Panel::new(
+            "<hand \"x\">",
+            "t",
+            "y & z",
+            vec![Curve {
+                label: "f<1>".into(),
+                points: vec![(0.0, 1.0), (1.0, 2.0)],
+            }],
+        );
+        let svg = document(&[p]);
+        assert!(
+            !svg.contains("<hand") && !svg.contains("f<1>") && !svg.contains("y & z"),
+            "{svg}"
+        );
+        assert_eq!(escape("a<b>&\"c'"), "a&lt;b&gt;&amp;&quot;c&apos;");
+    }
 }

@@ -132,16 +132,22 @@ pub fn plan_output(sys: &lie_core::system::System, a: &PlanArgs) -> Result<Strin
                 points: samples.iter().map(|s| (s.t, s.u[j])).collect(),
             })
             .collect();
+        use planner::svg::Panel;
         let mut panels = vec![
-            (format!("{}: states", sys.name()), states, false),
-            ("inputs".to_string(), inputs, false),
+            Panel::new(
+                &format!("{}: states", sys.name()),
+                "time t",
+                "state (spec units)",
+                states,
+            ),
+            Panel::new("inputs", "time t", "u (per unit time)", inputs),
         ];
         if n >= 2 && sys.states()[0] == "x" && sys.states()[1] == "y" {
             let path = vec![planner::svg::Curve {
                 label: "path".into(),
                 points: samples.iter().map(|s| (s.x[0], s.x[1])).collect(),
             }];
-            panels.push(("path in the plane (x, y)".to_string(), path, true));
+            panels.push(Panel::new("path in the plane (x, y)", "x", "y", path).equal_axes());
         }
         write_output(
             Some(&dir.join("plot.svg")),
@@ -290,16 +296,19 @@ fn gait_svg(
         label: "contacts".into(),
         points: pts.iter().map(|p| (p.0, p.2 as f64)).collect(),
     }];
+    use planner::svg::Panel;
     Ok(planner::svg::document(&[
-        (
-            format!("{}: states along the gait", sys.name()),
+        Panel::new(
+            &format!("{}: states along the gait", sys.name()),
+            "time t",
+            "state (spec units)",
             states,
-            false,
         ),
-        (
-            "contacts that hold (Φ = 0): lifts and placements".into(),
+        Panel::new(
+            "contacts that hold (Φ = 0): lifts and placements",
+            "time t",
+            "contacts",
             contacts,
-            false,
         ),
     ]))
 }

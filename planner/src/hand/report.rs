@@ -4,7 +4,7 @@
 
 use crate::hand::{Frame, HandError, HandModel, HandPlan, HandPlanner};
 use crate::rotation::apply;
-use crate::svg::{document, Curve};
+use crate::svg::{document, Curve, Panel};
 
 /// Contact coordinates `(u_i, v_i)` of every finger against time (seed Figure 6).
 pub fn contacts_svg(model: &HandModel, plan: &HandPlan) -> String {
@@ -19,14 +19,21 @@ pub fn contacts_svg(model: &HandModel, plan: &HandPlan) -> String {
             })
             .collect()
     };
+    let t = "input time t";
     document(&[
-        (
-            format!("{}: contact coordinate u of each finger", model.hand.name),
+        Panel::new(
+            &format!("{}: contact coordinate u of each finger", model.hand.name),
+            t,
+            "u (surface parameter)",
             curve(0),
-            false,
         ),
-        ("contact coordinate v".into(), curve(1), false),
-        ("height above the surface h (lifts)".into(), curve(2), false),
+        Panel::new("contact coordinate v", t, "v (surface parameter)", curve(1)),
+        Panel::new(
+            "height above the surface h (lifts)",
+            t,
+            "h (spec length unit)",
+            curve(2),
+        ),
     ])
 }
 
@@ -50,15 +57,18 @@ pub fn mu_svg(model: &HandModel, plan: &HandPlan) -> String {
         // the seed's value is for its own egg only (§5)
         curves.push(flat("seed: 0.40", 0.40));
     }
-    document(&[(
-        format!(
+    document(&[Panel::new(
+        &format!(
             "{}: least friction coefficient μ* for force closure (max {:.3})",
             model.hand.name, plan.mu_max
         ),
+        "input time t",
+        "μ* (dimensionless)",
         curves,
-        false,
-    ), (
-        "share of the total normal force each finger carries in the certifying squeeze (0: lifted)".into(),
+    ), Panel::new(
+        "share of the total normal force each finger carries in the certifying squeeze (0: lifted)",
+        "input time t",
+        "f_n,i / Σ f_n",
         model
             .hand
             .fingers
@@ -74,7 +84,6 @@ pub fn mu_svg(model: &HandModel, plan: &HandPlan) -> String {
                     .collect(),
             })
             .collect(),
-        false,
     )])
 }
 
@@ -190,7 +199,7 @@ pub fn snapshots_svg(model: &HandModel, plan: &HandPlan, count: usize) -> String
     );
     s.push_str(&format!(
         "<text x=\"10\" y=\"20\" font-size=\"14\" font-family=\"sans-serif\">{}: {count} snapshots (filled fingertip: in contact)</text>\n",
-        model.hand.name
+        crate::svg::escape(&model.hand.name)
     ));
     for k in 0..count {
         // the start of each subsegment when there are enough, else evenly in time
