@@ -42,6 +42,16 @@ fn centre_and_size(contacts: &[Contact]) -> ([f64; 3], f64) {
 /// contacts' centroid and divided by their largest distance from it (the solver's tolerances
 /// are absolute), torsional moments likewise.
 fn margin(contacts: &[Contact], torsion: Option<f64>, mu: f64) -> Option<f64> {
+    solve(contacts, torsion, mu).map(|(s, _)| s)
+}
+
+/// The solver's largest least margin at μ and its forces: per contact the force and the
+/// torsional moment (unscaled).
+fn solve(
+    contacts: &[Contact],
+    torsion: Option<f64>,
+    mu: f64,
+) -> Option<(f64, Vec<([f64; 3], f64)>)> {
     let k = contacts.len();
     let (centre, size) = centre_and_size(contacts);
     let contacts: Vec<Contact> = contacts
@@ -129,7 +139,16 @@ fn margin(contacts: &[Contact], torsion: Option<f64>, mu: f64) -> Option<f64> {
     let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).ok()?;
     solver.solve();
     match solver.solution.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => Some(solver.solution.x[nx - 1]),
+        SolverStatus::Solved | SolverStatus::AlmostSolved => {
+            let x = &solver.solution.x;
+            let forces = (0..k)
+                .map(|i| {
+                    let t = if w == 4 { x[w * i + 3] * size } else { 0.0 };
+                    ([x[w * i], x[w * i + 1], x[w * i + 2]], t)
+                })
+                .collect();
+            Some((x[nx - 1], forces))
+        }
         _ => None,
     }
 }
@@ -177,37 +196,57 @@ fn certified(contacts: &[Contact], model: ContactModel, torsion: Option<f64>, mu
     let Ok(cert) = planner::grasp::squeeze(contacts, model, mu) else {
         return false;
     };
+    let forces: Vec<([f64; 3], f64)> = cert.forces.iter().map(|f| (f.force, f.torsion)).collect();
+    certifies(contacts, torsion, mu, &forces)
+}
+
+/// Whether internal forces `(force, torsional moment)` per contact, checked by this test's
+/// own arithmetic, certify force closure at μ: every least cone margin above 100 times the
+/// residual `‖G f‖` (moments about the centroid over the contacts' radius).
+fn certifies(
+    contacts: &[Contact],
+    torsion: Option<f64>,
+    mu: f64,
+    forces: &[([f64; 3], f64)],
+) -> bool {
     let (centre, size) = centre_and_size(contacts);
     let mut wrench = [0.0; 6];
     let mut least = f64::INFINITY;
-    for (c, f) in contacts.iter().zip(&cert.forces) {
+    for (c, &(f, t)) in contacts.iter().zip(forces) {
         let p = [0, 1, 2].map(|r| (c.p[r] - centre[r]) / size);
         let m = [
-            p[1] * f.force[2] - p[2] * f.force[1],
-            p[2] * f.force[0] - p[0] * f.force[2],
-            p[0] * f.force[1] - p[1] * f.force[0],
+            p[1] * f[2] - p[2] * f[1],
+            p[2] * f[0] - p[0] * f[2],
+            p[0] * f[1] - p[1] * f[0],
         ];
         for r in 0..3 {
-            wrench[r] += f.force[r];
-            wrench[3 + r] += m[r] + f.torsion * c.n[r] / size;
+            wrench[r] += f[r];
+            wrench[3 + r] += m[r] + t * c.n[r] / size;
         }
-        let fnrm: f64 = (0..3).map(|r| f.force[r] * c.n[r]).sum();
-        let ft2: f64 = (0..3).map(|r| (f.force[r] - fnrm * c.n[r]).powi(2)).sum();
-        let tau = torsion.map_or(0.0, |g| f.torsion / g);
+        let fnrm: f64 = (0..3).map(|r| f[r] * c.n[r]).sum();
+        let ft2: f64 = (0..3).map(|r| (f[r] - fnrm * c.n[r]).powi(2)).sum();
+        let tau = torsion.map_or(0.0, |g| t / g);
         least = least.min(mu * fnrm - (ft2 + tau * tau).sqrt());
     }
     let residual = wrench.iter().map(|x| x * x).sum::<f64>().sqrt();
     least > 100.0 * residual.max(1e-17)
 }
 
-struct Lcg(u64);
+/// Deterministic test samples from proptest's RNG (ChaCha, seeded): the project's one
+/// test RNG.
+struct Lcg(proptest::test_runner::TestRng);
 impl Lcg {
+    fn seeded(seed: u64) -> Lcg {
+        let mut bytes = [0u8; 32];
+        bytes[..8].copy_from_slice(&seed.to_le_bytes());
+        Lcg(proptest::test_runner::TestRng::from_seed(
+            proptest::test_runner::RngAlgorithm::ChaCha,
+            &bytes,
+        ))
+    }
     fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        use proptest::prelude::Rng;
+        (self.0.next_u64() >> 11) as f64 / (1u64 << 53) as f64
     }
     fn unit(&mut self) -> [f64; 3] {
         loop {
@@ -319,7 +358,7 @@ fn grasp(rng: &mut Lcg, family: usize, k: usize, egg: &[Vec<Contact>]) -> Vec<Co
 #[test]
 fn least_friction_agrees_with_the_conic_oracle() {
     let egg = egg_grasps();
-    let mut rng = Lcg(2026);
+    let mut rng = Lcg::seeded(2026);
     let (mut compared, mut no_closure, mut near_zero) = (0, 0, 0);
     // agreement: 0 with the bisection to 1e-7, 1/2/3 confirmed directly at ±1e-7/1e-5/1e-3
     let mut by_level = [0usize; 4];
@@ -359,13 +398,19 @@ fn least_friction_agrees_with_the_conic_oracle() {
                 // 1e-7 above μ* is force closure and 1e-7 below is not
                 // the least bracket ±tol about μ* that the solver confirms (closure above, none
                 // below); above, where the solver's margin is under its tolerance, planner::grasp's
-                // squeeze force checked by this test's own arithmetic counts too
+                // squeeze force checked by this test's own arithmetic counts too; below, a
+                // closure the solver claims counts only if its forces pass the same check
                 let bracket = |tol: f64| {
                     let at = mu * (1.0 + tol);
                     let above = margin(&contacts, torsion, at).is_some_and(|s| s > 1e-13)
                         || certified(&contacts, model, torsion, at);
-                    let below = margin(&contacts, torsion, mu * (1.0 - tol));
-                    above && below.is_some_and(|s| s <= 1e-12)
+                    // below: the solver finds no closure — its margin is under 1e-12, or the
+                    // forces it returns do not certify closure by this test's arithmetic
+                    // (a margin below the solver's own residual is not evidence)
+                    let at = mu * (1.0 - tol);
+                    let below = solve(&contacts, torsion, at)
+                        .is_some_and(|(s, f)| s <= 1e-12 || !certifies(&contacts, torsion, at, &f));
+                    above && below
                 };
                 let confirmed = if rel.abs() <= 1e-7 {
                     Some(0)

@@ -16,15 +16,21 @@ fn egg(u: f64, v: f64) -> Contact {
     }
 }
 
-/// A small deterministic generator (tests only).
-struct Lcg(u64);
+/// Deterministic test samples from proptest's RNG (ChaCha, seeded): the project's one
+/// test RNG.
+struct Lcg(proptest::test_runner::TestRng);
 impl Lcg {
+    fn seeded(seed: u64) -> Lcg {
+        let mut bytes = [0u8; 32];
+        bytes[..8].copy_from_slice(&seed.to_le_bytes());
+        Lcg(proptest::test_runner::TestRng::from_seed(
+            proptest::test_runner::RngAlgorithm::ChaCha,
+            &bytes,
+        ))
+    }
     fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        use proptest::prelude::Rng;
+        (self.0.next_u64() >> 11) as f64 / (1u64 << 53) as f64
     }
     fn unit(&mut self) -> [f64; 3] {
         loop {
@@ -95,7 +101,7 @@ fn sphere_reference_value_for_every_method_and_scale() {
 
 #[test]
 fn primal_and_dual_agree_and_the_squeeze_certifies() {
-    let mut rng = Lcg(7);
+    let mut rng = Lcg::seeded(7);
     let mut seen = [0usize; 2];
     for trial in 0..400 {
         let k = 3 + trial % 3;
@@ -233,7 +239,7 @@ fn balanced_normals_need_no_friction() {
 
 #[test]
 fn soft_fingers_never_need_more_friction() {
-    let mut rng = Lcg(11);
+    let mut rng = Lcg::seeded(11);
     for _ in 0..100 {
         let contacts = random_grasp(&mut rng, 3, 1.0);
         if let Ok(point) = least_friction(&contacts) {
