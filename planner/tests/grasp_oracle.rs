@@ -45,13 +45,12 @@ fn margin(contacts: &[Contact], torsion: Option<f64>, mu: f64) -> Option<f64> {
     solve(contacts, torsion, mu).map(|(s, _)| s)
 }
 
+/// A contact's force and torsional moment.
+type Force = ([f64; 3], f64);
+
 /// The solver's largest least margin at μ and its forces: per contact the force and the
 /// torsional moment (unscaled).
-fn solve(
-    contacts: &[Contact],
-    torsion: Option<f64>,
-    mu: f64,
-) -> Option<(f64, Vec<([f64; 3], f64)>)> {
+fn solve(contacts: &[Contact], torsion: Option<f64>, mu: f64) -> Option<(f64, Vec<Force>)> {
     let k = contacts.len();
     let (centre, size) = centre_and_size(contacts);
     let contacts: Vec<Contact> = contacts
@@ -196,7 +195,7 @@ fn certified(contacts: &[Contact], model: ContactModel, torsion: Option<f64>, mu
     let Ok(cert) = planner::grasp::squeeze(contacts, model, mu) else {
         return false;
     };
-    let forces: Vec<([f64; 3], f64)> = cert.forces.iter().map(|f| (f.force, f.torsion)).collect();
+    let forces: Vec<Force> = cert.forces.iter().map(|f| (f.force, f.torsion)).collect();
     certifies(contacts, torsion, mu, &forces)
 }
 
