@@ -156,6 +156,20 @@ pub(crate) fn system_items(
         .collect();
     let constant = &outputs.constant_fields;
     let state_names: Vec<&str> = sys.states().iter().map(String::as_str).collect();
+    let param_names: Vec<&str> = sys.params().iter().map(|(p, _)| p.as_str()).collect();
+    let defaults_doc = if param_names.is_empty() {
+        " Default parameter values (none).".to_string()
+    } else {
+        format!(
+            " Default parameter values, in the order `p` is indexed: {}.",
+            param_names
+                .iter()
+                .map(|p| format!("`{p}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    };
+    let param_names_doc = " Parameter names, in the order `p` is indexed.";
     let struct_doc = format!(" The `{name}` system ({n} states, {m} fields, brackets to degree {degree}: {s} extended fields).");
     let tokens = quote! {
         #[doc = #struct_doc]
@@ -167,8 +181,10 @@ pub(crate) fn system_items(
             pub const DIM: usize = #nl;
             /// Number of parameters.
             pub const PARAMS: usize = #npl;
-            /// Default parameter values, in spec order.
+            #[doc = #defaults_doc]
             pub const PARAM_DEFAULTS: [f64; #npl] = [#(#defaults),*];
+            #[doc = #param_names_doc]
+            pub const PARAM_NAMES: [&str; #npl] = [#(#param_names),*];
             /// State names.
             pub const STATE_NAMES: [&str; #nl] = [#(#state_names),*];
             /// The extended fields, in Hall-basis order.
