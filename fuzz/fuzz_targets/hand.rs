@@ -5,8 +5,8 @@ use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     if let Ok(text) = std::str::from_utf8(data) {
-        if let Ok(hand) = planner::hand::Hand::from_toml(text, "fuzz.toml") {
-            if let Ok(sys) = hand.system() {
+        if let Ok(spec) = planner::hand::HandSpec::from_toml(text, "fuzz.toml") {
+            if let Ok(sys) = spec.hand.system() {
                 let _ = lie_core::stratified::StratifiedExtension::new(&sys, None);
             }
         }

@@ -62,8 +62,8 @@ pub fn function_body(pool: &Pool, outputs: &[Id]) -> (TokenStream, OpCount) {
     let mut body = TokenStream::new();
     let mut ops = OpCount::default();
     let mut temp = 0usize;
-    for id in 0..pool.len() as Id {
-        if !needed[id as usize] {
+    for id in pool.ids() {
+        if !needed[id.index()] {
             continue;
         }
         let r = |x: &Id, names: &HashMap<Id, TokenStream>| names[x].clone();

@@ -135,15 +135,15 @@ impl SystemOutputs {
                 budget: pool.budget(),
             });
         }
-        let constant_fields =
-            all.iter()
-                .map(|f| {
-                    let reached = pool.reachable(&f.0);
-                    !reached.iter().enumerate().any(|(id, &r)| {
-                        r && matches!(pool.node(id as Id), crate::expr::Node::State(_))
-                    })
+        let constant_fields = all
+            .iter()
+            .map(|f| {
+                let reached = pool.reachable(&f.0);
+                !reached.iter().enumerate().any(|(id, &r)| {
+                    r && matches!(pool.node(pool.id_at(id)), crate::expr::Node::State(_))
                 })
-                .collect();
+            })
+            .collect();
         Ok(SystemOutputs {
             basis,
             constant_fields,

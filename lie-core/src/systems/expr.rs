@@ -23,8 +23,24 @@ use std::collections::{BTreeMap, HashMap};
 mod diff;
 mod walk;
 
-/// Index of a node in its [`Pool`].
-pub type Id = u32;
+/// A node of one [`Pool`]: its index there and the pool's tag, so that an id of one pool
+/// cannot silently index another (using it with a different pool is a programming error and
+/// panics). A clone of a pool shares its tag: every id of the original is valid in it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Id {
+    pool: u32,
+    index: u32,
+}
+
+impl Id {
+    /// The node's index in its pool (ids are dense: `0..pool.len()`).
+    pub fn index(self) -> usize {
+        self.index as usize
+    }
+}
+
+/// Tags of new pools.
+static NEXT_POOL: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(1);
 
 /// Elementary functions of one argument.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -138,6 +154,7 @@ pub const DEFAULT_NODE_BUDGET: usize = 8_000_000;
 /// exhaustion are never used.
 #[derive(Clone, Debug)]
 pub struct Pool {
+    tag: u32,
     nodes: Vec<Node>,
     index: HashMap<Node, Id>,
     diff_memo: HashMap<(Id, u32), Id>,
@@ -153,6 +170,7 @@ impl Default for Pool {
             .and_then(|v| v.trim().parse().ok())
             .unwrap_or(DEFAULT_NODE_BUDGET);
         Pool {
+            tag: NEXT_POOL.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             nodes: Vec::new(),
             index: HashMap::default(),
             diff_memo: HashMap::default(),
@@ -194,7 +212,33 @@ impl Pool {
     }
     /// The node of an id.
     pub fn node(&self, id: Id) -> &Node {
-        &self.nodes[id as usize]
+        assert_eq!(id.pool, self.tag, "an expression id of another pool");
+        &self.nodes[id.index()]
+    }
+
+    /// The id of the node at `index` (`index < len()`).
+    pub fn id_at(&self, index: usize) -> Id {
+        assert!(index < self.nodes.len(), "node index {index} out of range");
+        Id {
+            pool: self.tag,
+            index: index as u32,
+        }
+    }
+
+    /// Every id, in creation order (children before parents).
+    pub fn ids(&self) -> impl Iterator<Item = Id> + '_ {
+        (0..self.nodes.len() as u32).map(|index| Id {
+            pool: self.tag,
+            index,
+        })
+    }
+
+    /// The placeholder an exhausted pool answers with (the pool's first node).
+    fn placeholder(&self) -> Id {
+        Id {
+            pool: self.tag,
+            index: 0,
+        }
     }
 
     fn intern(&mut self, n: Node) -> Id {
@@ -215,10 +259,13 @@ impl Pool {
         };
         if self.exhausted || huge || (self.weight + w > self.budget && !self.nodes.is_empty()) {
             self.exhausted = true;
-            return 0;
+            return self.placeholder();
         }
         self.weight += w;
-        let id = self.nodes.len() as Id;
+        let id = Id {
+            pool: self.tag,
+            index: self.nodes.len() as u32,
+        };
         self.nodes.push(n.clone());
         self.index.insert(n, id);
         id

@@ -60,8 +60,8 @@ impl Tape {
         let needed = pool.reachable(outputs);
         let mut slot: HashMap<Id, usize> = HashMap::new();
         let mut ops = Vec::new();
-        for id in 0..pool.len() as Id {
-            if !needed[id as usize] {
+        for id in pool.ids() {
+            if !needed[id.index()] {
                 continue;
             }
             let s = |x: &Id| slot[x];

@@ -343,17 +343,17 @@ fn three(
             format!("needs 3 components (x, y, z), got {}", comps.len()),
         ));
     }
-    let mut out = [Id::default(); 3];
+    let mut out = Vec::with_capacity(3);
     for (k, c) in comps.iter().enumerate() {
-        out[k] = parse_expr(pool, c, states, params).map_err(|e| {
+        out.push(parse_expr(pool, c, states, params).map_err(|e| {
             err(
                 file,
                 format!("{loc}, component {} ({})", k + 1, lie_core::parse::quote(c)),
                 e.to_string(),
             )
-        })?;
+        })?);
     }
-    Ok(out)
+    Ok([out[0], out[1], out[2]])
 }
 
 impl HandSpec {

@@ -13,7 +13,7 @@ impl Pool {
     pub fn diff(&mut self, id: Id, i: u32) -> Id {
         if self.exhausted {
             // the budget ran out: nothing computed from here on is used
-            return 0;
+            return self.placeholder();
         }
         if let Some(&d) = self.diff_memo.get(&(id, i)) {
             return d;

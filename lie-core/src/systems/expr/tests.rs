@@ -100,3 +100,21 @@ fn derivatives_match_finite_differences() {
         (p.eval(f, &[pt[0] + h, pt[1]], &[]) - p.eval(f, &[pt[0] - h, pt[1]], &[])) / (2.0 * h);
     assert!((p.eval(df, &pt, &[]) - fd).abs() < 1e-8);
 }
+
+#[test]
+#[should_panic(expected = "an expression id of another pool")]
+fn an_id_of_one_pool_cannot_index_another() {
+    let mut a = Pool::new();
+    let mut b = Pool::new();
+    let x = a.state(0);
+    b.int(1);
+    b.node(x);
+}
+
+#[test]
+fn a_clone_shares_its_ids() {
+    let mut a = Pool::new();
+    let x = a.state(0);
+    let b = a.clone();
+    assert_eq!(b.node(x), a.node(x));
+}

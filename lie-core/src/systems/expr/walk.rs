@@ -9,7 +9,7 @@ impl Pool {
         let mut needed = vec![false; self.len()];
         let mut stack: Vec<Id> = outputs.to_vec();
         while let Some(id) = stack.pop() {
-            if std::mem::replace(&mut needed[id as usize], true) {
+            if std::mem::replace(&mut needed[id.index()], true) {
                 continue;
             }
             match self.node(id) {
@@ -43,7 +43,7 @@ impl Pool {
 
     fn subst_rec(&mut self, id: Id, subs: &[Id], memo: &mut HashMap<Id, Id>) -> Id {
         if self.exhausted {
-            return 0;
+            return self.placeholder();
         }
         if let Some(&r) = memo.get(&id) {
             return r;
