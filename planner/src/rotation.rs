@@ -1,5 +1,7 @@
-//! Rotations in 3D: matrices, Rodrigues' formula, and the Cayley (Gibbs) chart used for the
-//! object orientation of a hand (`R = cay(q) R_0`).
+//! Rotations in 3D on nalgebra (products, axis–angle rotations, cross products), plus what
+//! nalgebra lacks: the Cayley (Gibbs) chart used for the object orientation of a hand
+//! (`R = cay(q) R_0`). Matrices travel as row-major arrays ([`Mat3`]), the form the plan
+//! document writes.
 //!
 //! ```
 //! use planner::rotation::{cayley, cayley_inv, rodrigues};
@@ -10,92 +12,70 @@
 //! assert!((back[0][1] - r[0][1]).abs() < 1e-15);
 //! ```
 
-/// A 3 × 3 matrix, row-major.
+use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+
+/// A 3 × 3 matrix, row-major: the plain-data form the plan document and the frames carry
+/// (`final_rotation` in `plan.json`); the arithmetic is nalgebra's.
 pub type Mat3 = [[f64; 3]; 3];
 
 /// The identity.
 pub const IDENTITY: Mat3 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
 
+fn na(a: &Mat3) -> Matrix3<f64> {
+    Matrix3::from_fn(|i, j| a[i][j])
+}
+
+fn rows(m: &Matrix3<f64>) -> Mat3 {
+    [0, 1, 2].map(|i| [0, 1, 2].map(|j| m[(i, j)]))
+}
+
 /// `â` with `â b = a × b`.
 pub fn hat(a: [f64; 3]) -> Mat3 {
-    [[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]]
+    rows(&Vector3::from(a).cross_matrix())
 }
 
 /// `a b`.
 pub fn mul(a: &Mat3, b: &Mat3) -> Mat3 {
-    let mut c = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            c[i][j] = (0..3).map(|k| a[i][k] * b[k][j]).sum();
-        }
-    }
-    c
+    rows(&(na(a) * na(b)))
 }
 
 /// `aᵀ`.
 pub fn transpose(a: &Mat3) -> Mat3 {
-    let mut t = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            t[i][j] = a[j][i];
-        }
-    }
-    t
+    rows(&na(a).transpose())
 }
 
 /// `a x`.
 pub fn apply(a: &Mat3, x: [f64; 3]) -> [f64; 3] {
-    [0, 1, 2].map(|i| (0..3).map(|k| a[i][k] * x[k]).sum())
+    (na(a) * Vector3::from(x)).into()
 }
 
 /// `a × b`.
 pub fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
+    Vector3::from(a).cross(&Vector3::from(b)).into()
 }
 
 /// `a · b`.
 pub fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    Vector3::from(a).dot(&Vector3::from(b))
 }
 
 /// Largest entry of `|a − b|`.
 pub fn distance(a: &Mat3, b: &Mat3) -> f64 {
-    (0..9).fold(0.0f64, |m, k| {
-        m.max((a[k / 3][k % 3] - b[k / 3][k % 3]).abs())
-    })
+    (na(a) - na(b)).amax()
 }
 
-/// Rodrigues' formula `e^{θ ω̂} = I + sin θ ω̂ + (1 − cos θ) ω̂²` for a unit axis `ω`.
+/// The rotation by `angle` about the unit `axis`: `e^{θ ω̂}` (Rodrigues), by nalgebra.
 pub fn rodrigues(axis: [f64; 3], angle: f64) -> Mat3 {
-    let w = hat(axis);
-    let w2 = mul(&w, &w);
-    let (s, c) = angle.sin_cos();
-    let mut r = IDENTITY;
-    for i in 0..3 {
-        for j in 0..3 {
-            r[i][j] += s * w[i][j] + (1.0 - c) * w2[i][j];
-        }
-    }
-    r
+    let axis = Unit::new_unchecked(Vector3::from(axis));
+    rows(Rotation3::from_axis_angle(&axis, angle).matrix())
 }
 
 /// The Cayley map `cay(q) = I + 2 (q̂ + q̂²) / (1 + q·q)`: the rotation by `2 atan‖q‖` about
-/// `q/‖q‖`.
+/// `q/‖q‖` (nalgebra has no Cayley chart).
 pub fn cayley(q: [f64; 3]) -> Mat3 {
-    let w = hat(q);
-    let w2 = mul(&w, &w);
-    let k = 2.0 / (1.0 + dot(q, q));
-    let mut r = IDENTITY;
-    for i in 0..3 {
-        for j in 0..3 {
-            r[i][j] += k * (w[i][j] + w2[i][j]);
-        }
-    }
-    r
+    let v = Vector3::from(q);
+    let w = v.cross_matrix();
+    rows(&(Matrix3::identity() + (w + w * w) * (2.0 / (1.0 + v.dot(&v)))))
 }
 
 /// The inverse Cayley map `q = vee(R − Rᵀ) / (1 + tr R)`; `None` for a half turn.
