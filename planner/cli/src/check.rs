@@ -43,21 +43,10 @@ pub fn check_output(
     if sys.is_stratified() {
         return stratified_check(sys, &x, max_degree, format);
     }
-    let sets: Vec<(String, Vec<lie_core::system::NamedField>)> = if sys.is_stratified() {
-        sys.strata()
-            .iter()
-            .map(|st| {
-                let names: Vec<&str> = st
-                    .contacts
-                    .iter()
-                    .map(|&c| sys.constraints()[c].name.as_str())
-                    .collect();
-                (format!("stratum [{}]", names.join(", ")), st.fields.clone())
-            })
-            .collect()
-    } else {
-        vec![("fields".to_string(), sys.fields().to_vec())]
-    };
+    let sets = vec![("fields".to_string(), sys.fields().to_vec())];
+    // the degree from the one search; the spanning set at it from the symbolic fields
+    let found = lie_core::controllability::least_controllable_degree(sys, &[x.clone()], max_degree)
+        .map_err(|e| e.to_string())?;
     let mut sys = sys.clone();
     let params = sys.param_values();
     let mut all_ok = true;
@@ -74,18 +63,10 @@ pub fn check_output(
         let vf: Vec<lie_core::field::VectorField> =
             fields.iter().map(|f| f.field.clone()).collect();
         let names: Vec<&str> = fields.iter().map(|f| f.name.as_str()).collect();
-        let mut report = None;
-        for k in 1..=max_degree {
-            let basis = Basis::new(BasisKind::Hall, vf.len(), k).map_err(|e| e.to_string())?;
-            let bf = basis_fields(sys.pool_mut(), &vf, &basis).map_err(|e| e.to_string())?;
-            let r = rank_at(sys.pool(), &bf, &x, &params, 1e-9);
-            let full = r.rank == n;
-            report = Some((k, basis, r));
-            if full {
-                break;
-            }
-        }
-        let (k, basis, r) = report.expect("max_degree >= 1");
+        let k = found.tried;
+        let basis = Basis::new(BasisKind::Hall, vf.len(), k).map_err(|e| e.to_string())?;
+        let bf = basis_fields(sys.pool_mut(), &vf, &basis).map_err(|e| e.to_string())?;
+        let r = rank_at(sys.pool(), &bf, &x, &params, 1e-9);
         let rename = |e: usize| {
             let mut t = basis.tree(e).to_string();
             for (i, nm) in names.iter().enumerate().rev() {
