@@ -37,5 +37,28 @@ fn bch_series(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bases, bch_series);
+/// End to end as `strata bch` runs it: compute, then stream the table (text and the JSON of
+/// DESIGN.md §4) into a sink.
+fn bch_written(c: &mut Criterion) {
+    use lie_core::lie_series::{write_series, SeriesFormat};
+    let mut g = c.benchmark_group("bch+write");
+    g.sample_size(10).measurement_time(Duration::from_secs(5));
+    for k in [16usize, 20] {
+        let z = bch::bch(2, k, BasisKind::Lyndon).unwrap();
+        for (name, format) in [("text", SeriesFormat::Text), ("json", SeriesFormat::Json)] {
+            g.bench_function(format!("write only lyndon m=2 k={k} {name}"), |b| {
+                b.iter(|| write_series(&z, false, format, &mut std::io::sink()).unwrap())
+            });
+        }
+        g.bench_function(format!("compute+json lyndon m=2 k={k}"), |b| {
+            b.iter(|| {
+                let z = bch::bch(2, black_box(k), BasisKind::Lyndon).unwrap();
+                write_series(&z, false, SeriesFormat::Json, &mut std::io::sink()).unwrap()
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bases, bch_series, bch_written);
 criterion_main!(benches);

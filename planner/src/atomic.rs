@@ -62,6 +62,34 @@ pub fn remove_temporaries() {
     }
 }
 
+/// Stream into `path` atomically (a temporary file renamed over it once `fill` succeeds), or
+/// into standard output for `None`: for outputs too large to build as one string.
+pub fn write_with(
+    path: Option<&Path>,
+    fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> std::io::Result<()> {
+    let Some(p) = path else {
+        let mut out = std::io::stdout().lock();
+        fill(&mut out)?;
+        return out.flush();
+    };
+    let dir = p
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = p
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
+    let tmp = Temporary::new(dir.join(format!(".{name}.tmp{}", std::process::id())));
+    {
+        let mut f = std::fs::File::create(tmp.path())?;
+        fill(&mut f)?;
+        f.sync_all()?;
+    }
+    tmp.commit(p)
+}
+
 /// Write `text` (with a final newline) to `path` atomically, or to standard output for `None`.
 pub fn write(path: Option<&Path>, text: &str) -> std::io::Result<()> {
     let Some(p) = path else {

@@ -8,6 +8,9 @@
 //! assert_eq!(z.coeff_of("[[g1,g2],g2]").unwrap(), Rational::new(1, 12));
 //! ```
 
+mod write;
+pub use write::{write_series, SeriesFormat};
+
 use crate::basis::{Basis, Elem};
 use crate::lie::LieElement;
 use crate::rational::Rational;

@@ -2,9 +2,8 @@
 
 use crate::common::*;
 use lie_core::bch::{self, LieSeries, Progress};
-use lie_core::lie::format_terms;
+use lie_core::lie_series::{write_series, SeriesFormat};
 use lie_core::{BasisKind, LieError};
-use serde_json::json;
 
 /// Compute the series asked for by `strata bch`.
 pub fn bch_series(
@@ -29,59 +28,21 @@ pub fn bch_series(
     }
 }
 
-/// Render a series in a format.
-pub fn bch_render(z: &LieSeries, symmetric: bool, format: Format) -> String {
-    let b = z.basis();
-    let (m, k, kind) = (b.generators(), b.degree(), b.kind());
+/// The library's series format of a command-line format.
+fn series_format(format: Format) -> SeriesFormat {
     match format {
-        Format::Json => {
-            let terms: Vec<_> = z
-                .nonzero()
-                .map(|(e, c)| json!({"bracket": b.tree(e).to_string(), "degree": b.degree_of(e), "coeff": c.to_string()}))
-                .collect();
-            let mut v =
-                json!({"basis": kind.to_string(), "generators": m, "degree": k, "terms": terms});
-            if symmetric {
-                v["symmetric"] = json!(true);
-            }
-            v.to_string()
-        }
-        Format::Text => {
-            let what = if symmetric {
-                "log(e^{g1/2} e^{g2} e^{g1/2})".to_string()
-            } else {
-                format!(
-                    "log({})",
-                    (1..=m)
-                        .map(|i| format!("e^{{g{i}}}"))
-                        .collect::<Vec<_>>()
-                        .join(" ")
-                )
-            };
-            let counts = z.nonzero_per_degree();
-            let mut s = format!(
-                "# {what} to degree {k}, {kind} basis: {} nonzero terms\n",
-                counts.iter().sum::<usize>()
-            );
-            for d in 1..=k {
-                s.push_str(&format!("# degree {d}: {} nonzero\n", counts[d - 1]));
-                for e in b.of_degree(d) {
-                    let c = z.coeff(e);
-                    if !c.is_zero() {
-                        s.push_str(&format!("{c:>12}  {}\n", b.tree(e)));
-                    }
-                }
-            }
-            s
-        }
-        Format::Latex => {
-            let body = format_terms(
-                z.nonzero().map(|(e, c)| (b.tree(e).to_latex(), c.clone())),
-                true,
-            );
-            format!("\\log(\\cdots) = {body}\n")
-        }
+        Format::Text => SeriesFormat::Text,
+        Format::Json => SeriesFormat::Json,
+        Format::Latex => SeriesFormat::Latex,
     }
+}
+
+/// Render a series in a format (as one string: for tests; `strata bch` streams).
+#[cfg(test)]
+pub fn bch_render(z: &LieSeries, symmetric: bool, format: Format) -> String {
+    let mut out = Vec::new();
+    write_series(z, symmetric, series_format(format), &mut out).expect("writing to memory");
+    String::from_utf8(out).expect("series output is ASCII")
 }
 
 /// `strata bch`, with a progress bar on a terminal from degree 14.
@@ -98,6 +59,10 @@ pub fn run(a: AlgebraArgs, symmetric: bool) -> Result<std::process::ExitCode, St
     )
     .map_err(|e| e.to_string())?;
     bars.finish();
-    write_output(a.output.as_deref(), &bch_render(&z, symmetric, a.format))?;
+    // streamed: the table is written term by term, never built as one document
+    planner::atomic::write_with(a.output.as_deref(), |w| {
+        write_series(&z, symmetric, series_format(a.format), w)
+    })
+    .map_err(|e| format!("writing output: {e}"))?;
     Ok(std::process::ExitCode::SUCCESS)
 }

@@ -45,8 +45,12 @@ pub fn check_output(
     }
     let sets = vec![("fields".to_string(), sys.fields().to_vec())];
     // the degree from the one search; the spanning set at it from the symbolic fields
-    let found = lie_core::controllability::least_controllable_degree(sys, &[x.clone()], max_degree)
-        .map_err(|e| e.to_string())?;
+    let found = lie_core::controllability::least_controllable_degree(
+        sys,
+        std::slice::from_ref(&x),
+        max_degree,
+    )
+    .map_err(|e| e.to_string())?;
     let mut sys = sys.clone();
     let params = sys.param_values();
     let mut all_ok = true;
