@@ -6,7 +6,7 @@ brackets listed by `strata hall`, fields from examples/specs/car_two_trailers.to
 [f, g] = Dg f - Df g as in DESIGN.md §2) with CasADi SX, applies CasADi's CSE, generates C,
 compiles it with `gcc -O3 -march=native`, checks its values against strata's generated code
 (`cargo run --release -p strata-examples --example extended_values`) and times one evaluation
-of all brackets (median of 7 runs of 2e6 calls).
+of all brackets (median and least of 7 runs of 2e6 calls).
 
     pip install casadi
     cargo build --release -p strata-cli -p strata-examples --examples
@@ -94,7 +94,7 @@ int main(void) {
     best[r] = (now() - t0) / n * 1e9;
   }
   for (int a = 0; a < 7; a++) for (int b = a + 1; b < 7; b++) if (best[b] < best[a]) { double t = best[a]; best[a] = best[b]; best[b] = t; }
-  printf("%%.1f\n", best[3]);
+  printf("%%.1f %%.1f\n", best[3], best[0]);
   return sink == 12345.6789;
 }
 """
@@ -124,8 +124,9 @@ def main():
         want = ours[str(degree)]
         err = max(abs(a - b) for a, b in zip(values, want))
         assert len(values) == len(want) and err < 1e-12, (degree, err)
+        median, least = lines[1].split()
         print(f"casadi {ca.__version__} car_two_trailers k{degree}: {len(values)} outputs, "
-              f"{f.n_instructions()} instructions, {lines[1]} ns/call (median of 7), "
+              f"{f.n_instructions()} instructions, {median} ns/call median of 7 (least {least}), "
               f"max |casadi - strata| = {err:.1e}")
 
 

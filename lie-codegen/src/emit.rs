@@ -62,6 +62,35 @@ pub fn function_body(pool: &Pool, outputs: &[Id]) -> (TokenStream, OpCount) {
     let mut body = TokenStream::new();
     let mut ops = OpCount::default();
     let mut temp = 0usize;
+    // a division by a parameter power becomes a product with its reciprocal, computed once
+    // per call: divisions cost several multiplications, and parameters divide everywhere
+    // (hitch lengths, link lengths)
+    let mut recip: Vec<u32> = pool
+        .ids()
+        .filter(|id| needed[id.index()])
+        .filter_map(|id| match pool.node(id) {
+            Node::Mul(_, factors) => Some(factors.clone()),
+            _ => None,
+        })
+        .flatten()
+        .filter(|(b, e)| {
+            e.signum() < 0 && e.is_integer() && matches!(pool.node(*b), Node::Param(_))
+        })
+        .filter_map(|(b, _)| match pool.node(b) {
+            Node::Param(j) => Some(*j),
+            _ => None,
+        })
+        .collect();
+    recip.sort_unstable();
+    recip.dedup();
+    for &j in &recip {
+        let (r, jl) = (
+            format_ident!("r{}", j),
+            Literal::usize_unsuffixed(j as usize),
+        );
+        ops.div += 1;
+        body.extend(quote!(let #r: f64 = 1.0 / p[#jl];));
+    }
     for id in pool.ids() {
         if !needed[id.index()] {
             continue;
@@ -118,8 +147,20 @@ pub fn function_body(pool: &Pool, outputs: &[Id]) -> (TokenStream, OpCount) {
                 let mut num: Vec<TokenStream> = Vec::new();
                 let mut den: Vec<TokenStream> = Vec::new();
                 for (b, e) in factors {
-                    let v = r(b, &names);
-                    let (list, e) = if e.signum() < 0 {
+                    let reciprocal = match pool.node(*b) {
+                        Node::Param(j) if e.signum() < 0 && e.is_integer() => Some(*j),
+                        _ => None,
+                    };
+                    let v = match reciprocal {
+                        Some(j) => {
+                            let r = format_ident!("r{}", j);
+                            quote!(#r)
+                        }
+                        None => r(b, &names),
+                    };
+                    let (list, e) = if reciprocal.is_some() {
+                        (&mut num, e.abs())
+                    } else if e.signum() < 0 {
                         (&mut den, e.abs())
                     } else {
                         (&mut num, e.clone())

@@ -157,3 +157,15 @@ fn every_example_spec_finds_its_least_degree() {
         assert_eq!(found, least, "{spec}");
     }
 }
+
+#[test]
+fn divisions_by_parameters_become_one_reciprocal_each() {
+    // the hitch lengths d1, d2 divide throughout the trailers' brackets: one `1.0 / p[j]`
+    // each per function, products after
+    check("car_two_trailers", 3);
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let sys = System::from_file(&root.join("../examples/specs/car_two_trailers.toml")).unwrap();
+    let g = lie_codegen::generate(&sys, 3, "car_two_trailers.toml").unwrap();
+    let (_, extended) = g.ops.iter().find(|(f, _)| *f == "extended").unwrap();
+    assert_eq!(extended.div, 2, "{extended}");
+}
