@@ -92,32 +92,13 @@ pub fn write_with(
 
 /// Write `text` (with a final newline) to `path` atomically, or to standard output for `None`.
 pub fn write(path: Option<&Path>, text: &str) -> std::io::Result<()> {
-    let Some(p) = path else {
-        let mut out = std::io::stdout().lock();
-        out.write_all(text.as_bytes())?;
+    write_with(path, |w| {
+        w.write_all(text.as_bytes())?;
         if !text.ends_with('\n') {
-            out.write_all(b"\n")?;
+            w.write_all(b"\n")?;
         }
-        return out.flush();
-    };
-    let dir = p
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = p
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".into());
-    let tmp = Temporary::new(dir.join(format!(".{name}.tmp{}", std::process::id())));
-    {
-        let mut f = std::fs::File::create(tmp.path())?;
-        f.write_all(text.as_bytes())?;
-        if !text.ends_with('\n') {
-            f.write_all(b"\n")?;
-        }
-        f.sync_all()?;
-    }
-    tmp.commit(p)
+        Ok(())
+    })
 }
 
 #[cfg(test)]

@@ -177,6 +177,27 @@ pub struct ChainExprs {
     pub links: Vec<[Id; 3]>,
 }
 
+impl ChainExprs {
+    /// What a [`super::HandGeometry`] evaluates, in one pool: the points (every link point,
+    /// then the tip) and the tip's Jacobian `∂tip/∂θ_j` for `joints` joints (3 × joints,
+    /// column-major).
+    pub fn points_and_jacobian(&self, joints: usize) -> (Pool, Vec<Id>, Vec<Id>) {
+        let mut pool = self.pool.clone();
+        let points = self
+            .links
+            .iter()
+            .flatten()
+            .chain(self.tip.iter())
+            .copied()
+            .collect();
+        let jacobian = (0..joints as u32)
+            .flat_map(|j| self.tip.map(|t| (t, j)))
+            .map(|(t, j)| pool.diff(t, j))
+            .collect();
+        (pool, points, jacobian)
+    }
+}
+
 /// A finger: a kinematic chain at a base pose, with its nominal contact ray.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Finger {
