@@ -75,7 +75,17 @@ pub(crate) fn layout_fn(l: &Layout) -> TokenStream {
 
 fn kinematics(k: &Kinematics) -> TokenStream {
     let (n, j, l) = (&k.name, strings(&k.joints), u(k.links));
-    quote!(::planner::hand::Kinematics { name: #n.to_string(), joints: #j, links: #l })
+    let limits = match &k.limits {
+        Some(v) => {
+            let v = v.iter().map(|[a, b]| {
+                let (a, b) = (f(*a), f(*b));
+                quote!([#a, #b])
+            });
+            quote!(Some(vec![#(#v),*]))
+        }
+        None => quote!(None),
+    };
+    quote!(::planner::hand::Kinematics { name: #n.to_string(), joints: #j, links: #l, limits: #limits })
 }
 
 fn finger(x: &Finger) -> TokenStream {

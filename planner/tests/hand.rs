@@ -351,3 +351,61 @@ fn the_egg_also_turns_in_five_larger_steps() {
     assert!(distance(&r, &IDENTITY) < 1e-6, "{r:?}");
     assert!(p.contact_error < 1e-8 && worst_mu < model.hand.mu);
 }
+
+#[test]
+fn joint_limits_are_kept_or_the_plan_is_refused_naming_the_joint() {
+    let text = egg_text();
+    let joints = "joints = [\"t1\", \"t2\", \"t3\"]";
+    // generous limits: the egg plans, and every configuration of its joint trajectory keeps them
+    let wide = with(
+        &text,
+        joints,
+        &format!("{joints}\nlimits = [[-3.2, 3.2], [-0.5, 3.0], [-0.5, 3.0]]"),
+    );
+    let (planner, p) = plan(wide).unwrap();
+    let csv = planner::hand::report::joints_csv(&planner, &p);
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), p.frames.len() + 1);
+    assert!(
+        lines[0].starts_with("t,stratum,role,f1.t1,f1.t2,f1.t3,f2.t1"),
+        "{}",
+        lines[0]
+    );
+    for row in &lines[1..] {
+        for (k, v) in row.split(',').skip(3).enumerate() {
+            let v: f64 = v.parse().unwrap();
+            let (lo, hi) = [(-3.2, 3.2), (-0.5, 3.0), (-0.5, 3.0)][k % 3];
+            assert!(lo <= v && v <= hi, "{row}");
+        }
+    }
+    // limits the egg's elbows leave (t3 reaches 1.54 at the start): refused, naming the joint
+    let tight = with(
+        &text,
+        joints,
+        &format!("{joints}\nlimits = [[-3.2, 3.2], [-0.5, 3.0], [-0.5, 1.0]]"),
+    );
+    let e = plan(tight).unwrap_err().to_string();
+    assert!(
+        e.contains("joint `t3`") && e.contains("outside its limits [-0.5, 1]"),
+        "{e}"
+    );
+    // and malformed limits are spec errors that say where
+    for (bad, says) in [
+        (
+            "limits = [[0.0, 1.0]]",
+            "needs one [low, high] per joint (3), got 1",
+        ),
+        (
+            "limits = [[1.0, 0.0], [0.0, 1.0], [0.0, 1.0]]",
+            "limits of `t1`",
+        ),
+    ] {
+        let e = HandSpec::from_toml(
+            &text.replace(joints, &format!("{joints}\n{bad}")),
+            "egg.toml",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains(says) && e.contains("kinematics `seed3`"), "{e}");
+    }
+}

@@ -3,7 +3,7 @@
 //! ```text
 //! cargo run --release -p strata-examples --bin egg -- [--out DIR] [--spec HAND.toml] [--interpreted]
 //! ```
-//! Writes `plan.json`, `contacts.svg` (seed Figure 6), `snapshots.svg` (seed Figure 7) and
+//! Writes `plan.json`, `joints.csv` (joint angles after every segment), `contacts.svg` (seed Figure 6), `snapshots.svg` (seed Figure 7) and
 //! `mu.svg` (μ*(t)) into `DIR` (default `out/egg`). `--spec` plans another generated hand
 //! (`specs/ellipsoid_hand.toml`); `--interpreted` uses the run-time tapes instead; `--time N`
 //! only plans (no figures), N times, and prints the median time split by stage.

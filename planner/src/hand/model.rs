@@ -69,6 +69,20 @@ pub enum HandError {
     /// The symbolic work on the spec (the stratified extended system) failed.
     #[error("{0}")]
     Lie(#[from] lie_core::LieError),
+    /// Every inverse-kinematics solution for a target leaves a joint's limits.
+    #[error("finger `{finger}` reaches {what} only with joint `{joint}` = {value:.4}, outside its limits [{}, {}]: widen the limits, move the base or change the task", limits[0], limits[1])]
+    JointLimit {
+        /// Finger name.
+        finger: String,
+        /// Joint name.
+        joint: String,
+        /// The joint value of the first solution found.
+        value: f64,
+        /// Its limits.
+        limits: [f64; 2],
+        /// What was to be reached.
+        what: String,
+    },
     /// The strata are not manipulable at the nominal grasp.
     #[error("the hand is not stratified manipulable at its nominal grasp: rank {rank} of {dim} with brackets up to degree {degree} (the fingers' rays or the object leave directions no finger motion can produce)")]
     NotManipulable {
@@ -354,14 +368,34 @@ impl HandModel {
             );
         }
         let mut best = (f64::INFINITY, vec![0.0; nj]);
+        let limits = self.hand.kinematics[f.kinematics].limits.as_deref();
+        let mut outside: Option<(usize, f64)> = None;
         for s in starts {
             let (res, th) = self.newton_ik(i, target, s);
             if res < 1e-11 {
-                return Ok(th);
+                // the first solution (warm start first: a continuous branch) within the limits
+                match limits
+                    .and_then(|l| th.iter().zip(l).position(|(t, b)| *t < b[0] || *t > b[1]))
+                {
+                    None => return Ok(th),
+                    Some(j) => {
+                        outside.get_or_insert((j, th[j]));
+                        continue;
+                    }
+                }
             }
             if res < best.0 {
                 best = (res, th);
             }
+        }
+        if let (Some((j, value)), Some(l)) = (outside, limits) {
+            return Err(HandError::JointLimit {
+                finger: f.name.clone(),
+                joint: self.hand.kinematics[f.kinematics].joints[j].clone(),
+                value,
+                limits: l[j],
+                what: what.into(),
+            });
         }
         let b = f.base;
         Err(HandError::Unreachable {

@@ -6,6 +6,35 @@ use crate::hand::{Frame, HandError, HandModel, HandPlan, HandPlanner};
 use crate::rotation::apply;
 use crate::svg::{document, Curve, Panel};
 
+/// Joint angles of every finger at the start and after every segment, as CSV: `t` (the plan's
+/// input time), the segment's stratum (its contacts) and role, then every finger's joints
+/// (`finger.joint`, radians or lengths). Each configuration comes from inverse kinematics
+/// warm-started at the previous one (a continuous branch) and keeps the spec's joint limits.
+pub fn joints_csv(planner: &HandPlanner, plan: &HandPlan) -> String {
+    let (model, layout) = (planner.model(), planner.layout());
+    let mut header = vec!["t".to_string(), "stratum".into(), "role".into()];
+    for f in &model.hand.fingers {
+        for j in &model.hand.kinematics[f.kinematics].joints {
+            header.push(format!("{}.{j}", f.name));
+        }
+    }
+    let mut out = header.join(",") + "\n";
+    for (k, fr) in plan.frames.iter().enumerate() {
+        let role = match k {
+            0 => "start",
+            _ => plan.segments[k - 1].role.as_str(),
+        };
+        let mut row = vec![
+            format!("{}", fr.t),
+            layout.contact_names(fr.stratum).join(" "),
+            role.to_string(),
+        ];
+        row.extend(fr.joints.iter().flatten().map(|v| format!("{v}")));
+        out += &(row.join(",") + "\n");
+    }
+    out
+}
+
 /// Contact coordinates `(u_i, v_i)` of every finger against time (seed Figure 6).
 pub fn contacts_svg(model: &HandModel, plan: &HandPlan) -> String {
     let names: Vec<&str> = model.hand.fingers.iter().map(|f| f.name.as_str()).collect();
@@ -244,7 +273,7 @@ pub enum ReportError {
         hand: String,
         /// Why.
         #[source]
-        source: HandError,
+        source: Box<HandError>,
     },
     /// Writing an output failed.
     #[error("writing {path}: {source}")]
@@ -258,8 +287,8 @@ pub enum ReportError {
 }
 
 /// Plan the spec's task with `planner` (generated or run-time), write `plan.json`,
-/// `contacts.svg`, `snapshots.svg` and `mu.svg` into `out` (when given), and return the text
-/// summary (or the JSON with `json`).
+/// `joints.csv`, `contacts.svg`, `snapshots.svg` and `mu.svg` into `out` (when given), and
+/// return the text summary (or the JSON with `json`).
 pub fn run_hand(
     planner: &HandPlanner,
     out: Option<&std::path::Path>,
@@ -275,7 +304,7 @@ pub fn run_hand(
         .plan_with(&task, true, progress)
         .map_err(|source| ReportError::Plan {
             hand: model.hand.name.clone(),
-            source,
+            source: Box::new(source),
         })?;
     let elapsed = t0.elapsed();
     let doc = crate::document::PlanDocument::hand(planner, &plan).to_json();
@@ -293,6 +322,7 @@ pub fn run_hand(
         write("contacts.svg", &contacts_svg(model, &plan))?;
         write("snapshots.svg", &snapshots_svg(model, &plan, 10))?;
         write("mu.svg", &mu_svg(model, &plan))?;
+        write("joints.csv", &joints_csv(planner, &plan))?;
     }
     if json {
         return Ok(doc);
@@ -354,7 +384,7 @@ pub fn run_hand(
     );
     if let Some(dir) = out {
         s += &format!(
-            "wrote {0}/plan.json, {0}/contacts.svg, {0}/snapshots.svg, {0}/mu.svg\n",
+            "wrote {0}/plan.json, {0}/joints.csv, {0}/contacts.svg, {0}/snapshots.svg, {0}/mu.svg\n",
             dir.display()
         );
     }

@@ -26,7 +26,7 @@
 //! | `name`, `parameters` | hand name; named constants usable in every expression |
 //! | `[object] surface` | `c(u, v)`: three expressions over `u`, `v` and the parameters (object frame) |
 //! | `[object] u` | `[low, high]`: the open range of `u` inside which the chart is regular (default ±1.5) |
-//! | `[[kinematics]]` | `name`, `joints` (at least three for a fingertip to reach points in space), `tip` (fingertip in the base frame), optional `links` (intermediate points, for drawing) |
+//! | `[[kinematics]]` | `name`, `joints` (at least three for a fingertip to reach points in space), `tip` (fingertip in the base frame), optional `links` (intermediate points, for drawing), optional `limits` (`[low, high]` per joint, radians or lengths: every planned configuration keeps them) |
 //! | `[[finger]]` | `name`, `kinematics`, `base` (world position), `yaw` (base rotation about z, radians), `ray` (world direction from the object centre on which its nominal contact lies), optional `guess` (joint angles, radians, where inverse kinematics starts: it selects the branch, e.g. elbow up or down) |
 //! | `[contact]` | `model = "point"` (point contact with friction) or `"soft"` with `torsion = γ` (a length); `mu` (> 0); `lift` (height ε of a finger lift, a length) |
 //! | `[task]` | optional: rotate by `angle` (radians) about `axis` in `subsegments` pieces (1 to 10 000) |
@@ -96,6 +96,8 @@ struct RawKinematics {
     tip: Vec<String>,
     #[serde(default)]
     links: Vec<Vec<String>>,
+    #[serde(default)]
+    limits: Option<Vec<[f64; 2]>>,
 }
 
 #[derive(Deserialize)]
@@ -163,6 +165,9 @@ pub struct Kinematics {
     pub joints: Vec<String>,
     /// Number of intermediate link points, base to tip.
     pub links: usize,
+    /// Joint limits `[low, high]` per joint (radians, or lengths for prismatic joints), if
+    /// the spec gives them: every planned configuration must keep them.
+    pub limits: Option<Vec<[f64; 2]>>,
 }
 
 /// A kinematic chain's expressions: fingertip and link points over the joints and the hand's
@@ -447,10 +452,35 @@ impl HandSpec {
                     &format!("{loc} link {}", i + 1),
                 )?);
             }
+            if let Some(l) = &k.limits {
+                if l.len() != k.joints.len() {
+                    return Err(err(
+                        file,
+                        format!("{loc} limits"),
+                        format!(
+                            "needs one [low, high] per joint ({}), got {}",
+                            k.joints.len(),
+                            l.len()
+                        ),
+                    ));
+                }
+                if let Some((j, b)) = l
+                    .iter()
+                    .enumerate()
+                    .find(|(_, b)| !(b[0].is_finite() && b[1].is_finite() && b[0] < b[1]))
+                {
+                    return Err(err(
+                        file,
+                        format!("{loc} limits of `{}`", k.joints[j]),
+                        format!("needs finite low < high, got [{}, {}]", b[0], b[1]),
+                    ));
+                }
+            }
             kinematics.push(Kinematics {
                 name: k.name.clone(),
                 joints: k.joints.clone(),
                 links: links.len(),
+                limits: k.limits.clone(),
             });
             chains.push(ChainExprs { pool, tip, links });
         }
