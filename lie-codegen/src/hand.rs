@@ -129,6 +129,11 @@ fn hand_fn(h: &Hand) -> TokenStream {
         }
         None => quote!(None),
     };
+    let (vs, va, dw) = (
+        f(h.motion.joint_speed),
+        f(h.motion.joint_acceleration),
+        f(h.motion.dwell),
+    );
     quote! {
         /// The hand: names, parameters, fingers, contact model, friction and task.
         #[allow(clippy::all)]
@@ -143,6 +148,7 @@ fn hand_fn(h: &Hand) -> TokenStream {
                 mu: #mu,
                 lift: #lift,
                 task: #t,
+                motion: ::planner::hand::Motion { joint_speed: #vs, joint_acceleration: #va, dwell: #dw },
             }
         }
     }

@@ -367,12 +367,23 @@ fn joint_limits_are_kept_or_the_plan_is_refused_naming_the_joint() {
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), p.frames.len() + 1);
     assert!(
-        lines[0].starts_with("t,stratum,role,f1.t1,f1.t2,f1.t3,f2.t1"),
+        lines[0].starts_with("time,t,stratum,role,f1.t1,f1.t2,f1.t3,f2.t1"),
         "{}",
         lines[0]
     );
+    // the time law: rest-to-rest moves at 1 rad/s and 4 rad/s², 0.1 s at every lift and place
+    let times: Vec<f64> = lines[1..]
+        .iter()
+        .map(|r| r.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    let rests = lines
+        .iter()
+        .filter(|r| r.contains(",lift,") || r.contains(",place,"))
+        .count();
+    assert!(times.windows(2).all(|w| w[1] >= w[0]));
+    assert!(times[times.len() - 1] >= 0.1 * rests as f64);
     for row in &lines[1..] {
-        for (k, v) in row.split(',').skip(3).enumerate() {
+        for (k, v) in row.split(',').skip(4).enumerate() {
             let v: f64 = v.parse().unwrap();
             let (lo, hi) = [(-3.2, 3.2), (-0.5, 3.0), (-0.5, 3.0)][k % 3];
             assert!(lo <= v && v <= hi, "{row}");

@@ -23,5 +23,7 @@ pub mod task;
 pub use geometry::{HandGeometry, TapeGeometry};
 pub use model::{HandError, HandModel};
 pub use planner::{GeneratedHand, HandPlanner};
-pub use spec::{ChainExprs, ContactModel, Finger, Hand, HandSpec, Kinematics, Task, TaskError};
+pub use spec::{
+    ChainExprs, ContactModel, Finger, Hand, HandSpec, Kinematics, Motion, Task, TaskError,
+};
 pub use task::{least_friction_for_task, plan_rotation, Frame, HandPlan, PieceReport, StageTimes};

@@ -6,25 +6,51 @@ use crate::hand::{Frame, HandError, HandModel, HandPlan, HandPlanner};
 use crate::rotation::apply;
 use crate::svg::{document, Curve, Panel};
 
-/// Joint angles of every finger at the start and after every segment, as CSV: `t` (the plan's
-/// input time), the segment's stratum (its contacts) and role, then every finger's joints
-/// (`finger.joint`, radians or lengths). Each configuration comes from inverse kinematics
-/// warm-started at the previous one (a continuous branch) and keeps the spec's joint limits.
+/// Joint angles of every finger at the start and after every segment, as CSV: `time` (s, the
+/// time law of the spec's `[motion]`: each segment a rest-to-rest move of its largest joint
+/// change at the joint speed and acceleration limits, with `dwell` before every lift and after
+/// every placement), `t` (the plan's input time), the segment's stratum (its contacts) and
+/// role, then every finger's joints (`finger.joint`, radians or lengths). Each configuration
+/// comes from inverse kinematics warm-started at the previous one (a continuous branch) and
+/// keeps the spec's joint limits. Only segment ends are sampled: within a segment the joints
+/// follow the fingertips' path, which a controller interpolates.
 pub fn joints_csv(planner: &HandPlanner, plan: &HandPlan) -> String {
     let (model, layout) = (planner.model(), planner.layout());
-    let mut header = vec!["t".to_string(), "stratum".into(), "role".into()];
+    let motion = model.hand.motion;
+    let mut header = vec![
+        "time".to_string(),
+        "t".into(),
+        "stratum".into(),
+        "role".into(),
+    ];
     for f in &model.hand.fingers {
         for j in &model.hand.kinematics[f.kinematics].joints {
             header.push(format!("{}.{j}", f.name));
         }
     }
     let mut out = header.join(",") + "\n";
+    let mut time = 0.0;
     for (k, fr) in plan.frames.iter().enumerate() {
         let role = match k {
             0 => "start",
             _ => plan.segments[k - 1].role.as_str(),
         };
+        if k > 0 {
+            let before = plan.frames[k - 1].joints.iter().flatten();
+            let delta = fr
+                .joints
+                .iter()
+                .flatten()
+                .zip(before)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            let rests = match plan.segments[k - 1].role {
+                crate::stratified::Role::Lift | crate::stratified::Role::Place => motion.dwell,
+                crate::stratified::Role::Flow => 0.0,
+            };
+            time += motion.move_time(delta) + rests;
+        }
         let mut row = vec![
+            format!("{time}"),
             format!("{}", fr.t),
             layout.contact_names(fr.stratum).join(" "),
             role.to_string(),

@@ -30,6 +30,7 @@
 //! | `[[finger]]` | `name`, `kinematics`, `base` (world position), `yaw` (base rotation about z, radians), `ray` (world direction from the object centre on which its nominal contact lies), optional `guess` (joint angles, radians, where inverse kinematics starts: it selects the branch, e.g. elbow up or down) |
 //! | `[contact]` | `model = "point"` (point contact with friction) or `"soft"` with `torsion = γ` (a length); `mu` (> 0); `lift` (height ε of a finger lift, a length) |
 //! | `[task]` | optional: rotate by `angle` (radians) about `axis` in `subsegments` pieces (1 to 10 000) |
+//! | `[motion]` | optional time law of the joint trajectory: `joint_speed` (rad/s, default 1), `joint_acceleration` (rad/s², default 4), `dwell` at every make and break of contact (s, default 0.1) |
 //!
 //! Lengths are in the units of the surface expression. Each expression is at most
 //! [`lie_core::parse::MAX_EXPR_LEN`] bytes and [`lie_core::parse::MAX_DEPTH`] levels deep.
@@ -74,6 +75,58 @@ struct RawHand {
     contact: RawContact,
     #[serde(default)]
     task: Option<RawTask>,
+    #[serde(default)]
+    motion: Option<RawMotion>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMotion {
+    joint_speed: Option<f64>,
+    joint_acceleration: Option<f64>,
+    dwell: Option<f64>,
+}
+
+/// How fast the hand's joints may move: the time law of its joint trajectory (`[motion]`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Motion {
+    /// Largest joint speed (rad/s, or length/s for prismatic joints).
+    pub joint_speed: f64,
+    /// Largest joint acceleration (rad/s², or length/s²).
+    pub joint_acceleration: f64,
+    /// Rest at every make and break of contact (s).
+    pub dwell: f64,
+}
+
+impl Default for Motion {
+    /// 1 rad/s, 4 rad/s², 0.1 s: a slow, safe first setting for a real hand.
+    fn default() -> Motion {
+        Motion {
+            joint_speed: 1.0,
+            joint_acceleration: 4.0,
+            dwell: 0.1,
+        }
+    }
+}
+
+impl Motion {
+    /// The time a rest-to-rest move by `delta` takes at these limits (trapezoidal speed
+    /// profile; triangular when the top speed is not reached).
+    ///
+    /// ```
+    /// let m = planner::hand::Motion::default();
+    /// assert_eq!(m.move_time(0.0), 0.0);
+    /// assert!((m.move_time(0.25) - 0.5).abs() < 1e-12); // triangular: 2 √(0.25 / 4)
+    /// assert!((m.move_time(2.0) - 2.25).abs() < 1e-12); // 2 / 1 + 1 / 4
+    /// ```
+    pub fn move_time(&self, delta: f64) -> f64 {
+        let (v, a, d) = (self.joint_speed, self.joint_acceleration, delta.abs());
+        if d >= v * v / a {
+            d / v + v / a
+        } else {
+            2.0 * (d / a).sqrt()
+        }
+    }
 }
 
 #[derive(Deserialize)]
@@ -344,6 +397,8 @@ pub struct Hand {
     pub lift: f64,
     /// The task, if the spec has one.
     pub task: Option<Task>,
+    /// The time law of the joint trajectory.
+    pub motion: Motion,
 }
 
 fn err(file: &str, loc: impl Into<String>, msg: impl Into<String>) -> SpecError {
@@ -579,7 +634,32 @@ impl HandSpec {
             .map(|t| Task::new(t.axis, t.angle, t.subsegments))
             .transpose()
             .map_err(|e| err(file, "task", e.to_string()))?;
+        let mut motion = Motion::default();
+        if let Some(m) = &raw.motion {
+            for (key, given, slot) in [
+                ("joint_speed", m.joint_speed, &mut motion.joint_speed),
+                (
+                    "joint_acceleration",
+                    m.joint_acceleration,
+                    &mut motion.joint_acceleration,
+                ),
+            ] {
+                if let Some(v) = given {
+                    if !(v > 0.0 && v.is_finite()) {
+                        return Err(err(file, format!("motion {key}"), "must be positive"));
+                    }
+                    *slot = v;
+                }
+            }
+            if let Some(v) = m.dwell {
+                if !(v >= 0.0 && v.is_finite()) {
+                    return Err(err(file, "motion dwell", "must be zero or positive"));
+                }
+                motion.dwell = v;
+            }
+        }
         let hand = Hand {
+            motion,
             name: raw.name,
             params,
             u_range: raw.object.u,
