@@ -1,6 +1,14 @@
 //! Example systems for strata, each with a module generated at build time by `lie-codegen`
 //! from the spec in `examples/specs/` (see `build.rs`) — the flow a user follows for a new
-//! robot. Each module holds a unit struct implementing [`lie_core::eval::SystemEval`].
+//! robot. Each module is a complete planner: a unit struct implementing
+//! [`lie_core::eval::SystemEval`] (for stratified specs and hands also the extended system and
+//! `layout()`, for hands the geometry, `hand()` and `task()`), `DEGREE`, `FINGERPRINT` and
+//! `planner()`.
+//!
+//! ```
+//! let plan = strata_examples::biped::planner().plan(&[0.0; 5], &[1.0, 0.0, 0.0, 0.0, 0.0]).unwrap();
+//! assert!(plan.error < 1e-8 && plan.lifts > 0);
+//! ```
 //!
 //! ```
 //! use lie_core::eval::SystemEval;

@@ -1,7 +1,11 @@
 //! # lie-codegen: specialised Rust for a control system
 //!
-//! From a system spec (DESIGN.md §4) and a bracket degree, emit a Rust module with a unit struct
-//! implementing [`lie_core::eval::SystemEval`]: the fields (all at once, and each alone for
+//! From any spec ([`load`]: smooth, stratified or hand) emit the complete module a program plans
+//! with ([`generate_spec`], [`Config`]): at the least bracket degree that works
+//! ([`resolve_degree`]) or a checked one, the system's `SystemEval`, for stratified specs the
+//! extended system and `layout()`, for hands the geometry, `hand()` and `task()`, and
+//! `planner()`, with `DEGREE` and a `FINGERPRINT` of the spec. Each system is a unit struct
+//! implementing [`lie_core::eval::SystemEval`] ([`generate`]): the fields (all at once, and each alone for
 //! simulating a flow along it), which fields are constant, every Hall bracket up to the degree
 //! (the extended system `[b_1(x) … b_s(x)]`), their Jacobians, the constraints `Φ_i` and their
 //! gradients `dΦ_i`. Expressions are built symbolically in `lie-core`, hash-consed (one
