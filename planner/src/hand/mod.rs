@@ -5,6 +5,7 @@
 //! | concept | module |
 //! |---|---|
 //! | hand specs | [`spec`] |
+//! | the rotation task, the time law of the joints | [`rotation_task`], [`motion`] |
 //! | the stratified system of a hand | [`strata`] |
 //! | numeric evaluation of surface and chains (tapes or generated) | [`geometry`] |
 //! | surface, contact frames, kinematics, μ* along the motion | [`model`] |
@@ -14,16 +15,18 @@
 
 pub mod geometry;
 pub mod model;
+pub mod motion;
 pub mod planner;
 pub mod report;
+pub mod rotation_task;
 pub mod spec;
 pub mod strata;
 pub mod task;
 
 pub use geometry::{HandGeometry, TapeGeometry};
 pub use model::{HandError, HandModel};
+pub use motion::Motion;
 pub use planner::{GeneratedHand, HandPlanner};
-pub use spec::{
-    ChainExprs, ContactModel, Finger, Hand, HandSpec, Kinematics, Motion, Task, TaskError,
-};
+pub use rotation_task::{Task, TaskError, MAX_SUBSEGMENTS};
+pub use spec::{ChainExprs, ContactModel, Finger, Hand, HandSpec, Kinematics};
 pub use task::{least_friction_for_task, plan_rotation, Frame, HandPlan, PieceReport, StageTimes};

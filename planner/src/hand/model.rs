@@ -62,7 +62,7 @@ pub enum HandError {
     NoTask,
     /// The task is invalid.
     #[error(transparent)]
-    Task(#[from] super::spec::TaskError),
+    Task(#[from] super::rotation_task::TaskError),
     /// The hand spec is invalid.
     #[error(transparent)]
     Spec(#[from] lie_core::system::SpecError),

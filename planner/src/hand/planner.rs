@@ -17,7 +17,8 @@
 
 use super::geometry::HandGeometry;
 use super::model::{HandError, HandModel};
-use super::spec::{Hand, HandSpec, Task};
+use super::rotation_task::Task;
+use super::spec::{Hand, HandSpec};
 use super::task::{least_friction_for_task, plan_rotation, HandPlan};
 use crate::stratified::Layout;
 use lie_core::controllability::least_controllable_degree;

@@ -57,6 +57,8 @@
 //! mu = 0.5
 //! ```
 
+use super::motion::Motion;
+use super::rotation_task::Task;
 use lie_core::expr::{Id, Pool};
 use lie_core::parse::parse_expr;
 use lie_core::system::SpecError;
@@ -85,48 +87,6 @@ struct RawMotion {
     joint_speed: Option<f64>,
     joint_acceleration: Option<f64>,
     dwell: Option<f64>,
-}
-
-/// How fast the hand's joints may move: the time law of its joint trajectory (`[motion]`).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Motion {
-    /// Largest joint speed (rad/s, or length/s for prismatic joints).
-    pub joint_speed: f64,
-    /// Largest joint acceleration (rad/s², or length/s²).
-    pub joint_acceleration: f64,
-    /// Rest at every make and break of contact (s).
-    pub dwell: f64,
-}
-
-impl Default for Motion {
-    /// 1 rad/s, 4 rad/s², 0.1 s: a slow, safe first setting for a real hand.
-    fn default() -> Motion {
-        Motion {
-            joint_speed: 1.0,
-            joint_acceleration: 4.0,
-            dwell: 0.1,
-        }
-    }
-}
-
-impl Motion {
-    /// The time a rest-to-rest move by `delta` takes at these limits (trapezoidal speed
-    /// profile; triangular when the top speed is not reached).
-    ///
-    /// ```
-    /// let m = planner::hand::Motion::default();
-    /// assert_eq!(m.move_time(0.0), 0.0);
-    /// assert!((m.move_time(0.25) - 0.5).abs() < 1e-12); // triangular: 2 √(0.25 / 4)
-    /// assert!((m.move_time(2.0) - 2.25).abs() < 1e-12); // 2 / 1 + 1 / 4
-    /// ```
-    pub fn move_time(&self, delta: f64) -> f64 {
-        let (v, a, d) = (self.joint_speed, self.joint_acceleration, delta.abs());
-        if d >= v * v / a {
-            d / v + v / a
-        } else {
-            2.0 * (d / a).sqrt()
-        }
-    }
 }
 
 #[derive(Deserialize)]
@@ -271,94 +231,6 @@ pub struct Finger {
     pub ray: [f64; 3],
     /// Initial joint guess for inverse kinematics.
     pub guess: Option<Vec<f64>>,
-}
-
-/// The most subsegments a task may have.
-pub const MAX_SUBSEGMENTS: usize = 10_000;
-
-/// A rotation task: turn the object by `angle` about `axis` in `subsegments` pieces.
-///
-/// ```
-/// use planner::hand::Task;
-/// let seed = Task::default(); // seed §5: 2π about (1, 1, 1)/√3 in 10 pieces
-/// assert_eq!(seed.subsegments, 10);
-/// let quarter = Task::new([0.0, 0.0, 2.0], std::f64::consts::FRAC_PI_2, 2).unwrap();
-/// assert_eq!(quarter.axis, [0.0, 0.0, 1.0]);
-/// assert!(Task::new([0.0; 3], 1.0, 2).is_err());
-/// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Task {
-    /// Unit axis (world).
-    pub axis: [f64; 3],
-    /// Angle (rad).
-    pub angle: f64,
-    /// Number of subsegments.
-    pub subsegments: usize,
-}
-
-/// Why a [`Task`] is refused.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum TaskError {
-    /// Zero or non-finite axis, non-finite angle, or no subsegments.
-    #[error("a task needs a nonzero finite axis, a finite angle and subsegments ≥ 1 (got axis {axis:?}, angle {angle}, subsegments {subsegments})")]
-    Invalid {
-        /// The axis given.
-        axis: [f64; 3],
-        /// The angle given.
-        angle: f64,
-        /// The subsegments given.
-        subsegments: usize,
-    },
-    /// Too many subsegments.
-    #[error("{0} subsegments is over the limit of {MAX_SUBSEGMENTS} (each is a stratified plan of its own, about 1 ms; a full turn needs 10)")]
-    TooManySubsegments(usize),
-}
-
-impl Task {
-    /// The task with `axis` normalised, checked.
-    pub fn new(axis: [f64; 3], angle: f64, subsegments: usize) -> Result<Task, TaskError> {
-        let n = axis.iter().map(|v| v * v).sum::<f64>().sqrt();
-        if !(n > 0.0 && n.is_finite() && angle.is_finite()) || subsegments == 0 {
-            return Err(TaskError::Invalid {
-                axis,
-                angle,
-                subsegments,
-            });
-        }
-        if subsegments > MAX_SUBSEGMENTS {
-            return Err(TaskError::TooManySubsegments(subsegments));
-        }
-        Ok(Task {
-            axis: axis.map(|v| v / n),
-            angle,
-            subsegments,
-        })
-    }
-
-    /// Check a task built field by field (the fields are public).
-    pub fn check(&self) -> Result<(), TaskError> {
-        let t = Task::new(self.axis, self.angle, self.subsegments)?;
-        if (0..3).any(|k| (t.axis[k] - self.axis[k]).abs() > 1e-12) {
-            return Err(TaskError::Invalid {
-                axis: self.axis,
-                angle: self.angle,
-                subsegments: self.subsegments,
-            });
-        }
-        Ok(())
-    }
-}
-
-impl Default for Task {
-    /// The seed's task (§5): a full turn about `(1, 1, 1)/√3` in 10 subsegments.
-    fn default() -> Task {
-        let a = 1.0 / 3f64.sqrt();
-        Task {
-            axis: [a, a, a],
-            angle: 2.0 * std::f64::consts::PI,
-            subsegments: 10,
-        }
-    }
 }
 
 /// A parsed, checked hand spec: the numeric [`Hand`] and the expressions of its surface and

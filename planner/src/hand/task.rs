@@ -10,7 +10,7 @@
 //! keeps the remaining fingers in force closure.
 
 use super::planner::HandPlanner;
-use super::spec::Task;
+use super::rotation_task::Task;
 use crate::grasp::ContactForce;
 use crate::hand::Hand;
 use crate::hand::{HandError, HandModel};

@@ -1,0 +1,43 @@
+//! The time law of a hand's joint trajectory (`[motion]` in the hand spec).
+
+/// How fast the hand's joints may move: the time law of its joint trajectory (`[motion]`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Motion {
+    /// Largest joint speed (rad/s, or length/s for prismatic joints).
+    pub joint_speed: f64,
+    /// Largest joint acceleration (rad/s², or length/s²).
+    pub joint_acceleration: f64,
+    /// Rest at every make and break of contact (s).
+    pub dwell: f64,
+}
+
+impl Default for Motion {
+    /// 1 rad/s, 4 rad/s², 0.1 s: a slow, safe first setting for a real hand.
+    fn default() -> Motion {
+        Motion {
+            joint_speed: 1.0,
+            joint_acceleration: 4.0,
+            dwell: 0.1,
+        }
+    }
+}
+
+impl Motion {
+    /// The time a rest-to-rest move by `delta` takes at these limits (trapezoidal speed
+    /// profile; triangular when the top speed is not reached).
+    ///
+    /// ```
+    /// let m = planner::hand::Motion::default();
+    /// assert_eq!(m.move_time(0.0), 0.0);
+    /// assert!((m.move_time(0.25) - 0.5).abs() < 1e-12); // triangular: 2 √(0.25 / 4)
+    /// assert!((m.move_time(2.0) - 2.25).abs() < 1e-12); // 2 / 1 + 1 / 4
+    /// ```
+    pub fn move_time(&self, delta: f64) -> f64 {
+        let (v, a, d) = (self.joint_speed, self.joint_acceleration, delta.abs());
+        if d >= v * v / a {
+            d / v + v / a
+        } else {
+            2.0 * (d / a).sqrt()
+        }
+    }
+}
