@@ -6,7 +6,7 @@ use crate::system::{render, system_items};
 use crate::{hand, type_name, CodegenError, OpCount};
 use lie_core::controllability::{least_controllable_degree, DegreeSearch};
 use lie_core::stratified::StratifiedExtension;
-use lie_core::system::{SpecError, System};
+use lie_core::system::System;
 use planner::hand::{HandPlanner, HandSpec};
 use proc_macro2::Literal;
 use quote::{format_ident, quote};
@@ -42,13 +42,7 @@ pub fn load(path: &Path) -> Result<Spec, CodegenError> {
 }
 
 fn read(path: &Path) -> Result<(String, String), CodegenError> {
-    let label = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| SpecError {
-        file: label.clone(),
-        location: String::new(),
-        message: format!("cannot read: {e}"),
-    })?;
-    Ok((text, label))
+    Ok(lie_core::system::read_spec(path)?)
 }
 
 fn parse(text: &str, label: &str) -> Result<Spec, CodegenError> {

@@ -41,6 +41,18 @@ pub struct SpecError {
     pub message: String,
 }
 
+/// The text of a spec file and the label its errors name it by (its path); a file that
+/// cannot be read is a [`SpecError`] naming it. Every spec loader reads through this.
+pub fn read_spec(path: &std::path::Path) -> Result<(String, String), SpecError> {
+    let label = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| SpecError {
+        file: label.clone(),
+        location: String::new(),
+        message: format!("cannot read: {e}"),
+    })?;
+    Ok((text, label))
+}
+
 impl fmt::Display for SpecError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if self.location.is_empty() {
@@ -163,12 +175,7 @@ impl System {
 
     /// Read a system from a file.
     pub fn from_file(path: &std::path::Path) -> Result<System, SpecError> {
-        let label = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| SpecError {
-            file: label.clone(),
-            location: String::new(),
-            message: format!("cannot read: {e}"),
-        })?;
+        let (text, label) = read_spec(path)?;
         Self::from_toml(&text, &label)
     }
 

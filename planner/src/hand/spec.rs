@@ -552,9 +552,7 @@ impl HandSpec {
 
     /// Read a hand from a file.
     pub fn from_file(path: &std::path::Path) -> Result<HandSpec, SpecError> {
-        let label = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| err(&label, "", format!("cannot read: {e}")))?;
+        let (text, label) = lie_core::system::read_spec(path)?;
         Self::from_toml(&text, &label)
     }
 
