@@ -1,6 +1,6 @@
 //! The egg's summary is pinned: a snapshot of the lines the README quotes (segments and lifts,
-//! passes, rotation and contact error, max μ*), and the README must quote them verbatim — so
-//! the output and the docs cannot drift apart.
+//! the object's rotation path, passes, rotation and contact error, max μ*), and the README must
+//! quote them verbatim — so the output and the docs cannot drift apart.
 
 fn summary_lines() -> Vec<String> {
     let planner = strata_examples::egg_hand::planner();
@@ -9,6 +9,7 @@ fn summary_lines() -> Vec<String> {
         .filter(|l| {
             [
                 "segments:",
+                "object rotation path:",
                 "passes per subsegment:",
                 "final orientation error:",
                 "force closure:",
@@ -23,7 +24,7 @@ fn summary_lines() -> Vec<String> {
 #[test]
 fn the_egg_summary_is_pinned_and_the_readme_quotes_it() {
     let lines = summary_lines();
-    assert_eq!(lines.len(), 4, "{lines:?}");
+    assert_eq!(lines.len(), 5, "{lines:?}");
     insta::assert_snapshot!("egg_summary", lines.join("\n"));
     let readme =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md")).unwrap();

@@ -108,6 +108,8 @@ pub struct HandDetails {
     pub rotation_error: f64,
     /// Largest distance of a finger from its nominal contact at the end.
     pub contact_error: f64,
+    /// Length of the object's rotation path (rad; at least the task's turn).
+    pub rotation_path: f64,
     /// Friction coefficient planned with.
     pub mu: f64,
     /// Largest μ* met.
@@ -258,6 +260,7 @@ impl PlanDocument {
             chart_states: plan.chart_states.clone(),
             rotation_error: plan.rotation_error,
             contact_error: plan.contact_error,
+            rotation_path: plan.rotation_path,
             mu: model.mu(),
             mu_max: plan.mu_max,
             min_psi: plan.min_psi,

@@ -248,7 +248,23 @@ impl<'a> StratifiedPlanner<'a> {
     }
 
     /// The gait for the generator flows `gens` (one-hot over the generators).
+    ///
+    /// At bracket degree 1 no brackets are needed and the real inputs *are* the fictitious
+    /// ones (seed §5): consecutive flows on one stratum are then merged into one flow with all
+    /// their inputs at once (`u = h / max|h|` for `max|h|`), so the object follows the straight
+    /// chart line to the waypoint instead of one axis at a time. The two differ at second order
+    /// only, which the planner's correction passes remove; at degree ≥ 2 the order of the flows
+    /// is what realises the brackets, and they stay one-hot.
     pub fn gait(&self, gens: &[Segment]) -> Vec<StratSegment> {
+        let segs = self.one_hot_gait(gens);
+        if self.degree() == 1 {
+            merge_flows(segs)
+        } else {
+            segs
+        }
+    }
+
+    fn one_hot_gait(&self, gens: &[Segment]) -> Vec<StratSegment> {
         let l = self.layout;
         let mut out = Vec::new();
         let mut lifted: Option<usize> = None;
@@ -465,6 +481,43 @@ impl<'a> StratifiedPlanner<'a> {
         let c = 1.0 / sigma;
         (r / (flows.max(1) as f64 * k_bound * c)).powi(self.degree() as i32)
     }
+}
+
+/// Merge runs of consecutive flows on one stratum into one simultaneous flow (see
+/// [`StratifiedPlanner::gait`]): the flow of `Σ h_i X_i` for time 1, written with inputs at most
+/// 1 in magnitude, `u = h / max|h|` for `max|h|`.
+fn merge_flows(segs: Vec<StratSegment>) -> Vec<StratSegment> {
+    let mut out: Vec<StratSegment> = Vec::with_capacity(segs.len());
+    let mut run: Option<(usize, Vec<f64>)> = None;
+    let flush = |run: &mut Option<(usize, Vec<f64>)>, out: &mut Vec<StratSegment>| {
+        if let Some((stratum, h)) = run.take() {
+            let t = h.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            if t > 0.0 {
+                out.push(StratSegment {
+                    stratum,
+                    u: h.iter().map(|v| v / t).collect(),
+                    duration: t,
+                    role: Role::Flow,
+                });
+            }
+        }
+    };
+    for s in segs {
+        if s.role != Role::Flow {
+            flush(&mut run, &mut out);
+            out.push(s);
+            continue;
+        }
+        if run.as_ref().is_some_and(|(k, _)| *k != s.stratum) {
+            flush(&mut run, &mut out);
+        }
+        let (_, h) = run.get_or_insert_with(|| (s.stratum, vec![0.0; s.u.len()]));
+        for (a, b) in h.iter_mut().zip(&s.u) {
+            *a += b * s.duration;
+        }
+    }
+    flush(&mut run, &mut out);
+    out
 }
 
 struct State {

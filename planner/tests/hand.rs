@@ -22,13 +22,15 @@ fn plan(spec: HandSpec) -> Result<(HandPlanner, HandPlan), planner::hand::HandEr
 }
 
 /// Re-simulate the plan's segments on the physical model: the object as a rotation matrix and
-/// position, each finger's `(u, v, h)`; check contacts and sliding; return the final pose.
-fn verify(model: &HandModel, layout: &Layout, p: &HandPlan) -> (Mat3, f64) {
+/// position, each finger's `(u, v, h)`; check contacts and sliding; return the final pose, the
+/// largest μ* and the rotation path (the angle each segment turns the object by, summed).
+fn verify(model: &HandModel, layout: &Layout, p: &HandPlan) -> (Mat3, f64, f64) {
     let nf = model.hand.fingers.len();
     let mut r = IDENTITY;
     let mut pos = [0.0; 3];
     let mut f: Vec<[f64; 3]> = p.frames[0].fingers.clone();
     let mut worst_mu = 0.0f64;
+    let mut path = 0.0;
     for (k, seg) in p.segments.iter().enumerate() {
         let st = &layout.strata[seg.stratum];
         let name = |j: usize| st.fields[j].as_str();
@@ -59,6 +61,7 @@ fn verify(model: &HandModel, layout: &Layout, p: &HandPlan) -> (Mat3, f64) {
             }
         }
         if w != [0.0; 3] {
+            let r0 = r;
             // RK4 on Ṙ = ω̂ R
             let steps = 64;
             let h = seg.duration / steps as f64;
@@ -79,6 +82,10 @@ fn verify(model: &HandModel, layout: &Layout, p: &HandPlan) -> (Mat3, f64) {
                 s = add(&s, &k3, h / 3.0);
                 r = add(&s, &k4, h / 6.0);
             }
+            // the angle of R Rᵀ_0 (each segment turns by less than π here)
+            let d = mul(&r, &planner::rotation::transpose(&r0));
+            let tr = d[0][0] + d[1][1] + d[2][2];
+            path += (0.5 * (tr - 1.0)).clamp(-1.0, 1.0).acos();
         }
         // the stratum's contacts hold and do not slide
         for &c in &st.contacts {
@@ -103,7 +110,7 @@ fn verify(model: &HandModel, layout: &Layout, p: &HandPlan) -> (Mat3, f64) {
         assert!(mu < model.hand.mu, "segment {k}: μ* = {mu}");
         worst_mu = worst_mu.max(mu);
     }
-    (r, worst_mu)
+    (r, worst_mu, path)
 }
 
 #[test]
@@ -111,7 +118,12 @@ fn egg_full_turn_in_ten_subsegments() {
     let hand = HandSpec::from_file(std::path::Path::new(&spec("egg_hand"))).unwrap();
     let (planner, p) = plan(hand).unwrap();
     let (model, layout) = (planner.model(), planner.layout());
-    let (r, worst_mu) = verify(model, layout, &p);
+    let (r, worst_mu, path) = verify(model, layout, &p);
+    // the object follows the task's turn, all rotation inputs at once (seed §5: no brackets
+    // are needed, so the real inputs are the fictitious ones), not one axis at a time
+    let turn = 2.0 * std::f64::consts::PI;
+    assert!((path - turn).abs() < 1e-6, "rotation path {path}");
+    assert!((p.rotation_path - path).abs() < 1e-6, "{}", p.rotation_path);
     // full turn: the object is back where it started
     assert!(distance(&r, &IDENTITY) < 1e-6, "{r:?}");
     assert!(
@@ -141,7 +153,7 @@ fn a_second_hand_from_its_spec_alone() {
     let task = hand.hand.task.unwrap();
     let (planner, p) = plan(hand).unwrap();
     let (model, layout) = (planner.model(), planner.layout());
-    let (r, worst_mu) = verify(model, layout, &p);
+    let (r, worst_mu, _) = verify(model, layout, &p);
     let goal = rodrigues(task.axis, task.angle);
     assert!(distance(&r, &goal) < 1e-6, "{r:?}");
     assert!(p.contact_error < 1e-8);
@@ -190,7 +202,7 @@ fn a_task_that_loses_force_closure_names_the_least_mu_that_plans() {
     let hand = with(&egg_text(), "mu = 0.65", &format!("mu = {printed}"));
     let (planner, p) = plan(hand).unwrap();
     let (model, layout) = (planner.model(), planner.layout());
-    let (_, worst_mu) = verify(model, layout, &p);
+    let (_, worst_mu, _) = verify(model, layout, &p);
     assert!(worst_mu < printed && p.min_psi > 0.0);
     // 1 % less is refused, and asks for the same μ
     let hand = with(
@@ -347,7 +359,7 @@ fn the_egg_also_turns_in_five_larger_steps() {
     let hand = with(&egg_text(), "subsegments = 10", "subsegments = 5");
     let (planner, p) = plan(hand).unwrap();
     let (model, layout) = (planner.model(), planner.layout());
-    let (r, worst_mu) = verify(model, layout, &p);
+    let (r, worst_mu, _) = verify(model, layout, &p);
     assert!(distance(&r, &IDENTITY) < 1e-6, "{r:?}");
     assert!(p.contact_error < 1e-8 && worst_mu < model.hand.mu);
 }

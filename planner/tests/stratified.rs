@@ -164,6 +164,12 @@ fn walker_plans_and_keeps_contacts() {
     );
     let x = resimulate(&s.sys, &[0.0; 4], &plan.segments);
     assert!(dist(&x, &goal) < 1e-8, "{x:?}");
+    // at degree 2 the order of the flows realises the brackets: every flow stays one-hot
+    // (only at degree 1 are a stratum's flows merged into one with all inputs at once)
+    assert!(plan
+        .segments
+        .iter()
+        .all(|g| g.u.iter().filter(|&&v| v != 0.0).count() == 1));
 }
 
 fn variant(reach: &str) -> System {

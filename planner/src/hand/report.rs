@@ -380,6 +380,11 @@ pub fn run_hand(
         plan.segments.len(),
         plan.frames.last().map_or(0.0, |f| f.t)
     );
+    s += &format!(
+        "object rotation path: {:.4} rad for a turn of {:.4} rad\n",
+        plan.rotation_path,
+        task.angle.abs()
+    );
     s += &format!("passes per subsegment: {}\n", passes.join(" "));
     s += &format!(
         "final orientation error: {:.3e} (max |R - R_goal|); fingers off their nominal contacts by {:.3e}\n",

@@ -87,6 +87,11 @@ pub struct HandPlan {
     pub traced: bool,
     /// Least `Ψ = μ − μ*` met.
     pub min_psi: f64,
+    /// Length of the object's rotation path (rad): every flow on the bottom stratum turns the
+    /// object at the constant angular velocity `ω = (u_rx, u_ry, u_rz)` (the Cayley-chart field
+    /// `q̇ = ½(ω + ω × q + (q·ω) q)`), so this is `Σ ‖ω‖ t` over those flows. A task that turns by
+    /// `θ` needs at least `θ`.
+    pub rotation_path: f64,
     /// Time split.
     pub times: StageTimes,
 }
@@ -395,7 +400,13 @@ fn plan_once(
     } else {
         model.mu() - min_psi
     };
+    let rotation_path = segments
+        .iter()
+        .filter(|s| s.stratum == layout.bottom)
+        .map(|s| s.u[3..6].iter().map(|w| w * w).sum::<f64>().sqrt() * s.duration)
+        .sum();
     Ok(HandPlan {
+        rotation_path,
         segments,
         charts,
         chart_states,
