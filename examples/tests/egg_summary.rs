@@ -1,10 +1,11 @@
 //! The egg's summary is pinned: a snapshot of the lines the README quotes (segments and lifts,
-//! the object's rotation path, passes, rotation and contact error, max μ*), and the README must
-//! quote them verbatim — so the output and the docs cannot drift apart.
+//! the object's rotation path, passes, rotation and contact error, max μ*, clearance), and the
+//! README must quote them verbatim — so the output and the docs cannot drift apart.
 
 fn summary_lines() -> Vec<String> {
     let planner = strata_examples::egg_hand::planner();
-    let text = planner::hand::report::run_hand(&planner, None, false, &mut |_, _| {}).unwrap();
+    let text =
+        planner::hand::report::run_hand(&planner, &Default::default(), &mut |_, _| {}).unwrap();
     text.lines()
         .filter(|l| {
             [
@@ -13,6 +14,7 @@ fn summary_lines() -> Vec<String> {
                 "passes per subsegment:",
                 "final orientation error:",
                 "force closure:",
+                "clearance:",
             ]
             .iter()
             .any(|p| l.starts_with(p))
@@ -24,7 +26,7 @@ fn summary_lines() -> Vec<String> {
 #[test]
 fn the_egg_summary_is_pinned_and_the_readme_quotes_it() {
     let lines = summary_lines();
-    assert_eq!(lines.len(), 5, "{lines:?}");
+    assert_eq!(lines.len(), 6, "{lines:?}");
     insta::assert_snapshot!("egg_summary", lines.join("\n"));
     let readme =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md")).unwrap();

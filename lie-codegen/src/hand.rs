@@ -112,6 +112,8 @@ fn hand_fn(h: &Hand) -> TokenStream {
         quote!((#n.to_string(), #v))
     });
     let [u0, u1] = h.u_range.map(f);
+    let surface = h.surface.iter();
+    let radius = f(h.radius);
     let kin = h.kinematics.iter().map(kinematics);
     let fingers = h.fingers.iter().map(finger);
     let model = match h.model {
@@ -121,7 +123,8 @@ fn hand_fn(h: &Hand) -> TokenStream {
             quote!(::planner::hand::ContactModel::Soft { torsion: #t })
         }
     };
-    let (mu, lift) = (f(h.mu), f(h.lift));
+    let (mu, safety, lift) = (f(h.mu), f(h.safety), f(h.lift));
+    let (squeeze, stiffness) = (f(h.squeeze), f(h.stiffness));
     let t = match &h.task {
         Some(t) => {
             let t = task(t);
@@ -141,11 +144,16 @@ fn hand_fn(h: &Hand) -> TokenStream {
             ::planner::hand::Hand {
                 name: #name.to_string(),
                 params: vec![#(#params),*],
+                surface: [#(#surface.to_string()),*],
                 u_range: [#u0, #u1],
                 kinematics: vec![#(#kin),*],
                 fingers: vec![#(#fingers),*],
                 model: #model,
                 mu: #mu,
+                safety: #safety,
+                squeeze: #squeeze,
+                stiffness: #stiffness,
+                radius: #radius,
                 lift: #lift,
                 task: #t,
                 motion: ::planner::hand::Motion { joint_speed: #vs, joint_acceleration: #va, dwell: #dw },

@@ -19,16 +19,16 @@ pub const MAX_DEGREE: usize = 8;
 #[derive(Clone, Debug)]
 pub enum Spec {
     /// A smooth or stratified system (DESIGN.md §4).
-    System(System),
+    System(Box<System>),
     /// A hand (an `[object]` table: [`planner::hand::spec`]).
-    Hand(HandSpec),
+    Hand(Box<HandSpec>),
 }
 
 impl Spec {
     /// The system the spec defines (for a hand, its stratified system).
     pub fn system(&self) -> Result<System, CodegenError> {
         match self {
-            Spec::System(s) => Ok(s.clone()),
+            Spec::System(s) => Ok((**s).clone()),
             Spec::Hand(h) => Ok(h.hand.system()?),
         }
     }
@@ -47,9 +47,9 @@ fn read(path: &Path) -> Result<(String, String), CodegenError> {
 
 fn parse(text: &str, label: &str) -> Result<Spec, CodegenError> {
     if HandSpec::is_hand_spec(text) {
-        Ok(Spec::Hand(HandSpec::from_toml(text, label)?))
+        Ok(Spec::Hand(Box::new(HandSpec::from_toml(text, label)?)))
     } else {
-        Ok(Spec::System(System::from_toml(text, label)?))
+        Ok(Spec::System(Box::new(System::from_toml(text, label)?)))
     }
 }
 

@@ -6,7 +6,7 @@
 //! contacts that hold, `u`, `duration`), `final_state`, `error`, `iterations` — and then the
 //! fields of its kind ([`Details`]).
 
-use crate::hand::{HandPlan, HandPlanner};
+use crate::hand::{HandPlan, HandPlanner, Trajectory};
 use crate::plan::Plan;
 use crate::stratified::{Layout, Role, StratPlan};
 use serde::Serialize;
@@ -110,11 +110,13 @@ pub struct HandDetails {
     pub contact_error: f64,
     /// Length of the object's rotation path (rad; at least the task's turn).
     pub rotation_path: f64,
-    /// Friction coefficient planned with.
+    /// Friction coefficient of the contacts.
     pub mu: f64,
+    /// Friction safety factor `s`: every grasp visited holds with `μ / s`.
+    pub safety: f64,
     /// Largest μ* met.
     pub mu_max: f64,
-    /// Least `Ψ = μ − μ*`.
+    /// Least `Ψ = μ/s − μ*` (`s` the safety factor).
     pub min_psi: f64,
     /// The object's final orientation (rows).
     pub final_rotation: [[f64; 3]; 3],
@@ -124,6 +126,29 @@ pub struct HandDetails {
     pub contact_forces: Vec<ForcesDoc>,
     /// Per subsegment, the stratified planner's summary.
     pub subsegments: Vec<SubsegmentDoc>,
+    /// The joint trajectory (see `planner::hand::trajectory`).
+    pub trajectory: TrajectoryDoc,
+}
+
+/// The joint trajectory of a hand plan, sampled in time.
+#[derive(Clone, Debug, Serialize)]
+pub struct TrajectoryDoc {
+    /// Samples per second.
+    pub rate: f64,
+    /// Joint names, `finger.joint`, in the order of each sample's `joints`.
+    pub names: Vec<String>,
+    /// Time of every sample (s, the spec's time law).
+    pub time: Vec<f64>,
+    /// Segment of every sample (1-based; 0 for the start).
+    pub segment: Vec<usize>,
+    /// Joint angles of every sample.
+    pub joints: Vec<Vec<f64>>,
+    /// Per finger, the force it presses on the object at every sample (world frame).
+    pub forces: Vec<Vec<[f64; 3]>>,
+    /// Per finger, the least clearance of its links from the object.
+    pub clearance: Vec<f64>,
+    /// The least distance between two fingers' links.
+    pub finger_distance: f64,
 }
 
 /// μ* at a time.
@@ -244,7 +269,7 @@ impl PlanDocument {
     /// The document of a hand's task: the segments in chart coordinates (`charts` says where
     /// `q` is reset to 0), `final_state` in the last subsegment's chart, the real final
     /// orientation in `final_rotation`.
-    pub fn hand(planner: &HandPlanner, plan: &HandPlan) -> Self {
+    pub fn hand(planner: &HandPlanner, plan: &HandPlan, traj: &Trajectory) -> Self {
         let (model, layout) = (planner.model(), planner.layout());
         let last = plan.frames.last().expect("a plan has frames");
         let first = &plan.chart_states[0];
@@ -255,13 +280,46 @@ impl PlanDocument {
         }
         final_state[..3].copy_from_slice(&last.p);
         let soft = matches!(model.hand.model, crate::hand::ContactModel::Soft { .. });
+        let names = model
+            .hand
+            .fingers
+            .iter()
+            .flat_map(|f| {
+                model.hand.kinematics[f.kinematics]
+                    .joints
+                    .iter()
+                    .map(move |j| format!("{}.{j}", f.name))
+            })
+            .collect();
+        let trajectory = TrajectoryDoc {
+            rate: traj.rate,
+            names,
+            time: traj.samples.iter().map(|s| s.time).collect(),
+            segment: traj
+                .samples
+                .iter()
+                .map(|s| s.segment.map_or(0, |k| k + 1))
+                .collect(),
+            joints: traj
+                .samples
+                .iter()
+                .map(|s| s.joints.iter().flatten().copied().collect())
+                .collect(),
+            forces: (0..model.hand.fingers.len())
+                .map(|i| traj.samples.iter().map(|s| s.forces[i]).collect())
+                .collect(),
+            clearance: traj.clearance.clone(),
+            finger_distance: traj.finger_distance,
+        };
         let details = HandDetails {
+            trajectory,
             charts: plan.charts.clone(),
             chart_states: plan.chart_states.clone(),
             rotation_error: plan.rotation_error,
             contact_error: plan.contact_error,
             rotation_path: plan.rotation_path,
             mu: model.mu(),
+            safety: model.hand.safety,
             mu_max: plan.mu_max,
             min_psi: plan.min_psi,
             final_rotation: last.r,

@@ -1,25 +1,16 @@
 //! The finger-gaiting task of seed §5, verified by an independent simulation: the object is
-//! integrated as a rotation matrix (`Ṙ = ω̂ R`, RK4), not in the planner's Cayley chart, and
-//! every fingertip by its own field; contacts, sliding and force closure are checked per segment.
+//! integrated as a rotation matrix (`Ṙ = R ω̂`, body angular velocity, RK4), not in the
+//! planner's Cayley chart, and every fingertip by its own field; contacts, sliding and force
+//! closure are checked per segment. That simulation is of point fingers (the spec's fingertip
+//! `radius` set to 0); the rolling of fingertips with a radius is checked on its own, against
+//! the no-slip condition.
 
-use planner::hand::{Hand, HandModel, HandPlan, HandPlanner, HandSpec};
+mod common;
+
+use common::{egg_text, plan, point_egg, spec, with};
+use planner::hand::{Hand, HandModel, HandPlan, HandSpec};
 use planner::rotation::{distance, hat, mul, rodrigues, Mat3, IDENTITY};
 use planner::stratified::Layout;
-
-fn spec(name: &str) -> String {
-    format!(
-        "{}/../examples/specs/{name}.toml",
-        env!("CARGO_MANIFEST_DIR")
-    )
-}
-
-/// Plan the spec's task with the run-time planner.
-fn plan(spec: HandSpec) -> Result<(HandPlanner, HandPlan), planner::hand::HandError> {
-    let planner = HandPlanner::from_spec(&spec)?;
-    let task = planner.task().ok_or(planner::hand::HandError::NoTask)?;
-    let p = planner.plan(&task)?;
-    Ok((planner, p))
-}
 
 /// Re-simulate the plan's segments on the physical model: the object as a rotation matrix and
 /// position, each finger's `(u, v, h)`; check contacts and sliding; return the final pose, the
@@ -66,7 +57,7 @@ fn verify(model: &HandModel, layout: &Layout, p: &HandPlan) -> (Mat3, f64, f64) 
             let steps = 64;
             let h = seg.duration / steps as f64;
             let wh = hat(w);
-            let d = |r: &Mat3| mul(&wh, r);
+            let d = |r: &Mat3| mul(r, &wh);
             for _ in 0..steps {
                 let add = |a: &Mat3, b: &Mat3, s: f64| {
                     let mut c = *a;
@@ -82,8 +73,8 @@ fn verify(model: &HandModel, layout: &Layout, p: &HandPlan) -> (Mat3, f64, f64) 
                 s = add(&s, &k3, h / 3.0);
                 r = add(&s, &k4, h / 6.0);
             }
-            // the angle of R Rᵀ_0 (each segment turns by less than π here)
-            let d = mul(&r, &planner::rotation::transpose(&r0));
+            // the angle of Rᵀ_0 R (each segment turns by less than π here)
+            let d = mul(&planner::rotation::transpose(&r0), &r);
             let tr = d[0][0] + d[1][1] + d[2][2];
             path += (0.5 * (tr - 1.0)).clamp(-1.0, 1.0).acos();
         }
@@ -115,7 +106,7 @@ fn verify(model: &HandModel, layout: &Layout, p: &HandPlan) -> (Mat3, f64, f64) 
 
 #[test]
 fn egg_full_turn_in_ten_subsegments() {
-    let hand = HandSpec::from_file(std::path::Path::new(&spec("egg_hand"))).unwrap();
+    let hand = HandSpec::from_toml(&point_egg(), "egg.toml").unwrap();
     let (planner, p) = plan(hand).unwrap();
     let (model, layout) = (planner.model(), planner.layout());
     let (r, worst_mu, path) = verify(model, layout, &p);
@@ -134,15 +125,6 @@ fn egg_full_turn_in_ten_subsegments() {
     );
     assert!(p.contact_error < 1e-8, "{}", p.contact_error);
     assert!(worst_mu < model.hand.mu && p.min_psi > 0.0);
-}
-
-fn egg_text() -> String {
-    std::fs::read_to_string(spec("egg_hand")).unwrap()
-}
-
-fn with(text: &str, old: &str, new: &str) -> HandSpec {
-    assert!(text.contains(old), "{old}");
-    HandSpec::from_toml(&text.replace(old, new), "variant.toml").unwrap()
 }
 
 #[test]
@@ -181,7 +163,7 @@ fn a_hand_that_cannot_reach_is_refused() {
 
 #[test]
 fn a_task_that_loses_force_closure_names_the_least_mu_that_plans() {
-    let hand = with(&egg_text(), "mu = 0.65", "mu = 0.5");
+    let hand = with(&point_egg(), "mu = 0.7", "mu = 0.5");
     let e = plan(hand).unwrap_err();
     let planner::hand::HandError::Friction {
         least: Some(least), ..
@@ -193,21 +175,22 @@ fn a_task_that_loses_force_closure_names_the_least_mu_that_plans() {
     assert!(
         text.contains("force closure is lost")
             && text.contains(&format!(
-                "the least μ with which this task plans is {least}"
+                "the least μ with which this task plans with safety factor 1.1 is {least}"
             )),
         "{text}"
     );
     // with the suggested μ, as printed, the task plans (and keeps force closure throughout)
     let printed: f64 = format!("{least}").parse().unwrap();
-    let hand = with(&egg_text(), "mu = 0.65", &format!("mu = {printed}"));
+    let hand = with(&point_egg(), "mu = 0.7", &format!("mu = {printed}"));
     let (planner, p) = plan(hand).unwrap();
     let (model, layout) = (planner.model(), planner.layout());
     let (_, worst_mu, _) = verify(model, layout, &p);
-    assert!(worst_mu < printed && p.min_psi > 0.0);
+    // … and every grasp holds with μ / safety: the margin the plan keeps
+    assert!(worst_mu * 1.1 < printed && p.min_psi > 0.0, "{worst_mu}");
     // 1 % less is refused, and asks for the same μ
     let hand = with(
-        &egg_text(),
-        "mu = 0.65",
+        &point_egg(),
+        "mu = 0.7",
         &format!("mu = {}", 0.99 * printed),
     );
     match plan(hand) {
@@ -218,11 +201,38 @@ fn a_task_that_loses_force_closure_names_the_least_mu_that_plans() {
 
 #[test]
 fn too_little_friction_at_the_start_is_refused_with_the_least_mu() {
-    let hand = with(&egg_text(), "mu = 0.65", "mu = 0.05");
+    let hand = with(&point_egg(), "mu = 0.7", "mu = 0.05");
     let e = plan(hand).unwrap_err().to_string();
     assert!(
         e.contains("force closure is lost at the start")
-            && e.contains("the least μ with which this task plans is 0.5922"),
+            && e.contains(
+                "the least μ with which this task plans with safety factor 1.1 is 0.6514"
+            ),
+        "{e}"
+    );
+}
+
+#[test]
+fn every_grasp_keeps_the_friction_safety_factor() {
+    // the default factor 1.1: every grasp visited holds with μ / 1.1 (checked independently)
+    let hand = HandSpec::from_toml(&point_egg(), "egg.toml").unwrap();
+    assert_eq!(hand.hand.safety, 1.1);
+    let (planner, p) = plan(hand).unwrap();
+    let (_, worst_mu, _) = verify(planner.model(), planner.layout(), &p);
+    assert!(
+        worst_mu < 0.7 / 1.1 && (p.mu_max - worst_mu).abs() < 1e-9,
+        "{worst_mu}"
+    );
+    // without a margin (safety = 1) the plan goes closer to the cone: μ* up to 0.64
+    let hand = with(&point_egg(), "mu = 0.7", "mu = 0.65\nsafety = 1.0");
+    let (planner, p) = plan(hand).unwrap();
+    let (_, worst_mu, _) = verify(planner.model(), planner.layout(), &p);
+    assert!(worst_mu > 0.7 / 1.1 && worst_mu < 0.65, "{worst_mu}");
+    // and the error without a factor names the plain least μ
+    let hand = with(&point_egg(), "mu = 0.7", "mu = 0.5\nsafety = 1.0");
+    let e = plan(hand).unwrap_err().to_string();
+    assert!(
+        e.contains("the least μ with which this task plans is 0.5922"),
         "{e}"
     );
 }
@@ -264,7 +274,12 @@ fn hand_spec_errors_say_where() {
             "\"1.5 * sin(w)\"]",
             "object surface, component 3",
         ),
-        ("mu = 0.65", "mu = -1.0", "contact mu"),
+        ("mu = 0.7", "mu = -1.0", "contact mu"),
+        (
+            "mu = 0.7",
+            "mu = 0.7\nsafety = 0.9",
+            "contact safety, must be at least 1",
+        ),
         (
             "l * cos(t2) + l * cos(t2 - t3)",
             "l * cos(t2) + l * cos(t2 - t4)",
@@ -289,7 +304,7 @@ fn bottom_stratum_motions_satisfy_the_grasp_constraint() {
     // every fingertip with the contact point it touches (joint rates by finite differences of
     // the inverse kinematics; Gᵀ V from the grasp map)
     use planner::grasp::grasp_map;
-    let hand = HandSpec::from_file(std::path::Path::new(&spec("egg_hand"))).unwrap();
+    let hand = HandSpec::from_toml(&point_egg(), "egg.toml").unwrap();
     let model = HandModel::from_spec(&hand);
     let nf = model.hand.fingers.len();
     let mut x = vec![0.0; 6 + 3 * nf];
@@ -300,10 +315,10 @@ fn bottom_stratum_motions_satisfy_the_grasp_constraint() {
     }
     let r0 = rodrigues([0.6, 0.0, 0.8], 0.4);
     // object body twist V = (v, ω); the state moves by the bottom-stratum fields: spatial
-    // velocity R v, spatial angular velocity R ω
-    let (v, w) = ([0.1, -0.2, 0.05], [0.3, 0.1, -0.4]);
+    // velocity R v, body angular velocity ω (R = R_0 cay(q))
+    let (v, w): ([f64; 3], [f64; 3]) = ([0.1, -0.2, 0.05], [0.3, 0.1, -0.4]);
     let vs = planner::rotation::apply(&r0, v);
-    let ws = planner::rotation::apply(&r0, w);
+    let ws = w;
     let dt = 1e-6;
     let step = |sign: f64| {
         let mut y = x.clone();
@@ -354,14 +369,17 @@ fn bottom_stratum_motions_satisfy_the_grasp_constraint() {
 }
 
 #[test]
-fn the_egg_also_turns_in_five_larger_steps() {
-    // 72° per subsegment: the nominal contacts jump far between subsegments
-    let hand = with(&egg_text(), "subsegments = 10", "subsegments = 5");
-    let (planner, p) = plan(hand).unwrap();
-    let (model, layout) = (planner.model(), planner.layout());
-    let (r, worst_mu, _) = verify(model, layout, &p);
-    assert!(distance(&r, &IDENTITY) < 1e-6, "{r:?}");
-    assert!(p.contact_error < 1e-8 && worst_mu < model.hand.mu);
+fn five_larger_steps_would_drag_a_link_into_the_egg_and_are_refused() {
+    // 72° per subsegment: the fingers ride the egg so far from their nominal contacts that
+    // f4's second link would enter it — the clearance check refuses the plan, saying where
+    let hand = with(&point_egg(), "subsegments = 10", "subsegments = 5");
+    let e = plan(hand).unwrap_err().to_string();
+    assert!(
+        e.contains("finger `f4`")
+            && e.contains("in subsegment 2")
+            && e.contains("link 2 inside the object"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -372,14 +390,15 @@ fn joint_limits_are_kept_or_the_plan_is_refused_naming_the_joint() {
     let wide = with(
         &text,
         joints,
-        &format!("{joints}\nlimits = [[-3.2, 3.2], [-0.5, 3.0], [-0.5, 3.0]]"),
+        &format!("{joints}\nlimits = [[-3.2, 3.2], [-0.5, 3.0], [-3.0, 0.5]]"),
     );
     let (planner, p) = plan(wide).unwrap();
-    let csv = planner::hand::report::joints_csv(&planner, &p);
+    let traj = planner.trajectory(&p, 50.0).unwrap();
+    let csv = planner::hand::report::joints_csv(&planner, &p, &traj);
     let lines: Vec<&str> = csv.lines().collect();
-    assert_eq!(lines.len(), p.frames.len() + 1);
+    assert_eq!(lines.len(), traj.samples.len() + 1);
     assert!(
-        lines[0].starts_with("time,t,stratum,role,f1.t1,f1.t2,f1.t3,f2.t1"),
+        lines[0].starts_with("time,t,segment,stratum,role,f1.t1,f1.t2,f1.t3,f2.t1"),
         "{}",
         lines[0]
     );
@@ -388,28 +407,41 @@ fn joint_limits_are_kept_or_the_plan_is_refused_naming_the_joint() {
         .iter()
         .map(|r| r.split(',').next().unwrap().parse().unwrap())
         .collect();
-    let rests = lines
+    let rests = p
+        .segments
         .iter()
-        .filter(|r| r.contains(",lift,") || r.contains(",place,"))
+        .filter(|s| s.role != planner::stratified::Role::Flow)
         .count();
     assert!(times.windows(2).all(|w| w[1] >= w[0]));
     assert!(times[times.len() - 1] >= 0.1 * rests as f64);
+    // every segment end is a sample, with the frame's joints
+    for (k, f) in p.frames.iter().enumerate().skip(1) {
+        let last = traj
+            .samples
+            .iter()
+            .rev()
+            .find(|s| s.segment == Some(k - 1))
+            .unwrap();
+        for (a, b) in last.joints.iter().flatten().zip(f.joints.iter().flatten()) {
+            assert!((a - b).abs() < 1e-7, "segment {k}: {a} vs {b}");
+        }
+    }
     for row in &lines[1..] {
-        for (k, v) in row.split(',').skip(4).enumerate() {
+        for (k, v) in row.split(',').skip(5).enumerate() {
             let v: f64 = v.parse().unwrap();
-            let (lo, hi) = [(-3.2, 3.2), (-0.5, 3.0), (-0.5, 3.0)][k % 3];
+            let (lo, hi) = [(-3.2, 3.2), (-0.5, 3.0), (-3.0, 0.5)][k % 3];
             assert!(lo <= v && v <= hi, "{row}");
         }
     }
-    // limits the egg's elbows leave (t3 reaches 1.54 at the start): refused, naming the joint
+    // limits the egg's elbows leave (|t3| reaches 1.54 at the start): refused, naming the joint
     let tight = with(
         &text,
         joints,
-        &format!("{joints}\nlimits = [[-3.2, 3.2], [-0.5, 3.0], [-0.5, 1.0]]"),
+        &format!("{joints}\nlimits = [[-3.2, 3.2], [-0.5, 3.0], [-1.0, 1.0]]"),
     );
     let e = plan(tight).unwrap_err().to_string();
     assert!(
-        e.contains("joint `t3`") && e.contains("outside its limits [-0.5, 1]"),
+        e.contains("joint `t3`") && e.contains("outside its limits [-1, 1]"),
         "{e}"
     );
     // and malformed limits are spec errors that say where

@@ -3,8 +3,10 @@
 //! ```text
 //! cargo run --release -p strata-examples --bin egg -- [--out DIR] [--spec HAND.toml] [--interpreted]
 //! ```
-//! Writes `plan.json`, `joints.csv` (joint angles after every segment), `contacts.svg` (seed Figure 6), `snapshots.svg` (seed Figure 7) and
-//! `mu.svg` (μ*(t)) into `DIR` (default `out/egg`). `--spec` plans another generated hand
+//! Writes `plan.json`, `joints.csv` (the joint trajectory, `--rate` samples per second),
+//! `contacts.svg` (seed Figure 6), `snapshots.svg` (seed Figure 7) and `mu.svg` (μ*(t)) into
+//! `DIR` (default `out/egg`), and the MuJoCo model and actuator targets into `DIR/mujoco`
+//! (fingertip spheres of the spec's `radius`). `--spec` plans another generated hand
 //! (`specs/ellipsoid_hand.toml`); `--interpreted` uses the run-time tapes instead; `--time N`
 //! only plans (no figures), N times, and prints the median time split by stage.
 
@@ -31,12 +33,18 @@ fn run() -> Result<String, String> {
     let mut spec = "specs/egg_hand.toml".to_string();
     let mut interpreted = false;
     let mut repeat: Option<usize> = None;
+    let mut rate = planner::hand::report::DEFAULT_RATE;
+    let number = |v: Option<String>, what: &str| -> Result<f64, String> {
+        v.and_then(|n| n.parse().ok())
+            .ok_or_else(|| format!("{what} needs a number"))
+    };
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
             "--out" => out = args.next().ok_or("--out needs a directory")?.into(),
             "--spec" => spec = args.next().ok_or("--spec needs a file")?,
             "--interpreted" => interpreted = true,
+            "--rate" => rate = number(args.next(), "--rate")?,
             "--time" => {
                 repeat = Some(
                     args.next()
@@ -46,8 +54,9 @@ fn run() -> Result<String, String> {
             }
             "-h" | "--help" => {
                 return Ok(concat!(
-                    "usage: egg [--out DIR] [--spec specs/egg_hand.toml|specs/ellipsoid_hand.toml] [--interpreted] [--time N]\n",
-                    "  --out DIR      write plan.json and the figures here (default out/egg)\n",
+                    "usage: egg [--out DIR] [--spec specs/egg_hand.toml|specs/ellipsoid_hand.toml] [--interpreted] [--rate HZ] [--time N]\n",
+                    "  --out DIR      write plan.json, joints.csv and the figures here, the MuJoCo model in DIR/mujoco (default out/egg)\n",
+                    "  --rate HZ      samples per second of the joint trajectory (default 50)\n",
                     "  --spec FILE    the hand to plan (generated: the egg and the ellipsoid)\n",
                     "  --interpreted  read the spec and plan with run-time tapes instead of the generated code\n",
                     "  --time N       plan only (no figures), N times, and print the median time by stage\n"
@@ -73,10 +82,16 @@ fn run() -> Result<String, String> {
         return time_plans(&planner, n);
     }
     let mut progress = Progress::new();
-    let mut text = planner::hand::report::run_hand(&planner, Some(&out), false, &mut |k, n| {
-        progress.update(k, n)
-    })
-    .map_err(|e| e.to_string())?;
+    let mujoco = out.join("mujoco");
+    let opts = planner::hand::report::ReportOptions {
+        out: Some(&out),
+        rate,
+        mjcf: Some(&mujoco),
+        ..Default::default()
+    };
+    let mut text =
+        planner::hand::report::run_hand(&planner, &opts, &mut |k, n| progress.update(k, n))
+            .map_err(|e| e.to_string())?;
     progress.finish();
     text += &format!(
         "evaluation: {} code\n",

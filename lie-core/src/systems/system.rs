@@ -199,6 +199,11 @@ impl System {
     pub fn pool(&self) -> &Pool {
         &self.pool
     }
+    /// The strata, mutably: a field's components may be replaced by other expressions of
+    /// [`Self::pool`] (a hand adds the rolling of its fingertips this way).
+    pub fn strata_mut(&mut self) -> &mut [Stratum] {
+        &mut self.strata
+    }
     /// The expression pool, mutably (for brackets and derivatives).
     pub fn pool_mut(&mut self) -> &mut Pool {
         &mut self.pool

@@ -68,6 +68,13 @@ pub enum Command {
         /// Output format (text summary or the plan JSON).
         #[arg(short, long, value_enum, default_value_t = Format::Text)]
         format: Format,
+        /// Samples per second of the joint trajectory (joints.csv, plan.json).
+        #[arg(long, default_value_t = planner::hand::report::DEFAULT_RATE)]
+        rate: f64,
+        /// Write a MuJoCo model of object and fingertips (hand.xml) and the actuator targets
+        /// over time (targets.csv) into this directory.
+        #[arg(long)]
+        mjcf: Option<PathBuf>,
     },
     /// Generate the specialised Rust module for a system spec (what build.rs does).
     Gen {

@@ -1,7 +1,7 @@
 //! `strata hand`: plan a hand spec's task (finger gaiting, seed §5) at run time and write its
 //! figures.
 
-use crate::common::{write_output, Format};
+use crate::common::write_output;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::Path;
@@ -9,7 +9,7 @@ use std::process::ExitCode;
 
 /// Plan `spec`'s task (interpreted evaluation), print the summary or the plan JSON, and write
 /// the plan and figures into `out`.
-pub fn run(spec: &Path, out: Option<&Path>, format: Format) -> Result<ExitCode, String> {
+pub fn run(spec: &Path, opts: &planner::hand::report::ReportOptions) -> Result<ExitCode, String> {
     // every kind of spec through the one loader
     let planner = match lie_codegen::load(spec).map_err(|e| e.to_string())? {
         lie_codegen::Spec::Hand(h) => {
@@ -31,13 +31,12 @@ pub fn run(spec: &Path, out: Option<&Path>, format: Format) -> Result<ExitCode, 
         );
         pb
     });
-    let text =
-        planner::hand::report::run_hand(&planner, out, format == Format::Json, &mut |k, n| {
-            if let Some(pb) = &bar {
-                pb.set_length(n as u64);
-                pb.set_position(k as u64);
-            }
-        });
+    let text = planner::hand::report::run_hand(&planner, opts, &mut |k, n| {
+        if let Some(pb) = &bar {
+            pb.set_length(n as u64);
+            pb.set_position(k as u64);
+        }
+    });
     if let Some(pb) = &bar {
         pb.finish_and_clear();
     }

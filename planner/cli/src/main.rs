@@ -66,7 +66,21 @@ fn main() -> ExitCode {
             format,
             out,
         }),
-        Command::Hand { spec, out, format } => hand::run(&spec, out.as_deref(), format),
+        Command::Hand {
+            spec,
+            out,
+            format,
+            rate,
+            mjcf,
+        } => {
+            let opts = planner::hand::report::ReportOptions {
+                out: out.as_deref(),
+                json: format == common::Format::Json,
+                rate,
+                mjcf: mjcf.as_deref(),
+            };
+            hand::run(&spec, &opts)
+        }
         Command::Gen {
             spec,
             degree,

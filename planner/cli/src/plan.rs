@@ -349,7 +349,7 @@ pub fn run(o: PlanOptions) -> Result<std::process::ExitCode, String> {
         .map_err(|e| e.to_string())?
         .unwrap_or_default();
     let sys = match lie_codegen::load(&o.spec).map_err(|e| e.to_string())? {
-        lie_codegen::Spec::System(s) => s,
+        lie_codegen::Spec::System(s) => *s,
         lie_codegen::Spec::Hand(_) => {
             return Err(format!(
                 "{} is a hand spec: plan its task with `strata hand {}`",

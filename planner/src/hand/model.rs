@@ -1,12 +1,12 @@
 //! Grasp mechanics of a hand spec ([`super::spec`]): surface points and normals, contact
-//! frames, forward and inverse kinematics (hand Jacobian), nominal contacts on rays and force
-//! closure along the motion.
+//! frames, nominal contacts on rays and force closure along the motion (the fingers'
+//! kinematics are in [`super::kinematics`]).
 
 use super::geometry::{HandGeometry, TapeGeometry};
 use super::spec::{Hand, HandSpec};
 use crate::grasp::{least_friction_with, squeeze, Contact, ContactForce, GraspError};
 use crate::plan::PlanError;
-use crate::rotation::{apply, cayley, cross, dot, mul, rodrigues, transpose, Mat3};
+use crate::rotation::{apply, cayley, cross, dot, mul, transpose, Mat3};
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::time::{Duration, Instant};
@@ -45,7 +45,7 @@ pub enum HandError {
         source: GraspError,
     },
     /// Force closure needs more friction than the hand has.
-    #[error("force closure is lost {when}: μ* = {seen:.4} there, the contacts have μ = {mu}; {}", suggestion(*least))]
+    #[error("force closure is lost {when}: μ* = {seen:.4} there, the contacts have μ = {mu}{}; {}", with_safety(*mu, *safety), suggestion(*least, *safety))]
     Friction {
         /// When.
         when: String,
@@ -53,10 +53,15 @@ pub enum HandError {
         seen: f64,
         /// μ available.
         mu: f64,
+        /// The safety factor: grasps must hold with `μ / safety`.
+        safety: f64,
         /// The least μ (4 significant digits, rounded up) with which the task plans — found by
         /// re-planning — or `None` if no μ up to 10 does.
         least: Option<f64>,
     },
+    /// The trajectory cannot be sampled.
+    #[error("trajectory: {0}")]
+    Trajectory(String),
     /// The hand has no task.
     #[error("the hand spec has no [task]")]
     NoTask,
@@ -69,6 +74,18 @@ pub enum HandError {
     /// The symbolic work on the spec (the stratified extended system) failed.
     #[error("{0}")]
     Lie(#[from] lie_core::LieError),
+    /// Every inverse-kinematics solution for a target puts a link inside the object.
+    #[error("finger `{finger}` reaches {what} only with its link {link} inside the object (by {depth:.4}): move the base, change the kinematics or the task")]
+    Collision {
+        /// Finger name.
+        finger: String,
+        /// Link (1-based from the base).
+        link: usize,
+        /// How far inside (the least over the solutions tried).
+        depth: f64,
+        /// What was to be reached.
+        what: String,
+    },
     /// Every inverse-kinematics solution for a target leaves a joint's limits.
     #[error("finger `{finger}` reaches {what} only with joint `{joint}` = {value:.4}, outside its limits [{}, {}]: widen the limits, move the base or change the task", limits[0], limits[1])]
     JointLimit {
@@ -103,8 +120,22 @@ pub enum HandError {
     },
 }
 
-fn suggestion(least: Option<f64>) -> String {
+fn with_safety(mu: f64, safety: f64) -> String {
+    if safety == 1.0 {
+        String::new()
+    } else {
+        format!(
+            " and the plan keeps μ* ≤ μ / {safety} = {:.4} (`safety` in [contact])",
+            mu / safety
+        )
+    }
+}
+
+fn suggestion(least: Option<f64>, safety: f64) -> String {
     match least {
+        Some(m) if safety != 1.0 => format!(
+            "the least μ with which this task plans with safety factor {safety} is {m} (set `mu` in [contact], or lower `safety`)"
+        ),
         Some(m) => format!("the least μ with which this task plans is {m} (set `mu` in [contact])"),
         None => "no friction coefficient up to 10 makes this task plan".into(),
     }
@@ -115,11 +146,12 @@ pub struct HandModel {
     /// The spec.
     pub hand: Hand,
     pub(crate) params: Vec<f64>,
-    geometry: Box<dyn HandGeometry>,
+    pub(crate) geometry: Box<dyn HandGeometry>,
     orient: f64,
     cache: RefCell<HashMap<Vec<u64>, Result<f64, GraspError>>>,
     closure_time: RefCell<Duration>,
     mu: std::cell::Cell<f64>,
+    grid: std::cell::OnceCell<super::clearance::SurfaceGrid>,
 }
 
 impl std::fmt::Debug for HandModel {
@@ -151,6 +183,7 @@ impl HandModel {
             cache: RefCell::new(HashMap::new()),
             closure_time: RefCell::new(Duration::ZERO),
             mu: std::cell::Cell::new(0.0),
+            grid: std::cell::OnceCell::new(),
         };
         m.mu.set(m.hand.mu);
         m.orient = m.outward_sign();
@@ -185,7 +218,7 @@ impl HandModel {
         }
     }
 
-    fn raw(&self, u: f64, v: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
+    pub(crate) fn raw(&self, u: f64, v: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
         let mut o = [0.0; 9];
         self.geometry.surface(u, v, &self.params, &mut o);
         ([o[0], o[1], o[2]], [o[3], o[4], o[5]], [o[6], o[7], o[8]])
@@ -206,9 +239,10 @@ impl HandModel {
         [0, 1, 2].map(|k| c[k] + x[s + 2] * n[k])
     }
 
-    /// The object orientation `cay(q) R_0` of state `x` in the chart at `r0`.
+    /// The object orientation `R_0 cay(q)` of state `x` in the chart at `r0` (the rotation
+    /// inputs are the body angular velocity, `Ṙ = R ω̂`; see [`super::strata`]).
     pub fn orientation(x: &[f64], r0: &Mat3) -> Mat3 {
-        mul(&cayley([x[3], x[4], x[5]]), r0)
+        mul(r0, &cayley([x[3], x[4], x[5]]))
     }
 
     /// Fingertip `i` in the world for state `x` in the chart at `r0`.
@@ -276,7 +310,7 @@ impl HandModel {
     /// touching the object in `x` (see [`squeeze`]), spread over all fingers (`None` lifted).
     pub fn squeeze(&self, x: &[f64]) -> Result<Vec<Option<ContactForce>>, GraspError> {
         let t0 = Instant::now();
-        let cert = squeeze(&self.contacts(x), self.hand.model, self.mu());
+        let cert = squeeze(&self.contacts(x), self.hand.model, self.planning_mu());
         *self.closure_time.borrow_mut() += t0.elapsed();
         let mut forces = cert?.forces.into_iter();
         Ok(self
@@ -286,7 +320,8 @@ impl HandModel {
             .collect())
     }
 
-    /// `Ψ(x) = μ − μ*(x)`: positive only where the grasp is force closure with the hand's μ.
+    /// `Ψ(x) = μ/s − μ*(x)`: positive only where the grasp is force closure with the hand's μ
+    /// divided by its safety factor `s` ([`Self::planning_mu`]).
     ///
     /// Adding a contact never needs more friction (its force may be taken arbitrarily small),
     /// so where the same grasp minus one finger is already known to be force closure with
@@ -301,15 +336,22 @@ impl HandModel {
                 y[h] = 1.0;
                 let known = self.cache.borrow().get(&self.contact_key(&y)).cloned();
                 y[h] = x[h];
-                if let Some(Ok(m)) = known.filter(|r| r.as_ref().is_ok_and(|m| *m < self.mu())) {
-                    return self.mu() - m;
+                let mu = self.planning_mu();
+                if let Some(Ok(m)) = known.filter(|r| r.as_ref().is_ok_and(|m| *m < mu)) {
+                    return mu - m;
                 }
             }
         }
         match self.mu_star(x) {
-            Ok(m) => self.mu() - m,
+            Ok(m) => self.planning_mu() - m,
             Err(_) => -1.0,
         }
+    }
+
+    /// The friction coefficient every grasp of a plan must hold with: `μ / s`, the hand's μ
+    /// over its safety factor (`[contact] safety`), so a real hand keeps a margin.
+    pub fn planning_mu(&self) -> f64 {
+        self.mu() / self.hand.safety
     }
 
     /// The friction coefficient the model plans with (the spec's `mu` unless changed).
@@ -328,104 +370,6 @@ impl HandModel {
         *self.closure_time.borrow()
     }
 
-    fn base_frame(&self, i: usize) -> (Mat3, [f64; 3]) {
-        let f = &self.hand.fingers[i];
-        (rodrigues([0.0, 0.0, 1.0], f.yaw), f.base)
-    }
-
-    /// Forward kinematics of finger `i`: base, link points and tip in the world.
-    pub fn forward(&self, i: usize, theta: &[f64]) -> Vec<[f64; 3]> {
-        let (r, b) = self.base_frame(i);
-        let k = self.hand.fingers[i].kinematics;
-        let mut o = vec![0.0; 3 * (self.hand.kinematics[k].links + 1)];
-        self.geometry.chain_points(k, theta, &self.params, &mut o);
-        std::iter::once(b)
-            .chain(o.chunks(3).map(|p| {
-                let w = apply(&r, [p[0], p[1], p[2]]);
-                [b[0] + w[0], b[1] + w[1], b[2] + w[2]]
-            }))
-            .collect()
-    }
-
-    /// Inverse kinematics of finger `i` for a world target, by damped Newton from `guess`
-    /// (then from a fixed set of starts): the joint angles, or why the target is unreachable.
-    pub fn inverse(
-        &self,
-        i: usize,
-        target: [f64; 3],
-        guess: Option<&[f64]>,
-        what: &str,
-    ) -> Result<Vec<f64>, HandError> {
-        let f = &self.hand.fingers[i];
-        let nj = self.hand.kinematics[f.kinematics].joints.len();
-        let mut starts: Vec<Vec<f64>> = guess.map(|g| g.to_vec()).into_iter().collect();
-        starts.extend(f.guess.clone());
-        for k in 0..3usize.pow(nj.min(4) as u32) {
-            starts.push(
-                (0..nj)
-                    .map(|j| [0.4, 1.2, -0.8][(k / 3usize.pow(j.min(3) as u32)) % 3])
-                    .collect(),
-            );
-        }
-        let mut best = (f64::INFINITY, vec![0.0; nj]);
-        let limits = self.hand.kinematics[f.kinematics].limits.as_deref();
-        let mut outside: Option<(usize, f64)> = None;
-        for s in starts {
-            let (res, th) = self.newton_ik(i, target, s);
-            if res < 1e-11 {
-                // the first solution (warm start first: a continuous branch) within the limits
-                match limits
-                    .and_then(|l| th.iter().zip(l).position(|(t, b)| *t < b[0] || *t > b[1]))
-                {
-                    None => return Ok(th),
-                    Some(j) => {
-                        outside.get_or_insert((j, th[j]));
-                        continue;
-                    }
-                }
-            }
-            if res < best.0 {
-                best = (res, th);
-            }
-        }
-        if let (Some((j, value)), Some(l)) = (outside, limits) {
-            return Err(HandError::JointLimit {
-                finger: f.name.clone(),
-                joint: self.hand.kinematics[f.kinematics].joints[j].clone(),
-                value,
-                limits: l[j],
-                what: what.into(),
-            });
-        }
-        let b = f.base;
-        Err(HandError::Unreachable {
-            finger: f.name.clone(),
-            what: what.into(),
-            target,
-            distance: dot(
-                [0, 1, 2].map(|k| target[k] - b[k]),
-                [0, 1, 2].map(|k| target[k] - b[k]),
-            )
-            .sqrt(),
-            residual: best.0,
-        })
-    }
-
-    /// The hand Jacobian of finger `i` at joint angles `theta`: `∂(fingertip, world)/∂θ`, a
-    /// 3 × (joints) matrix (the finger's block of `J_h` in seed eq. 16).
-    pub fn hand_jacobian(&self, i: usize, theta: &[f64]) -> nalgebra::DMatrix<f64> {
-        let (r, _) = self.base_frame(i);
-        let k = self.hand.fingers[i].kinematics;
-        let nj = theta.len();
-        let mut jv = vec![0.0; 3 * nj];
-        self.geometry.tip_jacobian(k, theta, &self.params, &mut jv);
-        let local = nalgebra::DMatrix::from_column_slice(3, nj, &jv);
-        let rm = nalgebra::Matrix3::from_fn(|a, b| r[a][b]);
-        nalgebra::DMatrix::from_fn(3, nj, |a, c| {
-            (0..3).map(|b| rm[(a, b)] * local[(b, c)]).sum()
-        })
-    }
-
     /// Contact frame of finger `i` in the object frame: the contact point and the columns
     /// `(c_u/‖c_u‖, n × c_u/‖c_u‖, n)` with `n` the outward normal.
     pub fn contact_frame(&self, x: &[f64], i: usize) -> ([f64; 3], Mat3) {
@@ -436,40 +380,6 @@ impl HandModel {
         let t1 = cu.map(|v| v / l);
         let t2 = cross(n, t1);
         (c, [0, 1, 2].map(|r| [t1[r], t2[r], n[r]]))
-    }
-
-    fn newton_ik(&self, i: usize, target: [f64; 3], mut th: Vec<f64>) -> (f64, Vec<f64>) {
-        let (r, b) = self.base_frame(i);
-        let local = apply(&transpose(&r), [0, 1, 2].map(|k| target[k] - b[k]));
-        let k = self.hand.fingers[i].kinematics;
-        let nj = th.len();
-        let mut o = vec![0.0; 3 * (self.hand.kinematics[k].links + 1)];
-        let mut jv = vec![0.0; 3 * nj];
-        let mut res = f64::INFINITY;
-        for _ in 0..60 {
-            self.geometry.chain_points(k, &th, &self.params, &mut o);
-            let tip = &o[o.len() - 3..];
-            let e = [0, 1, 2].map(|k| local[k] - tip[k]);
-            res = dot(e, e).sqrt();
-            if res < 1e-13 {
-                break;
-            }
-            self.geometry.tip_jacobian(k, &th, &self.params, &mut jv);
-            let j = nalgebra::DMatrix::from_column_slice(3, nj, &jv);
-            let jt = j.transpose();
-            let lambda = 1e-6 + 1e-3 * res.min(1.0);
-            let a = &j * &jt + nalgebra::DMatrix::identity(3, 3) * lambda;
-            let Some(y) = a.lu().solve(&nalgebra::DVector::from_column_slice(&e)) else {
-                break;
-            };
-            let step = jt * y;
-            let sn = step.norm();
-            let scale = if sn > 0.5 { 0.5 / sn } else { 1.0 };
-            th.iter_mut()
-                .zip(step.iter())
-                .for_each(|(t, d)| *t += scale * d);
-        }
-        (res, th)
     }
 
     /// The nominal contact `(u, v)` of finger `i` for the object at orientation `r`: where its
@@ -508,6 +418,21 @@ impl HandModel {
             }
         };
         Ok(uv)
+    }
+
+    /// A grid of surface points over the chart, made once ([`super::clearance`]).
+    pub(crate) fn grid(&self) -> &[(f64, f64, [f64; 3])] {
+        &self
+            .grid
+            .get_or_init(|| super::clearance::surface_grid(self))
+            .0
+    }
+
+    /// The largest distance of a grid point from the object's origin.
+    pub(crate) fn grid_radius(&self) -> f64 {
+        self.grid
+            .get_or_init(|| super::clearance::surface_grid(self))
+            .1
     }
 
     /// Forget the μ* results cached so far and the force-closure time (for timing repeated

@@ -22,7 +22,44 @@ impl Default for Motion {
     }
 }
 
+/// The `[motion]` table of a hand spec, as written.
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawMotion {
+    joint_speed: Option<f64>,
+    joint_acceleration: Option<f64>,
+    dwell: Option<f64>,
+}
+
 impl Motion {
+    /// The time law a spec's `[motion]` sets (defaults for what it leaves out), or the key that
+    /// is out of range and why.
+    pub(crate) fn from_raw(m: &RawMotion) -> Result<Motion, (String, &'static str)> {
+        let mut motion = Motion::default();
+        for (key, given, slot) in [
+            ("joint_speed", m.joint_speed, &mut motion.joint_speed),
+            (
+                "joint_acceleration",
+                m.joint_acceleration,
+                &mut motion.joint_acceleration,
+            ),
+        ] {
+            if let Some(v) = given {
+                if !(v > 0.0 && v.is_finite()) {
+                    return Err((format!("motion {key}"), "must be positive"));
+                }
+                *slot = v;
+            }
+        }
+        if let Some(v) = m.dwell {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err(("motion dwell".into(), "must be zero or positive"));
+            }
+            motion.dwell = v;
+        }
+        Ok(motion)
+    }
+
     /// The time a rest-to-rest move by `delta` takes at these limits (trapezoidal speed
     /// profile; triangular when the top speed is not reached).
     ///

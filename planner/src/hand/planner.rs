@@ -147,6 +147,17 @@ impl HandPlanner {
         plan_rotation(self, task, trace, progress)
     }
 
+    /// The joint trajectory of a traced `plan`, sampled at `rate` per second with the spec's
+    /// time law, links checked against the object and the commanded squeeze
+    /// ([`super::trajectory`]).
+    pub fn trajectory(
+        &self,
+        plan: &HandPlan,
+        rate: f64,
+    ) -> Result<super::trajectory::Trajectory, HandError> {
+        super::trajectory::trajectory(self, plan, rate)
+    }
+
     /// The least friction coefficient with which `task` plans ([`least_friction_for_task`]).
     pub fn least_friction(&self, task: &Task) -> Result<Option<f64>, HandError> {
         least_friction_for_task(self, task)

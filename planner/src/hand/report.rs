@@ -2,24 +2,24 @@
 //! grasp data), the contact coordinates over the motion (seed Figure 6), snapshots of hand and
 //! object (seed Figure 7) and μ*(t), as SVG.
 
-use crate::hand::{Frame, HandError, HandModel, HandPlan, HandPlanner};
+use crate::hand::{Frame, HandError, HandModel, HandPlan, HandPlanner, Trajectory};
 use crate::rotation::apply;
 use crate::svg::{document, Curve, Panel};
 
-/// Joint angles of every finger at the start and after every segment, as CSV: `time` (s, the
-/// time law of the spec's `[motion]`: each segment a rest-to-rest move of its largest joint
-/// change at the joint speed and acceleration limits, with `dwell` before every lift and after
-/// every placement), `t` (the plan's input time), the segment's stratum (its contacts) and
-/// role, then every finger's joints (`finger.joint`, radians or lengths). Each configuration
-/// comes from inverse kinematics warm-started at the previous one (a continuous branch) and
-/// keeps the spec's joint limits. Only segment ends are sampled: within a segment the joints
-/// follow the fingertips' path, which a controller interpolates.
-pub fn joints_csv(planner: &HandPlanner, plan: &HandPlan) -> String {
+/// Joint angles of every finger along the trajectory (see [`super::trajectory`]: sampled at its
+/// rate, every segment end among the samples), as CSV: `time` (s, the time law of the spec's
+/// `[motion]`: each segment a rest-to-rest move of its largest joint change at the joint speed
+/// and acceleration limits, with `dwell` before every lift and after every placement), `t` (the
+/// plan's input time), `segment` (1-based; 0 for the start), the segment's stratum (its
+/// contacts) and role, then every finger's joints (`finger.joint`, radians or lengths). Each
+/// configuration comes from inverse kinematics warm-started at the previous one (a continuous
+/// branch) and keeps the spec's joint limits.
+pub fn joints_csv(planner: &HandPlanner, plan: &HandPlan, traj: &Trajectory) -> String {
     let (model, layout) = (planner.model(), planner.layout());
-    let motion = model.hand.motion;
     let mut header = vec![
         "time".to_string(),
         "t".into(),
+        "segment".into(),
         "stratum".into(),
         "role".into(),
     ];
@@ -29,33 +29,19 @@ pub fn joints_csv(planner: &HandPlanner, plan: &HandPlan) -> String {
         }
     }
     let mut out = header.join(",") + "\n";
-    let mut time = 0.0;
-    for (k, fr) in plan.frames.iter().enumerate() {
-        let role = match k {
-            0 => "start",
-            _ => plan.segments[k - 1].role.as_str(),
+    for s in &traj.samples {
+        let (stratum, role) = match s.segment {
+            None => (layout.bottom, "start"),
+            Some(k) => (plan.segments[k].stratum, plan.segments[k].role.as_str()),
         };
-        if k > 0 {
-            let before = plan.frames[k - 1].joints.iter().flatten();
-            let delta = fr
-                .joints
-                .iter()
-                .flatten()
-                .zip(before)
-                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-            let rests = match plan.segments[k - 1].role {
-                crate::stratified::Role::Lift | crate::stratified::Role::Place => motion.dwell,
-                crate::stratified::Role::Flow => 0.0,
-            };
-            time += motion.move_time(delta) + rests;
-        }
         let mut row = vec![
-            format!("{time}"),
-            format!("{}", fr.t),
-            layout.contact_names(fr.stratum).join(" "),
+            format!("{}", s.time),
+            format!("{}", s.t),
+            format!("{}", s.segment.map_or(0, |k| k + 1)),
+            layout.contact_names(stratum).join(" "),
             role.to_string(),
         ];
-        row.extend(fr.joints.iter().flatten().map(|v| format!("{v}")));
+        row.extend(s.joints.iter().flatten().map(|v| format!("{v}")));
         out += &(row.join(",") + "\n");
     }
     out
@@ -312,45 +298,79 @@ pub enum ReportError {
     },
 }
 
-/// Plan the spec's task with `planner` (generated or run-time), write `plan.json`,
-/// `joints.csv`, `contacts.svg`, `snapshots.svg` and `mu.svg` into `out` (when given), and
-/// return the text summary (or the JSON with `json`).
+/// What [`run_hand`] writes.
+#[derive(Clone, Debug)]
+pub struct ReportOptions<'a> {
+    /// Write `plan.json`, `joints.csv`, `contacts.svg`, `snapshots.svg` and `mu.svg` here.
+    pub out: Option<&'a std::path::Path>,
+    /// Return the plan JSON instead of the text summary.
+    pub json: bool,
+    /// Samples per second of the joint trajectory.
+    pub rate: f64,
+    /// Write a MuJoCo model of hand and object and the trajectory's actuator targets here
+    /// ([`super::mjcf`]).
+    pub mjcf: Option<&'a std::path::Path>,
+}
+
+/// The default sample rate of the joint trajectory (per second).
+pub const DEFAULT_RATE: f64 = 50.0;
+
+impl Default for ReportOptions<'_> {
+    fn default() -> Self {
+        ReportOptions {
+            out: None,
+            json: false,
+            rate: DEFAULT_RATE,
+            mjcf: None,
+        }
+    }
+}
+
+/// Plan the spec's task with `planner` (generated or run-time), sample its joint trajectory,
+/// write the outputs `opts` asks for, and return the text summary (or the JSON).
 pub fn run_hand(
     planner: &HandPlanner,
-    out: Option<&std::path::Path>,
-    json: bool,
+    opts: &ReportOptions,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<String, ReportError> {
     let model = planner.model();
+    let hand_err = |source| ReportError::Plan {
+        hand: model.hand.name.clone(),
+        source: Box::new(source),
+    };
     let task = planner.task().ok_or_else(|| ReportError::NoTask {
         hand: model.hand.name.clone(),
     })?;
     let t0 = std::time::Instant::now();
-    let plan = planner
-        .plan_with(&task, true, progress)
-        .map_err(|source| ReportError::Plan {
-            hand: model.hand.name.clone(),
-            source: Box::new(source),
-        })?;
+    let plan = planner.plan_with(&task, true, progress).map_err(hand_err)?;
     let elapsed = t0.elapsed();
-    let doc = crate::document::PlanDocument::hand(planner, &plan).to_json();
-    if let Some(dir) = out {
+    let traj = planner.trajectory(&plan, opts.rate).map_err(hand_err)?;
+    let doc = crate::document::PlanDocument::hand(planner, &plan, &traj).to_json();
+    let write = |dir: &std::path::Path, name: &str, text: &str| {
         std::fs::create_dir_all(dir).map_err(|source| ReportError::Io {
             path: dir.to_path_buf(),
             source,
         })?;
-        let write = |name: &str, text: &str| {
-            let path = dir.join(name);
-            crate::atomic::write(Some(&path), text)
-                .map_err(|source| ReportError::Io { path, source })
-        };
-        write("plan.json", &doc)?;
-        write("contacts.svg", &contacts_svg(model, &plan))?;
-        write("snapshots.svg", &snapshots_svg(model, &plan, 10))?;
-        write("mu.svg", &mu_svg(model, &plan))?;
-        write("joints.csv", &joints_csv(planner, &plan))?;
+        let path = dir.join(name);
+        crate::atomic::write(Some(&path), text).map_err(|source| ReportError::Io { path, source })
+    };
+    if let Some(dir) = opts.out {
+        write(dir, "plan.json", &doc)?;
+        write(dir, "contacts.svg", &contacts_svg(model, &plan))?;
+        write(dir, "snapshots.svg", &snapshots_svg(model, &plan, 10))?;
+        write(dir, "mu.svg", &mu_svg(model, &plan))?;
+        write(dir, "joints.csv", &joints_csv(planner, &plan, &traj))?;
     }
-    if json {
+    if let Some(dir) = opts.mjcf {
+        let model_xml = super::mjcf::model_xml(model, &traj).map_err(hand_err)?;
+        write(dir, "hand.xml", &model_xml)?;
+        write(
+            dir,
+            "targets.csv",
+            &super::mjcf::targets_csv(model, &plan, &traj),
+        )?;
+    }
+    if opts.json {
         return Ok(doc);
     }
     let lifts: usize = plan.pieces.iter().map(|p| p.lifts).sum();
@@ -391,8 +411,30 @@ pub fn run_hand(
         plan.rotation_error, plan.contact_error
     );
     s += &format!(
-        "force closure: max mu* = {:.4} along the motion (every stratum visited), mu = {}, min Psi = {:.4}\n",
-        plan.mu_max, model.mu(), plan.min_psi
+        "force closure: max mu* = {:.4} along the motion (every stratum visited), mu = {}, friction margin mu / max mu* = {:.3} (safety factor {})\n",
+        plan.mu_max, model.mu(), model.mu() / plan.mu_max, model.hand.safety
+    );
+    let per: Vec<String> = model
+        .hand
+        .fingers
+        .iter()
+        .zip(&traj.clearance)
+        .map(|(f, c)| format!("{} {c:.3}", f.name))
+        .collect();
+    s += &format!(
+        "clearance: every link outside the object by at least {:.3} ({}); fingers at least {:.3} apart\n",
+        traj.clearance.iter().copied().fold(f64::INFINITY, f64::min),
+        per.join(", "),
+        traj.finger_distance
+    );
+    s += &format!(
+        "joint trajectory: {} samples at {}/s over {:.2} s (joint speed {}, acceleration {}, dwell {} s at every lift and placement)\n",
+        traj.samples.len(),
+        traj.rate,
+        traj.samples.last().map_or(0.0, |x| x.time),
+        model.hand.motion.joint_speed,
+        model.hand.motion.joint_acceleration,
+        model.hand.motion.dwell
     );
     let largest = plan.pieces.iter().map(|p| p.step).fold(0.0, f64::max);
     s += &if cons.is_finite() {
@@ -413,9 +455,15 @@ pub fn run_hand(
         plan.times.planning.as_secs_f64() * 1e3,
         plan.times.closure.as_secs_f64() * 1e3
     );
-    if let Some(dir) = out {
+    if let Some(dir) = opts.out {
         s += &format!(
             "wrote {0}/plan.json, {0}/joints.csv, {0}/contacts.svg, {0}/snapshots.svg, {0}/mu.svg\n",
+            dir.display()
+        );
+    }
+    if let Some(dir) = opts.mjcf {
+        s += &format!(
+            "wrote {0}/hand.xml and {0}/targets.csv (MuJoCo: replay with examples/replay/mujoco_replay.py {0})\n",
             dir.display()
         );
     }

@@ -27,8 +27,8 @@
 //! | `[object] surface` | `c(u, v)`: three expressions over `u`, `v` and the parameters (object frame) |
 //! | `[object] u` | `[low, high]`: the open range of `u` inside which the chart is regular (default ±1.5) |
 //! | `[[kinematics]]` | `name`, `joints` (at least three for a fingertip to reach points in space), `tip` (fingertip in the base frame), optional `links` (intermediate points, for drawing), optional `limits` (`[low, high]` per joint, radians or lengths: every planned configuration keeps them) |
-//! | `[[finger]]` | `name`, `kinematics`, `base` (world position), `yaw` (base rotation about z, radians), `ray` (world direction from the object centre on which its nominal contact lies), optional `guess` (joint angles, radians, where inverse kinematics starts: it selects the branch, e.g. elbow up or down) |
-//! | `[contact]` | `model = "point"` (point contact with friction) or `"soft"` with `torsion = γ` (a length); `mu` (> 0); `lift` (height ε of a finger lift, a length) |
+//! | `[[finger]]` | `name`, `kinematics`, `base` (world position), `yaw` (base rotation about z, radians), `ray` (world direction from the object centre on which its nominal contact lies), optional `guess` (joint angles, radians, where inverse kinematics starts first). Of the branches (e.g. elbow up or down) the planner takes the one whose links clear the object most at the start and follows it continuously; a link inside the object anywhere refuses the plan; joint `limits` pin a branch |
+//! | `[contact]` | `model = "point"` (point contact with friction) or `"soft"` with `torsion = γ` (a length); `mu` (> 0); `safety` (friction safety factor s ≥ 1, default 1.1: every grasp the plan visits holds with μ/s); `lift` (height ε of a finger lift, a length); `radius` (fingertip sphere radius, default 0: point fingers; a sphere rolls on the object as it turns); `squeeze` (total normal force the fingers press with, default 1) and `stiffness` (of a fingertip's position or impedance control, force per length, default 1000: the commanded tip penetration is force / stiffness) |
 //! | `[task]` | optional: rotate by `angle` (radians) about `axis` in `subsegments` pieces (1 to 10 000) |
 //! | `[motion]` | optional time law of the joint trajectory: `joint_speed` (rad/s, default 1), `joint_acceleration` (rad/s², default 4), `dwell` at every make and break of contact (s, default 0.1) |
 //!
@@ -78,15 +78,7 @@ struct RawHand {
     #[serde(default)]
     task: Option<RawTask>,
     #[serde(default)]
-    motion: Option<RawMotion>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawMotion {
-    joint_speed: Option<f64>,
-    joint_acceleration: Option<f64>,
-    dwell: Option<f64>,
+    motion: Option<super::motion::RawMotion>,
 }
 
 #[derive(Deserialize)]
@@ -136,7 +128,18 @@ struct RawContact {
     torsion: Option<f64>,
     #[serde(default)]
     lift: Option<f64>,
+    #[serde(default)]
+    safety: Option<f64>,
+    #[serde(default)]
+    squeeze: Option<f64>,
+    #[serde(default)]
+    radius: Option<f64>,
+    #[serde(default)]
+    stiffness: Option<f64>,
 }
+
+/// The default friction safety factor: the planner keeps `μ* ≤ μ / 1.1` on every stratum.
+pub const DEFAULT_SAFETY: f64 = 1.1;
 
 fn default_model() -> String {
     "point".into()
@@ -255,6 +258,8 @@ pub struct Hand {
     pub name: String,
     /// Parameters and values.
     pub params: Vec<(String, f64)>,
+    /// The object surface `c(u, v)`: three expressions over `u`, `v` and the parameters.
+    pub surface: [String; 3],
     /// Range of `u` (open) inside which the chart is used.
     pub u_range: [f64; 2],
     /// Kinematic chains.
@@ -265,6 +270,17 @@ pub struct Hand {
     pub model: ContactModel,
     /// Friction coefficient.
     pub mu: f64,
+    /// Friction safety factor `s ≥ 1`: every grasp the plan visits keeps `μ* ≤ μ / s`
+    /// ([`DEFAULT_SAFETY`] unless the spec sets `safety`).
+    pub safety: f64,
+    /// Total normal force of the squeeze the fingers press with (force units; default 1).
+    pub squeeze: f64,
+    /// Stiffness of a fingertip's position or impedance control (force per length; default
+    /// 1000): a finger commanded `f / stiffness` into the object presses with `f`.
+    pub stiffness: f64,
+    /// Fingertip radius `r ≥ 0`: fingertips are spheres whose centre is `c + r n`, rolling on
+    /// the object ([`super::strata`]); 0 is a point finger.
+    pub radius: f64,
     /// Lift height.
     pub lift: f64,
     /// The task, if the spec has one.
@@ -501,44 +517,47 @@ impl HandSpec {
         if !(lift > 0.0 && lift.is_finite()) {
             return Err(err(file, "contact lift", "must be positive"));
         }
+        let safety = raw.contact.safety.unwrap_or(DEFAULT_SAFETY);
+        if !(safety >= 1.0 && safety.is_finite()) {
+            return Err(err(
+                file,
+                "contact safety",
+                "must be at least 1 (the planner keeps μ* ≤ μ / safety)",
+            ));
+        }
+        let positive = |v: Option<f64>, default: f64, key: &str| match v {
+            Some(v) if !(v > 0.0 && v.is_finite()) => Err(err(file, key, "must be positive")),
+            v => Ok(v.unwrap_or(default)),
+        };
+        let squeeze = positive(raw.contact.squeeze, 1.0, "contact squeeze")?;
+        let stiffness = positive(raw.contact.stiffness, 1000.0, "contact stiffness")?;
+        let radius = raw.contact.radius.unwrap_or(0.0);
+        if !(radius >= 0.0 && radius.is_finite()) {
+            return Err(err(file, "contact radius", "must be zero or positive"));
+        }
         let task = raw
             .task
             .map(|t| Task::new(t.axis, t.angle, t.subsegments))
             .transpose()
             .map_err(|e| err(file, "task", e.to_string()))?;
-        let mut motion = Motion::default();
-        if let Some(m) = &raw.motion {
-            for (key, given, slot) in [
-                ("joint_speed", m.joint_speed, &mut motion.joint_speed),
-                (
-                    "joint_acceleration",
-                    m.joint_acceleration,
-                    &mut motion.joint_acceleration,
-                ),
-            ] {
-                if let Some(v) = given {
-                    if !(v > 0.0 && v.is_finite()) {
-                        return Err(err(file, format!("motion {key}"), "must be positive"));
-                    }
-                    *slot = v;
-                }
-            }
-            if let Some(v) = m.dwell {
-                if !(v >= 0.0 && v.is_finite()) {
-                    return Err(err(file, "motion dwell", "must be zero or positive"));
-                }
-                motion.dwell = v;
-            }
-        }
+        let motion = match &raw.motion {
+            Some(m) => Motion::from_raw(m).map_err(|(key, msg)| err(file, key, msg))?,
+            None => Motion::default(),
+        };
         let hand = Hand {
             motion,
             name: raw.name,
             params,
+            surface: [0, 1, 2].map(|k| raw.object.surface[k].clone()),
             u_range: raw.object.u,
             kinematics,
             fingers,
             model,
             mu: raw.contact.mu,
+            safety,
+            squeeze,
+            stiffness,
+            radius,
             lift,
             task,
         };

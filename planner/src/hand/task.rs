@@ -1,13 +1,14 @@
 //! The finger-gaiting rotation task of seed §5 on a [`HandModel`]: every subsegment planned by
-//! the [`StratifiedPlanner`] in the re-centred Cayley chart with `Ψ = μ − μ*` as the stability
+//! the [`StratifiedPlanner`] in the re-centred Cayley chart with `Ψ = μ/s − μ*` as the stability
 //! function, the world frames of a traced plan (joint angles, μ*, the certifying squeeze), and
 //! the least friction coefficient with which a task plans.
 //!
 //! The task: rotate the object by `angle` about `axis` in `subsegments` pieces, every finger
 //! returning to its nominal contact (where its ray from the object centre meets the surface).
 //! Each piece is planned in the Cayley chart re-centred at the orientation reached, with
-//! `Ψ = μ − μ*` (force closure with margin) as the stability function, so every finger lift
-//! keeps the remaining fingers in force closure.
+//! `Ψ = μ/s − μ*` (force closure with the friction safety factor `s` of `[contact] safety`) as
+//! the stability function, so every finger lift keeps the remaining fingers in force closure
+//! with a margin: every grasp visited holds with `μ/s`.
 
 use super::planner::HandPlanner;
 use super::rotation_task::Task;
@@ -85,13 +86,19 @@ pub struct HandPlan {
     pub mu_max: f64,
     /// Whether every segment end was traced (frames, IK, exact μ*).
     pub traced: bool,
-    /// Least `Ψ = μ − μ*` met.
+    /// Least `Ψ = μ/s − μ*` met (`s` the safety factor).
     pub min_psi: f64,
     /// Length of the object's rotation path (rad): every flow on the bottom stratum turns the
-    /// object at the constant angular velocity `ω = (u_rx, u_ry, u_rz)` (the Cayley-chart field
-    /// `q̇ = ½(ω + ω × q + (q·ω) q)`), so this is `Σ ‖ω‖ t` over those flows. A task that turns by
+    /// object at the constant body angular velocity `ω = (u_rx, u_ry, u_rz)` (the Cayley-chart
+    /// field `q̇ = ½(ω + q × ω + (q·ω) q)`), so this is `Σ ‖ω‖ t` over those flows. A task that turns by
     /// `θ` needs at least `θ`.
     pub rotation_path: f64,
+    /// Per finger, the least clearance of its links from the object over the frames
+    /// ([`super::clearance`]; the subsegment ends when not traced). Positive: a plan whose
+    /// links enter the object is refused.
+    pub clearance: Vec<f64>,
+    /// The least distance between the links of two fingers over the same frames.
+    pub finger_distance: f64,
     /// Time split.
     pub times: StageTimes,
 }
@@ -128,12 +135,19 @@ pub fn plan_rotation(
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<HandPlan, HandError> {
     match plan_once(planner, task, trace, progress) {
-        Err(HandError::Friction { when, seen, mu, .. }) => {
+        Err(HandError::Friction {
+            when,
+            seen,
+            mu,
+            safety,
+            ..
+        }) => {
             let least = least_friction_for_task(planner, task)?;
             Err(HandError::Friction {
                 when,
                 seen,
                 mu,
+                safety,
                 least,
             })
         }
@@ -193,6 +207,33 @@ pub fn least_friction_for_task(
     result
 }
 
+/// Check every finger's links against the object (and each other) at `joints`, object pose
+/// `(r, p)`; keep the least clearances seen; refuse a link inside the object.
+fn check_clearance(
+    model: &HandModel,
+    joints: &[Vec<f64>],
+    r: &Mat3,
+    p: [f64; 3],
+    when: &str,
+    clearance: &mut [f64],
+    finger_distance: &mut f64,
+) -> Result<(), HandError> {
+    for (i, th) in joints.iter().enumerate() {
+        let (d, link) = model.clearance(i, th, r, p);
+        if d <= 0.0 {
+            return Err(HandError::Collision {
+                finger: model.hand.fingers[i].name.clone(),
+                link,
+                depth: -d,
+                what: format!("its fingertip {when}"),
+            });
+        }
+        clearance[i] = clearance[i].min(d);
+    }
+    *finger_distance = finger_distance.min(model.finger_distance(joints).0);
+    Ok(())
+}
+
 fn plan_once(
     hand_planner: &HandPlanner,
     task: &Task,
@@ -230,17 +271,35 @@ fn plan_once(
     let mut joints: Vec<Vec<f64>> = Vec::new();
     for i in 0..nf {
         let target = model.tip_world(&x, &r0, i);
-        joints.push(model.inverse(i, target, None, "its nominal contact at the start")?);
+        joints.push(model.inverse_clear(
+            i,
+            target,
+            &r0,
+            [0.0; 3],
+            "its nominal contact at the start",
+        )?);
     }
+    let mut clearance = vec![f64::INFINITY; nf];
+    let mut finger_distance = f64::INFINITY;
+    check_clearance(
+        model,
+        &joints,
+        &r0,
+        [0.0; 3],
+        "at the start",
+        &mut clearance,
+        &mut finger_distance,
+    )?;
     let mu0 = model.mu_star(&x).map_err(|e| HandError::Closure {
         when: "at the start".into(),
         source: e,
     })?;
-    if mu0 >= model.mu() {
+    if mu0 >= model.planning_mu() {
         return Err(HandError::Friction {
             when: "at the start".into(),
             seen: mu0,
             mu: model.mu(),
+            safety: model.hand.safety,
             least: None,
         });
     }
@@ -279,7 +338,8 @@ fn plan_once(
             ),
             &start_r,
         );
-        let rel = mul(&target_r, &transpose(&r0));
+        // the chart is R = R_0 cay(q): q of R_0ᵀ R_target
+        let rel = mul(&transpose(&r0), &target_r);
         let q = cayley_inv(&rel).ok_or_else(|| HandError::Plan {
             subsegment: k + 1,
             source: PlanError::Input(
@@ -305,8 +365,9 @@ fn plan_once(
                     "in subsegment {} while a finger is lifted (even after {halvings} halvings of the step)",
                     k + 1
                 ),
-                seen: model.mu() - psi,
+                seen: model.planning_mu() - psi,
                 mu: model.mu(),
+                safety: model.hand.safety,
                 least: None,
             },
             e => HandError::Plan {
@@ -333,6 +394,16 @@ fn plan_once(
                 )?;
             }
             min_psi = min_psi.min(plan.min_psi);
+            let y = &plan.final_state;
+            check_clearance(
+                model,
+                &joints,
+                &HandModel::orientation(y, &r0),
+                [y[0], y[1], y[2]],
+                &format!("after subsegment {}", k + 1),
+                &mut clearance,
+                &mut finger_distance,
+            )?;
         }
         for seg in plan.segments.iter().filter(|_| trace) {
             let (y1, _) = planner
@@ -352,6 +423,15 @@ fn plan_once(
                     &format!("its fingertip in subsegment {}", k + 1),
                 )?;
             }
+            check_clearance(
+                model,
+                &joints,
+                &HandModel::orientation(&y, &r0),
+                [y[0], y[1], y[2]],
+                &format!("in subsegment {}", k + 1),
+                &mut clearance,
+                &mut finger_distance,
+            )?;
             let mu = model.mu_star(&y).map_err(|e| HandError::Closure {
                 when: format!("in subsegment {}", k + 1),
                 source: e,
@@ -398,7 +478,7 @@ fn plan_once(
     let mu_max = if trace {
         frames.iter().map(|f| f.mu_star).fold(0.0, f64::max)
     } else {
-        model.mu() - min_psi
+        model.planning_mu() - min_psi
     };
     let rotation_path = segments
         .iter()
@@ -406,6 +486,8 @@ fn plan_once(
         .map(|s| s.u[3..6].iter().map(|w| w * w).sum::<f64>().sqrt() * s.duration)
         .sum();
     Ok(HandPlan {
+        clearance,
+        finger_distance,
         rotation_path,
         segments,
         charts,
@@ -413,7 +495,7 @@ fn plan_once(
         rotation_error: crate::rotation::distance(&r0, &goal_r),
         contact_error,
         mu_max,
-        min_psi: model.mu() - mu_max,
+        min_psi: model.planning_mu() - mu_max,
         traced: trace,
         frames,
         pieces,

@@ -1,0 +1,51 @@
+//! The egg's plan replayed in MuJoCo, open loop (`examples/replay/mujoco_replay.py`): the
+//! generated planner writes the MJCF model and the actuator targets, the script runs the
+//! physics with the spec's own μ and no gravity, and the object must follow the plan within 5°
+//! at every subsegment end and at the end, never dropped.
+//!
+//! Needs Python 3 with the `mujoco` package (`.ci/run` installs it: `pip install mujoco`). Set
+//! `STRATA_SKIP_MUJOCO=1` to skip it on a machine without them (it says so when it does).
+
+use std::process::Command;
+
+#[test]
+fn the_egg_is_held_through_its_full_turn_in_mujoco() {
+    if std::env::var_os("STRATA_SKIP_MUJOCO").is_some() {
+        eprintln!("skipped: STRATA_SKIP_MUJOCO is set");
+        return;
+    }
+    let ready = Command::new("python3")
+        .args(["-c", "import mujoco"])
+        .status()
+        .is_ok_and(|s| s.success());
+    assert!(
+        ready,
+        "the physics replay needs python3 with mujoco: `python3 -m pip install mujoco` (or set STRATA_SKIP_MUJOCO=1)"
+    );
+    let dir = std::env::temp_dir().join(format!("strata_replay_{}", std::process::id()));
+    let planner = strata_examples::egg_hand::planner();
+    let opts = planner::hand::report::ReportOptions {
+        mjcf: Some(&dir),
+        ..Default::default()
+    };
+    planner::hand::report::run_hand(&planner, &opts, &mut |_, _| {}).unwrap();
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/replay/mujoco_replay.py");
+    let out = Command::new("python3")
+        .arg(script)
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    let report = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{report}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_str(&report).unwrap();
+    let ends = v["subsegment_errors_deg"].as_array().unwrap();
+    assert_eq!(ends.len(), 10, "{report}");
+    assert!(ends.iter().all(|e| e.as_f64().unwrap() < 5.0), "{report}");
+    assert!(v["final_error_deg"].as_f64().unwrap() < 5.0, "{report}");
+    assert_eq!(v["dropped"], false, "{report}");
+}

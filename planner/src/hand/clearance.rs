@@ -1,0 +1,206 @@
+//! Collision checks of a hand: every link against the object, and the fingers against each
+//! other.
+//!
+//! A finger is the polyline `base → link points → tip` of its chain ([`HandModel::forward`]).
+//! Its **clearance** is the least signed distance to the object surface of points along every
+//! link (8 per link), the tip itself excepted — the tip touches the object on purpose. The
+//! signed distance of a point `P` (object frame) is `±‖P − c(u*, v*)‖` at the nearest surface
+//! point, found from the nearest point of a grid over the chart (24 × 48 in `(u, v)`) by
+//! Gauss–Newton on `‖c(u, v) − P‖²`, negative where `(P − c) · n < 0` (inside). The surface is
+//! the spec's chart over its `u` range: the small polar caps outside it are not checked.
+//!
+//! ```
+//! use planner::hand::{HandPlanner, HandSpec};
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/specs/egg_hand.toml");
+//! let planner = HandPlanner::from_spec(&HandSpec::from_file(path.as_ref()).unwrap()).unwrap();
+//! let model = planner.model();
+//! // the egg's centre is 1.0 to 1.5 inside its surface, a point far away is outside
+//! assert!(model.signed_distance([0.0, 0.0, 0.0]) < -0.9);
+//! assert!(model.signed_distance([0.0, 0.0, 3.0]) > 1.4);
+//! ```
+
+use super::model::HandModel;
+use crate::rotation::{apply, dot, transpose, Mat3};
+
+/// Points checked per link.
+const PER_LINK: usize = 8;
+
+/// Surface points `(u, v, c(u, v))` over the chart (object frame), and the largest distance of
+/// one from the origin.
+pub(crate) type SurfaceGrid = (Vec<(f64, f64, [f64; 3])>, f64);
+
+/// The [`SurfaceGrid`] of the model's surface.
+pub(crate) fn surface_grid(model: &HandModel) -> SurfaceGrid {
+    let [u0, u1] = model.hand.u_range;
+    let (nu, nv) = (24, 48);
+    let mut g = Vec::with_capacity(nu * nv);
+    for a in 0..nu {
+        for b in 0..nv {
+            let u = u0 + (u1 - u0) * (a as f64 + 0.5) / nu as f64;
+            let v = -std::f64::consts::PI + 2.0 * std::f64::consts::PI * b as f64 / nv as f64;
+            g.push((u, v, model.surface(u, v).0));
+        }
+    }
+    let radius = g.iter().map(|p| dot(p.2, p.2).sqrt()).fold(0.0, f64::max);
+    (g, radius)
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+impl HandModel {
+    /// The signed distance of `p` (object frame) to the object surface: negative inside
+    /// (see the module docs).
+    pub fn signed_distance(&self, p: [f64; 3]) -> f64 {
+        let (mut best, mut u, mut v) = (f64::INFINITY, 0.0, 0.0);
+        for &(gu, gv, c) in self.grid() {
+            let d = sub(p, c);
+            if dot(d, d) < best {
+                (best, u, v) = (dot(d, d), gu, gv);
+            }
+        }
+        let [u0, u1] = self.hand.u_range;
+        // Gauss–Newton, each step halved until it brings the surface point nearer
+        for _ in 0..12 {
+            let (c, cu, cv) = self.raw(u, v);
+            let e = sub(p, c);
+            let (a, b, d) = (dot(cu, cu), dot(cu, cv), dot(cv, cv));
+            let (g1, g2) = (dot(cu, e), dot(cv, e));
+            let det = a * d - b * b;
+            if det.abs() < 1e-300 {
+                break;
+            }
+            let (du, dv) = ((d * g1 - b * g2) / det, (a * g2 - b * g1) / det);
+            let mut step = 1.0;
+            let improved = loop {
+                let (nu, nv) = ((u + step * du).clamp(u0, u1), v + step * dv);
+                let e = sub(p, self.surface(nu, nv).0);
+                if dot(e, e) < best {
+                    best = dot(e, e);
+                    (u, v) = (nu, nv);
+                    break true;
+                }
+                step *= 0.5;
+                if step < 1e-3 {
+                    break false;
+                }
+            };
+            if !improved {
+                break;
+            }
+        }
+        let (c, n) = self.surface(u, v);
+        let e = sub(p, c);
+        dot(e, e).sqrt().copysign(dot(e, n))
+    }
+
+    /// The clearance of finger `i` at joint angles `theta` from the object at orientation `r`
+    /// and position `p`: the least signed distance of its links to the surface (module docs),
+    /// and which link (1-based from the base) has it.
+    pub fn clearance(&self, i: usize, theta: &[f64], r: &Mat3, p: [f64; 3]) -> (f64, usize) {
+        let pts = self.forward(i, theta);
+        let rt = transpose(r);
+        let mut worst = (f64::INFINITY, 0);
+        // from the tip back (the nearest points first, so the rest are mostly skipped): each
+        // link from just past its first joint to its end; the last link from its joint to just
+        // short of the tip, which touches the object on purpose
+        for (k, w) in pts.windows(2).enumerate().rev() {
+            let last = k + 2 == pts.len();
+            for s in (0..PER_LINK).rev() {
+                let t = (s + usize::from(!last)) as f64 / PER_LINK as f64;
+                let q = apply(
+                    &rt,
+                    sub([0, 1, 2].map(|j| w[0][j] + t * (w[1][j] - w[0][j])), p),
+                );
+                // no nearer than the sphere around the object's surface points allows
+                if dot(q, q).sqrt() - self.grid_radius() >= worst.0 {
+                    continue;
+                }
+                let d = self.signed_distance(q);
+                if d < worst.0 {
+                    worst = (d, k + 1);
+                }
+            }
+        }
+        worst
+    }
+
+    /// The least distance between the links of two different fingers at joint angles
+    /// `joints` (every finger), and which pair of fingers has it.
+    pub fn finger_distance(&self, joints: &[Vec<f64>]) -> (f64, usize, usize) {
+        let chains: Vec<Vec<[f64; 3]>> = joints
+            .iter()
+            .enumerate()
+            .map(|(i, th)| self.forward(i, th))
+            .collect();
+        let mut worst = (f64::INFINITY, 0, 0);
+        for a in 0..chains.len() {
+            for b in a + 1..chains.len() {
+                for s in chains[a].windows(2) {
+                    for t in chains[b].windows(2) {
+                        let d = segment_distance(s[0], s[1], t[0], t[1]);
+                        if d < worst.0 {
+                            worst = (d, a, b);
+                        }
+                    }
+                }
+            }
+        }
+        worst
+    }
+}
+
+/// The distance between the segments `p0 p1` and `q0 q1` (closest points by the clamped
+/// normal equations).
+fn segment_distance(p0: [f64; 3], p1: [f64; 3], q0: [f64; 3], q1: [f64; 3]) -> f64 {
+    let (d1, d2, r) = (sub(p1, p0), sub(q1, q0), sub(p0, q0));
+    let (a, e, f) = (dot(d1, d1), dot(d2, d2), dot(d2, r));
+    let (c, b) = (dot(d1, r), dot(d1, d2));
+    let denom = a * e - b * b;
+    let mut s = if denom > 1e-300 * a.max(1.0) * e.max(1.0) {
+        ((b * f - c * e) / denom).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let mut t = if e > 0.0 { (b * s + f) / e } else { 0.0 };
+    if t < 0.0 {
+        t = 0.0;
+        s = if a > 0.0 {
+            (-c / a).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+    } else if t > 1.0 {
+        t = 1.0;
+        s = if a > 0.0 {
+            ((b - c) / a).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+    }
+    let pc = [0, 1, 2].map(|k| p0[k] + s * d1[k]);
+    let qc = [0, 1, 2].map(|k| q0[k] + t * d2[k]);
+    let d = sub(pc, qc);
+    dot(d, d).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::segment_distance;
+
+    #[test]
+    fn segment_distances() {
+        // crossing at a right angle, 1 apart
+        let d = segment_distance(
+            [-1.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, -1.0, 1.0],
+            [0.0, 1.0, 1.0],
+        );
+        assert!((d - 1.0).abs() < 1e-15);
+        // parallel, offset along the line: end to end
+        let d = segment_distance([0.0; 3], [1.0, 0.0, 0.0], [3.0, 1.0, 0.0], [4.0, 1.0, 0.0]);
+        assert!((d - 5f64.sqrt()).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,217 @@
+//! Kinematics of a hand's fingers: forward kinematics, the hand Jacobian (the finger blocks of
+//! `J_h` in seed eq. 16) and inverse kinematics by damped Newton — the first solution from a
+//! warm start, or the branch whose links clear the object most ([`super::clearance`]).
+
+use super::model::{HandError, HandModel};
+use crate::rotation::{apply, dot, rodrigues, transpose, Mat3};
+
+impl HandModel {
+    pub(crate) fn base_frame(&self, i: usize) -> (Mat3, [f64; 3]) {
+        let f = &self.hand.fingers[i];
+        (rodrigues([0.0, 0.0, 1.0], f.yaw), f.base)
+    }
+
+    /// Forward kinematics of finger `i`: base, link points and tip in the world.
+    pub fn forward(&self, i: usize, theta: &[f64]) -> Vec<[f64; 3]> {
+        let (r, b) = self.base_frame(i);
+        let k = self.hand.fingers[i].kinematics;
+        let mut o = vec![0.0; 3 * (self.hand.kinematics[k].links + 1)];
+        self.geometry.chain_points(k, theta, &self.params, &mut o);
+        std::iter::once(b)
+            .chain(o.chunks(3).map(|p| {
+                let w = apply(&r, [p[0], p[1], p[2]]);
+                [b[0] + w[0], b[1] + w[1], b[2] + w[2]]
+            }))
+            .collect()
+    }
+
+    /// Inverse kinematics of finger `i` for a world target, by damped Newton from `guess`
+    /// (then from the spec's `guess` and a fixed set of starts): the first solution within the
+    /// joint limits, or why the target is unreachable.
+    pub fn inverse(
+        &self,
+        i: usize,
+        target: [f64; 3],
+        guess: Option<&[f64]>,
+        what: &str,
+    ) -> Result<Vec<f64>, HandError> {
+        let mut found = self.ik_search(i, target, guess, false, what)?;
+        Ok(found.swap_remove(0))
+    }
+
+    /// Inverse kinematics of finger `i` for a world target that keeps the finger out of the
+    /// object at orientation `r` and position `p`: of the solutions of every start tried
+    /// within the joint limits, the one whose links clear the object most
+    /// ([`super::clearance`]) — or [`HandError::Collision`] when every one enters it. A spec
+    /// pins a branch by joint `limits` that exclude the others.
+    pub fn inverse_clear(
+        &self,
+        i: usize,
+        target: [f64; 3],
+        r: &Mat3,
+        p: [f64; 3],
+        what: &str,
+    ) -> Result<Vec<f64>, HandError> {
+        let found = self.ik_search(i, target, None, true, what)?;
+        let scored: Vec<(f64, usize, Vec<f64>)> = found
+            .into_iter()
+            .map(|th| {
+                let (d, link) = self.clearance(i, &th, r, p);
+                (d, link, th)
+            })
+            .collect();
+        let most = scored.iter().map(|s| s.0).fold(f64::NEG_INFINITY, f64::max);
+        // of the solutions that clear it most (one configuration may have several joint
+        // vectors, e.g. t1 + π with the other joints negated), the nearest the spec's guess
+        let guess = self.hand.fingers[i].guess.clone();
+        let far = |th: &[f64]| -> f64 {
+            guess
+                .as_ref()
+                .map_or(0.0, |g| g.iter().zip(th).map(|(a, b)| (a - b).abs()).sum())
+        };
+        let (d, link, th) = scored
+            .into_iter()
+            .filter(|s| s.0 >= most - 1e-9)
+            .min_by(|a, b| far(&a.2).total_cmp(&far(&b.2)))
+            .expect("ik_search returns a solution or an error");
+        if d > 0.0 {
+            return Ok(th);
+        }
+        Err(HandError::Collision {
+            finger: self.hand.fingers[i].name.clone(),
+            link,
+            depth: -d,
+            what: what.into(),
+        })
+    }
+
+    /// The solutions of the starts (warm start, spec guess, a fixed grid) within the joint
+    /// limits: only the first unless `all`; never empty (an error says why).
+    fn ik_search(
+        &self,
+        i: usize,
+        target: [f64; 3],
+        guess: Option<&[f64]>,
+        all: bool,
+        what: &str,
+    ) -> Result<Vec<Vec<f64>>, HandError> {
+        let f = &self.hand.fingers[i];
+        let nj = self.hand.kinematics[f.kinematics].joints.len();
+        let mut starts: Vec<Vec<f64>> = guess.map(|g| g.to_vec()).into_iter().collect();
+        starts.extend(f.guess.clone());
+        for k in 0..3usize.pow(nj.min(4) as u32) {
+            starts.push(
+                (0..nj)
+                    .map(|j| [0.4, 1.2, -0.8][(k / 3usize.pow(j.min(3) as u32)) % 3])
+                    .collect(),
+            );
+        }
+        let mut best = (f64::INFINITY, vec![0.0; nj]);
+        let limits = self.hand.kinematics[f.kinematics].limits.as_deref();
+        let mut outside: Option<(usize, f64)> = None;
+        let mut found: Vec<Vec<f64>> = Vec::new();
+        for s in starts {
+            let (res, th) = self.newton_ik(i, target, s);
+            if res < 1e-11 {
+                match limits
+                    .and_then(|l| th.iter().zip(l).position(|(t, b)| *t < b[0] || *t > b[1]))
+                {
+                    None => {
+                        let same = |o: &Vec<f64>| {
+                            o.iter().zip(&th).all(|(a, b)| {
+                                let d = (a - b).rem_euclid(std::f64::consts::TAU);
+                                d.min(std::f64::consts::TAU - d) < 1e-6
+                            })
+                        };
+                        if !found.iter().any(same) {
+                            found.push(th);
+                        }
+                        if !all {
+                            break;
+                        }
+                    }
+                    Some(j) => {
+                        outside.get_or_insert((j, th[j]));
+                    }
+                }
+                continue;
+            }
+            if res < best.0 {
+                best = (res, th);
+            }
+        }
+        if !found.is_empty() {
+            return Ok(found);
+        }
+        if let (Some((j, value)), Some(l)) = (outside, limits) {
+            return Err(HandError::JointLimit {
+                finger: f.name.clone(),
+                joint: self.hand.kinematics[f.kinematics].joints[j].clone(),
+                value,
+                limits: l[j],
+                what: what.into(),
+            });
+        }
+        let b = f.base;
+        Err(HandError::Unreachable {
+            finger: f.name.clone(),
+            what: what.into(),
+            target,
+            distance: dot(
+                [0, 1, 2].map(|k| target[k] - b[k]),
+                [0, 1, 2].map(|k| target[k] - b[k]),
+            )
+            .sqrt(),
+            residual: best.0,
+        })
+    }
+
+    /// The hand Jacobian of finger `i` at joint angles `theta`: `∂(fingertip, world)/∂θ`, a
+    /// 3 × (joints) matrix (the finger's block of `J_h` in seed eq. 16).
+    pub fn hand_jacobian(&self, i: usize, theta: &[f64]) -> nalgebra::DMatrix<f64> {
+        let (r, _) = self.base_frame(i);
+        let k = self.hand.fingers[i].kinematics;
+        let nj = theta.len();
+        let mut jv = vec![0.0; 3 * nj];
+        self.geometry.tip_jacobian(k, theta, &self.params, &mut jv);
+        let local = nalgebra::DMatrix::from_column_slice(3, nj, &jv);
+        let rm = nalgebra::Matrix3::from_fn(|a, b| r[a][b]);
+        nalgebra::DMatrix::from_fn(3, nj, |a, c| {
+            (0..3).map(|b| rm[(a, b)] * local[(b, c)]).sum()
+        })
+    }
+
+    fn newton_ik(&self, i: usize, target: [f64; 3], mut th: Vec<f64>) -> (f64, Vec<f64>) {
+        let (r, b) = self.base_frame(i);
+        let local = apply(&transpose(&r), [0, 1, 2].map(|k| target[k] - b[k]));
+        let k = self.hand.fingers[i].kinematics;
+        let nj = th.len();
+        let mut o = vec![0.0; 3 * (self.hand.kinematics[k].links + 1)];
+        let mut jv = vec![0.0; 3 * nj];
+        let mut res = f64::INFINITY;
+        for _ in 0..60 {
+            self.geometry.chain_points(k, &th, &self.params, &mut o);
+            let tip = &o[o.len() - 3..];
+            let e = [0, 1, 2].map(|k| local[k] - tip[k]);
+            res = dot(e, e).sqrt();
+            if res < 1e-13 {
+                break;
+            }
+            self.geometry.tip_jacobian(k, &th, &self.params, &mut jv);
+            let j = nalgebra::DMatrix::from_column_slice(3, nj, &jv);
+            let jt = j.transpose();
+            let lambda = 1e-6 + 1e-3 * res.min(1.0);
+            let a = &j * &jt + nalgebra::DMatrix::identity(3, 3) * lambda;
+            let Some(y) = a.lu().solve(&nalgebra::DVector::from_column_slice(&e)) else {
+                break;
+            };
+            let step = jt * y;
+            let sn = step.norm();
+            let scale = if sn > 0.5 { 0.5 / sn } else { 1.0 };
+            th.iter_mut()
+                .zip(step.iter())
+                .for_each(|(t, d)| *t += scale * d);
+        }
+        (res, th)
+    }
+}

@@ -1,0 +1,287 @@
+//! Export of a hand and its trajectory to MuJoCo: an MJCF model (`hand.xml`) and the actuator
+//! targets over time (`targets.csv`), replayed by `examples/replay/mujoco_replay.py`.
+//!
+//! **The model.** The object is a free body whose mesh is `c(u, v)` sampled over the chart (the
+//! spec's `u` range, each end ring closed by a flat cap), checked convex — MuJoCo collides with
+//! a mesh's convex hull, so a non-convex object is refused with where it is concave. Every
+//! fingertip is a sphere of the spec's `radius` ([`tip_radius`]) on three slide joints with position servos of the spec's
+//! `stiffness` (critically damped): a Cartesian fingertip, the joint trajectory's fingertip
+//! path made physical. Contacts have the spec's μ in elliptic cones (`condim` 3 for point
+//! contact, 4 with torsional friction for soft fingers). No gravity: the plan's squeeze is an
+//! internal force.
+//!
+//! **The targets.** Per sample, each sphere centre's target: the plan's contact point, out by
+//! `r` along the surface normal (the sphere touches the object there) and into the object by
+//! `f / stiffness` (the commanded squeeze of [`super::trajectory`]). The sphere only
+//! translates; with the spec's `radius` the plan moves the contact on the object as the object
+//! turns (the rolling of [`super::strata`]), so the sphere's centre keeps the velocity of the
+//! object's material point at the contact and nothing slips. (Planned with point fingers and
+//! replayed with a sphere, it would slide by `r |ω × n|`, which friction resists: a replay of
+//! the egg drifts by about 0.8° per subsegment with r = 0.02, 1.6° with 0.05.) The finger chains themselves are not in the model (the spec gives tip expressions, not
+//! joints with axes); the joint angles are in `joints.csv`.
+
+use super::model::{HandError, HandModel};
+use super::task::HandPlan;
+use super::trajectory::Trajectory;
+use crate::rotation::{cross, dot, Mat3};
+use std::fmt::Write;
+
+/// The sphere radius for point fingers (`radius = 0`), as a fraction of the object's size.
+const POINT_TIP: f64 = 0.002;
+
+/// The fingertip sphere radius of the model: the spec's `radius`, or for point fingers a
+/// sphere of 0.2 % of the object's size (the plan does not roll it; it slides by `r |ω × n|`).
+pub fn tip_radius(model: &HandModel) -> f64 {
+    if model.hand.radius > 0.0 {
+        return model.hand.radius;
+    }
+    let (vs, _) = mesh(model);
+    POINT_TIP * vs.iter().map(|v| dot(*v, *v).sqrt()).fold(0.0, f64::max)
+}
+
+/// Mesh resolution over `(u, v)`.
+const MESH: (usize, usize) = (40, 64);
+
+/// Mass of the object and of each fingertip (model units).
+const OBJECT_MASS: f64 = 1.0;
+const TIP_MASS: f64 = 0.05;
+
+/// A triangle mesh: vertices (object frame) and outward triangles.
+pub type Mesh = (Vec<[f64; 3]>, Vec<[usize; 3]>);
+
+/// The object mesh.
+fn mesh(model: &HandModel) -> Mesh {
+    let [u0, u1] = model.hand.u_range;
+    let (nu, nv) = MESH;
+    let mut vs = Vec::with_capacity(nu * nv + 2);
+    for a in 0..nu {
+        for b in 0..nv {
+            let u = u0 + (u1 - u0) * a as f64 / (nu - 1) as f64;
+            let v = -std::f64::consts::PI + 2.0 * std::f64::consts::PI * b as f64 / nv as f64;
+            vs.push(model.surface(u, v).0);
+        }
+    }
+    let ring_centre = |a: usize| {
+        let mut c = [0.0; 3];
+        for b in 0..nv {
+            (0..3).for_each(|k| c[k] += vs[a * nv + b][k] / nv as f64);
+        }
+        c
+    };
+    let (low, high) = (ring_centre(0), ring_centre(nu - 1));
+    vs.push(low);
+    vs.push(high);
+    let (lo, hi) = (nu * nv, nu * nv + 1);
+    let mut faces = Vec::new();
+    for a in 0..nu - 1 {
+        for b in 0..nv {
+            let (p, q) = (a * nv + b, a * nv + (b + 1) % nv);
+            let (r, s) = (p + nv, q + nv);
+            faces.push([p, q, s]);
+            faces.push([p, s, r]);
+        }
+    }
+    for b in 0..nv {
+        faces.push([lo, (b + 1) % nv, b]);
+        let top = (nu - 1) * nv;
+        faces.push([hi, top + b, top + (b + 1) % nv]);
+    }
+    // orient every face outward (away from the centroid of the vertices)
+    let n = vs.len() as f64;
+    let centroid = [0, 1, 2].map(|k| vs.iter().map(|v| v[k]).sum::<f64>() / n);
+    for f in &mut faces {
+        let (a, b, c) = (vs[f[0]], vs[f[1]], vs[f[2]]);
+        let nrm = cross(sub(b, a), sub(c, a));
+        if dot(nrm, sub(a, centroid)) < 0.0 {
+            f.swap(1, 2);
+        }
+    }
+    (vs, faces)
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+/// Whether the mesh is convex: every vertex behind every face's plane (to 1e-3 of the size);
+/// else the worst vertex's height above a face, and the face's first vertex.
+fn convexity(vs: &[[f64; 3]], faces: &[[usize; 3]]) -> Result<(), (f64, [f64; 3])> {
+    let size = vs.iter().map(|v| dot(*v, *v).sqrt()).fold(0.0, f64::max);
+    let mut worst = (0.0, [0.0; 3]);
+    for f in faces {
+        let (a, b, c) = (vs[f[0]], vs[f[1]], vs[f[2]]);
+        let nrm = cross(sub(b, a), sub(c, a));
+        let l = dot(nrm, nrm).sqrt();
+        if l < 1e-14 * size * size {
+            continue;
+        }
+        for v in vs {
+            let h = dot(sub(*v, a), nrm) / l;
+            if h > worst.0 {
+                worst = (h, a);
+            }
+        }
+    }
+    if worst.0 > 1e-3 * size {
+        Err(worst)
+    } else {
+        Ok(())
+    }
+}
+
+/// The object mesh, checked convex: MuJoCo collides with a mesh's convex hull, so a concave
+/// object would be replayed as another one.
+pub fn check_convex(model: &HandModel) -> Result<Mesh, HandError> {
+    let (vs, faces) = mesh(model);
+    match convexity(&vs, &faces) {
+        Ok(()) => Ok((vs, faces)),
+        Err((h, at)) => Err(HandError::Trajectory(format!(
+            "the object is not convex (a surface point lies {h:.3e} outside the tangent plane at ({})): MuJoCo collides with a mesh's convex hull; decompose the object into convex parts first",
+            vec3(at)
+        ))),
+    }
+}
+
+fn num(v: f64) -> String {
+    format!("{v:.9}")
+}
+
+fn vec3(v: [f64; 3]) -> String {
+    format!("{} {} {}", num(v[0]), num(v[1]), num(v[2]))
+}
+
+/// The centre of finger `i`'s sphere at sample `s`: its target, out by `r` along the normal.
+fn centre(traj: &Trajectory, s: usize, i: usize, r: f64) -> [f64; 3] {
+    let x = &traj.samples[s];
+    [0, 1, 2].map(|k| x.targets[i][k] + r * x.normals[i][k])
+}
+
+/// Where finger `i`'s sphere starts: touching the object at the first sample's contact.
+fn rest(traj: &Trajectory, i: usize, r: f64) -> [f64; 3] {
+    let x = &traj.samples[0];
+    [0, 1, 2].map(|k| x.tips[i][k] + r * x.normals[i][k])
+}
+
+/// The MJCF model of the hand's object and fingertips (see the module docs), with the
+/// fingertips where the trajectory starts.
+pub fn model_xml(model: &HandModel, traj: &Trajectory) -> Result<String, HandError> {
+    let tip_radius = tip_radius(model);
+    let (vs, faces) = check_convex(model)?;
+    let h = &model.hand;
+    let mu = h.mu;
+    let (condim, torsion) = match h.model {
+        super::ContactModel::Point => (3, 0.0),
+        super::ContactModel::Soft { torsion } => (4, torsion * mu),
+    };
+    let friction = format!("{} {} 0.0001", num(mu), num(torsion.max(1e-4)));
+    let kv = 2.0 * (h.stiffness * TIP_MASS).sqrt();
+    let mut x = String::new();
+    let w = &mut x;
+    let _ = writeln!(
+        w,
+        "<!-- strata: MuJoCo model of hand `{}` (object mesh from c(u, v), fingertip spheres on position servos); generated, do not edit -->",
+        h.name
+    );
+    let _ = writeln!(w, "<mujoco model=\"{}\">", crate::svg::escape(&h.name));
+    let _ = writeln!(
+        w,
+        "  <option timestep=\"0.0005\" gravity=\"0 0 0\" cone=\"elliptic\" impratio=\"10\" integrator=\"implicitfast\"/>"
+    );
+    let _ = writeln!(
+        w,
+        "  <default><geom condim=\"{condim}\" friction=\"{friction}\" solref=\"0.002 1\" solimp=\"0.95 0.99 0.0001\"/></default>"
+    );
+    let verts: Vec<String> = vs.iter().map(|v| vec3(*v)).collect();
+    let tris: Vec<String> = faces
+        .iter()
+        .map(|f| format!("{} {} {}", f[0], f[1], f[2]))
+        .collect();
+    let _ = writeln!(
+        w,
+        "  <asset>\n    <mesh name=\"object\" vertex=\"{}\" face=\"{}\"/>\n  </asset>",
+        verts.join(" "),
+        tris.join(" ")
+    );
+    let _ = writeln!(w, "  <worldbody>");
+    let _ = writeln!(
+        w,
+        "    <light pos=\"0 0 6\" dir=\"0 0 -1\"/>\n    <body name=\"object\">\n      <freejoint name=\"object\"/>\n      <geom name=\"object\" type=\"mesh\" mesh=\"object\" mass=\"{}\" rgba=\"0.9 0.8 0.6 1\"/>\n    </body>",
+        num(OBJECT_MASS)
+    );
+    for (i, f) in h.fingers.iter().enumerate() {
+        let name = crate::svg::escape(&f.name);
+        let _ = writeln!(
+            w,
+            "    <body name=\"{name}\" pos=\"{}\">",
+            vec3(rest(traj, i, tip_radius))
+        );
+        for (k, axis) in ["1 0 0", "0 1 0", "0 0 1"].iter().enumerate() {
+            let _ = writeln!(
+                w,
+                "      <joint name=\"{name}_{}\" type=\"slide\" axis=\"{axis}\"/>",
+                ["x", "y", "z"][k]
+            );
+        }
+        let _ = writeln!(
+            w,
+            "      <geom name=\"{name}\" type=\"sphere\" size=\"{}\" mass=\"{}\" rgba=\"0.3 0.4 0.8 1\"/>\n    </body>",
+            num(tip_radius.max(1e-4)),
+            num(TIP_MASS)
+        );
+    }
+    let _ = writeln!(w, "  </worldbody>\n  <actuator>");
+    for f in &h.fingers {
+        let name = crate::svg::escape(&f.name);
+        for a in ["x", "y", "z"] {
+            let _ = writeln!(
+                w,
+                "    <position name=\"{name}_{a}\" joint=\"{name}_{a}\" kp=\"{}\" kv=\"{}\"/>",
+                num(h.stiffness),
+                num(kv)
+            );
+        }
+    }
+    let _ = writeln!(w, "  </actuator>\n</mujoco>");
+    Ok(x)
+}
+
+/// Unit quaternion `(w, x, y, z)` of a rotation matrix (Shepperd's method, by nalgebra).
+fn quaternion(r: &Mat3) -> [f64; 4] {
+    let m = nalgebra::Matrix3::from_fn(|a, b| r[a][b]);
+    let q = nalgebra::UnitQuaternion::from_matrix(&m);
+    [q.w, q.i, q.j, q.k]
+}
+
+/// The actuator targets over time, as CSV: `time`, the subsegment (1-based; 0 at the start),
+/// per finger the slide-joint targets `finger_x, finger_y, finger_z` (sphere centre minus its
+/// initial position) and whether it touches, then the planned object pose
+/// (`px, py, pz, qw, qx, qy, qz`).
+pub fn targets_csv(model: &HandModel, plan: &HandPlan, traj: &Trajectory) -> String {
+    let tip_radius = tip_radius(model);
+    let nf = model.hand.fingers.len();
+    let mut header = vec!["time".to_string(), "subsegment".into()];
+    for f in &model.hand.fingers {
+        for a in ["x", "y", "z"] {
+            header.push(format!("{}_{a}", f.name));
+        }
+        header.push(format!("{}_contact", f.name));
+    }
+    header.extend(["px", "py", "pz", "qw", "qx", "qy", "qz"].map(String::from));
+    let mut out = header.join(",") + "\n";
+    let start: Vec<[f64; 3]> = (0..nf).map(|i| rest(traj, i, tip_radius)).collect();
+    for (s, x) in traj.samples.iter().enumerate() {
+        let sub = x
+            .segment
+            .map_or(0, |k| plan.charts.iter().filter(|&&c| c <= k).count());
+        let mut row = vec![format!("{}", x.time), sub.to_string()];
+        for (i, c) in start.iter().enumerate() {
+            let p = centre(traj, s, i, tip_radius);
+            row.extend((0..3).map(|k| format!("{}", p[k] - c[k])));
+            row.push(u8::from(x.contact[i]).to_string());
+        }
+        row.extend(x.position.iter().map(|v| format!("{v}")));
+        row.extend(quaternion(&x.rotation).iter().map(|v| format!("{v}")));
+        out += &(row.join(",") + "\n");
+    }
+    out
+}

@@ -1,0 +1,311 @@
+//! The joint trajectory of a hand plan: every finger's joint angles, fingertip and commanded
+//! squeeze, sampled in time at a chosen rate, with the time law of the spec's `[motion]`.
+//!
+//! **Time law.** Segment `k` of the plan (frames `k → k+1`) is a rest-to-rest move of its
+//! largest joint change at the joint speed and acceleration limits ([`super::Motion::move_time`],
+//! a trapezoidal profile `s(t)` along the segment), preceded, for a lift, by a dwell in which the
+//! squeeze is handed from the four-finger to the three-finger grasp (the finger is unloaded
+//! before it leaves), and followed, for a placement, by a dwell in which the placed finger is
+//! loaded again. Samples are taken at `rate` per second in each phase (at least one, the phase's
+//! end among them), so every segment end is a sample.
+//!
+//! **Along a segment** the plan's inputs are constant: the state at fraction `s` is the flow of
+//! the segment's fields for `s · duration` from its start (the Cayley chart re-centred there:
+//! the rotation fields are `Ṙ = R ω̂` whatever the chart's centre, so this is exact), the joints come from inverse
+//! kinematics warm-started at the previous sample (a continuous branch, within the spec's
+//! joint limits) and every link is checked against the object ([`super::clearance`]); a sample
+//! with a link inside it refuses the trajectory.
+//!
+//! **Squeeze.** Per finger in contact, the force it presses on the object (world frame): the
+//! certifying internal force of the grasp ([`HandModel::squeeze`], normal components summing
+//! to one) times the spec's `squeeze` (`[contact]`, the total normal force), interpolated linearly
+//! between the segment's end frames; and the commanded tip target a position- or
+//! impedance-controlled fingertip of stiffness `k` (`[contact] stiffness`) needs to press so:
+//! the contact point moved into the object by `f / k`.
+
+use super::model::{HandError, HandModel};
+use super::planner::HandPlanner;
+use super::task::{Frame, HandPlan};
+use super::Hand;
+use crate::rotation::{apply, Mat3};
+use crate::stratified::{simulate_strata, Role, StratSegment};
+
+/// One sample of a hand trajectory (world frame).
+#[derive(Clone, Debug)]
+pub struct Sample {
+    /// Time (s) of the time law.
+    pub time: f64,
+    /// The plan's input time.
+    pub t: f64,
+    /// The segment being executed (`None` for the start).
+    pub segment: Option<usize>,
+    /// Object orientation.
+    pub rotation: Mat3,
+    /// Object position.
+    pub position: [f64; 3],
+    /// Every fingertip (the plan's contact point, lifted by `h` along the normal).
+    pub tips: Vec<[f64; 3]>,
+    /// The outward surface normal under every fingertip.
+    pub normals: Vec<[f64; 3]>,
+    /// Which fingers touch the object.
+    pub contact: Vec<bool>,
+    /// The force every finger presses on the object (zero while lifted).
+    pub forces: Vec<[f64; 3]>,
+    /// The commanded tip target of every finger: `tip + force / stiffness`.
+    pub targets: Vec<[f64; 3]>,
+    /// Every finger's joint angles.
+    pub joints: Vec<Vec<f64>>,
+}
+
+/// A sampled hand trajectory (see the module docs).
+#[derive(Clone, Debug)]
+pub struct Trajectory {
+    /// Samples per second.
+    pub rate: f64,
+    /// The samples, in time order.
+    pub samples: Vec<Sample>,
+    /// Per finger, the least clearance of its links from the object over the samples.
+    pub clearance: Vec<f64>,
+    /// The least distance between the links of two fingers over the samples.
+    pub finger_distance: f64,
+}
+
+/// The chart state of a frame, with the Cayley chart centred at its own orientation (`q = 0`).
+fn frame_state(f: &Frame) -> Vec<f64> {
+    let mut x = vec![0.0; 6 + 3 * f.fingers.len()];
+    x[..3].copy_from_slice(&f.p);
+    for (i, u) in f.fingers.iter().enumerate() {
+        let s = Hand::finger_state(i);
+        x[s..s + 3].copy_from_slice(u);
+    }
+    x
+}
+
+/// Force per finger of a frame's squeeze (object frame, zero while lifted).
+fn frame_forces(f: &Frame, nf: usize) -> Vec<[f64; 3]> {
+    (0..nf)
+        .map(|i| {
+            f.forces
+                .get(i)
+                .copied()
+                .flatten()
+                .map_or([0.0; 3], |c| c.force)
+        })
+        .collect()
+}
+
+/// The fraction of a rest-to-rest move done at time `t` of `total` (trapezoidal speed
+/// profile at speed `v` and acceleration `a` over the distance `d`; linear when `d = 0`).
+pub fn profile(t: f64, total: f64, d: f64, v: f64, a: f64) -> f64 {
+    if total <= 0.0 {
+        return 1.0;
+    }
+    if d <= 0.0 {
+        return (t / total).clamp(0.0, 1.0);
+    }
+    let t = t.clamp(0.0, total);
+    let ta = if d >= v * v / a { v / a } else { 0.5 * total };
+    let vmax = a * ta;
+    let s = if t < ta {
+        0.5 * a * t * t
+    } else if t <= total - ta {
+        0.5 * a * ta * ta + vmax * (t - ta)
+    } else {
+        d - 0.5 * a * (total - t) * (total - t)
+    };
+    (s / d).clamp(0.0, 1.0)
+}
+
+struct Sampler<'a> {
+    planner: &'a HandPlanner,
+    joints: Vec<Vec<f64>>,
+    out: Trajectory,
+}
+
+impl Sampler<'_> {
+    /// Record the state `y` (chart at `r0`) at `time`, with forces `f` (object frame).
+    #[allow(clippy::too_many_arguments)]
+    fn push(
+        &mut self,
+        time: f64,
+        t: f64,
+        segment: Option<usize>,
+        y: &[f64],
+        r0: &Mat3,
+        f: &[[f64; 3]],
+    ) -> Result<(), HandError> {
+        let model: &HandModel = self.planner.model();
+        let nf = model.hand.fingers.len();
+        let r = HandModel::orientation(y, r0);
+        let p = [y[0], y[1], y[2]];
+        let what = |k: Option<usize>| match k {
+            Some(k) => format!("its fingertip during segment {}", k + 1),
+            None => "its fingertip at the start".into(),
+        };
+        let contact = model.in_contact(y);
+        let (squeeze, stiffness) = (model.hand.squeeze, model.hand.stiffness);
+        let mut tips = Vec::with_capacity(nf);
+        let mut normals = Vec::with_capacity(nf);
+        let mut forces = Vec::with_capacity(nf);
+        let mut targets = Vec::with_capacity(nf);
+        for (i, fi) in f.iter().enumerate().take(nf) {
+            let tip = model.tip_world(y, r0, i);
+            let s = Hand::finger_state(i);
+            let n = apply(&r, model.surface(y[s], y[s + 1]).1);
+            let fw = apply(&r, *fi).map(|c| c * squeeze);
+            self.joints[i] = model.inverse(i, tip, Some(&self.joints[i]), &what(segment))?;
+            let (d, link) = model.clearance(i, &self.joints[i], &r, p);
+            if d <= 0.0 {
+                return Err(HandError::Collision {
+                    finger: model.hand.fingers[i].name.clone(),
+                    link,
+                    depth: -d,
+                    what: what(segment),
+                });
+            }
+            self.out.clearance[i] = self.out.clearance[i].min(d);
+            targets.push([0, 1, 2].map(|k| tip[k] + fw[k] / stiffness));
+            tips.push(tip);
+            normals.push(n);
+            forces.push(fw);
+        }
+        let fd = model.finger_distance(&self.joints).0;
+        self.out.finger_distance = self.out.finger_distance.min(fd);
+        self.out.samples.push(Sample {
+            time,
+            t,
+            segment,
+            rotation: r,
+            position: p,
+            tips,
+            normals,
+            contact,
+            forces,
+            targets,
+            joints: self.joints.clone(),
+        });
+        Ok(())
+    }
+}
+
+/// Sample a traced hand plan at `rate` per second (see the module docs).
+pub fn trajectory(
+    planner: &HandPlanner,
+    plan: &HandPlan,
+    rate: f64,
+) -> Result<Trajectory, HandError> {
+    if !(rate.is_finite() && rate > 0.0 && plan.traced) {
+        return Err(HandError::Trajectory(if plan.traced {
+            format!("the sample rate must be positive, got {rate}")
+        } else {
+            "the plan was made without tracing (HandPlanner::plan_with(.., true, ..) traces)".into()
+        }));
+    }
+    let (model, layout) = (planner.model(), planner.layout());
+    let (strata, _) = planner.systems();
+    let motion = model.hand.motion;
+    let nf = model.hand.fingers.len();
+    let mut s = Sampler {
+        planner,
+        joints: plan.frames[0].joints.clone(),
+        out: Trajectory {
+            rate,
+            samples: Vec::new(),
+            clearance: vec![f64::INFINITY; nf],
+            finger_distance: f64::INFINITY,
+        },
+    };
+    let f0 = &plan.frames[0];
+    s.push(
+        0.0,
+        0.0,
+        None,
+        &frame_state(f0),
+        &f0.r,
+        &frame_forces(f0, nf),
+    )?;
+    let mut time = 0.0;
+    for (k, seg) in plan.segments.iter().enumerate() {
+        let (a, b) = (&plan.frames[k], &plan.frames[k + 1]);
+        let (x0, r0) = (frame_state(a), a.r);
+        let (fa, fb) = (frame_forces(a, nf), frame_forces(b, nf));
+        let mix = |w: f64| -> Vec<[f64; 3]> {
+            fa.iter()
+                .zip(&fb)
+                .map(|(p, q)| [0, 1, 2].map(|c| p[c] + w * (q[c] - p[c])))
+                .collect()
+        };
+        let delta = a
+            .joints
+            .iter()
+            .flatten()
+            .zip(b.joints.iter().flatten())
+            .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+        let total = motion.move_time(delta);
+        let steps = |d: f64| ((d * rate).ceil() as usize).max(1);
+        let (dwell_before, dwell_after) = match seg.role {
+            Role::Lift => (motion.dwell, 0.0),
+            Role::Place => (0.0, motion.dwell),
+            Role::Flow => (0.0, 0.0),
+        };
+        // unload the finger about to lift: the squeeze goes over to the three-finger grasp
+        if dwell_before > 0.0 {
+            let n = steps(dwell_before);
+            for j in 1..=n {
+                let w = j as f64 / n as f64;
+                s.push(time + w * dwell_before, a.t, Some(k), &x0, &r0, &mix(w))?;
+            }
+            time += dwell_before;
+        }
+        let n = steps(total);
+        for j in 1..=n {
+            let tj = total * j as f64 / n as f64;
+            let frac = profile(
+                tj,
+                total,
+                delta,
+                motion.joint_speed,
+                motion.joint_acceleration,
+            );
+            let part = StratSegment {
+                duration: seg.duration * frac,
+                ..seg.clone()
+            };
+            let (y, _) = simulate_strata(
+                strata,
+                layout,
+                &model.params,
+                &x0,
+                std::slice::from_ref(&part),
+                None,
+                0,
+            )
+            .map_err(|e| HandError::Trajectory(format!("segment {}: {e}", k + 1)))?;
+            let w = match seg.role {
+                Role::Flow => frac,
+                Role::Lift => 1.0,
+                Role::Place => 0.0,
+            };
+            s.push(
+                time + tj,
+                a.t + seg.duration * frac,
+                Some(k),
+                &y,
+                &r0,
+                &mix(w),
+            )?;
+        }
+        time += total;
+        // load the placed finger again
+        if dwell_after > 0.0 {
+            let y = frame_state(b);
+            let n = steps(dwell_after);
+            for j in 1..=n {
+                let w = j as f64 / n as f64;
+                s.push(time + w * dwell_after, b.t, Some(k), &y, &b.r, &mix(w))?;
+            }
+            time += dwell_after;
+        }
+    }
+    Ok(s.out)
+}

@@ -1,0 +1,216 @@
+//! From plan to robot: collision-free inverse kinematics branches, fingertips that roll, the
+//! sampled joint trajectory with its commanded squeeze, and the MuJoCo export's checks.
+
+mod common;
+
+use common::{egg_text, plan, point_egg, with};
+use planner::hand::{Hand, HandModel, HandPlanner, HandSpec};
+use planner::rotation::rodrigues;
+
+#[test]
+fn the_inverse_kinematics_branch_keeps_every_link_out_of_the_object() {
+    let text = egg_text();
+    let (planner, p) = plan(HandSpec::from_toml(&text, "egg.toml").unwrap()).unwrap();
+    let model = planner.model();
+    // every frame's links clear the egg (checked again here, by the model's own distance)
+    assert!(p.clearance.iter().all(|&c| c > 0.04), "{:?}", p.clearance);
+    for f in &p.frames {
+        for (i, th) in f.joints.iter().enumerate() {
+            assert!(model.clearance(i, th, &f.r, f.p).0 >= p.clearance[i] - 1e-12);
+        }
+    }
+    // the spec's guess alone leads Newton to the elbow-down branch: followed along the same
+    // fingertip path, its second link passes through the egg (f1 and f2 at least)
+    let state = |f: &planner::hand::Frame| {
+        let mut x = vec![0.0; 6 + 3 * f.fingers.len()];
+        x[..3].copy_from_slice(&f.p);
+        for (i, u) in f.fingers.iter().enumerate() {
+            x[Hand::finger_state(i)..Hand::finger_state(i) + 3].copy_from_slice(u);
+        }
+        x
+    };
+    for i in 0..2 {
+        let mut th = model.hand.fingers[i].guess.clone().unwrap();
+        let mut deepest = f64::INFINITY;
+        for f in &p.frames {
+            let target = model.tip_world(&state(f), &f.r, i);
+            th = model.inverse(i, target, Some(&th), "test").unwrap();
+            deepest = deepest.min(model.clearance(i, &th, &f.r, f.p).0);
+        }
+        assert!(
+            deepest < -0.05,
+            "finger {i}: elbow down clears by {deepest}"
+        );
+    }
+    // limits that leave only the elbow-down branch (clear at the start, not along the motion):
+    // refused, naming the finger, the link and where
+    let joints = "joints = [\"t1\", \"t2\", \"t3\"]";
+    let down = with(
+        &text,
+        joints,
+        &format!("{joints}\nlimits = [[-3.2, 3.2], [0.5, 3.0], [0.5, 3.0]]"),
+    );
+    let Err(e) = plan(down).map(|_| ()) else {
+        panic!("the elbow-down branch planned");
+    };
+    let e = e.to_string();
+    assert!(
+        e.contains("finger `f2`")
+            && e.contains("in subsegment 2")
+            && e.contains("link 2 inside the object"),
+        "{e}"
+    );
+}
+
+#[test]
+fn fingertips_with_a_radius_roll_without_slipping() {
+    // a sphere of radius r touching at c(u, v) has its centre at c + r n; while the object
+    // turns under it, the contact moves so that the centre keeps the velocity of the object's
+    // material point at the contact (no slip) — checked by central differences of the
+    // planner's own flow of the rotation fields, for each body axis
+    let planner =
+        HandPlanner::from_spec(&HandSpec::from_toml(&egg_text(), "egg.toml").unwrap()).unwrap();
+    let model = planner.model();
+    let r = model.hand.radius;
+    assert_eq!(r, 0.02);
+    let (strata, _) = planner.systems();
+    let layout = planner.layout();
+    let params: Vec<f64> = model.hand.params.iter().map(|p| p.1).collect();
+    let x = model.nominal_state().unwrap();
+    let r0 = rodrigues([0.6, 0.0, 0.8], 0.4);
+    let nf = model.hand.fingers.len();
+    let centre = |y: &[f64], i: usize| {
+        let s = Hand::finger_state(i);
+        let (c, n) = model.surface(y[s], y[s + 1]);
+        let rot = planner::hand::HandModel::orientation(y, &r0);
+        planner::rotation::apply(&rot, [0, 1, 2].map(|k| c[k] + r * n[k]))
+    };
+    let dt = 1e-5;
+    for w in 0..3 {
+        let flow = |sign: f64| {
+            let mut u = vec![0.0; 6];
+            u[3 + w] = sign;
+            let seg = planner::stratified::StratSegment {
+                stratum: layout.bottom,
+                u,
+                duration: dt,
+                role: planner::stratified::Role::Flow,
+            };
+            planner::stratified::simulate_strata(strata, layout, &params, &x, &[seg], None, 0)
+                .unwrap()
+                .0
+        };
+        let (yp, ym) = (flow(1.0), flow(-1.0));
+        let mut e = [0.0; 3];
+        e[w] = 1.0;
+        let omega = planner::rotation::apply(&r0, e); // world angular velocity
+        let mut moved = 0.0f64;
+        for i in 0..nf {
+            let s = Hand::finger_state(i);
+            let v: Vec<f64> = (0..3)
+                .map(|k| (centre(&yp, i)[k] - centre(&ym, i)[k]) / (2.0 * dt))
+                .collect();
+            let (c, _) = model.surface(x[s], x[s + 1]);
+            let material = planner::rotation::cross(omega, planner::rotation::apply(&r0, c));
+            for k in 0..3 {
+                assert!(
+                    (v[k] - material[k]).abs() < 1e-7,
+                    "finger {i}, axis {w}: centre {v:?} vs material point {material:?}"
+                );
+            }
+            moved = moved.max(((yp[s] - ym[s]).abs() + (yp[s + 1] - ym[s + 1]).abs()) / dt);
+        }
+        // the contacts do move (by about r |ω| per unit time), unlike point fingers'
+        assert!(moved > 0.1 * r, "axis {w}: {moved}");
+    }
+    // with r = 0 the rotation fields leave every contact where it is: point fingers exactly
+    let point =
+        HandPlanner::from_spec(&HandSpec::from_toml(&point_egg(), "egg.toml").unwrap()).unwrap();
+    let mut g = vec![0.0; x.len() * point.systems().0.inputs()];
+    point.systems().0.fields(&x, &params, &mut g);
+    for (j, f) in g.chunks(x.len()).enumerate().skip(3).take(3) {
+        for i in 0..nf {
+            let s = Hand::finger_state(i);
+            assert_eq!((f[s], f[s + 1], f[s + 2]), (0.0, 0.0, 0.0), "field {j}");
+        }
+    }
+}
+
+#[test]
+fn the_trajectory_commands_a_balanced_squeeze_and_its_penetration() {
+    let planner =
+        HandPlanner::from_spec(&HandSpec::from_toml(&egg_text(), "egg.toml").unwrap()).unwrap();
+    let p = planner.plan(&planner.task().unwrap()).unwrap();
+    let traj = planner.trajectory(&p, 20.0).unwrap();
+    let h = &planner.model().hand;
+    let (squeeze, k) = (h.squeeze, h.stiffness);
+    assert_eq!((squeeze, k), (30.0, 200.0));
+    // samples at 20/s at least, every segment end among them, time increasing
+    let duration = traj.samples.last().unwrap().time;
+    assert!(traj.samples.len() as f64 >= 20.0 * duration);
+    assert!(traj.samples.windows(2).all(|w| w[1].time >= w[0].time));
+    for (seg, f) in p.frames.iter().enumerate().skip(1) {
+        let s = traj
+            .samples
+            .iter()
+            .rev()
+            .find(|s| s.segment == Some(seg - 1))
+            .unwrap();
+        // at every segment end the forces are the frame's certificate: internal (no net force
+        // or moment on the object), normal components summing to the squeeze, zero on a lifted
+        // finger, and the target is the contact pressed in by f / k
+        let mut net = [0.0; 3];
+        let mut moment = [0.0; 3];
+        let mut normal = 0.0;
+        for i in 0..s.forces.len() {
+            let fi = s.forces[i];
+            if f.forces[i].is_none() {
+                assert_eq!(fi, [0.0; 3]);
+            }
+            let arm = [0, 1, 2].map(|c| s.tips[i][c] - s.position[c]);
+            let m = planner::rotation::cross(arm, fi);
+            for c in 0..3 {
+                net[c] += fi[c];
+                moment[c] += m[c];
+                assert!((s.targets[i][c] - (s.tips[i][c] + fi[c] / k)).abs() < 1e-12);
+            }
+            normal -= planner::rotation::dot(fi, s.normals[i]);
+        }
+        for c in 0..3 {
+            assert!(
+                net[c].abs() < 1e-6 * squeeze,
+                "segment {seg}: net force {net:?}"
+            );
+            assert!(
+                moment[c].abs() < 1e-6 * squeeze,
+                "segment {seg}: moment {moment:?}"
+            );
+        }
+        assert!(
+            (normal - squeeze).abs() < 1e-6 * squeeze,
+            "segment {seg}: {normal}"
+        );
+    }
+}
+
+#[test]
+fn the_mujoco_export_refuses_a_concave_object() {
+    // the egg is convex; a peanut (waist at the equator) is not, and MuJoCo would collide with
+    // its hull: refused, saying so
+    let egg = HandModel::from_spec(&HandSpec::from_toml(&egg_text(), "egg.toml").unwrap());
+    assert!(planner::hand::mjcf::check_convex(&egg).is_ok());
+    let peanut = egg_text()
+        .replace(
+            "(1 + u / PI) * cos(u) * cos(v)",
+            "(1.2 - 0.6 * cos(2 * u)) * cos(u) * cos(v)",
+        )
+        .replace(
+            "(1 + u / PI) * cos(u) * sin(v)",
+            "(1.2 - 0.6 * cos(2 * u)) * cos(u) * sin(v)",
+        );
+    let model = HandModel::from_spec(&HandSpec::from_toml(&peanut, "peanut.toml").unwrap());
+    let e = planner::hand::mjcf::check_convex(&model)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("not convex") && e.contains("decompose"), "{e}");
+}
