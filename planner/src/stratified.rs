@@ -20,6 +20,7 @@ use crate::plan::{PlanError, Planner, PlannerConfig, Segment, Simulator};
 use lie_core::controllability::{manipulability, Manipulability};
 use lie_core::eval::SystemEval;
 
+mod gait;
 mod layout;
 pub use layout::{Layout, StratumLayout};
 
@@ -247,69 +248,6 @@ impl<'a> StratifiedPlanner<'a> {
         Ok(())
     }
 
-    /// The gait for the generator flows `gens` (one-hot over the generators).
-    ///
-    /// At bracket degree 1 no brackets are needed and the real inputs *are* the fictitious
-    /// ones (seed §5): consecutive flows on one stratum are then merged into one flow with all
-    /// their inputs at once (`u = h / max|h|` for `max|h|`), so the object follows the straight
-    /// chart line to the waypoint instead of one axis at a time. The two differ at second order
-    /// only, which the planner's correction passes remove; at degree ≥ 2 the order of the flows
-    /// is what realises the brackets, and they stay one-hot.
-    pub fn gait(&self, gens: &[Segment]) -> Vec<StratSegment> {
-        let segs = self.one_hot_gait(gens);
-        if self.degree() == 1 {
-            merge_flows(segs)
-        } else {
-            segs
-        }
-    }
-
-    fn one_hot_gait(&self, gens: &[Segment]) -> Vec<StratSegment> {
-        let l = self.layout;
-        let mut out = Vec::new();
-        let mut lifted: Option<usize> = None;
-        let one = |k: usize, i: usize, v: f64, t: f64, role| {
-            let mut u = vec![0.0; l.strata[k].fields.len()];
-            u[i] = v;
-            StratSegment {
-                stratum: k,
-                u,
-                duration: t,
-                role,
-            }
-        };
-        let place = |k: usize, out: &mut Vec<StratSegment>| {
-            for &li in l.strata[k].lifts.iter().rev() {
-                out.push(one(k, li, -1.0, self.config.lift, Role::Place));
-            }
-        };
-        for g in gens {
-            let Some(j) = g.u.iter().position(|&v| v != 0.0) else {
-                continue;
-            };
-            let (k, f, _) = l.generators[j];
-            // a flow this short is rounding noise: not worth a lift (and its error is far
-            // below any goal tolerance)
-            if g.duration == 0.0 || (k != l.bottom && g.duration < MIN_LIFTED_FLOW) {
-                continue;
-            }
-            if lifted.is_some_and(|s| s != k) {
-                place(lifted.take().expect("some"), &mut out);
-            }
-            if k != l.bottom && lifted.is_none() {
-                for &li in &l.strata[k].lifts {
-                    out.push(one(k, li, 1.0, self.config.lift, Role::Lift));
-                }
-                lifted = Some(k);
-            }
-            out.push(one(k, f, g.u[j], g.duration, Role::Flow));
-        }
-        if let Some(k) = lifted {
-            place(k, &mut out);
-        }
-        out
-    }
-
     /// Simulate stratified segments from `x`; returns the final state and the least `Ψ` met.
     pub fn simulate(&self, x: &[f64], segs: &[StratSegment]) -> Result<(Vec<f64>, f64), PlanError> {
         simulate_strata(
@@ -481,43 +419,6 @@ impl<'a> StratifiedPlanner<'a> {
         let c = 1.0 / sigma;
         (r / (flows.max(1) as f64 * k_bound * c)).powi(self.degree() as i32)
     }
-}
-
-/// Merge runs of consecutive flows on one stratum into one simultaneous flow (see
-/// [`StratifiedPlanner::gait`]): the flow of `Σ h_i X_i` for time 1, written with inputs at most
-/// 1 in magnitude, `u = h / max|h|` for `max|h|`.
-fn merge_flows(segs: Vec<StratSegment>) -> Vec<StratSegment> {
-    let mut out: Vec<StratSegment> = Vec::with_capacity(segs.len());
-    let mut run: Option<(usize, Vec<f64>)> = None;
-    let flush = |run: &mut Option<(usize, Vec<f64>)>, out: &mut Vec<StratSegment>| {
-        if let Some((stratum, h)) = run.take() {
-            let t = h.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            if t > 0.0 {
-                out.push(StratSegment {
-                    stratum,
-                    u: h.iter().map(|v| v / t).collect(),
-                    duration: t,
-                    role: Role::Flow,
-                });
-            }
-        }
-    };
-    for s in segs {
-        if s.role != Role::Flow {
-            flush(&mut run, &mut out);
-            out.push(s);
-            continue;
-        }
-        if run.as_ref().is_some_and(|(k, _)| *k != s.stratum) {
-            flush(&mut run, &mut out);
-        }
-        let (_, h) = run.get_or_insert_with(|| (s.stratum, vec![0.0; s.u.len()]));
-        for (a, b) in h.iter_mut().zip(&s.u) {
-            *a += b * s.duration;
-        }
-    }
-    flush(&mut run, &mut out);
-    out
 }
 
 struct State {
