@@ -3,10 +3,11 @@
 
     pip install mujoco            # (matplotlib too, for --plot)
     cargo run --release -p strata-examples --bin egg          # writes out/egg/mujoco
-    python3 examples/replay/mujoco_replay.py out/egg/mujoco [--gravity G] [--plot FILE]
+    python3 examples/replay/mujoco_replay.py out/egg/mujoco [--gravity G] [--plot FILE] [--json FILE]
 
 DIR holds what `strata hand SPEC --mjcf DIR` (or the egg example) writes: `hand.xml` (object
-mesh, fingertip spheres on position servos, the spec's friction) and `targets.csv` (per sample:
+mesh, fingertip spheres on position servos, the spec's friction, its load as gravity) and
+`targets.csv` (per sample:
 time, subsegment, every finger's slide-joint targets and contact flag, the planned object pose).
 The servo targets are interpolated linearly in time; nothing is fed back from the simulated
 object. After 0.5 s of settling on the initial squeeze, the plan runs at the time law of its
@@ -33,9 +34,11 @@ def angle_between(q1, q2):
     return math.degrees(2.0 * math.acos(min(1.0, d)))
 
 
-def replay(directory, gravity=0.0, settle=0.5):
+def replay(directory, gravity=None, settle=0.5):
     model = mujoco.MjModel.from_xml_path(os.path.join(directory, "hand.xml"))
-    model.opt.gravity[:] = (0.0, 0.0, -gravity)
+    if gravity is not None:
+        # override the model's gravity (the spec's load), e.g. to replay a load it was not planned for
+        model.opt.gravity[:] = (0.0, 0.0, -gravity)
     data = mujoco.MjData(model)
     with open(os.path.join(directory, "targets.csv")) as f:
         header = f.readline().strip().split(",")
@@ -116,13 +119,15 @@ def replay(directory, gravity=0.0, settle=0.5):
         "contacts_missing_at_subsegment_ends": lost,
         "duration_s": round(float(total), 3),
         "settle_quaternion": [round(float(v), 6) for v in q0],
+        "gravity": [round(float(v), 6) for v in model.opt.gravity],
     }, trace
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("dir", help="directory with hand.xml and targets.csv")
-    ap.add_argument("--gravity", type=float, default=0.0, help="gravity along -z (default 0)")
+    ap.add_argument("--gravity", type=float, default=None,
+                    help="gravity along -z instead of the model's (the spec's [object] load)")
     ap.add_argument("--tolerance", type=float, default=5.0, help="degrees allowed at subsegment ends")
     ap.add_argument("--plot", help="write the orientation error over time to this image (matplotlib)")
     ap.add_argument("--json", help="write the report and the error trace to this JSON file")
@@ -144,7 +149,10 @@ def main():
         ax.axhline(args.tolerance, color="r", ls="--", lw=0.8, label=f"{args.tolerance}° bound")
         ax.set_xlabel("time (s)")
         ax.set_ylabel("|R_sim R_plan^T| (degrees)")
-        ax.set_title(f"MuJoCo replay of {os.path.basename(os.path.normpath(args.dir))} (gravity {args.gravity})")
+        with open(os.path.join(args.dir, "hand.xml")) as f:
+            text = f.read()
+        name = text.split('<mujoco model="', 1)[1].split('"', 1)[0] if '<mujoco model="' in text else args.dir
+        ax.set_title(f"MuJoCo replay of {name}, open loop")
         ax.legend()
         fig.tight_layout()
         fig.savefig(args.plot)

@@ -114,6 +114,7 @@ fn hand_fn(h: &Hand) -> TokenStream {
     let [u0, u1] = h.u_range.map(f);
     let surface = h.surface.iter();
     let radius = f(h.radius);
+    let load: Vec<TokenStream> = h.load.iter().map(|&v| f(v)).collect();
     let kin = h.kinematics.iter().map(kinematics);
     let fingers = h.fingers.iter().map(finger);
     let model = match h.model {
@@ -146,6 +147,7 @@ fn hand_fn(h: &Hand) -> TokenStream {
                 params: vec![#(#params),*],
                 surface: [#(#surface.to_string()),*],
                 u_range: [#u0, #u1],
+                load: [#(#load),*],
                 kinematics: vec![#(#kin),*],
                 fingers: vec![#(#fingers),*],
                 model: #model,

@@ -214,3 +214,26 @@ fn the_mujoco_export_refuses_a_concave_object() {
         .to_string();
     assert!(e.contains("not convex") && e.contains("decompose"), "{e}");
 }
+
+#[test]
+fn a_load_on_the_object_is_carried_in_proportion_to_the_squeeze() {
+    use planner::hand::trajectory::balance_load;
+    let tips = [[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -1.0, 0.5]];
+    let p = [0.0, 0.0, 0.1];
+    let load = [0.2, -0.1, -1.0];
+    // the fourth finger is being unloaded (weight 0): it carries nothing
+    let f = balance_load(&tips, &[0.3, 0.3, 0.4, 0.0], p, load);
+    assert_eq!(f[3], [0.0; 3]);
+    let mut net = load;
+    let mut moment = [0.0; 3];
+    for (x, fi) in tips.iter().zip(&f) {
+        let m = planner::rotation::cross([0, 1, 2].map(|c| x[c] - p[c]), *fi);
+        for c in 0..3 {
+            net[c] += fi[c];
+            moment[c] += m[c];
+        }
+    }
+    assert!(net.iter().chain(&moment).all(|v| v.abs() < 1e-12), "{net:?} {moment:?}");
+    // no load, no forces
+    assert!(balance_load(&tips, &[0.25; 4], p, [0.0; 3]).iter().all(|f| *f == [0.0; 3]));
+}

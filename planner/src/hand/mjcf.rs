@@ -7,8 +7,8 @@
 //! fingertip is a sphere of the spec's `radius` ([`tip_radius`]) on three slide joints with position servos of the spec's
 //! `stiffness` (critically damped): a Cartesian fingertip, the joint trajectory's fingertip
 //! path made physical. Contacts have the spec's μ in elliptic cones (`condim` 3 for point
-//! contact, 4 with torsional friction for soft fingers). No gravity: the plan's squeeze is an
-//! internal force.
+//! contact, 4 with torsional friction for soft fingers). Gravity is the spec's `[object] load`
+//! on the object's unit mass (none by default), which the commanded forces balance.
 //!
 //! **The targets.** Per sample, each sphere centre's target: the plan's contact point, out by
 //! `r` along the surface normal (the sphere touches the object there) and into the object by
@@ -183,9 +183,13 @@ pub fn model_xml(model: &HandModel, traj: &Trajectory) -> Result<String, HandErr
         h.name
     );
     let _ = writeln!(w, "<mujoco model=\"{}\">", crate::svg::escape(&h.name));
+    // the spec's load on the object as gravity on its mass (the fingertips' servos hold their
+    // own small weight)
+    let g = h.load.map(|c| c / OBJECT_MASS);
     let _ = writeln!(
         w,
-        "  <option timestep=\"0.0005\" gravity=\"0 0 0\" cone=\"elliptic\" impratio=\"10\" integrator=\"implicitfast\"/>"
+        "  <option timestep=\"0.0005\" gravity=\"{}\" cone=\"elliptic\" impratio=\"10\" integrator=\"implicitfast\"/>",
+        vec3(g)
     );
     let _ = writeln!(
         w,

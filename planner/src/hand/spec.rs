@@ -26,6 +26,7 @@
 //! | `name`, `parameters` | hand name; named constants usable in every expression |
 //! | `[object] surface` | `c(u, v)`: three expressions over `u`, `v` and the parameters (object frame) |
 //! | `[object] u` | `[low, high]`: the open range of `u` inside which the chart is regular (default ±1.5) |
+//! | `[object] load` | optional constant external force on the object, world frame (e.g. its weight `[0, 0, -m g]`): the commanded finger forces balance it on top of the squeeze (default none) |
 //! | `[[kinematics]]` | `name`, `joints` (at least three for a fingertip to reach points in space), `tip` (fingertip in the base frame), optional `links` (intermediate points, for drawing), optional `limits` (`[low, high]` per joint, radians or lengths: every planned configuration keeps them) |
 //! | `[[finger]]` | `name`, `kinematics`, `base` (world position), `yaw` (base rotation about z, radians), `ray` (world direction from the object centre on which its nominal contact lies), optional `guess` (joint angles, radians, where inverse kinematics starts first). Of the branches (e.g. elbow up or down) the planner takes the one whose links clear the object most at the start and follows it continuously; a link inside the object anywhere refuses the plan; joint `limits` pin a branch |
 //! | `[contact]` | `model = "point"` (point contact with friction) or `"soft"` with `torsion = γ` (a length); `mu` (> 0); `safety` (friction safety factor s ≥ 1, default 1.1: every grasp the plan visits holds with μ/s); `lift` (height ε of a finger lift, a length); `radius` (fingertip sphere radius, default 0: point fingers; a sphere rolls on the object as it turns); `squeeze` (total normal force the fingers press with, default 1) and `stiffness` (of a fingertip's position or impedance control, force per length, default 1000: the commanded tip penetration is force / stiffness) |
@@ -87,6 +88,8 @@ struct RawObject {
     surface: Vec<String>,
     #[serde(default = "default_u")]
     u: [f64; 2],
+    #[serde(default)]
+    load: Option<[f64; 3]>,
 }
 
 fn default_u() -> [f64; 2] {
@@ -262,6 +265,9 @@ pub struct Hand {
     pub surface: [String; 3],
     /// Range of `u` (open) inside which the chart is used.
     pub u_range: [f64; 2],
+    /// A constant external force on the object (world frame, e.g. its weight; default zero):
+    /// the fingers' commanded forces balance it on top of the squeeze.
+    pub load: [f64; 3],
     /// Kinematic chains.
     pub kinematics: Vec<Kinematics>,
     /// Fingers.
@@ -531,6 +537,10 @@ impl HandSpec {
         };
         let squeeze = positive(raw.contact.squeeze, 1.0, "contact squeeze")?;
         let stiffness = positive(raw.contact.stiffness, 1000.0, "contact stiffness")?;
+        let load = raw.object.load.unwrap_or([0.0; 3]);
+        if load.iter().any(|v| !v.is_finite()) {
+            return Err(err(file, "object load", "must be three finite numbers"));
+        }
         let radius = raw.contact.radius.unwrap_or(0.0);
         if !(radius >= 0.0 && radius.is_finite()) {
             return Err(err(file, "contact radius", "must be zero or positive"));
@@ -550,6 +560,7 @@ impl HandSpec {
             params,
             surface: [0, 1, 2].map(|k| raw.object.surface[k].clone()),
             u_range: raw.object.u,
+            load,
             kinematics,
             fingers,
             model,

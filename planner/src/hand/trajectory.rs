@@ -19,7 +19,8 @@
 //! **Squeeze.** Per finger in contact, the force it presses on the object (world frame): the
 //! certifying internal force of the grasp ([`HandModel::squeeze`], normal components summing
 //! to one) times the spec's `squeeze` (`[contact]`, the total normal force), interpolated linearly
-//! between the segment's end frames; and the commanded tip target a position- or
+//! between the segment's end frames, plus the least-norm forces that balance the object's
+//! `load` (`[object]`, e.g. its weight; [`balance_load`]); and the commanded tip target a position- or
 //! impedance-controlled fingertip of stiffness `k` (`[contact] stiffness`) needs to press so:
 //! the contact point moved into the object by `f / k`.
 
@@ -68,6 +69,10 @@ pub struct Trajectory {
     pub clearance: Vec<f64>,
     /// The least distance between the links of two fingers over the samples.
     pub finger_distance: f64,
+    /// The least friction-cone margin `μ f_n − ‖f_t‖` of the commanded forces over the samples
+    /// and the fingers in contact (negative: some commanded force leaves its cone — raise the
+    /// squeeze against the load).
+    pub cone_margin: f64,
 }
 
 /// The chart state of a frame, with the Cayley chart centred at its own orientation (`q = 0`).
@@ -144,15 +149,29 @@ impl Sampler<'_> {
         };
         let contact = model.in_contact(y);
         let (squeeze, stiffness) = (model.hand.squeeze, model.hand.stiffness);
-        let mut tips = Vec::with_capacity(nf);
+        let tips: Vec<[f64; 3]> = (0..nf).map(|i| model.tip_world(y, r0, i)).collect();
+        // each finger carries the load in proportion to its share of the squeeze
+        let weights: Vec<f64> = (0..nf)
+            .map(|i| {
+                let s = Hand::finger_state(i);
+                let n = model.surface(y[s], y[s + 1]).1;
+                if contact[i] {
+                    -crate::rotation::dot(f[i], n).max(-1.0).min(0.0)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let carry = balance_load(&tips, &weights, p, model.hand.load);
         let mut normals = Vec::with_capacity(nf);
         let mut forces = Vec::with_capacity(nf);
         let mut targets = Vec::with_capacity(nf);
         for (i, fi) in f.iter().enumerate().take(nf) {
-            let tip = model.tip_world(y, r0, i);
+            let tip = tips[i];
             let s = Hand::finger_state(i);
             let n = apply(&r, model.surface(y[s], y[s + 1]).1);
             let fw = apply(&r, *fi).map(|c| c * squeeze);
+            let fw = [0, 1, 2].map(|c| fw[c] + carry[i][c]);
             self.joints[i] = model.inverse(i, tip, Some(&self.joints[i]), &what(segment))?;
             let (d, link) = model.clearance(i, &self.joints[i], &r, p);
             if d <= 0.0 {
@@ -165,7 +184,12 @@ impl Sampler<'_> {
             }
             self.out.clearance[i] = self.out.clearance[i].min(d);
             targets.push([0, 1, 2].map(|k| tip[k] + fw[k] / stiffness));
-            tips.push(tip);
+            if contact[i] {
+                let fn_ = -crate::rotation::dot(fw, n);
+                let ft = [0, 1, 2].map(|c| fw[c] + fn_ * n[c]);
+                let margin = model.hand.mu * fn_ - crate::rotation::dot(ft, ft).sqrt();
+                self.out.cone_margin = self.out.cone_margin.min(margin);
+            }
             normals.push(n);
             forces.push(fw);
         }
@@ -186,6 +210,46 @@ impl Sampler<'_> {
         });
         Ok(())
     }
+}
+
+/// The finger forces (world frame) that balance a constant `load` on the object at `p` —
+/// `Σ f_i = −load`, `Σ (x_i − p) × f_i = 0` over the fingers in contact — least in
+/// `Σ ‖f_i‖² / w_i`, so each finger carries in proportion to its weight `w_i` (its share of the
+/// squeeze: a finger being unloaded for a lift carries nothing); by the pseudo-inverse of the
+/// weighted grasp map. Zero for the others, or everywhere without a load.
+pub fn balance_load(
+    tips: &[[f64; 3]],
+    weights: &[f64],
+    p: [f64; 3],
+    load: [f64; 3],
+) -> Vec<[f64; 3]> {
+    let mut out = vec![[0.0; 3]; tips.len()];
+    let touching: Vec<usize> = (0..tips.len()).filter(|&i| weights[i] > 1e-9).collect();
+    if load == [0.0; 3] || touching.is_empty() {
+        return out;
+    }
+    let g = nalgebra::DMatrix::from_fn(6, 3 * touching.len(), |row, col| {
+        let (k, c) = (touching[col / 3], col % 3);
+        let s = weights[k].sqrt();
+        s * if row < 3 {
+            f64::from(u8::from(row == c))
+        } else {
+            // (x − p) × e_c, component row − 3
+            let a = [0, 1, 2].map(|j| tips[k][j] - p[j]);
+            let mut e = [0.0; 3];
+            e[c] = 1.0;
+            crate::rotation::cross(a, e)[row - 3]
+        }
+    });
+    let w = nalgebra::DVector::from_vec(vec![-load[0], -load[1], -load[2], 0.0, 0.0, 0.0]);
+    let svd = g.svd(true, true);
+    if let Ok(f) = svd.solve(&w, 1e-12) {
+        for (j, &k) in touching.iter().enumerate() {
+            let s = weights[k].sqrt();
+            out[k] = [s * f[3 * j], s * f[3 * j + 1], s * f[3 * j + 2]];
+        }
+    }
+    out
 }
 
 /// Sample a traced hand plan at `rate` per second (see the module docs).
@@ -213,6 +277,7 @@ pub fn trajectory(
             samples: Vec::new(),
             clearance: vec![f64::INFINITY; nf],
             finger_distance: f64::INFINITY,
+            cone_margin: f64::INFINITY,
         },
     };
     let f0 = &plan.frames[0];
