@@ -45,7 +45,7 @@ def replay(directory, gravity=None, settle=0.5):
     rows = np.loadtxt(os.path.join(directory, "targets.csv"), delimiter=",", skiprows=1, ndmin=2)
     col = {name: k for k, name in enumerate(header)}
     fingers = [h[:-8] for h in header if h.endswith("_contact")]
-    act = [f"{f}_{a}" for f in fingers for a in "xyz"]
+    act = [f"{f}_{a}" for f in fingers for a in ("x", "y", "z", "rx", "ry", "rz") if f"{f}_{a}" in col]
     act_cols = [col[a] for a in act]
     act_ids = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, a) for a in act]
     object_body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "object")

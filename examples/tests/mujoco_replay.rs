@@ -1,18 +1,18 @@
-//! The egg's plan replayed in MuJoCo, open loop (`examples/replay/mujoco_replay.py`): the
-//! generated planner writes the MJCF model and the actuator targets, the script runs the
+//! The example hands' plans replayed in MuJoCo, open loop (`examples/replay/mujoco_replay.py`):
+//! the generated planner writes the MJCF model and the actuator targets, the script runs the
 //! physics with the spec's own μ and no gravity, and the object must follow the plan within 5°
-//! at every subsegment end and at the end, never dropped.
+//! at every subsegment end and at the end, never dropped — the egg (four point-contact
+//! fingers) and the ellipsoid (three soft fingers).
 //!
 //! Needs Python 3 with the `mujoco` package (`.ci/run` installs it: `pip install mujoco`). Set
 //! `STRATA_SKIP_MUJOCO=1` to skip it on a machine without them (it says so when it does).
 
 use std::process::Command;
 
-#[test]
-fn the_egg_is_held_through_its_full_turn_in_mujoco() {
+fn mujoco_ready() -> bool {
     if std::env::var_os("STRATA_SKIP_MUJOCO").is_some() {
         eprintln!("skipped: STRATA_SKIP_MUJOCO is set");
-        return;
+        return false;
     }
     let ready = Command::new("python3")
         .args(["-c", "import mujoco"])
@@ -22,13 +22,17 @@ fn the_egg_is_held_through_its_full_turn_in_mujoco() {
         ready,
         "the physics replay needs python3 with mujoco: `python3 -m pip install mujoco` (or set STRATA_SKIP_MUJOCO=1)"
     );
-    let dir = std::env::temp_dir().join(format!("strata_replay_{}", std::process::id()));
-    let planner = strata_examples::egg_hand::planner();
+    true
+}
+
+/// Replay the planner's task; the script's report.
+fn replay(planner: &planner::hand::HandPlanner, name: &str) -> serde_json::Value {
+    let dir = std::env::temp_dir().join(format!("strata_replay_{name}_{}", std::process::id()));
     let opts = planner::hand::report::ReportOptions {
         mjcf: Some(&dir),
         ..Default::default()
     };
-    planner::hand::report::run_hand(&planner, &opts, &mut |_, _| {}).unwrap();
+    planner::hand::report::run_hand(planner, &opts, &mut |_, _| {}).unwrap();
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/replay/mujoco_replay.py");
     let out = Command::new("python3")
         .arg(script)
@@ -42,10 +46,30 @@ fn the_egg_is_held_through_its_full_turn_in_mujoco() {
         "{report}\n{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let v: serde_json::Value = serde_json::from_str(&report).unwrap();
+    serde_json::from_str(&report).unwrap()
+}
+
+fn assert_held(v: &serde_json::Value, subsegments: usize) {
     let ends = v["subsegment_errors_deg"].as_array().unwrap();
-    assert_eq!(ends.len(), 10, "{report}");
-    assert!(ends.iter().all(|e| e.as_f64().unwrap() < 5.0), "{report}");
-    assert!(v["final_error_deg"].as_f64().unwrap() < 5.0, "{report}");
-    assert_eq!(v["dropped"], false, "{report}");
+    assert_eq!(ends.len(), subsegments, "{v}");
+    assert!(ends.iter().all(|e| e.as_f64().unwrap() < 5.0), "{v}");
+    assert!(v["final_error_deg"].as_f64().unwrap() < 5.0, "{v}");
+    assert_eq!(v["dropped"], false, "{v}");
+}
+
+#[test]
+fn the_egg_is_held_through_its_full_turn_in_mujoco() {
+    if mujoco_ready() {
+        assert_held(&replay(&strata_examples::egg_hand::planner(), "egg"), 10);
+    }
+}
+
+#[test]
+fn the_ellipsoid_is_held_through_its_turn_in_mujoco() {
+    if mujoco_ready() {
+        assert_held(
+            &replay(&strata_examples::ellipsoid_hand::planner(), "ellipsoid"),
+            6,
+        );
+    }
 }

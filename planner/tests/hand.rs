@@ -130,7 +130,9 @@ fn egg_full_turn_in_ten_subsegments() {
 #[test]
 fn a_second_hand_from_its_spec_alone() {
     // three soft fingers (spherical joint + prismatic link) on an ellipsoid
-    let hand = HandSpec::from_file(std::path::Path::new(&spec("ellipsoid_hand"))).unwrap();
+    let text = std::fs::read_to_string(spec("ellipsoid_hand")).unwrap();
+    // point fingers for the independent simulation (the rolling is checked in robot.rs)
+    let hand = with(&text, "radius = 0.02", "radius = 0.0");
     assert_eq!(hand.hand.fingers.len(), 3);
     let task = hand.hand.task.unwrap();
     let (planner, p) = plan(hand).unwrap();

@@ -167,7 +167,9 @@ fn the_trajectory_commands_a_balanced_squeeze_and_its_penetration() {
             if f.forces[i].is_none() {
                 assert_eq!(fi, [0.0; 3]);
             }
-            let arm = [0, 1, 2].map(|c| s.tips[i][c] - s.position[c]);
+            // the force acts at the contact, r below the fingertip sphere's centre
+            let r = h.radius;
+            let arm = [0, 1, 2].map(|c| s.tips[i][c] - r * s.normals[i][c] - s.position[c]);
             let m = planner::rotation::cross(arm, fi);
             for c in 0..3 {
                 net[c] += fi[c];
@@ -218,7 +220,12 @@ fn the_mujoco_export_refuses_a_concave_object() {
 #[test]
 fn a_load_on_the_object_is_carried_in_proportion_to_the_squeeze() {
     use planner::hand::trajectory::balance_load;
-    let tips = [[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -1.0, 0.5]];
+    let tips = [
+        [1.0, 0.0, 0.0],
+        [-1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, -1.0, 0.5],
+    ];
     let p = [0.0, 0.0, 0.1];
     let load = [0.2, -0.1, -1.0];
     // the fourth finger is being unloaded (weight 0): it carries nothing
@@ -233,7 +240,175 @@ fn a_load_on_the_object_is_carried_in_proportion_to_the_squeeze() {
             moment[c] += m[c];
         }
     }
-    assert!(net.iter().chain(&moment).all(|v| v.abs() < 1e-12), "{net:?} {moment:?}");
+    assert!(
+        net.iter().chain(&moment).all(|v| v.abs() < 1e-12),
+        "{net:?} {moment:?}"
+    );
     // no load, no forces
-    assert!(balance_load(&tips, &[0.25; 4], p, [0.0; 3]).iter().all(|f| *f == [0.0; 3]));
+    assert!(balance_load(&tips, &[0.25; 4], p, [0.0; 3])
+        .iter()
+        .all(|f| *f == [0.0; 3]));
+}
+
+#[test]
+fn closed_loop_replans_from_the_measured_object_and_reanchors_the_fingertips() {
+    use planner::hand::Resume;
+    let planner =
+        HandPlanner::from_spec(&HandSpec::from_toml(&egg_text(), "egg.toml").unwrap()).unwrap();
+    let task = planner.task().unwrap();
+    let p = planner.plan(&task).unwrap();
+    // re-anchoring: at the planned pose the targets are the plan's; at another pose they move
+    // with the object
+    let traj = planner.trajectory(&p, 10.0).unwrap();
+    let s = &traj.samples[traj.samples.len() / 2];
+    let same = planner.targets_at(s, &s.rotation, s.position);
+    for (a, b) in same.iter().zip(&s.targets) {
+        assert!(
+            (0..3).all(|c| (a[c] - b[c]).abs() < 1e-12),
+            "{a:?} vs {b:?}"
+        );
+    }
+    let turn = rodrigues([0.0, 0.0, 1.0], 0.02);
+    let moved = planner.targets_at(
+        s,
+        &planner::rotation::mul(&turn, &s.rotation),
+        [0.01, 0.0, 0.0],
+    );
+    for (a, b) in moved.iter().zip(&s.targets) {
+        let c = planner::rotation::apply(
+            &turn,
+            [
+                b[0] - s.position[0],
+                b[1] - s.position[1],
+                b[2] - s.position[2],
+            ],
+        );
+        assert!((0..3).all(|k| (a[k] - (c[k] + [0.01, 0.0, 0.0][k])).abs() < 1e-12));
+    }
+    // re-planning: the object measured 1° and 0.01 off where subsegment 5 should start, the
+    // contacts 0.01 off theirs; the rest of the task still ends on the task's goal
+    let start = &p.frames[p.charts[4]];
+    let resume = Resume {
+        subsegment: 4,
+        rotation: planner::rotation::mul(&rodrigues([1.0, 0.0, 0.0], 1f64.to_radians()), &start.r),
+        position: [0.01, -0.01, 0.0],
+        contacts: start
+            .fingers
+            .iter()
+            .map(|f| [f[0] + 0.01, f[1] - 0.01])
+            .collect(),
+    };
+    let rest = planner.replan(&task, &resume).unwrap();
+    assert_eq!(rest.pieces.len(), 6);
+    assert!(rest.rotation_error < 1e-9, "{}", rest.rotation_error);
+    assert!(rest.contact_error < 1e-8, "{}", rest.contact_error);
+    assert!(rest.mu_max * planner.model().hand.safety < planner.model().hand.mu);
+    // a measured state with the wrong number of fingers is refused
+    let bad = Resume {
+        contacts: vec![[0.0, 0.0]],
+        ..resume
+    };
+    let e = planner.replan(&task, &bad).unwrap_err().to_string();
+    assert!(e.contains("1 contacts, the hand 4 fingers"), "{e}");
+}
+
+/// The egg with its fingers given otherwise: `chain` (URDF-style joints in the spec) or
+/// `urdf` (the same finger read from examples/specs/seed3_finger.urdf).
+fn egg_with_kinematics(kinematics: &str) -> HandSpec {
+    let text = egg_text();
+    let a = text.find("[[kinematics]]").unwrap();
+    let b = text.find("[[finger]]").unwrap();
+    let spec = format!("{}{kinematics}\n\n{}", &text[..a], &text[b..]);
+    let label = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/specs/egg_variant.toml"
+    );
+    HandSpec::from_toml(&spec, label).unwrap()
+}
+
+#[test]
+fn a_finger_given_as_joints_or_as_a_urdf_chain_is_the_same_finger() {
+    let chain = r#"[[kinematics]]
+name = "seed3"
+joints = ["t1", "t2", "t3"]
+chain = [
+    { type = "revolute", axis = [0.0, 0.0, 1.0] },
+    { type = "revolute", axis = [0.0, 1.0, 0.0] },
+    { type = "revolute", origin = [0.0, 0.0, "l"], axis = [0.0, -1.0, 0.0] },
+]
+tip = ["0", "0", "l"]"#;
+    let urdf = r#"[[kinematics]]
+name = "seed3"
+urdf = { file = "seed3_finger.urdf", base = "base", tip = "tip" }"#;
+    let tips = HandModel::from_spec(&HandSpec::from_toml(&egg_text(), "egg.toml").unwrap());
+    for (what, spec) in [
+        ("chain", egg_with_kinematics(chain)),
+        ("urdf", egg_with_kinematics(urdf)),
+    ] {
+        let model = HandModel::from_spec(&spec);
+        assert_eq!(spec.hand.kinematics[0].joints, ["t1", "t2", "t3"], "{what}");
+        // same tip, links and hand Jacobian as the spec's expressions, at a few configurations
+        for th in [[0.3, 0.5, -0.7], [-2.0, 1.7, 1.5], [1.0, -0.2, 2.5]] {
+            let (a, b) = (model.forward(0, &th), tips.forward(0, &th));
+            assert_eq!(a.len(), b.len(), "{what}");
+            for (p, q) in a.iter().zip(&b) {
+                assert!(
+                    (0..3).all(|k| (p[k] - q[k]).abs() < 1e-14),
+                    "{what}: {p:?} vs {q:?}"
+                );
+            }
+            let (ja, jb) = (model.hand_jacobian(0, &th), tips.hand_jacobian(0, &th));
+            assert!((ja - jb).amax() < 1e-14, "{what}");
+        }
+        // and the egg plans the same
+        let planner = HandPlanner::from_spec(&spec).unwrap();
+        let p = planner.plan(&planner.task().unwrap()).unwrap();
+        assert!(p.rotation_error < 1e-12 && p.mu_max < 0.7 / 1.1, "{what}");
+    }
+    // the URDF's limits come with it
+    let spec = egg_with_kinematics(urdf);
+    assert_eq!(
+        spec.hand.kinematics[0].limits.as_deref(),
+        Some(&[[-3.2, 3.2], [-1.5, 3.0], [-3.0, 3.0]][..])
+    );
+    // errors say where
+    for (bad, says) in [
+        (
+            chain.replace(
+                "\"revolute\", axis = [0.0, 0.0, 1.0]",
+                "\"screw\", axis = [0.0, 0.0, 1.0]",
+            ),
+            "unknown joint type `screw`",
+        ),
+        (
+            chain.replace("axis = [0.0, 1.0, 0.0]", "axis = [0.0, 0.0, 0.0]"),
+            "chain, joint 2, needs a nonzero finite `axis`",
+        ),
+        (
+            chain.replace(
+                "joints = [\"t1\", \"t2\", \"t3\"]",
+                "joints = [\"t1\", \"t2\"]",
+            ),
+            "the chain has 3 that move",
+        ),
+        (
+            urdf.replace("tip = \"tip\"", "tip = \"palm\""),
+            "no joint has link `palm` as its child",
+        ),
+        (
+            urdf.replace("seed3_finger.urdf", "missing.urdf"),
+            "cannot read",
+        ),
+    ] {
+        let text = egg_text();
+        let a = text.find("[[kinematics]]").unwrap();
+        let b = text.find("[[finger]]").unwrap();
+        let spec = format!("{}{bad}\n\n{}", &text[..a], &text[b..]);
+        let label = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../examples/specs/egg_variant.toml"
+        );
+        let e = HandSpec::from_toml(&spec, label).unwrap_err().to_string();
+        assert!(e.contains(says) && e.contains("kinematics `seed3`"), "{e}");
+    }
 }

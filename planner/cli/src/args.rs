@@ -71,6 +71,9 @@ pub enum Command {
         /// Samples per second of the joint trajectory (joints.csv, plan.json).
         #[arg(long, default_value_t = planner::hand::report::DEFAULT_RATE)]
         rate: f64,
+        /// Write the joint trajectory (the CSV of joints.csv) to this file.
+        #[arg(long)]
+        trajectory: Option<PathBuf>,
         /// Write a MuJoCo model of object and fingertips (hand.xml) and the actuator targets
         /// over time (targets.csv) into this directory.
         #[arg(long)]

@@ -72,12 +72,14 @@ fn main() -> ExitCode {
             format,
             rate,
             mjcf,
+            trajectory,
         } => {
             let opts = planner::hand::report::ReportOptions {
                 out: out.as_deref(),
                 json: format == common::Format::Json,
                 rate,
                 mjcf: mjcf.as_deref(),
+                trajectory: trajectory.as_deref(),
             };
             hand::run(&spec, &opts)
         }

@@ -112,3 +112,36 @@ fn an_unknown_key_lists_the_keys_of_the_kind_read() {
     assert!(err.contains("feilds") && err.contains("`field`"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn hand_writes_the_joint_trajectory_and_the_mujoco_model() {
+    let dir = std::env::temp_dir().join(format!("strata-robot-{}", std::process::id()));
+    let traj = dir.join("joints.csv");
+    let mjcf = dir.join("mujoco");
+    let (code, out, err) = strata(&[
+        "hand",
+        EGG,
+        "--rate",
+        "5",
+        "--trajectory",
+        traj.to_str().unwrap(),
+        "--mjcf",
+        mjcf.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("samples at 5/s"), "{out}");
+    let csv = std::fs::read_to_string(&traj).unwrap();
+    assert!(
+        csv.starts_with("time,t,segment,stratum,role,f1.t1"),
+        "{csv:.80}"
+    );
+    let xml = std::fs::read_to_string(mjcf.join("hand.xml")).unwrap();
+    assert!(xml.contains("<mujoco model=\"egg_hand\">") && xml.contains("cone=\"elliptic\""));
+    let targets = std::fs::read_to_string(mjcf.join("targets.csv")).unwrap();
+    assert_eq!(targets.lines().count(), csv.lines().count());
+    let _ = std::fs::remove_dir_all(&dir);
+    // a rate that is not positive is refused
+    let (code, _, err) = strata(&["hand", EGG, "--rate", "0"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("sample rate must be positive"), "{err}");
+}

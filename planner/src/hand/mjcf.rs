@@ -4,21 +4,24 @@
 //! **The model.** The object is a free body whose mesh is `c(u, v)` sampled over the chart (the
 //! spec's `u` range, each end ring closed by a flat cap), checked convex — MuJoCo collides with
 //! a mesh's convex hull, so a non-convex object is refused with where it is concave. Every
-//! fingertip is a sphere of the spec's `radius` ([`tip_radius`]) on three slide joints with position servos of the spec's
-//! `stiffness` (critically damped): a Cartesian fingertip, the joint trajectory's fingertip
-//! path made physical. Contacts have the spec's μ in elliptic cones (`condim` 3 for point
-//! contact, 4 with torsional friction for soft fingers). Gravity is the spec's `[object] load`
-//! on the object's unit mass (none by default), which the commanded forces balance.
+//! fingertip is a sphere of the spec's `radius` ([`tip_radius`]) on three slide joints with
+//! position servos of the spec's `stiffness` (critically damped): a Cartesian fingertip, the
+//! joint trajectory's fingertip path made physical. Contacts have the spec's μ in elliptic
+//! cones (`condim` 3 for point contact; 4, with torsional friction, for soft fingers, whose
+//! fingertips also get three spin hinges on servos). Gravity is the spec's `[object] load` on
+//! the object's unit mass (none by default), which the commanded forces balance.
 //!
-//! **The targets.** Per sample, each sphere centre's target: the plan's contact point, out by
-//! `r` along the surface normal (the sphere touches the object there) and into the object by
-//! `f / stiffness` (the commanded squeeze of [`super::trajectory`]). The sphere only
-//! translates; with the spec's `radius` the plan moves the contact on the object as the object
-//! turns (the rolling of [`super::strata`]), so the sphere's centre keeps the velocity of the
-//! object's material point at the contact and nothing slips. (Planned with point fingers and
-//! replayed with a sphere, it would slide by `r |ω × n|`, which friction resists: a replay of
-//! the egg drifts by about 0.8° per subsegment with r = 0.02, 1.6° with 0.05.) The finger chains themselves are not in the model (the spec gives tip expressions, not
-//! joints with axes); the joint angles are in `joints.csv`.
+//! **The targets.** Per sample, each sphere centre's target: the plan's fingertip (the contact
+//! point out by `r` along the surface normal: the sphere touches the object there) moved into
+//! the object by `f / stiffness` (the commanded squeeze of [`super::trajectory`]). With the spec's `radius`
+//! the plan moves the contact on the object as the object turns (the rolling of
+//! [`super::strata`]), so the sphere's centre keeps the velocity of the object's material point
+//! at the contact and nothing slips; a soft fingertip also spins with the object about the
+//! normal ([`super::trajectory::Sample::spins`]), so its torsion does not slip either.
+//! (Planned with point fingers and replayed with a sphere, it would slide by `r |ω × n|`,
+//! which friction resists: the egg then drifts by about 0.6° per subsegment with r = 0.02,
+//! 1.6° with 0.05.) The finger chains themselves are not in the model (the spec gives tip
+//! expressions, not joints with axes); the joint angles are in `joints.csv`.
 
 use super::model::{HandError, HandModel};
 use super::task::HandPlan;
@@ -45,6 +48,10 @@ const MESH: (usize, usize) = (40, 64);
 /// Mass of the object and of each fingertip (model units).
 const OBJECT_MASS: f64 = 1.0;
 const TIP_MASS: f64 = 0.05;
+
+/// Rotor inertia and stiffness of the fingertip's spin servos (model units).
+const SPIN_ARMATURE: f64 = 0.01;
+const SPIN_STIFFNESS: f64 = 100.0;
 
 /// A triangle mesh: vertices (object frame) and outward triangles.
 pub type Mesh = (Vec<[f64; 3]>, Vec<[usize; 3]>);
@@ -150,16 +157,18 @@ fn vec3(v: [f64; 3]) -> String {
     format!("{} {} {}", num(v[0]), num(v[1]), num(v[2]))
 }
 
-/// The centre of finger `i`'s sphere at sample `s`: its target, out by `r` along the normal.
-fn centre(traj: &Trajectory, s: usize, i: usize, r: f64) -> [f64; 3] {
+/// The centre of finger `i`'s sphere at sample `s`: its target (for fingertips of the spec's
+/// radius already the sphere's centre), out by `extra` along the normal (the small sphere of
+/// point fingers).
+fn centre(traj: &Trajectory, s: usize, i: usize, extra: f64) -> [f64; 3] {
     let x = &traj.samples[s];
-    [0, 1, 2].map(|k| x.targets[i][k] + r * x.normals[i][k])
+    [0, 1, 2].map(|k| x.targets[i][k] + extra * x.normals[i][k])
 }
 
 /// Where finger `i`'s sphere starts: touching the object at the first sample's contact.
-fn rest(traj: &Trajectory, i: usize, r: f64) -> [f64; 3] {
+fn rest(traj: &Trajectory, i: usize, extra: f64) -> [f64; 3] {
     let x = &traj.samples[0];
-    [0, 1, 2].map(|k| x.tips[i][k] + r * x.normals[i][k])
+    [0, 1, 2].map(|k| x.tips[i][k] + extra * x.normals[i][k])
 }
 
 /// The MJCF model of the hand's object and fingertips (see the module docs), with the
@@ -169,6 +178,7 @@ pub fn model_xml(model: &HandModel, traj: &Trajectory) -> Result<String, HandErr
     let (vs, faces) = check_convex(model)?;
     let h = &model.hand;
     let mu = h.mu;
+    let soft = is_soft(model);
     let (condim, torsion) = match h.model {
         super::ContactModel::Point => (3, 0.0),
         super::ContactModel::Soft { torsion } => (4, torsion * mu),
@@ -217,13 +227,26 @@ pub fn model_xml(model: &HandModel, traj: &Trajectory) -> Result<String, HandErr
         let _ = writeln!(
             w,
             "    <body name=\"{name}\" pos=\"{}\">",
-            vec3(rest(traj, i, tip_radius))
+            vec3(rest(traj, i, tip_radius - h.radius))
         );
         for (k, axis) in ["1 0 0", "0 1 0", "0 0 1"].iter().enumerate() {
             let _ = writeln!(
                 w,
                 "      <joint name=\"{name}_{}\" type=\"slide\" axis=\"{axis}\"/>",
                 ["x", "y", "z"][k]
+            );
+        }
+        // a soft fingertip's spin about the contact normal (Sample::spins), as x-y-z hinges
+        for (k, axis) in ["1 0 0", "0 1 0", "0 0 1"]
+            .iter()
+            .enumerate()
+            .filter(|_| soft)
+        {
+            let _ = writeln!(
+                w,
+                "      <joint name=\"{name}_r{}\" type=\"hinge\" axis=\"{axis}\" armature=\"{}\"/>",
+                ["x", "y", "z"][k],
+                num(SPIN_ARMATURE)
             );
         }
         let _ = writeln!(
@@ -234,6 +257,7 @@ pub fn model_xml(model: &HandModel, traj: &Trajectory) -> Result<String, HandErr
         );
     }
     let _ = writeln!(w, "  </worldbody>\n  <actuator>");
+    let kv_spin = 2.0 * (SPIN_STIFFNESS * SPIN_ARMATURE).sqrt();
     for f in &h.fingers {
         let name = crate::svg::escape(&f.name);
         for a in ["x", "y", "z"] {
@@ -244,9 +268,31 @@ pub fn model_xml(model: &HandModel, traj: &Trajectory) -> Result<String, HandErr
                 num(kv)
             );
         }
+        for a in ["rx", "ry", "rz"].iter().filter(|_| soft) {
+            let _ = writeln!(
+                w,
+                "    <position name=\"{name}_{a}\" joint=\"{name}_{a}\" kp=\"{}\" kv=\"{}\"/>",
+                num(SPIN_STIFFNESS),
+                num(kv_spin)
+            );
+        }
     }
     let _ = writeln!(w, "  </actuator>\n</mujoco>");
     Ok(x)
+}
+
+/// Soft fingers transmit torsion: their fingertips get spin hinges that follow the object's
+/// spin about the normal ([`super::trajectory::Sample::spins`]); point contacts need none.
+fn is_soft(model: &HandModel) -> bool {
+    matches!(model.hand.model, super::ContactModel::Soft { .. })
+}
+
+/// The angles `(a, b, c)` of the hinge chain x, y, z with `R = R_x(a) R_y(b) R_z(c)`.
+fn xyz_angles(r: &Mat3) -> [f64; 3] {
+    let b = r[0][2].clamp(-1.0, 1.0).asin();
+    let a = (-r[1][2]).atan2(r[2][2]);
+    let c = (-r[0][1]).atan2(r[0][0]);
+    [a, b, c]
 }
 
 /// Unit quaternion `(w, x, y, z)` of a rotation matrix (Shepperd's method, by nalgebra).
@@ -258,10 +304,12 @@ fn quaternion(r: &Mat3) -> [f64; 4] {
 
 /// The actuator targets over time, as CSV: `time`, the subsegment (1-based; 0 at the start),
 /// per finger the slide-joint targets `finger_x, finger_y, finger_z` (sphere centre minus its
-/// initial position) and whether it touches, then the planned object pose
+/// initial position), whether it touches and, for soft fingers, its spin hinges `finger_rx,
+/// finger_ry, finger_rz` ([`super::trajectory::Sample::spins`]), then the planned object pose
 /// (`px, py, pz, qw, qx, qy, qz`).
 pub fn targets_csv(model: &HandModel, plan: &HandPlan, traj: &Trajectory) -> String {
     let tip_radius = tip_radius(model);
+    let soft = is_soft(model);
     let nf = model.hand.fingers.len();
     let mut header = vec!["time".to_string(), "subsegment".into()];
     for f in &model.hand.fingers {
@@ -269,19 +317,26 @@ pub fn targets_csv(model: &HandModel, plan: &HandPlan, traj: &Trajectory) -> Str
             header.push(format!("{}_{a}", f.name));
         }
         header.push(format!("{}_contact", f.name));
+        for a in ["rx", "ry", "rz"].iter().filter(|_| soft) {
+            header.push(format!("{}_{a}", f.name));
+        }
     }
     header.extend(["px", "py", "pz", "qw", "qx", "qy", "qz"].map(String::from));
     let mut out = header.join(",") + "\n";
-    let start: Vec<[f64; 3]> = (0..nf).map(|i| rest(traj, i, tip_radius)).collect();
+    let extra = tip_radius - model.hand.radius;
+    let start: Vec<[f64; 3]> = (0..nf).map(|i| rest(traj, i, extra)).collect();
     for (s, x) in traj.samples.iter().enumerate() {
         let sub = x
             .segment
             .map_or(0, |k| plan.charts.iter().filter(|&&c| c <= k).count());
         let mut row = vec![format!("{}", x.time), sub.to_string()];
         for (i, c) in start.iter().enumerate() {
-            let p = centre(traj, s, i, tip_radius);
+            let p = centre(traj, s, i, extra);
             row.extend((0..3).map(|k| format!("{}", p[k] - c[k])));
             row.push(u8::from(x.contact[i]).to_string());
+            if soft {
+                row.extend(xyz_angles(&x.spins[i]).iter().map(|v| format!("{v}")));
+            }
         }
         row.extend(x.position.iter().map(|v| format!("{v}")));
         row.extend(quaternion(&x.rotation).iter().map(|v| format!("{v}")));

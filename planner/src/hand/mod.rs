@@ -5,6 +5,7 @@
 //! | concept | module |
 //! |---|---|
 //! | hand specs | [`spec`] |
+//! | finger chains as joints (URDF-style, or from a URDF file) | [`chain`] |
 //! | the rotation task, the time law of the joints | [`rotation_task`], [`motion`] |
 //! | the stratified system of a hand | [`strata`] |
 //! | numeric evaluation of surface and chains (tapes or generated) | [`geometry`] |
@@ -17,6 +18,7 @@
 //! | MuJoCo model and actuator targets | [`mjcf`] |
 //! | plan JSON and figures | [`report`] |
 
+pub mod chain;
 pub mod clearance;
 pub mod geometry;
 pub mod kinematics;
@@ -37,5 +39,8 @@ pub use motion::Motion;
 pub use planner::{GeneratedHand, HandPlanner};
 pub use rotation_task::{Task, TaskError, MAX_SUBSEGMENTS};
 pub use spec::{ChainExprs, ContactModel, Finger, Hand, HandSpec, Kinematics};
-pub use task::{least_friction_for_task, plan_rotation, Frame, HandPlan, PieceReport, StageTimes};
-pub use trajectory::{trajectory, Sample, Trajectory};
+pub use task::{
+    least_friction_for_task, plan_rotation, plan_rotation_from, Frame, HandPlan, PieceReport,
+    Resume, StageTimes,
+};
+pub use trajectory::{Sample, Trajectory};

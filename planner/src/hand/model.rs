@@ -232,11 +232,14 @@ impl HandModel {
         (c, n.map(|x| x / l))
     }
 
-    /// Fingertip `i` in the object frame: `c(u_i, v_i) + h_i n(u_i, v_i)`.
+    /// Fingertip `i` in the object frame: `c(u_i, v_i) + (h_i + r) n(u_i, v_i)` — the contact
+    /// point lifted by `h_i`, and for fingertips of radius `r` the sphere's centre (what the
+    /// finger's chain reaches).
     pub fn tip_object(&self, x: &[f64], i: usize) -> [f64; 3] {
         let s = Hand::finger_state(i);
         let (c, n) = self.surface(x[s], x[s + 1]);
-        [0, 1, 2].map(|k| c[k] + x[s + 2] * n[k])
+        let h = x[s + 2] + self.hand.radius;
+        [0, 1, 2].map(|k| c[k] + h * n[k])
     }
 
     /// The object orientation `R_0 cay(q)` of state `x` in the chart at `r0` (the rotation

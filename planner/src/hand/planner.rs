@@ -147,6 +147,41 @@ impl HandPlanner {
         plan_rotation(self, task, trace, progress)
     }
 
+    /// Re-plan the rest of `task` from a measured state (closed-loop execution,
+    /// [`super::task::plan_rotation_from`]): from subsegment `resume.subsegment` on, where the
+    /// object and the contacts really are; traced, so [`Self::trajectory`] samples it.
+    pub fn replan(&self, task: &Task, resume: &super::task::Resume) -> Result<HandPlan, HandError> {
+        super::task::plan_rotation_from(self, task, Some(resume), true, &mut |_, _| {})
+    }
+
+    /// The fingertip targets of trajectory sample `s` re-anchored on the measured object pose
+    /// `(rotation, position)` (closed-loop execution, each control cycle): every finger's
+    /// contact, height and commanded squeeze are the plan's, in the object frame, carried
+    /// rigidly to where the object is — at the planned pose they are [`Sample::targets`].
+    ///
+    /// [`Sample::targets`]: super::trajectory::Sample::targets
+    pub fn targets_at(
+        &self,
+        s: &super::trajectory::Sample,
+        rotation: &crate::rotation::Mat3,
+        position: [f64; 3],
+    ) -> Vec<[f64; 3]> {
+        use crate::rotation::{apply, transpose};
+        let k = self.model.hand.stiffness;
+        let back = transpose(&s.rotation);
+        (0..s.fingers.len())
+            .map(|i| {
+                let [u, v, h] = s.fingers[i];
+                let (c, n) = self.model.surface(u, v);
+                let f = apply(&back, s.forces[i]);
+                let h = h + self.model.hand.radius;
+                let local = [0, 1, 2].map(|j| c[j] + h * n[j] + f[j] / k);
+                let w = apply(rotation, local);
+                [0, 1, 2].map(|j| position[j] + w[j])
+            })
+            .collect()
+    }
+
     /// The joint trajectory of a traced `plan`, sampled at `rate` per second with the spec's
     /// time law, links checked against the object and the commanded squeeze
     /// ([`super::trajectory`]).

@@ -310,6 +310,8 @@ pub struct ReportOptions<'a> {
     /// Write a MuJoCo model of hand and object and the trajectory's actuator targets here
     /// ([`super::mjcf`]).
     pub mjcf: Option<&'a std::path::Path>,
+    /// Write the joint trajectory (as `joints.csv`) to this file.
+    pub trajectory: Option<&'a std::path::Path>,
 }
 
 /// The default sample rate of the joint trajectory (per second).
@@ -322,6 +324,7 @@ impl Default for ReportOptions<'_> {
             json: false,
             rate: DEFAULT_RATE,
             mjcf: None,
+            trajectory: None,
         }
     }
 }
@@ -360,6 +363,20 @@ pub fn run_hand(
         write(dir, "snapshots.svg", &snapshots_svg(model, &plan, 10))?;
         write(dir, "mu.svg", &mu_svg(model, &plan))?;
         write(dir, "joints.csv", &joints_csv(planner, &plan, &traj))?;
+    }
+    if let Some(path) = opts.trajectory {
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => std::path::Path::new("."),
+        };
+        let name = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .ok_or_else(|| ReportError::Io {
+                path: path.to_path_buf(),
+                source: std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a file name"),
+            })?;
+        write(dir, name, &joints_csv(planner, &plan, &traj))?;
     }
     if let Some(dir) = opts.mjcf {
         let model_xml = super::mjcf::model_xml(model, &traj).map_err(hand_err)?;
@@ -467,6 +484,9 @@ pub fn run_hand(
             "wrote {0}/plan.json, {0}/joints.csv, {0}/contacts.svg, {0}/snapshots.svg, {0}/mu.svg\n",
             dir.display()
         );
+    }
+    if let Some(path) = opts.trajectory {
+        s += &format!("wrote {}\n", path.display());
     }
     if let Some(dir) = opts.mjcf {
         s += &format!(

@@ -27,7 +27,7 @@
 //! | `[object] surface` | `c(u, v)`: three expressions over `u`, `v` and the parameters (object frame) |
 //! | `[object] u` | `[low, high]`: the open range of `u` inside which the chart is regular (default ±1.5) |
 //! | `[object] load` | optional constant external force on the object, world frame (e.g. its weight `[0, 0, -m g]`): the commanded finger forces balance it on top of the squeeze (default none) |
-//! | `[[kinematics]]` | `name`, `joints` (at least three for a fingertip to reach points in space), `tip` (fingertip in the base frame), optional `links` (intermediate points, for drawing), optional `limits` (`[low, high]` per joint, radians or lengths: every planned configuration keeps them) |
+//! | `[[kinematics]]` | `name`, `joints` (at least three for a fingertip to reach points in space), `tip` (fingertip in the base frame), optional `links` (intermediate points, drawn and checked against the object), optional `limits` (`[low, high]` per joint, radians or lengths: every planned configuration keeps them). Or as joints, URDF-style ([`super::chain`]): `chain = [{ type = "revolute" \| "continuous" \| "prismatic" \| "fixed", origin = [x, y, z] (numbers or parameters), rpy = [r, p, y], axis = [x, y, z] }, …]` with `joints` naming those that move and `tip` the fingertip in the last link's frame; or `urdf = { file, base, tip }`: the chain between two links of a URDF file (relative to the spec), its joint names and limits with it |
 //! | `[[finger]]` | `name`, `kinematics`, `base` (world position), `yaw` (base rotation about z, radians), `ray` (world direction from the object centre on which its nominal contact lies), optional `guess` (joint angles, radians, where inverse kinematics starts first). Of the branches (e.g. elbow up or down) the planner takes the one whose links clear the object most at the start and follows it continuously; a link inside the object anywhere refuses the plan; joint `limits` pin a branch |
 //! | `[contact]` | `model = "point"` (point contact with friction) or `"soft"` with `torsion = γ` (a length); `mu` (> 0); `safety` (friction safety factor s ≥ 1, default 1.1: every grasp the plan visits holds with μ/s); `lift` (height ε of a finger lift, a length); `radius` (fingertip sphere radius, default 0: point fingers; a sphere rolls on the object as it turns); `squeeze` (total normal force the fingers press with, default 1) and `stiffness` (of a fingertip's position or impedance control, force per length, default 1000: the commanded tip penetration is force / stiffness) |
 //! | `[task]` | optional: rotate by `angle` (radians) about `axis` in `subsegments` pieces (1 to 10 000) |
@@ -100,13 +100,21 @@ fn default_u() -> [f64; 2] {
 #[serde(deny_unknown_fields)]
 struct RawKinematics {
     name: String,
+    #[serde(default)]
     joints: Vec<String>,
-    tip: Vec<String>,
+    #[serde(default)]
+    tip: Option<Vec<String>>,
     #[serde(default)]
     links: Vec<Vec<String>>,
     #[serde(default)]
     limits: Option<Vec<[f64; 2]>>,
+    #[serde(default)]
+    chain: Option<Vec<chain_spec::RawJoint>>,
+    #[serde(default)]
+    urdf: Option<chain_spec::RawUrdf>,
 }
+
+mod chain_spec;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -373,8 +381,13 @@ impl HandSpec {
         }
         let mut kinematics = Vec::new();
         let mut chains = Vec::new();
-        for k in &raw.kinematics {
-            let loc = format!("kinematics `{}`", k.name);
+        let resolved: Vec<chain_spec::Resolved> = raw
+            .kinematics
+            .iter()
+            .map(|k| chain_spec::resolve(k, file))
+            .collect::<Result<_, _>>()?;
+        for (raw_k, k) in raw.kinematics.iter().zip(&resolved) {
+            let loc = format!("kinematics `{}`", raw_k.name);
             if k.joints.is_empty() {
                 return Err(err(file, &loc, "needs at least one joint"));
             }
@@ -426,7 +439,7 @@ impl HandSpec {
                 }
             }
             kinematics.push(Kinematics {
-                name: k.name.clone(),
+                name: raw_k.name.clone(),
                 joints: k.joints.clone(),
                 links: links.len(),
                 limits: k.limits.clone(),
@@ -466,7 +479,7 @@ impl HandSpec {
                 ));
             }
             if let Some(g) = &f.guess {
-                if g.len() != raw.kinematics[kinematics].joints.len() {
+                if g.len() != resolved[kinematics].joints.len() {
                     return Err(err(
                         file,
                         &loc,
@@ -474,7 +487,7 @@ impl HandSpec {
                             "guess has {} joint values, kinematics `{}` has {} joints",
                             g.len(),
                             f.kinematics,
-                            raw.kinematics[kinematics].joints.len()
+                            resolved[kinematics].joints.len()
                         ),
                     ));
                 }

@@ -134,7 +134,36 @@ pub fn plan_rotation(
     trace: bool,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<HandPlan, HandError> {
-    match plan_once(planner, task, trace, progress) {
+    plan_rotation_from(planner, task, None, trace, progress)
+}
+
+/// Where a re-plan starts (closed-loop execution): the object's measured pose, every finger's
+/// measured contact `(u, v)` on it (all fingers touching: a controller re-plans between gait
+/// cycles, after a placement), and the subsegment of the task to go on with (0-based).
+#[derive(Clone, Debug)]
+pub struct Resume {
+    /// The next subsegment of the task (0-based).
+    pub subsegment: usize,
+    /// The measured object orientation (world; the task's start is the identity).
+    pub rotation: Mat3,
+    /// The measured object position.
+    pub position: [f64; 3],
+    /// Every finger's measured contact `(u, v)` on the object.
+    pub contacts: Vec<[f64; 2]>,
+}
+
+/// [`plan_rotation`] from a measured state: the rest of the task (subsegments
+/// `resume.subsegment..`) planned from where the object and the contacts really are, toward the
+/// task's own subsegment goals — what the Lafferriere–Sussmann iterations do within a
+/// subsegment, applied to the real state. `None` plans the whole task from the nominal grasp.
+pub fn plan_rotation_from(
+    planner: &HandPlanner,
+    task: &Task,
+    resume: Option<&Resume>,
+    trace: bool,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<HandPlan, HandError> {
+    match plan_once(planner, task, resume, trace, progress) {
         Err(HandError::Friction {
             when,
             seen,
@@ -168,7 +197,7 @@ pub fn least_friction_for_task(
     let original = model.mu();
     let plans = |mu: f64| -> Result<bool, HandError> {
         model.set_mu(mu);
-        match plan_once(planner, task, false, &mut |_, _| {}) {
+        match plan_once(planner, task, None, false, &mut |_, _| {}) {
             Ok(_) => Ok(true),
             Err(HandError::Friction { .. }) => Ok(false),
             Err(e) => Err(e),
@@ -207,6 +236,23 @@ pub fn least_friction_for_task(
     result
 }
 
+/// The chart state of a measured start (Cayley chart centred at the measured orientation).
+fn resumed_state(m: &Resume, nf: usize) -> Result<Vec<f64>, HandError> {
+    if m.contacts.len() != nf {
+        return Err(HandError::Trajectory(format!(
+            "the measured state has {} contacts, the hand {nf} fingers",
+            m.contacts.len()
+        )));
+    }
+    let mut x = vec![0.0; 6 + 3 * nf];
+    x[..3].copy_from_slice(&m.position);
+    for (i, c) in m.contacts.iter().enumerate() {
+        let s = Hand::finger_state(i);
+        x[s..s + 2].copy_from_slice(c);
+    }
+    Ok(x)
+}
+
 /// Check every finger's links against the object (and each other) at `joints`, object pose
 /// `(r, p)`; keep the least clearances seen; refuse a link inside the object.
 fn check_clearance(
@@ -237,6 +283,7 @@ fn check_clearance(
 fn plan_once(
     hand_planner: &HandPlanner,
     task: &Task,
+    resume: Option<&Resume>,
     trace: bool,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<HandPlan, HandError> {
@@ -266,18 +313,15 @@ fn plan_once(
     let t_kin = Instant::now();
     let closure0 = model.closure_time();
     let mut kin_time = Duration::ZERO;
-    let mut r0 = crate::rotation::IDENTITY;
-    let mut x = model.nominal_state()?;
+    let (mut r0, mut x, first) = match resume {
+        None => (crate::rotation::IDENTITY, model.nominal_state()?, 0),
+        Some(m) => (m.rotation, resumed_state(m, nf)?, m.subsegment),
+    };
+    let p0 = [x[0], x[1], x[2]];
     let mut joints: Vec<Vec<f64>> = Vec::new();
     for i in 0..nf {
         let target = model.tip_world(&x, &r0, i);
-        joints.push(model.inverse_clear(
-            i,
-            target,
-            &r0,
-            [0.0; 3],
-            "its nominal contact at the start",
-        )?);
+        joints.push(model.inverse_clear(i, target, &r0, p0, "its contact at the start")?);
     }
     let mut clearance = vec![f64::INFINITY; nf];
     let mut finger_distance = f64::INFINITY;
@@ -285,7 +329,7 @@ fn plan_once(
         model,
         &joints,
         &r0,
-        [0.0; 3],
+        p0,
         "at the start",
         &mut clearance,
         &mut finger_distance,
@@ -304,11 +348,12 @@ fn plan_once(
         });
     }
     kin_time += t_kin.elapsed();
-    let start_r = r0;
+    // the task is defined from the identity, wherever a re-plan starts
+    let start_r = crate::rotation::IDENTITY;
     let mut frames = vec![Frame {
         t: 0.0,
         r: r0,
-        p: [0.0; 3],
+        p: p0,
         fingers: finger_coordinates(&x, nf),
         joints: joints.clone(),
         mu_star: mu0,
@@ -328,7 +373,7 @@ fn plan_once(
     let mut pieces = Vec::new();
     let mut plan_time = Duration::ZERO;
     let mut t = 0.0;
-    for k in 0..task.subsegments {
+    for k in first..task.subsegments {
         progress(k + 1, task.subsegments);
         let tk = Instant::now();
         let target_r = mul(

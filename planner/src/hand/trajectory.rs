@@ -44,8 +44,11 @@ pub struct Sample {
     pub rotation: Mat3,
     /// Object position.
     pub position: [f64; 3],
-    /// Every fingertip (the plan's contact point, lifted by `h` along the normal).
+    /// Every fingertip ([`HandModel::tip_object`] in the world: the contact point lifted by
+    /// `h` along the normal, and by the fingertip radius).
     pub tips: Vec<[f64; 3]>,
+    /// Every finger's `(u, v, h)` in the object's tubular chart.
+    pub fingers: Vec<[f64; 3]>,
     /// The outward surface normal under every fingertip.
     pub normals: Vec<[f64; 3]>,
     /// Which fingers touch the object.
@@ -56,6 +59,10 @@ pub struct Sample {
     pub targets: Vec<[f64; 3]>,
     /// Every finger's joint angles.
     pub joints: Vec<Vec<f64>>,
+    /// Every fingertip's orientation (world frame; the identity at the start): a touching
+    /// fingertip spins with the object about the contact normal, at `(ω · n) n`, so a soft
+    /// contact transmits torsion without slipping (see [`spin`]); otherwise it only translates.
+    pub spins: Vec<Mat3>,
 }
 
 /// A sampled hand trajectory (see the module docs).
@@ -156,13 +163,21 @@ impl Sampler<'_> {
                 let s = Hand::finger_state(i);
                 let n = model.surface(y[s], y[s + 1]).1;
                 if contact[i] {
-                    -crate::rotation::dot(f[i], n).max(-1.0).min(0.0)
+                    -(crate::rotation::dot(f[i], n).clamp(-1.0, 0.0))
                 } else {
                     0.0
                 }
             })
             .collect();
-        let carry = balance_load(&tips, &weights, p, model.hand.load);
+        // the forces act at the contacts, a fingertip radius below the tips
+        let at: Vec<[f64; 3]> = (0..nf)
+            .map(|i| {
+                let s = Hand::finger_state(i);
+                let n = apply(&r, model.surface(y[s], y[s + 1]).1);
+                [0, 1, 2].map(|k| tips[i][k] - model.hand.radius * n[k])
+            })
+            .collect();
+        let carry = balance_load(&at, &weights, p, model.hand.load);
         let mut normals = Vec::with_capacity(nf);
         let mut forces = Vec::with_capacity(nf);
         let mut targets = Vec::with_capacity(nf);
@@ -207,6 +222,13 @@ impl Sampler<'_> {
             forces,
             targets,
             joints: self.joints.clone(),
+            spins: Vec::new(),
+            fingers: (0..nf)
+                .map(|i| {
+                    let s = Hand::finger_state(i);
+                    [y[s], y[s + 1], y[s + 2]]
+                })
+                .collect(),
         });
         Ok(())
     }
@@ -372,5 +394,36 @@ pub fn trajectory(
             time += dwell_after;
         }
     }
-    Ok(s.out)
+    let mut out = s.out;
+    spin(&mut out.samples);
+    Ok(out)
+}
+
+/// Integrate every fingertip's spin (see [`Sample::spins`]): between consecutive samples the
+/// object turns by the rotation vector `θ` of `R_{k+1} R_kᵀ` (world frame), and a fingertip in
+/// contact at both turns by `(θ · n) n` about its contact normal. Spinning about the normal
+/// through the contact leaves the material velocity at the contact unchanged, so the rolling
+/// of [`super::strata`] still holds.
+pub fn spin(samples: &mut [Sample]) {
+    use nalgebra::{Matrix3, Rotation3, Vector3};
+    let nf = samples.first().map_or(0, |s| s.tips.len());
+    let mut tips = vec![Rotation3::<f64>::identity(); nf];
+    let mat = |r: &Mat3| Rotation3::from_matrix_unchecked(Matrix3::from_fn(|a, b| r[a][b]));
+    for k in 0..samples.len() {
+        if k > 0 {
+            let step = mat(&samples[k].rotation) * mat(&samples[k - 1].rotation).inverse();
+            // through the quaternion: robust where the step is (nearly) the identity
+            let theta = nalgebra::UnitQuaternion::from_rotation_matrix(&step).scaled_axis();
+            for (i, tip) in tips.iter_mut().enumerate() {
+                if samples[k].contact[i] && samples[k - 1].contact[i] {
+                    let n = Vector3::from(samples[k].normals[i]);
+                    *tip = Rotation3::new(n * theta.dot(&n)) * *tip;
+                }
+            }
+        }
+        samples[k].spins = tips
+            .iter()
+            .map(|t| [0, 1, 2].map(|a| [0, 1, 2].map(|b| t[(a, b)])))
+            .collect();
+    }
 }

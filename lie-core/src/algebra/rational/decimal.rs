@@ -24,7 +24,7 @@ fn push_int(out: &mut Vec<u8>, v: i128) {
 }
 
 impl Rational {
-    /// Append `p` or `p/q` (as [`Display`](fmt::Display) writes it) to `out`, without
+    /// Append `p` or `p/q` (as [`Display`](std::fmt::Display) writes it) to `out`, without
     /// allocating for the machine-size representations — for writing long series fast.
     ///
     /// ```

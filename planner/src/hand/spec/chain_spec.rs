@@ -1,0 +1,187 @@
+//! A `[[kinematics]]` entry given as joints (`chain = [...]`) or as a URDF file's chain
+//! (`urdf = { file, base, tip }`), turned into the joint names, fingertip and link expressions
+//! and limits every other entry has ([`crate::hand::chain`]).
+
+use super::{err, RawKinematics};
+use crate::hand::chain::{chain_expressions, urdf_chain, Joint, JointKind};
+use lie_core::system::SpecError;
+use serde::Deserialize;
+
+/// A number or an expression (a parameter such as `l`).
+#[derive(Deserialize, Clone)]
+#[serde(untagged)]
+pub(super) enum Scalar {
+    Num(f64),
+    Expr(String),
+}
+
+impl Scalar {
+    fn text(&self) -> String {
+        match self {
+            Scalar::Num(v) => format!("{v:?}"),
+            Scalar::Expr(s) => s.clone(),
+        }
+    }
+}
+
+/// One joint of `chain = [...]`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawJoint {
+    #[serde(rename = "type")]
+    kind: String,
+    #[serde(default)]
+    origin: Option<[Scalar; 3]>,
+    #[serde(default)]
+    rpy: Option<[f64; 3]>,
+    axis: Option<[f64; 3]>,
+}
+
+/// `urdf = { file, base, tip }`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawUrdf {
+    file: String,
+    base: String,
+    tip: String,
+}
+
+/// Joint names, tip and link expressions, limits of an entry.
+pub(super) struct Resolved {
+    pub joints: Vec<String>,
+    pub tip: Vec<String>,
+    pub links: Vec<Vec<String>>,
+    pub limits: Option<Vec<[f64; 2]>>,
+}
+
+fn joint(j: &RawJoint, loc: &str, file: &str) -> Result<Joint, SpecError> {
+    let kind =
+        match j.kind.as_str() {
+            "revolute" | "continuous" => JointKind::Revolute,
+            "prismatic" => JointKind::Prismatic,
+            "fixed" => JointKind::Fixed,
+            other => return Err(err(
+                file,
+                loc,
+                format!(
+                    "unknown joint type `{other}`; use revolute, continuous, prismatic or fixed"
+                ),
+            )),
+        };
+    let axis = j.axis.unwrap_or([0.0; 3]);
+    if kind != JointKind::Fixed
+        && !(axis.iter().all(|v| v.is_finite()) && axis.iter().any(|v| *v != 0.0))
+    {
+        return Err(err(file, loc, "needs a nonzero finite `axis`"));
+    }
+    let rpy = j.rpy.unwrap_or([0.0; 3]);
+    if rpy.iter().any(|v| !v.is_finite()) {
+        return Err(err(file, loc, "`rpy` must be finite"));
+    }
+    Ok(Joint {
+        kind,
+        origin: j
+            .origin
+            .clone()
+            .map_or(["0".into(), "0".into(), "0".into()], |o| {
+                o.map(|s| s.text())
+            }),
+        rpy,
+        axis,
+    })
+}
+
+/// The entry `k` as joint names, expressions and limits (unchanged when it gives `tip` as
+/// expressions over its joints).
+pub(super) fn resolve(k: &RawKinematics, file: &str) -> Result<Resolved, SpecError> {
+    let loc = format!("kinematics `{}`", k.name);
+    let offset = |tip: &Option<Vec<String>>| -> Result<[String; 3], SpecError> {
+        match tip {
+            None => Ok(["0".into(), "0".into(), "0".into()]),
+            Some(t) => <[String; 3]>::try_from(t.clone()).map_err(|t| {
+                err(
+                    file,
+                    format!("{loc} tip"),
+                    format!(
+                        "needs 3 components (the fingertip in the last link's frame), got {}",
+                        t.len()
+                    ),
+                )
+            }),
+        }
+    };
+    match (&k.chain, &k.urdf) {
+        (None, None) => Ok(Resolved {
+            joints: k.joints.clone(),
+            tip: k.tip.clone().ok_or_else(|| {
+                err(
+                    file,
+                    &loc,
+                    "needs `tip` (expressions over its joints), `chain` or `urdf`",
+                )
+            })?,
+            links: k.links.clone(),
+            limits: k.limits.clone(),
+        }),
+        (Some(_), Some(_)) => Err(err(file, &loc, "give either `chain` or `urdf`, not both")),
+        (Some(chain), None) => {
+            let joints: Vec<Joint> = chain
+                .iter()
+                .enumerate()
+                .map(|(i, j)| joint(j, &format!("{loc} chain, joint {}", i + 1), file))
+                .collect::<Result<_, _>>()?;
+            let moving = joints.iter().filter(|j| j.kind != JointKind::Fixed).count();
+            if moving != k.joints.len() {
+                return Err(err(
+                    file,
+                    &loc,
+                    format!(
+                        "`joints` names {} joints, the chain has {moving} that move",
+                        k.joints.len()
+                    ),
+                ));
+            }
+            let (tip, links) = chain_expressions(&joints, &k.joints, &offset(&k.tip)?);
+            Ok(Resolved {
+                joints: k.joints.clone(),
+                tip: tip.to_vec(),
+                links: links.into_iter().map(|l| l.to_vec()).collect(),
+                limits: k.limits.clone(),
+            })
+        }
+        (None, Some(u)) => {
+            // a relative path is relative to the spec's folder
+            let path = std::path::Path::new(file)
+                .parent()
+                .map_or_else(|| u.file.clone().into(), |d| d.join(&u.file));
+            let text = std::fs::read_to_string(&path).map_err(|e| {
+                err(
+                    file,
+                    format!("{loc} urdf"),
+                    format!("cannot read {}: {e}", path.display()),
+                )
+            })?;
+            let c = urdf_chain(&text, &u.base, &u.tip)
+                .map_err(|e| err(file, format!("{loc} urdf {}", u.file), e))?;
+            if !k.joints.is_empty() && k.joints != c.names {
+                return Err(err(
+                    file,
+                    &loc,
+                    format!("`joints` {:?} differ from the URDF chain's {:?} (leave `joints` out to take the URDF's)", k.joints, c.names),
+                ));
+            }
+            let (tip, links) = chain_expressions(&c.joints, &c.names, &offset(&k.tip)?);
+            let limits = match (&k.limits, c.limits.iter().all(Option::is_some)) {
+                (Some(l), _) => Some(l.clone()),
+                (None, true) => Some(c.limits.iter().flatten().copied().collect()),
+                (None, false) => None,
+            };
+            Ok(Resolved {
+                joints: c.names,
+                tip: tip.to_vec(),
+                links: links.into_iter().map(|l| l.to_vec()).collect(),
+                limits,
+            })
+        }
+    }
+}
