@@ -40,12 +40,18 @@ def replay(directory, gravity=None, settle=0.5):
         # override the model's gravity (the spec's load), e.g. to replay a load it was not planned for
         model.opt.gravity[:] = (0.0, 0.0, -gravity)
     data = mujoco.MjData(model)
+    if model.nkey > 0:
+        # finger chains start where the trajectory does
+        mujoco.mj_resetDataKeyframe(model, data, 0)
     with open(os.path.join(directory, "targets.csv")) as f:
         header = f.readline().strip().split(",")
     rows = np.loadtxt(os.path.join(directory, "targets.csv"), delimiter=",", skiprows=1, ndmin=2)
     col = {name: k for k, name in enumerate(header)}
     fingers = [h[:-8] for h in header if h.endswith("_contact")]
-    act = [f"{f}_{a}" for f in fingers for a in ("x", "y", "z", "rx", "ry", "rz") if f"{f}_{a}" in col]
+    # every actuator that has a column: Cartesian fingertips (f_x, f_y, f_z, spin f_rx …) or
+    # the joints of finger chains (f.joint)
+    act = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_ACTUATOR, a) for a in range(model.nu)]
+    act = [a for a in act if a in col]
     act_cols = [col[a] for a in act]
     act_ids = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, a) for a in act]
     object_body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "object")

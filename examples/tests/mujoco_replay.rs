@@ -41,8 +41,9 @@ fn replay(planner: &planner::hand::HandPlanner, name: &str) -> serde_json::Value
         .unwrap();
     let _ = std::fs::remove_dir_all(&dir);
     let report = String::from_utf8_lossy(&out.stdout);
+    // exit 1 means "not within 5°": the caller judges; anything else is a failure to run
     assert!(
-        out.status.success(),
+        out.status.code().is_some_and(|c| c <= 1) && !report.is_empty(),
         "{report}\n{}",
         String::from_utf8_lossy(&out.stderr)
     );
@@ -72,4 +73,37 @@ fn the_ellipsoid_is_held_through_its_turn_in_mujoco() {
             6,
         );
     }
+}
+
+#[test]
+fn the_egg_on_its_urdf_finger_chains_is_held_in_mujoco() {
+    // the same egg with its fingers read from examples/specs/seed3_finger.urdf: the MJCF model
+    // has the finger chains on joint servos (links colliding with the egg) instead of
+    // Cartesian fingertips. Held through the whole turn, never dropped, but it drifts more
+    // (7.5° at the end, measured; BENCHMARKS.md): the bound here is 10°
+    if !mujoco_ready() {
+        return;
+    }
+    let specs = concat!(env!("CARGO_MANIFEST_DIR"), "/specs");
+    let text = std::fs::read_to_string(format!("{specs}/egg_hand.toml")).unwrap();
+    let (a, b) = (
+        text.find("[[kinematics]]").unwrap(),
+        text.find("[[finger]]").unwrap(),
+    );
+    let spec = format!(
+        "{}[[kinematics]]\nname = \"seed3\"\nurdf = {{ file = \"seed3_finger.urdf\", base = \"base\", tip = \"tip\" }}\n\n{}",
+        &text[..a],
+        &text[b..]
+    );
+    let hand =
+        planner::hand::HandSpec::from_toml(&spec, &format!("{specs}/egg_urdf.toml")).unwrap();
+    let planner = planner::hand::HandPlanner::from_spec(&hand).unwrap();
+    let v = replay(&planner, "egg_urdf");
+    assert_eq!(
+        v["subsegment_errors_deg"].as_array().unwrap().len(),
+        10,
+        "{v}"
+    );
+    assert_eq!(v["dropped"], false, "{v}");
+    assert!(v["final_error_deg"].as_f64().unwrap() < 10.0, "{v}");
 }

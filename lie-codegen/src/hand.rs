@@ -4,6 +4,7 @@
 
 use crate::emit::{function_body, OpCount};
 use lie_core::expr::Id;
+use planner::hand::chain::JointKind;
 use planner::hand::{ContactModel, Finger, Hand, HandSpec, Kinematics, Task};
 use planner::stratified::Layout;
 use proc_macro2::{Ident, Literal, TokenStream};
@@ -85,7 +86,29 @@ fn kinematics(k: &Kinematics) -> TokenStream {
         }
         None => quote!(None),
     };
-    quote!(::planner::hand::Kinematics { name: #n.to_string(), joints: #j, links: #l, limits: #limits })
+    let chain = match &k.chain {
+        Some((joints, tip)) => {
+            let js = joints.iter().map(|j| {
+                let kind = match j.kind {
+                    JointKind::Revolute => quote!(Revolute),
+                    JointKind::Prismatic => quote!(Prismatic),
+                    JointKind::Fixed => quote!(Fixed),
+                };
+                let o = j.origin.iter();
+                let (rpy, axis) = (f3(j.rpy), f3(j.axis));
+                quote!(::planner::hand::chain::Joint {
+                    kind: ::planner::hand::chain::JointKind::#kind,
+                    origin: [#(#o.to_string()),*],
+                    rpy: #rpy,
+                    axis: #axis,
+                })
+            });
+            let t = f3(*tip);
+            quote!(Some((vec![#(#js),*], #t)))
+        }
+        None => quote!(None),
+    };
+    quote!(::planner::hand::Kinematics { name: #n.to_string(), joints: #j, links: #l, limits: #limits, chain: #chain })
 }
 
 fn finger(x: &Finger) -> TokenStream {

@@ -20,14 +20,23 @@
 //! normal ([`super::trajectory::Sample::spins`]), so its torsion does not slip either.
 //! (Planned with point fingers and replayed with a sphere, it would slide by `r |ω × n|`,
 //! which friction resists: the egg then drifts by about 0.6° per subsegment with r = 0.02,
-//! 1.6° with 0.05.) The finger chains themselves are not in the model (the spec gives tip
-//! expressions, not joints with axes); the joint angles are in `joints.csv`.
+//! 1.6° with 0.05.)
+//!
+//! **Finger chains.** Where every finger's kinematics is given as joints (`chain` or `urdf`),
+//! the fingers are their chains instead: nested bodies with the chain's joints and limits, a
+//! capsule per link (colliding with the object), the fingertip sphere at the chain's tip, a
+//! position servo per joint of stiffness `k ‖J_j‖²`, commanded `θ + Δθ` with
+//! `Δθ_j = (Jᵀ f)_j / k_j` so that at rest the finger presses with `f`, and a keyframe `start`
+//! where the trajectory starts. Fingers given by tip expressions have no joints with axes to
+//! build, so they are Cartesian fingertips; their joint angles are in `joints.csv`.
 
 use super::model::{HandError, HandModel};
 use super::task::HandPlan;
 use super::trajectory::Trajectory;
 use crate::rotation::{cross, dot, Mat3};
 use std::fmt::Write;
+
+mod chains;
 
 /// The sphere radius for point fingers (`radius = 0`), as a fraction of the object's size.
 const POINT_TIP: f64 = 0.002;
@@ -193,6 +202,7 @@ pub fn model_xml(model: &HandModel, traj: &Trajectory) -> Result<String, HandErr
         h.name
     );
     let _ = writeln!(w, "<mujoco model=\"{}\">", crate::svg::escape(&h.name));
+    let _ = writeln!(w, "  <compiler angle=\"radian\"/>");
     // the spec's load on the object as gravity on its mass (the fingertips' servos hold their
     // own small weight)
     let g = h.load.map(|c| c / OBJECT_MASS);
@@ -222,7 +232,12 @@ pub fn model_xml(model: &HandModel, traj: &Trajectory) -> Result<String, HandErr
         "    <light pos=\"0 0 6\" dir=\"0 0 -1\"/>\n    <body name=\"object\">\n      <freejoint name=\"object\"/>\n      <geom name=\"object\" type=\"mesh\" mesh=\"object\" mass=\"{}\" rgba=\"0.9 0.8 0.6 1\"/>\n    </body>",
         num(OBJECT_MASS)
     );
+    let chained = chains::chains(model).is_some();
     for (i, f) in h.fingers.iter().enumerate() {
+        if chained {
+            chains::finger_xml(model, i, tip_radius, w);
+            continue;
+        }
         let name = crate::svg::escape(&f.name);
         let _ = writeln!(
             w,
@@ -258,7 +273,11 @@ pub fn model_xml(model: &HandModel, traj: &Trajectory) -> Result<String, HandErr
     }
     let _ = writeln!(w, "  </worldbody>\n  <actuator>");
     let kv_spin = 2.0 * (SPIN_STIFFNESS * SPIN_ARMATURE).sqrt();
-    for f in &h.fingers {
+    for (i, f) in h.fingers.iter().enumerate() {
+        if chained {
+            chains::actuators_xml(model, traj, i, w);
+            continue;
+        }
         let name = crate::svg::escape(&f.name);
         for a in ["x", "y", "z"] {
             let _ = writeln!(
@@ -277,7 +296,11 @@ pub fn model_xml(model: &HandModel, traj: &Trajectory) -> Result<String, HandErr
             );
         }
     }
-    let _ = writeln!(w, "  </actuator>\n</mujoco>");
+    let _ = writeln!(w, "  </actuator>");
+    if chained {
+        chains::keyframe_xml(traj, w);
+    }
+    let _ = writeln!(w, "</mujoco>");
     Ok(x)
 }
 
@@ -312,8 +335,18 @@ pub fn targets_csv(model: &HandModel, plan: &HandPlan, traj: &Trajectory) -> Str
     let soft = is_soft(model);
     let nf = model.hand.fingers.len();
     let mut header = vec!["time".to_string(), "subsegment".into()];
+    let chained = chains::chains(model).is_some();
+    let stiff: Vec<Vec<f64>> = (0..nf)
+        .filter(|_| chained)
+        .map(|i| chains::stiffness(model, traj, i))
+        .collect();
     for f in &model.hand.fingers {
-        for a in ["x", "y", "z"] {
+        if chained {
+            for j in &model.hand.kinematics[f.kinematics].joints {
+                header.push(format!("{}.{j}", f.name));
+            }
+        }
+        for a in ["x", "y", "z"].iter().filter(|_| !chained) {
             header.push(format!("{}_{a}", f.name));
         }
         header.push(format!("{}_contact", f.name));
@@ -331,8 +364,13 @@ pub fn targets_csv(model: &HandModel, plan: &HandPlan, traj: &Trajectory) -> Str
             .map_or(0, |k| plan.charts.iter().filter(|&&c| c <= k).count());
         let mut row = vec![format!("{}", x.time), sub.to_string()];
         for (i, c) in start.iter().enumerate() {
-            let p = centre(traj, s, i, extra);
-            row.extend((0..3).map(|k| format!("{}", p[k] - c[k])));
+            if chained {
+                let q = chains::targets(model, x, i, &stiff[i]);
+                row.extend(q.iter().map(|v| format!("{v}")));
+            } else {
+                let p = centre(traj, s, i, extra);
+                row.extend((0..3).map(|k| format!("{}", p[k] - c[k])));
+            }
             row.push(u8::from(x.contact[i]).to_string());
             if soft {
                 row.extend(xyz_angles(&x.spins[i]).iter().map(|v| format!("{v}")));

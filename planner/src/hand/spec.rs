@@ -75,7 +75,7 @@ struct RawHand {
     object: RawObject,
     kinematics: Vec<RawKinematics>,
     finger: Vec<RawFinger>,
-    contact: RawContact,
+    contact: contact::RawContact,
     #[serde(default)]
     task: Option<RawTask>,
     #[serde(default)]
@@ -115,6 +115,8 @@ struct RawKinematics {
 }
 
 mod chain_spec;
+mod contact;
+pub use contact::DEFAULT_SAFETY;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -127,33 +129,6 @@ struct RawFinger {
     ray: [f64; 3],
     #[serde(default)]
     guess: Option<Vec<f64>>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawContact {
-    #[serde(default = "default_model")]
-    model: String,
-    mu: f64,
-    #[serde(default)]
-    torsion: Option<f64>,
-    #[serde(default)]
-    lift: Option<f64>,
-    #[serde(default)]
-    safety: Option<f64>,
-    #[serde(default)]
-    squeeze: Option<f64>,
-    #[serde(default)]
-    radius: Option<f64>,
-    #[serde(default)]
-    stiffness: Option<f64>,
-}
-
-/// The default friction safety factor: the planner keeps `μ* ≤ μ / 1.1` on every stratum.
-pub const DEFAULT_SAFETY: f64 = 1.1;
-
-fn default_model() -> String {
-    "point".into()
 }
 
 #[derive(Deserialize)]
@@ -195,6 +170,10 @@ pub struct Kinematics {
     /// Joint limits `[low, high]` per joint (radians, or lengths for prismatic joints), if
     /// the spec gives them: every planned configuration must keep them.
     pub limits: Option<Vec<[f64; 2]>>,
+    /// The chain as joints, when the spec gives it so (`chain` or `urdf`): origins evaluated
+    /// with the spec's parameters, and the fingertip in the last link's frame — what the
+    /// MuJoCo export builds the finger from ([`super::mjcf`]).
+    pub chain: Option<(Vec<super::chain::Joint>, [f64; 3])>,
 }
 
 /// A kinematic chain's expressions: fingertip and link points over the joints and the hand's
@@ -384,7 +363,7 @@ impl HandSpec {
         let resolved: Vec<chain_spec::Resolved> = raw
             .kinematics
             .iter()
-            .map(|k| chain_spec::resolve(k, file))
+            .map(|k| chain_spec::resolve(k, file, &params))
             .collect::<Result<_, _>>()?;
         for (raw_k, k) in raw.kinematics.iter().zip(&resolved) {
             let loc = format!("kinematics `{}`", raw_k.name);
@@ -443,6 +422,7 @@ impl HandSpec {
                 joints: k.joints.clone(),
                 links: links.len(),
                 limits: k.limits.clone(),
+                chain: k.chain.clone(),
             });
             chains.push(ChainExprs { pool, tip, links });
         }
@@ -501,62 +481,18 @@ impl HandSpec {
                 guess: f.guess.clone(),
             });
         }
-        let model = match (raw.contact.model.as_str(), raw.contact.torsion) {
-            ("point", None) => ContactModel::Point,
-            ("point", Some(_)) => {
-                return Err(err(
-                    file,
-                    "contact",
-                    "`torsion` belongs to model = \"soft\"",
-                ))
-            }
-            ("soft", Some(t)) if t > 0.0 && t.is_finite() => ContactModel::Soft { torsion: t },
-            ("soft", _) => {
-                return Err(err(
-                    file,
-                    "contact",
-                    "model = \"soft\" needs torsion = a positive coefficient",
-                ))
-            }
-            (m, _) => {
-                return Err(err(
-                    file,
-                    "contact model",
-                    format!("unknown model `{m}`; use \"point\" (point contact with friction) or \"soft\" (soft finger)"),
-                ))
-            }
-        };
-        if !(raw.contact.mu > 0.0 && raw.contact.mu.is_finite()) {
-            return Err(err(file, "contact mu", "must be positive"));
-        }
-        let lift = raw
-            .contact
-            .lift
-            .unwrap_or(lie_core::stratified::DEFAULT_LIFT);
-        if !(lift > 0.0 && lift.is_finite()) {
-            return Err(err(file, "contact lift", "must be positive"));
-        }
-        let safety = raw.contact.safety.unwrap_or(DEFAULT_SAFETY);
-        if !(safety >= 1.0 && safety.is_finite()) {
-            return Err(err(
-                file,
-                "contact safety",
-                "must be at least 1 (the planner keeps μ* ≤ μ / safety)",
-            ));
-        }
-        let positive = |v: Option<f64>, default: f64, key: &str| match v {
-            Some(v) if !(v > 0.0 && v.is_finite()) => Err(err(file, key, "must be positive")),
-            v => Ok(v.unwrap_or(default)),
-        };
-        let squeeze = positive(raw.contact.squeeze, 1.0, "contact squeeze")?;
-        let stiffness = positive(raw.contact.stiffness, 1000.0, "contact stiffness")?;
+        let contact::Contact {
+            model,
+            mu,
+            safety,
+            squeeze,
+            stiffness,
+            radius,
+            lift,
+        } = contact::contact(&raw.contact, file)?;
         let load = raw.object.load.unwrap_or([0.0; 3]);
         if load.iter().any(|v| !v.is_finite()) {
             return Err(err(file, "object load", "must be three finite numbers"));
-        }
-        let radius = raw.contact.radius.unwrap_or(0.0);
-        if !(radius >= 0.0 && radius.is_finite()) {
-            return Err(err(file, "contact radius", "must be zero or positive"));
         }
         let task = raw
             .task
@@ -577,7 +513,7 @@ impl HandSpec {
             kinematics,
             fingers,
             model,
-            mu: raw.contact.mu,
+            mu,
             safety,
             squeeze,
             stiffness,

@@ -52,22 +52,59 @@ pub(super) struct Resolved {
     pub tip: Vec<String>,
     pub links: Vec<Vec<String>>,
     pub limits: Option<Vec<[f64; 2]>>,
+    /// The joints (origins evaluated) and the tip offset, for a chain.
+    pub chain: Option<(Vec<Joint>, [f64; 3])>,
+}
+
+/// The joints with their origins, and the tip offset, evaluated with the spec's parameters.
+fn numeric(
+    joints: &[Joint],
+    tip: &[String; 3],
+    params: &[(String, f64)],
+    loc: &str,
+    file: &str,
+) -> Result<(Vec<Joint>, [f64; 3]), SpecError> {
+    let names: Vec<String> = params.iter().map(|p| p.0.clone()).collect();
+    let values: Vec<f64> = params.iter().map(|p| p.1).collect();
+    let mut pool = lie_core::expr::Pool::new();
+    let mut eval = |s: &str, what: &str| -> Result<f64, SpecError> {
+        let id = lie_core::parse::parse_expr(&mut pool, s, &[], &names)
+            .map_err(|e| err(file, format!("{loc} {what}"), e.to_string()))?;
+        Ok(pool.eval(id, &[], &values))
+    };
+    let mut out = Vec::with_capacity(joints.len());
+    for (i, j) in joints.iter().enumerate() {
+        let mut o = [0.0; 3];
+        for (v, s) in o.iter_mut().zip(&j.origin) {
+            *v = eval(s, &format!("chain, joint {} origin", i + 1))?;
+        }
+        out.push(Joint {
+            origin: o.map(|v| format!("{v:?}")),
+            ..j.clone()
+        });
+    }
+    let mut t = [0.0; 3];
+    for (v, s) in t.iter_mut().zip(tip) {
+        *v = eval(s, "tip")?;
+    }
+    Ok((out, t))
 }
 
 fn joint(j: &RawJoint, loc: &str, file: &str) -> Result<Joint, SpecError> {
-    let kind =
-        match j.kind.as_str() {
-            "revolute" | "continuous" => JointKind::Revolute,
-            "prismatic" => JointKind::Prismatic,
-            "fixed" => JointKind::Fixed,
-            other => return Err(err(
+    let kind = match j.kind.as_str() {
+        "revolute" | "continuous" => JointKind::Revolute,
+        "prismatic" => JointKind::Prismatic,
+        "fixed" => JointKind::Fixed,
+        other => {
+            return Err(err(
                 file,
                 loc,
                 format!(
                     "unknown joint type `{other}`; use revolute, continuous, prismatic or fixed"
                 ),
-            )),
-        };
+            ))
+        }
+    };
     let axis = j.axis.unwrap_or([0.0; 3]);
     if kind != JointKind::Fixed
         && !(axis.iter().all(|v| v.is_finite()) && axis.iter().any(|v| *v != 0.0))
@@ -93,7 +130,11 @@ fn joint(j: &RawJoint, loc: &str, file: &str) -> Result<Joint, SpecError> {
 
 /// The entry `k` as joint names, expressions and limits (unchanged when it gives `tip` as
 /// expressions over its joints).
-pub(super) fn resolve(k: &RawKinematics, file: &str) -> Result<Resolved, SpecError> {
+pub(super) fn resolve(
+    k: &RawKinematics,
+    file: &str,
+    params: &[(String, f64)],
+) -> Result<Resolved, SpecError> {
     let loc = format!("kinematics `{}`", k.name);
     let offset = |tip: &Option<Vec<String>>| -> Result<[String; 3], SpecError> {
         match tip {
@@ -122,6 +163,7 @@ pub(super) fn resolve(k: &RawKinematics, file: &str) -> Result<Resolved, SpecErr
             })?,
             links: k.links.clone(),
             limits: k.limits.clone(),
+            chain: None,
         }),
         (Some(_), Some(_)) => Err(err(file, &loc, "give either `chain` or `urdf`, not both")),
         (Some(chain), None) => {
@@ -141,12 +183,14 @@ pub(super) fn resolve(k: &RawKinematics, file: &str) -> Result<Resolved, SpecErr
                     ),
                 ));
             }
-            let (tip, links) = chain_expressions(&joints, &k.joints, &offset(&k.tip)?);
+            let off = offset(&k.tip)?;
+            let (tip, links) = chain_expressions(&joints, &k.joints, &off);
             Ok(Resolved {
                 joints: k.joints.clone(),
                 tip: tip.to_vec(),
                 links: links.into_iter().map(|l| l.to_vec()).collect(),
                 limits: k.limits.clone(),
+                chain: Some(numeric(&joints, &off, params, &loc, file)?),
             })
         }
         (None, Some(u)) => {
@@ -170,7 +214,9 @@ pub(super) fn resolve(k: &RawKinematics, file: &str) -> Result<Resolved, SpecErr
                     format!("`joints` {:?} differ from the URDF chain's {:?} (leave `joints` out to take the URDF's)", k.joints, c.names),
                 ));
             }
-            let (tip, links) = chain_expressions(&c.joints, &c.names, &offset(&k.tip)?);
+            let off = offset(&k.tip)?;
+            let (tip, links) = chain_expressions(&c.joints, &c.names, &off);
+            let chain = Some(numeric(&c.joints, &off, params, &loc, file)?);
             let limits = match (&k.limits, c.limits.iter().all(Option::is_some)) {
                 (Some(l), _) => Some(l.clone()),
                 (None, true) => Some(c.limits.iter().flatten().copied().collect()),
@@ -181,6 +227,7 @@ pub(super) fn resolve(k: &RawKinematics, file: &str) -> Result<Resolved, SpecErr
                 tip: tip.to_vec(),
                 links: links.into_iter().map(|l| l.to_vec()).collect(),
                 limits,
+                chain,
             })
         }
     }
