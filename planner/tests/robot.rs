@@ -399,6 +399,11 @@ urdf = { file = "seed3_finger.urdf", base = "base", tip = "tip" }"#;
             urdf.replace("seed3_finger.urdf", "missing.urdf"),
             "cannot read",
         ),
+        // a hostile path is read only so far
+        (
+            urdf.replace("seed3_finger.urdf", "/dev/zero"),
+            "larger than 16777216 bytes",
+        ),
     ] {
         let text = egg_text();
         let a = text.find("[[kinematics]]").unwrap();

@@ -46,6 +46,25 @@ pub(super) struct RawUrdf {
     tip: String,
 }
 
+/// The largest URDF file read (a robot description is kilobytes; this keeps a hostile path
+/// such as `/dev/zero` from filling memory).
+const MAX_URDF_BYTES: u64 = 16 << 20;
+
+fn read_bounded(path: &std::path::Path) -> std::io::Result<String> {
+    use std::io::Read;
+    let mut text = String::new();
+    std::fs::File::open(path)?
+        .take(MAX_URDF_BYTES + 1)
+        .read_to_string(&mut text)?;
+    if text.len() as u64 > MAX_URDF_BYTES {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("larger than {MAX_URDF_BYTES} bytes"),
+        ));
+    }
+    Ok(text)
+}
+
 /// Joint names, tip and link expressions, limits of an entry.
 pub(super) struct Resolved {
     pub joints: Vec<String>,
@@ -198,7 +217,7 @@ pub(super) fn resolve(
             let path = std::path::Path::new(file)
                 .parent()
                 .map_or_else(|| u.file.clone().into(), |d| d.join(&u.file));
-            let text = std::fs::read_to_string(&path).map_err(|e| {
+            let text = read_bounded(&path).map_err(|e| {
                 err(
                     file,
                     format!("{loc} urdf"),
