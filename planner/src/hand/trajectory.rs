@@ -157,13 +157,19 @@ impl Sampler<'_> {
         let contact = model.in_contact(y);
         let (squeeze, stiffness) = (model.hand.squeeze, model.hand.stiffness);
         let tips: Vec<[f64; 3]> = (0..nf).map(|i| model.tip_world(y, r0, i)).collect();
+        // the outward normal under every finger, object frame
+        let local: Vec<[f64; 3]> = (0..nf)
+            .map(|i| {
+                let s = Hand::finger_state(i);
+                model.surface(y[s], y[s + 1]).1
+            })
+            .collect();
+        let normals: Vec<[f64; 3]> = local.iter().map(|n| apply(&r, *n)).collect();
         // each finger carries the load in proportion to its share of the squeeze
         let weights: Vec<f64> = (0..nf)
             .map(|i| {
-                let s = Hand::finger_state(i);
-                let n = model.surface(y[s], y[s + 1]).1;
                 if contact[i] {
-                    -(crate::rotation::dot(f[i], n).clamp(-1.0, 0.0))
+                    -(crate::rotation::dot(f[i], local[i]).clamp(-1.0, 0.0))
                 } else {
                     0.0
                 }
@@ -171,20 +177,13 @@ impl Sampler<'_> {
             .collect();
         // the forces act at the contacts, a fingertip radius below the tips
         let at: Vec<[f64; 3]> = (0..nf)
-            .map(|i| {
-                let s = Hand::finger_state(i);
-                let n = apply(&r, model.surface(y[s], y[s + 1]).1);
-                [0, 1, 2].map(|k| tips[i][k] - model.hand.radius * n[k])
-            })
+            .map(|i| [0, 1, 2].map(|k| tips[i][k] - model.hand.radius * normals[i][k]))
             .collect();
         let carry = balance_load(&at, &weights, p, model.hand.load);
-        let mut normals = Vec::with_capacity(nf);
         let mut forces = Vec::with_capacity(nf);
         let mut targets = Vec::with_capacity(nf);
         for (i, fi) in f.iter().enumerate().take(nf) {
-            let tip = tips[i];
-            let s = Hand::finger_state(i);
-            let n = apply(&r, model.surface(y[s], y[s + 1]).1);
+            let (tip, n) = (tips[i], normals[i]);
             let fw = apply(&r, *fi).map(|c| c * squeeze);
             let fw = [0, 1, 2].map(|c| fw[c] + carry[i][c]);
             self.joints[i] = model.inverse(i, tip, Some(&self.joints[i]), &what(segment))?;
@@ -205,7 +204,6 @@ impl Sampler<'_> {
                 let margin = model.hand.mu * fn_ - crate::rotation::dot(ft, ft).sqrt();
                 self.out.cone_margin = self.out.cone_margin.min(margin);
             }
-            normals.push(n);
             forces.push(fw);
         }
         let fd = model.finger_distance(&self.joints).0;
