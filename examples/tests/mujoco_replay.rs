@@ -2,7 +2,7 @@
 //! the generated planner writes the MJCF model and the actuator targets, the script runs the
 //! physics with the spec's own μ and no gravity, and the object must follow the plan within 5°
 //! at every subsegment end and at the end, never dropped — the egg (four point-contact
-//! fingers) and the ellipsoid (three soft fingers).
+//! fingers), the ellipsoid (three soft fingers) and the egg on its URDF finger chains.
 //!
 //! Needs Python 3 with the `mujoco` package (`.ci/run` installs it: `pip install mujoco`). Set
 //! `STRATA_SKIP_MUJOCO=1` to skip it on a machine without them (it says so when it does).
@@ -78,9 +78,9 @@ fn the_ellipsoid_is_held_through_its_turn_in_mujoco() {
 #[test]
 fn the_egg_on_its_urdf_finger_chains_is_held_in_mujoco() {
     // the same egg with its fingers read from examples/specs/seed3_finger.urdf: the MJCF model
-    // has the finger chains on joint servos (links colliding with the egg) instead of
-    // Cartesian fingertips. Held through the whole turn, never dropped, but it drifts more
-    // (7.5° at the end, measured; BENCHMARKS.md): the bound here is 10°
+    // has the finger chains (links colliding with the egg, fingertip servos through the
+    // chain) instead of Cartesian fingertips. It drifts more than they do (3.6° at the end
+    // against 0.2°, measured: the fingertip spheres turn with their links; BENCHMARKS.md)
     if !mujoco_ready() {
         return;
     }
@@ -99,11 +99,5 @@ fn the_egg_on_its_urdf_finger_chains_is_held_in_mujoco() {
         planner::hand::HandSpec::from_toml(&spec, &format!("{specs}/egg_urdf.toml")).unwrap();
     let planner = planner::hand::HandPlanner::from_spec(&hand).unwrap();
     let v = replay(&planner, "egg_urdf");
-    assert_eq!(
-        v["subsegment_errors_deg"].as_array().unwrap().len(),
-        10,
-        "{v}"
-    );
-    assert_eq!(v["dropped"], false, "{v}");
-    assert!(v["final_error_deg"].as_f64().unwrap() < 10.0, "{v}");
+    assert_held(&v, 10);
 }

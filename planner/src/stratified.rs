@@ -8,6 +8,12 @@
 //! decoupled fields, the pull-back identity `φ^{-1} ∘ Φ^g_t ∘ φ = Φ^{φ^*g}_t` otherwise).
 //! Consecutive flows on the same higher stratum share one lift and one place.
 //!
+//! **Gait choices at bracket degree 1** (where the flows on different strata realise no
+//! bracket, so their order is free): the visits of the higher strata are ordered to keep the
+//! least `Ψ` largest (`order.rs`: for a hand, which finger to lift when), and each is solved
+//! from the state the visits before it reached (`aim.rs`: a finger lands on its goal in the
+//! first pass, so no correction pass lifts it again).
+//!
 //! **Stability step control (seed §4).** With a stability function `Ψ` (`Ψ > 0` stable), each
 //! subsegment reports the conservative step of eq. 15,
 //! `Δ ≤ (R / (N K C))^k` — `R` the distance to `Ψ = 0` (first-order estimate `Ψ/‖∇Ψ‖`),
@@ -20,8 +26,10 @@ use crate::plan::{PlanError, Planner, PlannerConfig, Segment, Simulator};
 use lie_core::controllability::{manipulability, Manipulability};
 use lie_core::eval::SystemEval;
 
+mod aim;
 mod gait;
 mod layout;
+mod order;
 pub use layout::{Layout, StratumLayout};
 
 /// What a segment of a stratified plan does.
@@ -83,6 +91,12 @@ pub struct StratifiedConfig {
     pub samples: usize,
     /// Largest allowed `|Φ_j|` for the contacts of the stratum in force.
     pub contact_tol: f64,
+    /// At bracket degree 1 with a `Ψ`: visit the lifted strata in the order that keeps the
+    /// least `Ψ` largest (a gait choice that lowers μ* for a hand; see `order.rs`).
+    pub order_strata: bool,
+    /// At bracket degree 1: solve each lifted visit's inputs from the state the visits before
+    /// it reached, not from the step's start (see `aim.rs`).
+    pub aim_visits: bool,
 }
 
 impl Default for StratifiedConfig {
@@ -93,6 +107,8 @@ impl Default for StratifiedConfig {
             max_halvings: 6,
             samples: 0,
             contact_tol: 1e-9,
+            order_strata: true,
+            aim_visits: true,
         }
     }
 }
@@ -346,7 +362,8 @@ impl<'a> StratifiedPlanner<'a> {
     /// Move from `st.x` towards `w`, halving while `Ψ ≤ 0` on the simulated motion.
     fn advance(&self, st: &mut State, w: &[f64], depth: usize) -> Result<(), PlanError> {
         let (gens, sigma) = self.planner.step(&st.x, w)?;
-        let segs = self.gait(&gens);
+        let segs = self.order_strata(&st.x, self.gait(&gens))?;
+        let segs = self.aim_visits(&st.x, w, segs)?;
         // the states visited feed the eq. 15 bound, reported for the first pass only
         let mut visited = Vec::new();
         let (x1, psi) = simulate_strata_recording(

@@ -208,7 +208,7 @@ fn too_little_friction_at_the_start_is_refused_with_the_least_mu() {
     assert!(
         e.contains("force closure is lost at the start")
             && e.contains(
-                "the least μ with which this task plans with safety factor 1.1 is 0.6514"
+                "the least μ with which this task plans with safety factor 1.1 is 0.5246"
             ),
         "{e}"
     );
@@ -225,16 +225,28 @@ fn every_grasp_keeps_the_friction_safety_factor() {
         worst_mu < 0.7 / 1.1 && (p.mu_max - worst_mu).abs() < 1e-9,
         "{worst_mu}"
     );
-    // without a margin (safety = 1) the plan goes closer to the cone: μ* up to 0.64
-    let hand = with(&point_egg(), "mu = 0.7", "mu = 0.65\nsafety = 1.0");
+    // with μ = 0.5 and no margin (safety = 1) the plan goes closer to the cone than μ / 1.1 …
+    let mu = 0.5;
+    let hand = with(
+        &point_egg(),
+        "mu = 0.7",
+        &format!("mu = {mu}\nsafety = 1.0"),
+    );
     let (planner, p) = plan(hand).unwrap();
     let (_, worst_mu, _) = verify(planner.model(), planner.layout(), &p);
-    assert!(worst_mu > 0.7 / 1.1 && worst_mu < 0.65, "{worst_mu}");
-    // and the error without a factor names the plain least μ
-    let hand = with(&point_egg(), "mu = 0.7", "mu = 0.5\nsafety = 1.0");
+    assert!(worst_mu > mu / 1.1 && worst_mu < mu, "{worst_mu}");
+    // … which the margin refuses, naming the least μ that keeps it
+    let hand = with(&point_egg(), "mu = 0.7", &format!("mu = {mu}"));
     let e = plan(hand).unwrap_err().to_string();
     assert!(
-        e.contains("the least μ with which this task plans is 0.5922"),
+        e.contains("the least μ with which this task plans with safety factor 1.1 is 0.5246"),
+        "{e}"
+    );
+    // and the error without a factor names the plain least μ
+    let hand = with(&point_egg(), "mu = 0.7", "mu = 0.45\nsafety = 1.0");
+    let e = plan(hand).unwrap_err().to_string();
+    assert!(
+        e.contains("the least μ with which this task plans is 0.4769"),
         "{e}"
     );
 }
@@ -371,10 +383,11 @@ fn bottom_stratum_motions_satisfy_the_grasp_constraint() {
 }
 
 #[test]
-fn five_larger_steps_would_drag_a_link_into_the_egg_and_are_refused() {
-    // 72° per subsegment: the fingers ride the egg so far from their nominal contacts that
+fn eight_larger_steps_would_drag_a_link_into_the_egg_and_are_refused() {
+    // 45° per subsegment: the fingers ride the egg so far from their nominal contacts that
     // f4's second link would enter it — the clearance check refuses the plan, saying where
-    let hand = with(&point_egg(), "subsegments = 10", "subsegments = 5");
+    // (with 7 or fewer, a fingertip rides out of its finger's reach, refused likewise)
+    let hand = with(&point_egg(), "subsegments = 10", "subsegments = 8");
     let e = plan(hand).unwrap_err().to_string();
     assert!(
         e.contains("finger `f4`")

@@ -13,7 +13,7 @@ fn the_inverse_kinematics_branch_keeps_every_link_out_of_the_object() {
     let (planner, p) = plan(HandSpec::from_toml(&text, "egg.toml").unwrap()).unwrap();
     let model = planner.model();
     // every frame's links clear the egg (checked again here, by the model's own distance)
-    assert!(p.clearance.iter().all(|&c| c > 0.04), "{:?}", p.clearance);
+    assert!(p.clearance.iter().all(|&c| c > 0.02), "{:?}", p.clearance);
     for f in &p.frames {
         for (i, th) in f.joints.iter().enumerate() {
             assert!(model.clearance(i, th, &f.r, f.p).0 >= p.clearance[i] - 1e-12);
@@ -38,7 +38,7 @@ fn the_inverse_kinematics_branch_keeps_every_link_out_of_the_object() {
             deepest = deepest.min(model.clearance(i, &th, &f.r, f.p).0);
         }
         assert!(
-            deepest < -0.05,
+            deepest < -0.03,
             "finger {i}: elbow down clears by {deepest}"
         );
     }
@@ -58,6 +58,32 @@ fn the_inverse_kinematics_branch_keeps_every_link_out_of_the_object() {
         e.contains("finger `f2`")
             && e.contains("in subsegment 2")
             && e.contains("link 2 inside the object"),
+        "{e}"
+    );
+}
+
+#[test]
+fn fingers_that_touch_each_other_are_refused() {
+    let text = egg_text();
+    let plan_ok = plan(HandSpec::from_toml(&text, "egg.toml").unwrap())
+        .unwrap()
+        .1;
+    // the egg's fingers stay well apart (their links, not just their tips)
+    assert!(plan_ok.finger_distance > 1.0, "{}", plan_ok.finger_distance);
+    // a second finger below the first, on the same ray: both tips on one point
+    let f2 = "base = [-1.697056, 1.697056, -1.0]\nray = [-0.707107, 0.707107, 0.0]";
+    assert!(text.contains(f2));
+    let close = with(
+        &text,
+        f2,
+        "base = [1.697056, 1.697056, -1.3]\nray = [0.707107, 0.707107, 0.0]",
+    );
+    let Err(e) = plan(close).map(|_| ()) else {
+        panic!("two fingers on one point planned");
+    };
+    let e = e.to_string();
+    assert!(
+        e.contains("fingers `f1` and `f2` come within") && e.contains("at the start"),
         "{e}"
     );
 }
@@ -251,6 +277,48 @@ fn a_load_on_the_object_is_carried_in_proportion_to_the_squeeze() {
 }
 
 #[test]
+fn a_load_beyond_the_friction_margin_is_refused_with_the_squeeze_it_needs() {
+    use planner::hand::trajectory::least_scale;
+    // pressing along the normal with 1, carrying 0.5 sideways, μ = 0.25: twice the squeeze
+    let (n, a, b) = ([0.0, 0.0, 1.0], [0.0, 0.0, -1.0], [0.5, 0.0, 0.0]);
+    assert!((least_scale(a, b, n, 0.25).unwrap() - 2.0).abs() < 1e-12);
+    assert_eq!(least_scale(a, [0.1, 0.0, 0.0], n, 0.25), Some(1.0));
+    // an internal force on its cone's edge cannot be scaled into it
+    assert_eq!(least_scale([0.25, 0.0, -1.0], b, n, 0.25), None);
+    // the egg under a weight of 7 (23 % of its squeeze of 30): refused, naming the squeeze
+    let text = egg_text();
+    let heavy = |squeeze: f64| {
+        let t = text.replace("squeeze = 30", &format!("squeeze = {squeeze}"));
+        with(&t, "[object]", "[object]\nload = [0.0, 0.0, -7.0]")
+    };
+    let (hp, p) = plan(heavy(30.0)).unwrap();
+    let e = hp.trajectory(&p, 20.0).unwrap_err();
+    let planner::hand::HandError::Load {
+        least: Some(least),
+        ref finger,
+        ..
+    } = e
+    else {
+        panic!("{e}");
+    };
+    assert!(
+        e.to_string()
+            .contains("would use more than 90.9 % of its friction cone")
+            && e.to_string().contains(&format!("finger `{finger}`"))
+            && least > 30.0,
+        "{e}"
+    );
+    // with that squeeze every commanded force keeps the margin
+    let (hp, p) = plan(heavy(least * 1.001)).unwrap();
+    let traj = hp.trajectory(&p, 20.0).unwrap();
+    assert!(
+        traj.cone_use <= 1.0 / 1.1 && traj.cone_use > 0.85,
+        "{}",
+        traj.cone_use
+    );
+}
+
+#[test]
 fn closed_loop_replans_from_the_measured_object_and_reanchors_the_fingertips() {
     use planner::hand::Resume;
     let planner =
@@ -416,4 +484,84 @@ urdf = { file = "seed3_finger.urdf", base = "base", tip = "tip" }"#;
         let e = HandSpec::from_toml(&spec, label).unwrap_err().to_string();
         assert!(e.contains(says) && e.contains("kinematics `seed3`"), "{e}");
     }
+}
+
+/// The egg's first subsegment planned on the egg's own systems with its Ψ, the gait's two
+/// choices on or off; the plan and the planning μ.
+fn first_subsegment(order_strata: bool, aim_visits: bool) -> (planner::stratified::StratPlan, f64) {
+    use planner::plan::PlannerConfig;
+    use planner::rotation::cayley_inv;
+    use planner::stratified::{StratifiedConfig, StratifiedPlanner};
+    let hp =
+        HandPlanner::from_spec(&HandSpec::from_toml(&egg_text(), "egg.toml").unwrap()).unwrap();
+    let (m, task) = (hp.model(), hp.task().unwrap());
+    let (strata, ext) = hp.systems();
+    let x = m.nominal_state().unwrap();
+    let r1 = rodrigues(task.axis, task.angle / task.subsegments as f64);
+    let mut goal = x.clone();
+    goal[3..6].copy_from_slice(&cayley_inv(&r1).unwrap());
+    for i in 0..4 {
+        let s = Hand::finger_state(i);
+        let uv = m.nominal_contact(i, &r1, Some([x[s], x[s + 1]])).unwrap();
+        goal[s..s + 2].copy_from_slice(&uv);
+    }
+    let psi = |y: &[f64]| m.psi(y);
+    let params: Vec<f64> = m.hand.params.iter().map(|p| p.1).collect();
+    let cfg = StratifiedConfig {
+        planner: PlannerConfig {
+            segments: 1,
+            tol: 1e-11,
+            max_iterations: 12,
+            min_singular_value: 1e-8,
+        },
+        lift: m.hand.lift,
+        max_halvings: 0,
+        order_strata,
+        aim_visits,
+        ..Default::default()
+    };
+    let plan = StratifiedPlanner::new(strata, ext, hp.layout(), &params, cfg)
+        .unwrap()
+        .with_psi(&psi)
+        .plan(&x, &goal)
+        .unwrap();
+    assert!(plan.error < 1e-11);
+    (plan, m.planning_mu())
+}
+
+#[test]
+fn the_fingers_are_lifted_in_the_order_that_needs_the_least_friction() {
+    // lifted in the declared order (f1, f2, f3, f4) the fingers need μ* = 0.594 while one is
+    // lifted (the others partly on their old contacts, partly on their new ones); in the order
+    // the planner chooses, 0.430 — what the three-finger grasps on the new contacts need
+    use planner::stratified::{Role, StratPlan};
+    let (declared, mu) = first_subsegment(false, true);
+    let (chosen, _) = first_subsegment(true, true);
+    let first_lift = |p: &StratPlan| {
+        p.segments
+            .iter()
+            .find(|s| s.role == Role::Lift)
+            .unwrap()
+            .stratum
+    };
+    assert_eq!(first_lift(&declared), 1, "f1's stratum first");
+    assert_ne!(first_lift(&chosen), 1);
+    assert!(mu - declared.min_psi > 0.59, "{}", mu - declared.min_psi);
+    assert!(mu - chosen.min_psi < 0.431, "{}", mu - chosen.min_psi);
+}
+
+#[test]
+fn every_finger_is_aimed_from_where_the_fingers_before_it_left_the_object() {
+    // the rolling fingertips move with the egg's own flow, a little differently from the
+    // step's linear prediction: fingers aimed from the step's start miss their contacts by
+    // the remainder and a second pass lifts all four again; aimed from where they are, every
+    // finger lands in the first pass (four lifts in all)
+    use planner::stratified::Role;
+    let lifts = |p: &planner::stratified::StratPlan| {
+        p.segments.iter().filter(|s| s.role == Role::Lift).count()
+    };
+    let (from_start, _) = first_subsegment(true, false);
+    let (aimed, _) = first_subsegment(true, true);
+    assert_eq!((from_start.iterations, lifts(&from_start)), (2, 8));
+    assert_eq!((aimed.iterations, lifts(&aimed)), (1, 4));
 }

@@ -19,7 +19,7 @@
 //! assert!(model.signed_distance([0.0, 0.0, 3.0]) > 1.4);
 //! ```
 
-use super::model::HandModel;
+use super::model::{HandError, HandModel};
 use crate::rotation::{apply, dot, transpose, Mat3};
 
 /// Points checked per link.
@@ -148,6 +148,24 @@ impl HandModel {
             }
         }
         worst
+    }
+
+    /// [`HandModel::finger_distance`], refused ([`HandError::FingerCollision`]) where two
+    /// fingers come within twice the fingertip radius (the MuJoCo model's link capsules are
+    /// half as thick as the tips, so this covers them too); `when` says where on the plan.
+    pub fn fingers_apart(&self, joints: &[Vec<f64>], when: &str) -> Result<f64, HandError> {
+        let (d, a, b) = self.finger_distance(joints);
+        let radius = self.hand.radius;
+        if d <= 2.0 * radius || d <= 1e-9 {
+            return Err(HandError::FingerCollision {
+                a: self.hand.fingers[a].name.clone(),
+                b: self.hand.fingers[b].name.clone(),
+                distance: d,
+                radius,
+                when: when.to_string(),
+            });
+        }
+        Ok(d)
     }
 }
 

@@ -24,10 +24,10 @@
 //!
 //! **Finger chains.** Where every finger's kinematics is given as joints (`chain` or `urdf`),
 //! the fingers are their chains instead: nested bodies with the chain's joints and limits, a
-//! capsule per link (colliding with the object), the fingertip sphere at the chain's tip, a
-//! position servo per joint of stiffness `k ‖J_j‖²`, commanded `θ + Δθ` with
-//! `Δθ_j = (Jᵀ f)_j / k_j` so that at rest the finger presses with `f`, and a keyframe `start`
-//! where the trajectory starts. Fingers given by tip expressions have no joints with axes to
+//! capsule per link (colliding with the object), the fingertip sphere at the chain's tip on
+//! Cartesian servos through the chain (a site transmission: the same stiffness and targets as
+//! a Cartesian fingertip, the torques `Jᵀ f` at the joints), and a keyframe `start` where the
+//! trajectory starts. Fingers given by tip expressions have no joints with axes to
 //! build, so they are Cartesian fingertips; their joint angles are in `joints.csv`.
 
 use super::model::{HandError, HandModel};
@@ -233,6 +233,9 @@ pub fn model_xml(model: &HandModel, traj: &Trajectory) -> Result<String, HandErr
         num(OBJECT_MASS)
     );
     let chained = chains::chains(model).is_some();
+    if chained {
+        let _ = writeln!(w, "    {}", chains::ORIGIN);
+    }
     for (i, f) in h.fingers.iter().enumerate() {
         if chained {
             chains::finger_xml(model, i, tip_radius, w);
@@ -275,7 +278,7 @@ pub fn model_xml(model: &HandModel, traj: &Trajectory) -> Result<String, HandErr
     let kv_spin = 2.0 * (SPIN_STIFFNESS * SPIN_ARMATURE).sqrt();
     for (i, f) in h.fingers.iter().enumerate() {
         if chained {
-            chains::actuators_xml(model, traj, i, w);
+            chains::actuators_xml(model, i, h.stiffness, kv, w);
             continue;
         }
         let name = crate::svg::escape(&f.name);
@@ -326,8 +329,9 @@ fn quaternion(r: &Mat3) -> [f64; 4] {
 }
 
 /// The actuator targets over time, as CSV: `time`, the subsegment (1-based; 0 at the start),
-/// per finger the slide-joint targets `finger_x, finger_y, finger_z` (sphere centre minus its
-/// initial position), whether it touches and, for soft fingers, its spin hinges `finger_rx,
+/// per finger the fingertip servos' targets `finger_x, finger_y, finger_z` (the sphere centre
+/// minus its initial position for Cartesian fingertips, in world coordinates for finger
+/// chains), whether it touches and, for soft fingers, its spin hinges `finger_rx,
 /// finger_ry, finger_rz` ([`super::trajectory::Sample::spins`]), then the planned object pose
 /// (`px, py, pz, qw, qx, qy, qz`).
 pub fn targets_csv(model: &HandModel, plan: &HandPlan, traj: &Trajectory) -> String {
@@ -336,17 +340,8 @@ pub fn targets_csv(model: &HandModel, plan: &HandPlan, traj: &Trajectory) -> Str
     let nf = model.hand.fingers.len();
     let mut header = vec!["time".to_string(), "subsegment".into()];
     let chained = chains::chains(model).is_some();
-    let stiff: Vec<Vec<f64>> = (0..nf)
-        .filter(|_| chained)
-        .map(|i| chains::stiffness(model, traj, i))
-        .collect();
     for f in &model.hand.fingers {
-        if chained {
-            for j in &model.hand.kinematics[f.kinematics].joints {
-                header.push(format!("{}.{j}", f.name));
-            }
-        }
-        for a in ["x", "y", "z"].iter().filter(|_| !chained) {
+        for a in ["x", "y", "z"] {
             header.push(format!("{}_{a}", f.name));
         }
         header.push(format!("{}_contact", f.name));
@@ -364,13 +359,10 @@ pub fn targets_csv(model: &HandModel, plan: &HandPlan, traj: &Trajectory) -> Str
             .map_or(0, |k| plan.charts.iter().filter(|&&c| c <= k).count());
         let mut row = vec![format!("{}", x.time), sub.to_string()];
         for (i, c) in start.iter().enumerate() {
-            if chained {
-                let q = chains::targets(model, x, i, &stiff[i]);
-                row.extend(q.iter().map(|v| format!("{v}")));
-            } else {
-                let p = centre(traj, s, i, extra);
-                row.extend((0..3).map(|k| format!("{}", p[k] - c[k])));
-            }
+            // chain fingertips are servoed from the world origin, Cartesian ones from rest
+            let p = centre(traj, s, i, extra);
+            let from = if chained { [0.0; 3] } else { *c };
+            row.extend((0..3).map(|k| format!("{}", p[k] - from[k])));
             row.push(u8::from(x.contact[i]).to_string());
             if soft {
                 row.extend(xyz_angles(&x.spins[i]).iter().map(|v| format!("{v}")));

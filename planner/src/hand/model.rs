@@ -86,6 +86,36 @@ pub enum HandError {
         /// What was to be reached.
         what: String,
     },
+    /// Two fingers come within twice the fingertip radius of each other (their links or tips
+    /// touch).
+    #[error("fingers `{a}` and `{b}` come within {distance:.4} of each other {when} (fingertip radius {radius}): move the bases, change the kinematics or the task")]
+    FingerCollision {
+        /// One finger's name.
+        a: String,
+        /// The other finger's name.
+        b: String,
+        /// The least distance between their links.
+        distance: f64,
+        /// The fingertip radius.
+        radius: f64,
+        /// Where on the plan.
+        when: String,
+    },
+    /// Under the object's load the commanded forces would leave the friction margin.
+    #[error("under the load {load:?} the commanded forces leave the friction margin: finger `{finger}` would use more than {:.1} % of its friction cone {when} (safety factor {safety}); {}", 100.0 / safety, squeeze_suggestion(*least))]
+    Load {
+        /// The load (`[object] load`).
+        load: [f64; 3],
+        /// The finger.
+        finger: String,
+        /// Where on the trajectory.
+        when: String,
+        /// The safety factor.
+        safety: f64,
+        /// The least `squeeze` that keeps every commanded force within the margin (`None`: none
+        /// does).
+        least: Option<f64>,
+    },
     /// Every inverse-kinematics solution for a target leaves a joint's limits.
     #[error("finger `{finger}` reaches {what} only with joint `{joint}` = {value:.4}, outside its limits [{}, {}]: widen the limits, move the base or change the task", limits[0], limits[1])]
     JointLimit {
@@ -138,6 +168,13 @@ fn suggestion(least: Option<f64>, safety: f64) -> String {
         ),
         Some(m) => format!("the least μ with which this task plans is {m} (set `mu` in [contact])"),
         None => "no friction coefficient up to 10 makes this task plan".into(),
+    }
+}
+
+fn squeeze_suggestion(least: Option<f64>) -> String {
+    match least {
+        Some(q) => format!("raise `squeeze` in [contact] to at least {q:.4}, or lower the load"),
+        None => "no squeeze carries it with this grasp: lower the load".into(),
     }
 }
 

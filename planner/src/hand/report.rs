@@ -445,11 +445,10 @@ pub fn run_hand(
         traj.finger_distance
     );
     s += &format!(
-        "commanded forces: squeeze {} against a load of {:?}, least cone margin mu f_n - |f_t| = {:.3}\n",
+        "commanded forces: squeeze {} against a load of {:?}, using at most {:.1} % of a friction cone (|f_t| / mu f_n)\n",
         model.hand.squeeze,
         model.hand.load,
-        // −0.000 (a finger unloaded to nothing before a lift) reads as 0
-        (traj.cone_margin * 1e3).round() / 1e3 + 0.0
+        100.0 * traj.cone_use
     );
     s += &format!(
         "joint trajectory: {} samples at {}/s over {:.2} s (joint speed {}, acceleration {}, dwell {} s at every lift and placement)\n",

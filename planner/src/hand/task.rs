@@ -254,7 +254,8 @@ fn resumed_state(m: &Resume, nf: usize) -> Result<Vec<f64>, HandError> {
 }
 
 /// Check every finger's links against the object (and each other) at `joints`, object pose
-/// `(r, p)`; keep the least clearances seen; refuse a link inside the object.
+/// `(r, p)`; keep the least clearances seen; refuse a link inside the object or two fingers
+/// touching.
 fn check_clearance(
     model: &HandModel,
     joints: &[Vec<f64>],
@@ -276,7 +277,7 @@ fn check_clearance(
         }
         clearance[i] = clearance[i].min(d);
     }
-    *finger_distance = finger_distance.min(model.finger_distance(joints).0);
+    *finger_distance = finger_distance.min(model.fingers_apart(joints, when)?);
     Ok(())
 }
 

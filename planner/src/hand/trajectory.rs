@@ -76,10 +76,10 @@ pub struct Trajectory {
     pub clearance: Vec<f64>,
     /// The least distance between the links of two fingers over the samples.
     pub finger_distance: f64,
-    /// The least friction-cone margin `μ f_n − ‖f_t‖` of the commanded forces over the samples
-    /// and the fingers in contact (negative: some commanded force leaves its cone — raise the
-    /// squeeze against the load).
-    pub cone_margin: f64,
+    /// The largest share of its friction cone a commanded force uses, `‖f_t‖ / (μ f_n)`, over
+    /// the samples and the fingers pressing (above 1: some commanded force leaves its cone —
+    /// raise the squeeze against the load). A finger unloaded to nothing before a lift uses none.
+    pub cone_use: f64,
 }
 
 /// The chart state of a frame, with the Cayley chart centred at its own orientation (`q = 0`).
@@ -132,6 +132,9 @@ struct Sampler<'a> {
     planner: &'a HandPlanner,
     joints: Vec<Vec<f64>>,
     out: Trajectory,
+    /// The largest factor on the squeeze a sample needs to carry the load within the friction
+    /// margin ([`least_scale`]; `∞`: none does), with the finger and the segment.
+    need: (f64, usize, Option<usize>),
 }
 
 impl Sampler<'_> {
@@ -184,8 +187,15 @@ impl Sampler<'_> {
         let mut targets = Vec::with_capacity(nf);
         for (i, fi) in f.iter().enumerate().take(nf) {
             let (tip, n) = (tips[i], normals[i]);
-            let fw = apply(&r, *fi).map(|c| c * squeeze);
-            let fw = [0, 1, 2].map(|c| fw[c] + carry[i][c]);
+            let internal = apply(&r, *fi).map(|c| c * squeeze);
+            let fw = [0, 1, 2].map(|c| internal[c] + carry[i][c]);
+            if contact[i] {
+                let need = least_scale(internal, carry[i], n, model.planning_mu())
+                    .unwrap_or(f64::INFINITY);
+                if need > self.need.0 {
+                    self.need = (need, i, segment);
+                }
+            }
             self.joints[i] = model.inverse(i, tip, Some(&self.joints[i]), &what(segment))?;
             let (d, link) = model.clearance(i, &self.joints[i], &r, p);
             if d <= 0.0 {
@@ -198,15 +208,16 @@ impl Sampler<'_> {
             }
             self.out.clearance[i] = self.out.clearance[i].min(d);
             targets.push([0, 1, 2].map(|k| tip[k] + fw[k] / stiffness));
-            if contact[i] {
-                let fn_ = -crate::rotation::dot(fw, n);
-                let ft = [0, 1, 2].map(|c| fw[c] + fn_ * n[c]);
-                let margin = model.hand.mu * fn_ - crate::rotation::dot(ft, ft).sqrt();
-                self.out.cone_margin = self.out.cone_margin.min(margin);
+            let fn_ = -crate::rotation::dot(fw, n);
+            let ft = [0, 1, 2].map(|c| fw[c] + fn_ * n[c]);
+            let ft = crate::rotation::dot(ft, ft).sqrt();
+            if contact[i] && (fn_ > 1e-9 * squeeze || ft > 1e-9 * squeeze) {
+                let used = ft / (model.hand.mu * fn_.max(0.0));
+                self.out.cone_use = self.out.cone_use.max(used);
             }
             forces.push(fw);
         }
-        let fd = model.finger_distance(&self.joints).0;
+        let fd = model.fingers_apart(&self.joints, &what(segment))?;
         self.out.finger_distance = self.out.finger_distance.min(fd);
         self.out.samples.push(Sample {
             time,
@@ -297,8 +308,9 @@ pub fn trajectory(
             samples: Vec::new(),
             clearance: vec![f64::INFINITY; nf],
             finger_distance: f64::INFINITY,
-            cone_margin: f64::INFINITY,
+            cone_use: 0.0,
         },
+        need: (1.0, 0, None),
     };
     let f0 = &plan.frames[0];
     s.push(
@@ -392,9 +404,56 @@ pub fn trajectory(
             time += dwell_after;
         }
     }
+    let (need, finger, segment) = s.need;
+    if need > 1.0 + 1e-9 {
+        return Err(HandError::Load {
+            load: model.hand.load,
+            finger: model.hand.fingers[finger].name.clone(),
+            when: segment.map_or("at the start".into(), |k| {
+                format!("during segment {}", k + 1)
+            }),
+            safety: model.hand.safety,
+            least: need.is_finite().then_some(need * model.hand.squeeze),
+        });
+    }
     let mut out = s.out;
     spin(&mut out.samples);
     Ok(out)
+}
+
+/// The least factor `α ≥ 1` on a finger's internal force `a` for which `α a + b` (`b` its share
+/// of the load) stays in the friction cone of `μ` about the outward normal `n` (the force
+/// presses along `−n`): `μ f_n − ‖f_t‖` is concave in `α`, so once the internal force is strictly
+/// inside its cone there is one crossing, found by bisection; `None` when it is not.
+pub fn least_scale(a: [f64; 3], b: [f64; 3], n: [f64; 3], mu: f64) -> Option<f64> {
+    let margin = |f: [f64; 3]| {
+        let fn_ = -crate::rotation::dot(f, n);
+        let ft = [0, 1, 2].map(|c| f[c] + fn_ * n[c]);
+        mu * fn_ - crate::rotation::dot(ft, ft).sqrt()
+    };
+    let g = |al: f64| margin([0, 1, 2].map(|c| al * a[c] + b[c]));
+    if g(1.0) >= 0.0 {
+        return Some(1.0);
+    }
+    if margin(a) <= 0.0 {
+        return None;
+    }
+    let (mut lo, mut hi) = (1.0, 2.0);
+    while g(hi) < 0.0 {
+        (lo, hi) = (hi, 2.0 * hi);
+        if hi > 1e12 {
+            return None;
+        }
+    }
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if g(mid) >= 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Some(hi)
 }
 
 /// Integrate every fingertip's spin (see [`Sample::spins`]): between consecutive samples the

@@ -23,6 +23,27 @@ impl StratifiedPlanner<'_> {
         }
     }
 
+    /// Split a gait into visits: a lifted stratum's lift, flows and place, or one bottom flow.
+    pub(super) fn visits(&self, segs: &[StratSegment]) -> Vec<Visit> {
+        let mut out: Vec<Visit> = Vec::new();
+        for (i, s) in segs.iter().enumerate() {
+            let extend = s.stratum != self.layout.bottom
+                && s.role != Role::Lift
+                && out
+                    .last()
+                    .is_some_and(|v| v.stratum == s.stratum && v.end == i);
+            match out.last_mut() {
+                Some(v) if extend => v.end = i + 1,
+                _ => out.push(Visit {
+                    stratum: s.stratum,
+                    start: i,
+                    end: i + 1,
+                }),
+            }
+        }
+        out
+    }
+
     fn one_hot_gait(&self, gens: &[Segment]) -> Vec<StratSegment> {
         let l = self.layout;
         let mut out = Vec::new();
@@ -68,6 +89,17 @@ impl StratifiedPlanner<'_> {
         }
         out
     }
+}
+
+/// One visit of a higher stratum (or a run of bottom flows): `segs[start..end]`.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Visit {
+    /// The stratum visited.
+    pub stratum: usize,
+    /// Its first segment.
+    pub start: usize,
+    /// One past its last segment.
+    pub end: usize,
 }
 
 /// Merge runs of consecutive flows on one stratum into one simultaneous flow (see

@@ -1,22 +1,34 @@
 //! The fingers as their joint chains in the MJCF model, for hands whose kinematics are given
 //! as joints (`chain` or `urdf`): nested bodies with the chain's joints (hinge or slide, the
 //! spec's limits), a capsule per link (it collides with the object, so the replay checks the
-//! clearance too), the fingertip sphere at the chain's tip, and a position servo per joint.
+//! clearance too), the fingertip sphere at the chain's tip, and a Cartesian impedance at the
+//! fingertip.
 //!
-//! **Stiffness and squeeze.** Joint `j`'s servo has `k_j = k ‖J_j‖²` (`k` the spec's
-//! `stiffness`, `J_j` the column of the fingertip Jacobian at the start), and a finger presses
-//! with the commanded force `f` when its joints are commanded `θ + Δθ`, `Δθ_j = (Jᵀ f)_j / k_j`
-//! (at rest the servos' torques are `Jᵀ f`).
+//! **Stiffness and squeeze.** Each fingertip has three position servos on a site transmission
+//! (the fingertip site against a site at the world origin, along x, y and z): the force they
+//! apply at the tip reaches the joints through the chain's Jacobian, `τ = Jᵀ k (x* − x)`, so the
+//! tip is as stiff as the spec's `stiffness` in every direction — the stiffness the commanded
+//! penetration `tip + f / k` of [`crate::hand::trajectory`] assumes — whatever the joint
+//! angles. Their targets are the sphere centre's, as for Cartesian fingertips, in world
+//! coordinates. (Servos on the joints, `k_j = k ‖J_j‖²`, made the tip stiffness anisotropic
+//! and the egg drifted 6.1° over its turn instead of 3.6°; BENCHMARKS.md.)
+//!
+//! **The fingertip turns with its link.** The planner's fingertip is a translating sphere; a
+//! sphere fixed to the distal link also turns with it, so its contact slides by `r |ω_link × n|`
+//! against friction. That is the drift the chains show beyond the Cartesian fingertips
+//! (BENCHMARKS.md: kept level by a test wrist, the same chains follow to 0.06°).
 
 use super::{num, vec3, TIP_MASS};
 use crate::hand::chain::{Joint, JointKind};
 use crate::hand::model::HandModel;
-use crate::hand::trajectory::{Sample, Trajectory};
+use crate::hand::trajectory::Trajectory;
 use std::fmt::Write;
 
 /// Rotor inertia of a chain joint (model units), and the mass of a link.
 const ARMATURE: f64 = 0.05;
 const LINK_MASS: f64 = 0.02;
+/// Joint damping (model units): the tip servos damp the tip's motion, this the chain's own.
+const DAMPING: f64 = 0.05;
 
 /// The chains of every finger, when all are given as joints.
 pub(super) fn chains(model: &HandModel) -> Option<Vec<&(Vec<Joint>, [f64; 3])>> {
@@ -36,26 +48,6 @@ fn numbers(o: &[String; 3]) -> [f64; 3] {
 fn rpy_quat([r, p, y]: [f64; 3]) -> [f64; 4] {
     let q = nalgebra::UnitQuaternion::from_euler_angles(r, p, y);
     [q.w, q.i, q.j, q.k]
-}
-
-/// Joint stiffnesses `k ‖J_j‖²` of finger `i` at the trajectory's start.
-pub(super) fn stiffness(model: &HandModel, traj: &Trajectory, i: usize) -> Vec<f64> {
-    let jac = model.hand_jacobian(i, &traj.samples[0].joints[i]);
-    (0..jac.ncols())
-        .map(|j| (model.hand.stiffness * jac.column(j).norm_squared()).max(1e-6))
-        .collect()
-}
-
-/// The joint targets of finger `i` at sample `s`: `θ + Δθ` (module docs).
-pub(super) fn targets(model: &HandModel, s: &Sample, i: usize, k: &[f64]) -> Vec<f64> {
-    let jac = model.hand_jacobian(i, &s.joints[i]);
-    let f = nalgebra::Vector3::from(s.forces[i]);
-    let tau = jac.transpose() * f;
-    s.joints[i]
-        .iter()
-        .enumerate()
-        .map(|(j, q)| q + tau[j] / k[j])
-        .collect()
 }
 
 /// The bodies of finger `i` (its base, one per joint, the fingertip).
@@ -114,10 +106,11 @@ pub(super) fn finger_xml(model: &HandModel, i: usize, tip_radius: f64, w: &mut S
                 .unwrap_or_default();
             let _ = writeln!(
                 w,
-                "{pad}<joint name=\"{name}.{}\" type=\"{kind}\" axis=\"{}\" armature=\"{}\"{range}/>",
+                "{pad}<joint name=\"{name}.{}\" type=\"{kind}\" axis=\"{}\" armature=\"{}\" damping=\"{}\"{range}/>",
                 crate::svg::escape(jn),
                 vec3(joint.axis),
-                num(ARMATURE)
+                num(ARMATURE),
+                num(DAMPING)
             );
         }
         // the link to the next joint (or to the fingertip)
@@ -134,7 +127,7 @@ pub(super) fn finger_xml(model: &HandModel, i: usize, tip_radius: f64, w: &mut S
     let pad = "  ".repeat(depth + 3);
     let _ = writeln!(
         w,
-        "{pad}<body pos=\"{}\" gravcomp=\"1\"><geom name=\"{name}\" type=\"sphere\" size=\"{}\" mass=\"{}\" rgba=\"0.3 0.4 0.8 1\"/></body>",
+        "{pad}<body pos=\"{}\" gravcomp=\"1\"><site name=\"{name}_tip\"/><geom name=\"{name}\" type=\"sphere\" size=\"{}\" mass=\"{}\" rgba=\"0.3 0.4 0.8 1\"/></body>",
         vec3(*tip),
         num(tip_radius.max(1e-4)),
         num(TIP_MASS)
@@ -160,21 +153,21 @@ pub(super) fn keyframe_xml(traj: &Trajectory, w: &mut String) {
     );
 }
 
-/// The position servos of finger `i`'s joints.
-pub(super) fn actuators_xml(model: &HandModel, traj: &Trajectory, i: usize, w: &mut String) {
-    let f = &model.hand.fingers[i];
-    let name = crate::svg::escape(&f.name);
-    for (jn, k) in model.hand.kinematics[f.kinematics]
-        .joints
+/// The site every fingertip servo measures from (in the world body).
+pub(super) const ORIGIN: &str = "<site name=\"origin\" pos=\"0 0 0\"/>";
+
+/// The fingertip servos of finger `i` (module docs): stiffness `k`, damping `kv`.
+pub(super) fn actuators_xml(model: &HandModel, i: usize, k: f64, kv: f64, w: &mut String) {
+    let name = crate::svg::escape(&model.hand.fingers[i].name);
+    for (a, gear) in ["x", "y", "z"]
         .iter()
-        .zip(stiffness(model, traj, i))
+        .zip(["1 0 0 0 0 0", "0 1 0 0 0 0", "0 0 1 0 0 0"])
     {
-        let jn = format!("{name}.{}", crate::svg::escape(jn));
         let _ = writeln!(
             w,
-            "    <position name=\"{jn}\" joint=\"{jn}\" kp=\"{}\" kv=\"{}\"/>",
+            "    <position name=\"{name}_{a}\" site=\"{name}_tip\" refsite=\"origin\" gear=\"{gear}\" kp=\"{}\" kv=\"{}\"/>",
             num(k),
-            num(2.0 * (k * ARMATURE).sqrt())
+            num(kv)
         );
     }
 }
