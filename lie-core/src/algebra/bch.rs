@@ -297,13 +297,49 @@ fn word_numerators<T: ExactInt>(seq: &[Letter], basis: &Basis) -> Option<Vec<T>>
     }
     let mut order: Vec<Elem> = basis.iter().collect();
     order.sort_by(|&a, &b| words[a].cmp(&words[b]));
+    // consecutive words share prefixes, so each chunk of the lexicographic order runs the
+    // prefix recursion on its own (only its first word starts from scratch); chunks in parallel
+    let tables = Tables {
+        seq,
+        binom: &binom,
+        binom_t: &binom_t,
+        l_over_k: &l_over_k,
+    };
+    let chunk = order
+        .len()
+        .div_ceil(8 * rayon::current_num_threads())
+        .max(256);
+    let nums: Vec<Vec<T>> = order
+        .par_chunks(chunk)
+        .map(|part| chunk_numerators(&tables, basis, part))
+        .collect::<Option<_>>()?;
+    let mut out = vec![T::zero(); basis.len()];
+    for (&e, num) in order.iter().zip(nums.into_iter().flatten()) {
+        out[e] = num;
+    }
+    Some(out)
+}
+
+/// What every chunk of [`word_numerators`] shares: the factor sequence, binomials and the
+/// `lcm(1..n) / kk` factors.
+struct Tables<'a, T> {
+    seq: &'a [Letter],
+    binom: &'a [Vec<u128>],
+    binom_t: &'a [Vec<T>],
+    l_over_k: &'a [Vec<T>],
+}
+
+/// The word numerators of `part` (consecutive in lexicographic order) by the prefix recursion.
+fn chunk_numerators<T: ExactInt>(t: &Tables<T>, basis: &Basis, part: &[Elem]) -> Option<Vec<T>> {
+    let k = basis.degree();
+    let words = basis.lyndon_words();
     // rows[j][kk] = R_kk[j] for the current word's prefix of length j.
     let mut rows: Vec<Vec<T>> = (0..=k).map(|j| vec![T::zero(); j + 1]).collect();
     rows[0][0] = T::from_u128(1)?;
     let mut prev: &[Letter] = &[];
-    let mut out = vec![T::zero(); basis.len()];
+    let mut out = Vec::with_capacity(part.len());
     let mut weights: Vec<T> = Vec::with_capacity(k);
-    for &e in &order {
+    for &e in part {
         let w = &words[e];
         let common = prev
             .iter()
@@ -312,13 +348,13 @@ fn word_numerators<T: ExactInt>(seq: &[Letter], basis: &Basis) -> Option<Vec<T>>
             .count();
         #[allow(clippy::needless_range_loop)]
         for j in common + 1..=w.len() {
-            block_weights(seq, w, j, &binom, &mut weights)?;
+            block_weights(t.seq, w, j, t.binom, &mut weights)?;
             let (done, rest) = rows.split_at_mut(j);
             let row = &mut rest[0];
             row.iter_mut().for_each(|r| *r = T::zero());
             for (step, wt) in weights.iter().enumerate() {
                 let i = j - 1 - step;
-                let coef = wt.mul(&binom_t[j][i])?;
+                let coef = wt.mul(&t.binom_t[j][i])?;
                 for (kk, src) in done[i].iter().enumerate() {
                     if !src.is_zero() {
                         row[kk + 1] = row[kk + 1].add(&src.mul(&coef)?)?;
@@ -332,14 +368,14 @@ fn word_numerators<T: ExactInt>(seq: &[Letter], basis: &Basis) -> Option<Vec<T>>
             if r.is_zero() {
                 continue;
             }
-            let term = r.mul(&l_over_k[n][kk])?;
+            let term = r.mul(&t.l_over_k[n][kk])?;
             num = if kk % 2 == 1 {
                 num.add(&term)?
             } else {
                 num.sub(&term)?
             };
         }
-        out[e] = num;
+        out.push(num);
         prev = w;
     }
     Some(out)

@@ -14,6 +14,11 @@ pub(crate) trait ExactInt: Clone + Send + Sync + std::fmt::Debug {
     fn mul_i64(&self, k: i64) -> Option<Self>;
     /// Exact division by a positive integer known to divide `self`.
     fn div_exact(&self, k: u64) -> Self;
+    /// Bits of `|self|` for machine integers; `None` for big integers (no fast path).
+    fn bits(&self) -> Option<u32>;
+    /// `self − c·d` where the caller has proved from [`ExactInt::bits`] that it cannot
+    /// overflow (no check).
+    fn sub_mul_unchecked(&mut self, c: &Self, d: i64);
     fn pack(v: Vec<Self>) -> crate::lie_series::Numerators;
 }
 
@@ -41,6 +46,12 @@ impl ExactInt for i128 {
     }
     fn div_exact(&self, k: u64) -> Self {
         self / k as i128
+    }
+    fn bits(&self) -> Option<u32> {
+        Some(128 - self.unsigned_abs().leading_zeros())
+    }
+    fn sub_mul_unchecked(&mut self, c: &Self, d: i64) {
+        *self = self.wrapping_sub(c.wrapping_mul(d as i128));
     }
     fn pack(v: Vec<Self>) -> crate::lie_series::Numerators {
         crate::lie_series::Numerators::Small(v)
@@ -71,6 +82,12 @@ impl ExactInt for BigInt {
     }
     fn div_exact(&self, k: u64) -> Self {
         self / k
+    }
+    fn bits(&self) -> Option<u32> {
+        None
+    }
+    fn sub_mul_unchecked(&mut self, c: &Self, d: i64) {
+        *self -= c * d;
     }
     fn pack(v: Vec<Self>) -> crate::lie_series::Numerators {
         crate::lie_series::Numerators::Big(v)

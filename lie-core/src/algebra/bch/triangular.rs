@@ -56,11 +56,16 @@ impl<'a> Tape<'a> {
         id
     }
 
-    /// Evaluate ops `0..=stop` on `LANES` words at once (one lane per word; lanes vectorise).
+    /// Evaluate ops `0..=stop` on `L` words at once (one lane per word; lanes vectorise).
     /// Values are bounded by `2^{|u|-1}` and each product by `2^{|u|-2}`, so `i32` lanes are
     /// exact for degree ≤ 31 and `i64` lanes for degree ≤ 62 (the caller picks).
     #[inline(always)]
-    fn run<V: Lane>(&self, words: &[&[Letter]; LANES], stop: usize, vals: &mut [[V; LANES]]) {
+    fn run<V: Lane, const L: usize>(
+        &self,
+        words: &[&[Letter]; L],
+        stop: usize,
+        vals: &mut [[V; L]],
+    ) {
         for (p, op) in self.ops[..=stop].iter().enumerate() {
             vals[p] = match *op {
                 Op::Leaf { letter, offset } => {
@@ -76,12 +81,18 @@ impl<'a> Tape<'a> {
     }
 }
 
-/// Number of target words evaluated together on a tape.
+/// Number of target words evaluated together on a tape (one 256-bit vector of `i32`).
 const LANES: usize = 8;
 
 /// Integer lane type for tape values.
 trait Lane:
-    Copy + Default + From<u8> + Into<i64> + std::ops::Mul<Output = Self> + std::ops::Sub<Output = Self>
+    Copy
+    + Default
+    + PartialEq
+    + From<u8>
+    + Into<i64>
+    + std::ops::Mul<Output = Self>
+    + std::ops::Sub<Output = Self>
 {
 }
 impl Lane for i32 {}
@@ -97,10 +108,13 @@ pub(super) fn solve_class<T: ExactInt>(
         // SAFETY: the CPU supports AVX2 (checked just above).
         return unsafe { solve_class_avx2(basis, class, h) };
     }
-    solve_class_portable(basis, class, h)
+    solve_class_portable::<T, LANES>(basis, class, h)
 }
 
 /// The same code compiled with AVX2 enabled, so the tape's lanes become 256-bit vectors.
+/// (Sixteen lanes, with AVX-512 or two AVX2 vectors, and four were slower: 6.2–7.4 s and
+/// 4.2–4.9 s against 3.3–4.1 s at degree 22 — the tape's values no longer fit the cache, or
+/// the passes over it double.)
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 unsafe fn solve_class_avx2<T: ExactInt>(
@@ -108,20 +122,38 @@ unsafe fn solve_class_avx2<T: ExactInt>(
     class: &[Elem],
     h: &Mutex<Vec<T>>,
 ) -> Option<()> {
-    solve_class_portable(basis, class, h)
+    solve_class_portable::<T, LANES>(basis, class, h)
 }
 
 #[inline(always)]
-fn solve_class_portable<T: ExactInt>(
+fn solve_class_portable<T: ExactInt, const L: usize>(
     basis: &Basis,
     class: &[Elem],
     h: &Mutex<Vec<T>>,
 ) -> Option<()> {
     if basis.degree_of(class[0]) <= 31 {
-        solve_class_with::<T, i32>(basis, class, h)
+        solve_class_with::<T, i32, L>(basis, class, h)
     } else {
-        solve_class_with::<T, i64>(basis, class, h)
+        solve_class_with::<T, i64, L>(basis, class, h)
     }
+}
+
+/// Whether `c_x − Σ c_y d` over `list` provably stays within `i128` from the bit lengths: every
+/// partial sum is below `2^(max(bits(c_x), max_y bits(c_y) + bits(d)) + bits(len) + 1)`, so 126
+/// bits leave room; then the substitution runs without overflow checks.
+fn fits_unchecked<T: ExactInt>(cx: &[T], list: &[(u32, i64)], bits: &[u32]) -> bool {
+    let start = cx
+        .iter()
+        .map(|v| v.bits().unwrap_or(u32::MAX))
+        .max()
+        .unwrap_or(0);
+    let terms = list
+        .iter()
+        .map(|&(y, d)| bits[y as usize].saturating_add(64 - d.unsigned_abs().leading_zeros()))
+        .max()
+        .unwrap_or(0);
+    let count = usize::BITS - list.len().leading_zeros();
+    start.max(terms).saturating_add(count + 1) <= 126
 }
 
 /// Peel the leading letter: `P_u = ad_a^{k} P_{u'}` with `u = a^k u'` and `P_{u'}` not of the
@@ -140,7 +172,7 @@ fn peel_leading(basis: &Basis, mut u: Elem) -> (usize, Elem) {
 }
 
 #[inline(always)]
-fn solve_class_with<T: ExactInt, V: Lane>(
+fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
     basis: &Basis,
     class: &[Elem],
     h: &Mutex<Vec<T>>,
@@ -182,21 +214,43 @@ fn solve_class_with<T: ExactInt, V: Lane>(
             chain
         })
         .collect();
-    let mut vals = vec![[V::default(); LANES]; tape.ops.len()];
-    let mut c: Vec<Vec<T>> = Vec::with_capacity(class.len());
+    let mut vals = vec![[V::default(); L]; tape.ops.len()];
+    // the solved chains, one after another (c_y is c[at[y]..at[y + 1]]): contiguous, so the
+    // substitution reads them in order
+    let mut c: Vec<T> = Vec::with_capacity(chains.iter().map(Vec::len).sum());
+    // the chains' word numerators, read under one lock (chain x is start[chain_at[x]..chain_at[x + 1]])
+    let start: Vec<T> = {
+        let h = lock(h);
+        chains.iter().flatten().map(|&e| h[e].clone()).collect()
+    };
+    let chain_at: Vec<usize> = std::iter::once(0)
+        .chain(chains.iter().scan(0, |n, ch| {
+            *n += ch.len();
+            Some(*n)
+        }))
+        .collect();
+    let mut at: Vec<usize> = Vec::with_capacity(class.len() + 1);
+    at.push(0);
+    // bits[y]: the largest bit length in c[y] (u32::MAX for big integers)
+    let mut bits: Vec<u32> = Vec::with_capacity(class.len());
     // nz[l] = the nonzero (y, ⟨P_{u_y}, w_{x0+l}⟩), y < x0+l, for the batch's targets
-    let mut nz: Vec<Vec<(u32, i64)>> = vec![Vec::new(); LANES];
-    for x0 in (0..class.len()).step_by(LANES) {
-        let batch = LANES.min(class.len() - x0);
+    let mut nz: Vec<Vec<(u32, i64)>> = vec![Vec::new(); L];
+    for x0 in (0..class.len()).step_by(L) {
+        let batch = L.min(class.len() - x0);
         let need = x0 + batch - 1; // entries y < need are read
         nz.iter_mut().for_each(Vec::clear);
         if need >= 1 {
             let stop = roots[..need].iter().copied().max().unwrap_or(0) as usize;
-            let targets: [&[Letter]; LANES] =
+            let targets: [&[Letter]; L] =
                 std::array::from_fn(|l| &words[class[x0 + l.min(batch - 1)]][..]);
             tape.run(&targets, stop, &mut vals);
+            let zero = [V::default(); L];
             for y in 0..need {
                 let v = &vals[roots[y] as usize];
+                // most pairing integers vanish: skip all eight lanes at once
+                if *v == zero {
+                    continue;
+                }
                 let ky = peeled[y].0;
                 for (l, list) in nz.iter_mut().enumerate().take(batch) {
                     let d: i64 = v[l].into();
@@ -207,26 +261,39 @@ fn solve_class_with<T: ExactInt, V: Lane>(
             }
         }
         for (l, list) in nz.iter().enumerate().take(batch) {
-            let mut cx: Vec<T> = {
-                let h = lock(h);
-                chains[x0 + l].iter().map(|&e| h[e].clone()).collect()
-            };
-            for &(y, d) in list {
-                for (ci, cyi) in cx.iter_mut().zip(&c[y as usize]) {
-                    if !cyi.is_zero() {
-                        *ci = ci.sub(&cyi.mul_i64(d)?)?;
+            let x = x0 + l;
+            let mut cx: Vec<T> = start[chain_at[x]..chain_at[x + 1]].to_vec();
+            if fits_unchecked(&cx, list, &bits) {
+                for &(y, d) in list {
+                    let cy = &c[at[y as usize]..at[y as usize + 1]];
+                    for (ci, cyi) in cx.iter_mut().zip(cy) {
+                        ci.sub_mul_unchecked(cyi, d);
+                    }
+                }
+            } else {
+                for &(y, d) in list {
+                    let cy = &c[at[y as usize]..at[y as usize + 1]];
+                    for (ci, cyi) in cx.iter_mut().zip(cy) {
+                        if !cyi.is_zero() {
+                            *ci = ci.sub(&cyi.mul_i64(d)?)?;
+                        }
                     }
                 }
             }
-            c.push(cx);
+            bits.push(
+                cx.iter()
+                    .map(|v| v.bits().unwrap_or(u32::MAX))
+                    .max()
+                    .unwrap_or(0),
+            );
+            c.extend(cx);
+            at.push(c.len());
         }
     }
     // this class's words (and their chains) belong to no other class: write back in place
     let mut h = lock(h);
-    for (es, cs) in chains.into_iter().zip(c) {
-        for (e, v) in es.into_iter().zip(cs) {
-            h[e] = v;
-        }
+    for (e, v) in chains.into_iter().flatten().zip(c) {
+        h[e] = v;
     }
     Some(())
 }

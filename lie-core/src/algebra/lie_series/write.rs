@@ -1,7 +1,8 @@
 //! Writing a series as the `strata bch` formats (text, the JSON of DESIGN.md §4, LaTeX) by
-//! streaming: one term at a time into any `io::Write`, brackets and rationals appended to one
-//! reused line buffer (no document string, no serde tree, no allocation per term for
-//! machine-size coefficients).
+//! streaming into any `io::Write`: terms are formatted in chunks (brackets and rationals
+//! appended to one reused buffer per chunk: no document string, no serde tree, no allocation
+//! per term for machine-size coefficients), the chunks of a window in parallel, and written in
+//! order — memory stays a window of chunks, whatever the series.
 //!
 //! ```
 //! use lie_core::{bch, BasisKind};
@@ -14,7 +15,46 @@
 //! ```
 
 use super::LieSeries;
+use crate::basis::Elem;
+use rayon::prelude::*;
 use std::io::{self, Write};
+
+/// Terms formatted by one task, and chunks per thread in a window.
+const CHUNK: usize = 2048;
+const CHUNKS_PER_THREAD: usize = 4;
+
+/// Write the terms `elems` in order: `term(index, e, buf, stack)` appends term `e` (the
+/// `index`-th written) to `buf`. A window of chunks is formatted in parallel, then written.
+fn write_terms(
+    elems: impl Iterator<Item = Elem>,
+    w: &mut impl Write,
+    term: impl Fn(usize, Elem, &mut Vec<u8>, &mut Vec<(Elem, u8)>) + Sync,
+) -> io::Result<()> {
+    let window = CHUNK * CHUNKS_PER_THREAD * rayon::current_num_threads();
+    let mut elems = elems.peekable();
+    let mut written = 0;
+    let mut batch: Vec<Elem> = Vec::with_capacity(window);
+    while elems.peek().is_some() {
+        batch.clear();
+        batch.extend(elems.by_ref().take(window));
+        let bufs: Vec<Vec<u8>> = batch
+            .par_chunks(CHUNK)
+            .enumerate()
+            .map(|(c, part)| {
+                let (mut buf, mut stack) = (Vec::with_capacity(part.len() * 64), Vec::new());
+                for (i, &e) in part.iter().enumerate() {
+                    term(written + c * CHUNK + i, e, &mut buf, &mut stack);
+                }
+                buf
+            })
+            .collect();
+        for buf in &bufs {
+            w.write_all(buf)?;
+        }
+        written += batch.len();
+    }
+    Ok(())
+}
 
 /// An output format of a series.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -58,23 +98,20 @@ fn text(z: &LieSeries, symmetric: bool, w: &mut impl Write) -> io::Result<()> {
         "# {what} to degree {k}, {kind} basis: {} nonzero terms",
         counts.iter().sum::<usize>()
     )?;
-    let (mut line, mut coeff, mut stack) = (Vec::new(), Vec::new(), Vec::new());
     for d in 1..=k {
         writeln!(w, "# degree {d}: {} nonzero", counts[d - 1])?;
-        for e in b.of_degree(d) {
-            if z.is_zero_at(e) {
-                continue;
-            }
-            line.clear();
-            coeff.clear();
-            z.coeff(e).write_decimal(&mut coeff);
-            line.resize(12usize.saturating_sub(coeff.len()), b' ');
-            line.extend_from_slice(&coeff);
+        let terms = b.of_degree(d).filter(|&e| !z.is_zero_at(e));
+        write_terms(terms, w, |_, e, line, stack| {
+            let start = line.len();
+            z.coeff(e).write_decimal(line);
+            // right-align the coefficient in 12 columns
+            let pad = 12usize.saturating_sub(line.len() - start);
+            line.resize(line.len() + pad, b' ');
+            line[start..].rotate_right(pad);
             line.extend_from_slice(b"  ");
-            b.write_bracket(e, false, &mut line, &mut stack);
+            b.write_bracket(e, false, line, stack);
             line.push(b'\n');
-            w.write_all(&line)?;
-        }
+        })?;
     }
     Ok(())
 }
@@ -88,29 +125,33 @@ fn json(z: &LieSeries, symmetric: bool, w: &mut impl Write) -> io::Result<()> {
         b.generators(),
         b.degree()
     )?;
-    let (mut line, mut stack) = (Vec::new(), Vec::new());
-    let mut first = true;
-    for e in b.iter().filter(|&e| !z.is_zero_at(e)) {
-        line.clear();
-        if !first {
+    let terms = b.iter().filter(|&e| !z.is_zero_at(e));
+    write_terms(terms, w, |i, e, line, stack| {
+        if i > 0 {
             line.push(b',');
         }
-        first = false;
         // brackets are `g`, digits, `[`, `,`, `]`; coefficients digits, `-`, `/`: no escaping
         line.extend_from_slice(b"{\"bracket\":\"");
-        b.write_bracket(e, false, &mut line, &mut stack);
+        b.write_bracket(e, false, line, stack);
         line.extend_from_slice(b"\",\"degree\":");
-        line.extend_from_slice(b.degree_of(e).to_string().as_bytes());
+        push_small(line, b.degree_of(e));
         line.extend_from_slice(b",\"coeff\":\"");
-        z.coeff(e).write_decimal(&mut line);
+        z.coeff(e).write_decimal(line);
         line.extend_from_slice(b"\"}");
-        w.write_all(&line)?;
-    }
+    })?;
     w.write_all(b"]")?;
     if symmetric {
         w.write_all(b",\"symmetric\":true")?;
     }
     w.write_all(b"}\n")
+}
+
+/// The decimal digits of a small number (a degree).
+fn push_small(line: &mut Vec<u8>, n: usize) {
+    if n >= 10 {
+        push_small(line, n / 10);
+    }
+    line.push(b'0' + (n % 10) as u8);
 }
 
 fn latex(z: &LieSeries, w: &mut impl Write) -> io::Result<()> {
