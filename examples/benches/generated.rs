@@ -51,6 +51,19 @@ fn compare(c: &mut Criterion) {
             b.iter(|| interp.extended_jacobians(black_box(&x), &p, &mut jac))
         });
     }
+    // the floor under the car with two trailers' brackets: their three sin/cos pairs alone (of
+    // θ0, θ0 − θ1, θ1 − θ2), which every evaluation — ours or CasADi's — computes
+    let x: Vec<f64> = (0..5).map(|i| 0.1 + 0.2 * i as f64).collect();
+    let mut trig = [0.0; 6];
+    g.bench_function("car_two_trailers trig floor", |b| {
+        b.iter(|| {
+            let x = black_box(&x);
+            for (k, a) in [x[2], x[2] - x[3], x[3] - x[4]].into_iter().enumerate() {
+                (trig[2 * k], trig[2 * k + 1]) = a.sin_cos();
+            }
+            black_box(&mut trig);
+        })
+    });
     g.finish();
 }
 

@@ -139,3 +139,92 @@ proptest! {
         }
     }
 }
+
+/// Bernoulli numbers `B⁺_0..=B⁺_n` (`B⁺_1 = +1/2`) by the recurrence
+/// `B⁺_m = 1 − Σ_{k<m} C(m, k) B⁺_k / (m − k + 1)`.
+fn bernoulli_plus(n: usize) -> Vec<Rational> {
+    let mut b: Vec<Rational> = Vec::with_capacity(n + 1);
+    for m in 0..=n {
+        let mut v = Rational::one();
+        let mut binom = BigInt::from(1); // C(m, k)
+        for (k, bk) in b.iter().enumerate() {
+            let term = &(bk * &Rational::from_bigints(binom.clone(), BigInt::from(1)))
+                / &Rational::new((m - k + 1) as i64, 1);
+            v -= &term;
+            binom = binom * BigInt::from(m - k) / BigInt::from(k + 1);
+        }
+        b.push(v);
+    }
+    b
+}
+
+#[test]
+fn one_class_alone_equals_the_full_series() {
+    for (m, content) in [(2, vec![10, 6]), (2, vec![13, 3]), (3, vec![4, 3, 2])] {
+        let k: usize = content.iter().sum();
+        let full = bch::bch(m, k, BasisKind::Lyndon).unwrap();
+        let part = bch::bch_of_content(m, &content).unwrap();
+        let b = part.basis();
+        let mut terms = 0;
+        for e in b.of_degree(k) {
+            let bracket = b.tree(e).to_string();
+            assert_eq!(part.coeff(e), full.coeff_of(&bracket).unwrap(), "{bracket}");
+            terms += 1;
+        }
+        // every Lyndon word of that content is there, and nothing of lower degree
+        let expected = full
+            .basis()
+            .of_degree(k)
+            .filter(|&e| {
+                lie_core::word::content(&full.basis().word(e), m)
+                    == content.iter().map(|&c| c as u32).collect::<Vec<_>>()
+            })
+            .count();
+        assert_eq!(terms, expected, "{content:?}");
+        assert!(part.nonzero_per_degree()[..k - 1].iter().all(|&c| c == 0));
+    }
+}
+
+#[test]
+fn past_degree_thirty_the_single_g2_class_is_bernoulli_numbers() {
+    // log(e^X e^Y) is, to first order in Y, Σ B⁺_n / n! ad_X^n Y: the class with one g2 at
+    // degree n + 1 has one Lyndon word, g1^n g2, whose coefficient is B⁺_n / n! — checked to
+    // degree 41, where the common denominators (41! lcm(1..41) > 2^127) need big integers
+    let n = 40;
+    let b = bernoulli_plus(n);
+    let mut fact = BigInt::from(1);
+    for (i, bi) in b.iter().enumerate().skip(1) {
+        fact *= i;
+        if i < 28 && i % 9 != 0 {
+            continue;
+        }
+        let z = bch::bch_of_content(2, &[i, 1]).unwrap();
+        let e = z.basis().of_degree(i + 1).start;
+        let expect = bi / &Rational::from_bigints(fact.clone(), BigInt::from(1));
+        assert_eq!(z.coeff(e), expect, "degree {}", i + 1);
+    }
+    assert_eq!(
+        b[40],
+        Rational::from_bigints(
+            "-261082718496449122051".parse().unwrap(),
+            "13530".parse().unwrap(),
+        )
+    );
+}
+
+#[test]
+fn past_degree_thirty_the_symmetric_series_has_no_even_class() {
+    // log(e^X e^Y e^X) = −log(e^{−X} e^{−Y} e^{−X}): its terms of even degree vanish — the class
+    // with three g2 at degree 32 (155 Lyndon words) entirely, at degree 31 none of its 145 does
+    let even = bch::log_of_exponentials_of_content(&[0, 1, 0], 2, &[29, 3]).unwrap();
+    assert_eq!(even.basis().of_degree(32).len(), 155);
+    assert_eq!(even.nonzero_per_degree()[31], 0);
+    let odd = bch::log_of_exponentials_of_content(&[0, 1, 0], 2, &[28, 3]).unwrap();
+    assert_eq!(odd.nonzero_per_degree()[30], 145);
+    // and a class too big to enumerate is refused before any work
+    let e = bch::bch_of_content(2, &[30, 30]).unwrap_err().to_string();
+    assert!(
+        e.contains("arrangements") && e.contains("over the limit"),
+        "{e}"
+    );
+}

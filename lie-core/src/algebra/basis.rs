@@ -20,6 +20,8 @@ use crate::LieError;
 use std::fmt;
 use std::str::FromStr;
 
+mod content;
+
 /// Which Hall set.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum BasisKind {
@@ -288,11 +290,17 @@ impl Basis {
     }
 
     fn lyndon(m: usize, k: usize) -> Self {
-        let mut basis = Self::empty(BasisKind::Lyndon, m, k);
         // Duval's order is lexicographic; bucketing by length keeps it within each degree.
         // Words of degree d are stored back to back with fixed stride d (no per-word vectors).
         let mut by_len: Vec<Vec<Letter>> = vec![Vec::new(); k + 1];
         for_each_lyndon_word(m, k, |w| by_len[w.len()].extend_from_slice(w));
+        Self::from_lyndon_words(m, k, by_len)
+    }
+
+    /// The Lyndon basis on the Lyndon words `by_len[d]` of each degree `d` (back to back,
+    /// lexicographic, closed under standard factorisation, every letter at degree 1).
+    fn from_lyndon_words(m: usize, k: usize, by_len: Vec<Vec<Letter>>) -> Self {
+        let mut basis = Self::empty(BasisKind::Lyndon, m, k);
         let mut start = vec![0usize; k + 2];
         for d in 1..=k {
             start[d + 1] = start[d] + by_len[d].len() / d;

@@ -85,6 +85,53 @@ pub fn symmetric_bch(k: usize, kind: BasisKind) -> Result<LieSeries, LieError> {
     Ok(LieSeries::from_rationals(z.basis().clone(), &coeffs))
 }
 
+/// The terms of `log(e^{g1} ⋯ e^{gm})` of one multidegree `content` (`content[l]` letters `gl`),
+/// in the Lyndon basis, exactly — one class of the computation on a basis of just that content
+/// and its factors ([`Basis::lyndon_of_content`]), so degrees far past what a full table needs
+/// in memory: every other coefficient of the series returned is zero.
+///
+/// ```
+/// use lie_core::{bch, Rational};
+/// // ad_{g1}^4 g2 has the coefficient B_4 / 4! = −1/720
+/// let z = bch::bch_of_content(2, &[4, 1]).unwrap();
+/// assert_eq!(z.coeff_of("[g1,[g1,[g1,[g1,g2]]]]").unwrap(), Rational::new(-1, 720));
+/// ```
+pub fn bch_of_content(m: usize, content: &[usize]) -> Result<LieSeries, LieError> {
+    let seq: Vec<Letter> = (0..m.min(255) as Letter).collect();
+    log_of_exponentials_of_content(&seq, m, content)
+}
+
+/// [`bch_of_content`] for `log(e^{g_{s_1}} ⋯ e^{g_{s_r}})`, the letter sequence `seq` (e.g.
+/// `[0, 1, 0]`: the symmetric BCH series with `g1` doubled, which has no term of even degree).
+pub fn log_of_exponentials_of_content(
+    seq: &[Letter],
+    m: usize,
+    content: &[usize],
+) -> Result<LieSeries, LieError> {
+    if seq.is_empty() || seq.iter().any(|&l| l as usize >= m) {
+        return Err(LieError::Dimension(format!(
+            "factor sequence {seq:?} must name generators below {m}"
+        )));
+    }
+    let basis = Basis::lyndon_of_content(m, content)?;
+    let k = basis.degree();
+    let (numer, denom) = match lyndon_coefficients::<i128>(seq, &basis, None) {
+        Some(c) => c,
+        None => {
+            lyndon_coefficients::<BigInt>(seq, &basis, None).expect("big integers do not overflow")
+        }
+    };
+    let series = LieSeries::from_numerators(basis, numer, denom);
+    // the factors of lower degree keep their word coefficients (no class of theirs was solved)
+    let mut coeffs = series.to_rationals();
+    for e in series.basis().iter() {
+        if series.basis().degree_of(e) < k {
+            coeffs[e] = Rational::zero();
+        }
+    }
+    Ok(LieSeries::from_rationals(series.basis().clone(), &coeffs))
+}
+
 /// `log(e^{g_{s_1}} ⋯ e^{g_{s_r}})` for the letter sequence `seq` over `m` generators.
 pub fn log_of_exponentials(
     seq: &[Letter],

@@ -25,6 +25,10 @@ pub enum Command {
         /// log(e^{g1/2} e^{g2} e^{g1/2}) instead (two generators).
         #[arg(long)]
         symmetric: bool,
+        /// Only the terms of one multidegree, e.g. `28,4` (28 × g1, 4 × g2; their sum is -k),
+        /// in the Lyndon basis: one class, exact at any degree up to 62.
+        #[arg(long, value_delimiter = ',')]
+        content: Option<Vec<usize>>,
     },
     /// The backward Philip Hall coordinate ODE ḣ = A(h) v, exactly.
     Coords(AlgebraArgs),

@@ -31,7 +31,11 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Hall(a) => hall::run(a),
-        Command::Bch { args, symmetric } => bch::run(args, symmetric),
+        Command::Bch {
+            args,
+            symmetric,
+            content,
+        } => bch::run(args, symmetric, content.as_deref()),
         Command::Coords(a) => coords::run(a),
         Command::Realize {
             args,

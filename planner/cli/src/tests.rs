@@ -1,6 +1,6 @@
 //! Unit tests of the commands' output formats.
 
-use crate::bch::{bch_render, bch_series};
+use crate::bch::{bch_render, bch_series, bch_series_of};
 use crate::check::check_output;
 use crate::common::*;
 use crate::coords::coords_output;
@@ -294,4 +294,23 @@ fn atomic_write() {
     let leftovers: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
     assert_eq!(leftovers.len(), 1);
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn bch_of_one_content_is_that_class_alone() {
+    let z = bch_series_of(2, 5, BasisKind::Lyndon, false, Some(&[4, 1]), None).unwrap();
+    assert_eq!(
+        z.coeff_of("[g1,[g1,[g1,[g1,g2]]]]").unwrap(),
+        lie_core::Rational::new(-1, 720)
+    );
+    assert_eq!(z.nonzero_per_degree(), [0, 0, 0, 0, 1]);
+    // log(e^{X/2} e^Y e^{X/2}) = X + Y − 1/24 [X,[X,Y]] + …
+    let s = bch_series_of(2, 3, BasisKind::Lyndon, true, Some(&[2, 1]), None).unwrap();
+    assert_eq!(
+        s.coeff_of("[g1,[g1,g2]]").unwrap(),
+        lie_core::Rational::new(-1, 24)
+    );
+    let e = bch_series_of(2, 6, BasisKind::Lyndon, false, Some(&[4, 1]), None).unwrap_err();
+    assert!(e.to_string().contains("needs -k 5 (got 6)"), "{e}");
+    assert!(bch_series_of(2, 5, BasisKind::Hall, false, Some(&[4, 1]), None).is_err());
 }

@@ -20,8 +20,8 @@ use rayon::prelude::*;
 use std::io::{self, Write};
 
 /// Terms formatted by one task, and chunks per thread in a window.
-const CHUNK: usize = 2048;
-const CHUNKS_PER_THREAD: usize = 4;
+const CHUNK: usize = 1024;
+const CHUNKS_PER_THREAD: usize = 2;
 
 /// Write the terms `elems` in order: `term(index, e, buf, stack)` appends term `e` (the
 /// `index`-th written) to `buf`. A window of chunks is formatted in parallel, then written.
