@@ -54,10 +54,18 @@ fn one_class(
     content: &[usize],
 ) -> Result<LieSeries, LieError> {
     let sum: usize = content.iter().sum();
-    if sum != k || kind != BasisKind::Lyndon || (symmetric && m != 2) {
+    let wrong = if sum != k {
+        Some(format!("-k {sum} (got {k})"))
+    } else if kind != BasisKind::Lyndon {
+        Some(format!("--basis lyndon (got {kind})"))
+    } else if symmetric && m != 2 {
+        Some(format!("-m 2 with --symmetric (got {m})"))
+    } else {
+        None
+    };
+    if let Some(w) = wrong {
         return Err(LieError::Dimension(format!(
-            "--content {content:?} needs -k {sum} (got {k}), --basis lyndon{}",
-            if symmetric { " and -m 2" } else { "" }
+            "--content {content:?} needs {w}: one class of the Lyndon basis"
         )));
     }
     if !symmetric {

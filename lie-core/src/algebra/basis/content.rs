@@ -22,10 +22,13 @@ impl Basis {
     /// ```
     pub fn lyndon_of_content(m: usize, content: &[usize]) -> Result<Self, LieError> {
         let k: usize = content.iter().sum();
-        if content.len() != m || m == 0 || m > 254 || k == 0 {
+        if content.len() != m || m == 0 || m > 254 {
             return Err(LieError::Dimension(format!(
                 "a content names a count for each of the {m} generators (got {content:?})"
             )));
+        }
+        if k == 0 {
+            return Err(LieError::ZeroDegree);
         }
         if k > 62 {
             return Err(LieError::Dimension(format!(
