@@ -11,8 +11,9 @@
 //!    `R_k[j] = Σ_i R_{k−1}[i] · C(j, i) · W(w[i..j])`, `W(b) = |b|! · coeff(b)` a sum of
 //!    multinomials. This is the nilpotent-matrix method (the entries of `(M_w − 1)^k` for the
 //!    (n+1)×(n+1) unipotent matrix of `w`) organised as a prefix recursion: Lyndon words are
-//!    visited in lexicographic order, so consecutive words share prefixes and only the new
-//!    columns are computed. One common denominator `n! · lcm(1..n)` per degree.
+//!    visited in basis order (lexicographic within a degree), so consecutive words share
+//!    prefixes and only the new columns are computed, in parallel chunks. One common
+//!    denominator `n! · lcm(1..n)` per degree.
 //! 2. **Lyndon coordinates.** `P_u = u + (larger words)` for the standard bracketing `P_u` of a
 //!    Lyndon word, so in each multidegree class the Lyndon coordinates solve the unit-triangular
 //!    system `c_w = h_w − Σ_{u<w} c_u ⟨P_u, w⟩`. The integers `⟨P_u, w⟩` are evaluated for all
@@ -321,7 +322,6 @@ fn block_weights<T: ExactInt>(
 /// Integers `h_w · n! · lcm(1..n)` for every element of the Lyndon basis, `n = |w|`.
 fn word_numerators<T: ExactInt>(seq: &[Letter], basis: &Basis) -> Option<Vec<T>> {
     let k = basis.degree();
-    let words = basis.lyndon_words();
     let binom = binomials(k);
     let binom_t: Vec<Vec<T>> = binom
         .iter()
@@ -342,28 +342,23 @@ fn word_numerators<T: ExactInt>(seq: &[Letter], basis: &Basis) -> Option<Vec<T>>
                 .collect::<Option<_>>()?,
         );
     }
-    let mut order: Vec<Elem> = basis.iter().collect();
-    order.sort_by(|&a, &b| words[a].cmp(&words[b]));
-    // consecutive words share prefixes, so each chunk of the lexicographic order runs the
-    // prefix recursion on its own (only its first word starts from scratch); chunks in parallel
+    // within a degree the basis is in lexicographic order, so consecutive words share
+    // prefixes: each chunk of the basis runs the prefix recursion on its own (only its first
+    // word starts from scratch), in parallel, straight into its slice of the result
     let tables = Tables {
         seq,
         binom: &binom,
         binom_t: &binom_t,
         l_over_k: &l_over_k,
     };
-    let chunk = order
+    let chunk = basis
         .len()
         .div_ceil(8 * rayon::current_num_threads())
         .max(256);
-    let nums: Vec<Vec<T>> = order
-        .par_chunks(chunk)
-        .map(|part| chunk_numerators(&tables, basis, part))
-        .collect::<Option<_>>()?;
     let mut out = vec![T::zero(); basis.len()];
-    for (&e, num) in order.iter().zip(nums.into_iter().flatten()) {
-        out[e] = num;
-    }
+    out.par_chunks_mut(chunk)
+        .enumerate()
+        .try_for_each(|(c, part)| chunk_numerators(&tables, basis, c * chunk, part))?;
     Some(out)
 }
 
@@ -376,18 +371,23 @@ struct Tables<'a, T> {
     l_over_k: &'a [Vec<T>],
 }
 
-/// The word numerators of `part` (consecutive in lexicographic order) by the prefix recursion.
-fn chunk_numerators<T: ExactInt>(t: &Tables<T>, basis: &Basis, part: &[Elem]) -> Option<Vec<T>> {
+/// The word numerators of the basis elements `first..first + out.len()` into `out`, by the
+/// prefix recursion.
+fn chunk_numerators<T: ExactInt>(
+    t: &Tables<T>,
+    basis: &Basis,
+    first: Elem,
+    out: &mut [T],
+) -> Option<()> {
     let k = basis.degree();
     let words = basis.lyndon_words();
     // rows[j][kk] = R_kk[j] for the current word's prefix of length j.
     let mut rows: Vec<Vec<T>> = (0..=k).map(|j| vec![T::zero(); j + 1]).collect();
     rows[0][0] = T::from_u128(1)?;
     let mut prev: &[Letter] = &[];
-    let mut out = Vec::with_capacity(part.len());
     let mut weights: Vec<T> = Vec::with_capacity(k);
-    for &e in part {
-        let w = &words[e];
+    for (i, slot) in out.iter_mut().enumerate() {
+        let w = &words[first + i];
         let common = prev
             .iter()
             .zip(w.iter())
@@ -422,10 +422,10 @@ fn chunk_numerators<T: ExactInt>(t: &Tables<T>, basis: &Basis, part: &[Elem]) ->
                 num.sub(&term)?
             };
         }
-        out.push(num);
+        *slot = num;
         prev = w;
     }
-    Some(out)
+    Some(())
 }
 
 fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
