@@ -8,7 +8,8 @@
 DIR holds what `strata hand SPEC --mjcf DIR` (or the egg example) writes: `hand.xml` (object
 mesh, fingertip spheres on position servos, the spec's friction, its load as gravity) and
 `targets.csv` (per sample:
-time, subsegment, every finger's slide-joint targets and contact flag, the planned object pose).
+time, subsegment, every finger's fingertip servo targets and contact flag, the planned object
+pose; finger chains are servoed at their fingertips through the chain, from a world site).
 The servo targets are interpolated linearly in time; nothing is fed back from the simulated
 object. After 0.5 s of settling on the initial squeeze, the plan runs at the time law of its
 spec. Reported: the orientation error (angle of R_sim R_plan^T, degrees) at every subsegment end,
