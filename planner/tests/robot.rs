@@ -489,7 +489,6 @@ urdf = { file = "seed3_finger.urdf", base = "base", tip = "tip" }"#;
 /// The egg's first subsegment planned on the egg's own systems with its Ψ, the gait's two
 /// choices on or off; the plan and the planning μ.
 fn first_subsegment(order_strata: bool, aim_visits: bool) -> (planner::stratified::StratPlan, f64) {
-    use planner::plan::PlannerConfig;
     use planner::rotation::cayley_inv;
     use planner::stratified::{StratifiedConfig, StratifiedPlanner};
     let hp =
@@ -507,18 +506,12 @@ fn first_subsegment(order_strata: bool, aim_visits: bool) -> (planner::stratifie
     }
     let psi = |y: &[f64]| m.psi(y);
     let params: Vec<f64> = m.hand.params.iter().map(|p| p.1).collect();
+    // the task's own settings, without halvings, the two gait choices as asked
     let cfg = StratifiedConfig {
-        planner: PlannerConfig {
-            segments: 1,
-            tol: 1e-11,
-            max_iterations: 12,
-            min_singular_value: 1e-8,
-        },
-        lift: m.hand.lift,
         max_halvings: 0,
         order_strata,
         aim_visits,
-        ..Default::default()
+        ..m.stratified_config()
     };
     let plan = StratifiedPlanner::new(strata, ext, hp.layout(), &params, cfg)
         .unwrap()

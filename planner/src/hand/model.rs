@@ -388,6 +388,21 @@ impl HandModel {
         }
     }
 
+    /// The settings the rotation task plans every subsegment with: one straight step to the
+    /// subsegment's goal, converged to 1e-11, the spec's lift height.
+    pub fn stratified_config(&self) -> crate::stratified::StratifiedConfig {
+        crate::stratified::StratifiedConfig {
+            planner: crate::plan::PlannerConfig {
+                segments: 1,
+                tol: 1e-11,
+                max_iterations: 12,
+                min_singular_value: 1e-8,
+            },
+            lift: self.hand.lift,
+            ..Default::default()
+        }
+    }
+
     /// The friction coefficient every grasp of a plan must hold with: `μ / s`, the hand's μ
     /// over its safety factor (`[contact] safety`), so a real hand keeps a margin.
     pub fn planning_mu(&self) -> f64 {

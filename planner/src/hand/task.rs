@@ -17,7 +17,7 @@ use crate::hand::Hand;
 use crate::hand::{HandError, HandModel};
 use crate::plan::PlanError;
 use crate::rotation::{cayley_inv, mul, rodrigues, transpose, Mat3};
-use crate::stratified::{StratPlan, StratSegment, StratifiedConfig, StratifiedPlanner};
+use crate::stratified::{StratPlan, StratSegment, StratifiedPlanner};
 use std::time::{Duration, Instant};
 
 /// `(u_i, v_i, h_i)` of the `nf` fingers in state `x`.
@@ -295,16 +295,7 @@ fn plan_once(
     let nf = model.hand.fingers.len();
     let params = model.params.clone();
     let psi = |x: &[f64]| model.psi(x);
-    let cfg = StratifiedConfig {
-        planner: crate::plan::PlannerConfig {
-            segments: 1,
-            tol: 1e-11,
-            max_iterations: 12,
-            min_singular_value: 1e-8,
-        },
-        lift: model.hand.lift,
-        ..Default::default()
-    };
+    let cfg = model.stratified_config();
     let planner = StratifiedPlanner::new(strata, ext, layout, &params, cfg)
         .map_err(|e| HandError::Plan {
             subsegment: 0,
