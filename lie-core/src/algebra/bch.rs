@@ -435,6 +435,7 @@ fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
     a
 }
 
+mod tape;
 mod triangular;
 use triangular::solve_class;
 

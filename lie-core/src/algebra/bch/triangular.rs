@@ -3,100 +3,10 @@
 
 use super::*;
 
-#[derive(Clone, Copy)]
-enum Op {
-    Leaf {
-        letter: Letter,
-        offset: u8,
-    },
-    Node {
-        a11: u32,
-        a22: u32,
-        a12: u32,
-        a21: u32,
-    },
-}
-
-/// A straight-line program computing `⟨P_u, w[offset..offset+|u|]⟩` for hash-consed `(u, offset)`.
-struct Tape<'a> {
-    basis: &'a Basis,
-    ops: Vec<Op>,
-    index: crate::fxhash::FxHashMap<(Elem, u8), u32>,
-}
-
-impl<'a> Tape<'a> {
-    fn new(basis: &'a Basis) -> Self {
-        Tape {
-            basis,
-            ops: Vec::new(),
-            index: Default::default(),
-        }
-    }
-
-    fn node(&mut self, u: Elem, offset: u8) -> u32 {
-        if let Some(&id) = self.index.get(&(u, offset)) {
-            return id;
-        }
-        let node = self.basis.node(u);
-        let op = match (node.letter, node.children) {
-            (Some(letter), _) => Op::Leaf { letter, offset },
-            (None, Some((a, b))) => {
-                let (da, db) = (self.basis.degree_of(a) as u8, self.basis.degree_of(b) as u8);
-                let a11 = self.node(a, offset);
-                let a22 = self.node(b, offset + da);
-                let a12 = self.node(b, offset);
-                let a21 = self.node(a, offset + db);
-                Op::Node { a11, a22, a12, a21 }
-            }
-            _ => unreachable!("node is a letter or a bracket"),
-        };
-        let id = self.ops.len() as u32;
-        self.ops.push(op);
-        self.index.insert((u, offset), id);
-        id
-    }
-
-    /// Evaluate ops `0..=stop` on `L` words at once (one lane per word; lanes vectorise).
-    /// Values are bounded by `2^{|u|-1}` and each product by `2^{|u|-2}`, so `i32` lanes are
-    /// exact for degree ≤ 31 and `i64` lanes for degree ≤ 62 (the caller picks).
-    #[inline(always)]
-    fn run<V: Lane, const L: usize>(
-        &self,
-        words: &[&[Letter]; L],
-        stop: usize,
-        vals: &mut [[V; L]],
-    ) {
-        for (p, op) in self.ops[..=stop].iter().enumerate() {
-            vals[p] = match *op {
-                Op::Leaf { letter, offset } => {
-                    std::array::from_fn(|l| V::from(u8::from(words[l][offset as usize] == letter)))
-                }
-                Op::Node { a11, a22, a12, a21 } => {
-                    let (x11, x22) = (vals[a11 as usize], vals[a22 as usize]);
-                    let (x12, x21) = (vals[a12 as usize], vals[a21 as usize]);
-                    std::array::from_fn(|l| x11[l] * x22[l] - x12[l] * x21[l])
-                }
-            };
-        }
-    }
-}
+use super::tape::{Lane, Run, Tape};
 
 /// Number of target words evaluated together on a tape (one 256-bit vector of `i32`).
 const LANES: usize = 8;
-
-/// Integer lane type for tape values.
-trait Lane:
-    Copy
-    + Default
-    + PartialEq
-    + From<u8>
-    + Into<i64>
-    + std::ops::Mul<Output = Self>
-    + std::ops::Sub<Output = Self>
-{
-}
-impl Lane for i32 {}
-impl Lane for i64 {}
 
 pub(super) fn solve_class<T: ExactInt>(
     basis: &Basis,
@@ -178,13 +88,11 @@ fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
     h: &Mutex<Vec<T>>,
 ) -> Option<()> {
     let words = basis.lyndon_words();
-    let mut tape = Tape::new(basis);
     // A Lyndon word w of length ≥ 2 ends with a letter other than its first letter a, so of
     // ad_a^k Q = Σ_i ±C(k,i) a^i Q a^{k-i} only a^k Q meets w:
     // ⟨P_u, w⟩ = [w starts with a^k] · ⟨P_{u'}, w[k..]⟩ for u = a^k u'.
     let peeled: Vec<(usize, Elem)> = class.iter().map(|&u| peel_leading(basis, u)).collect();
-    let roots: Vec<u32> = peeled.iter().map(|&(k, u)| tape.node(u, k as u8)).collect();
-    drop(std::mem::take(&mut tape.index)); // only needed while building
+    let tape = Tape::new(basis, &words[class[0]], &peeled);
     let leading: Vec<usize> = class
         .iter()
         .map(|&w| {
@@ -214,7 +122,7 @@ fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
             chain
         })
         .collect();
-    let mut vals = vec![[V::default(); L]; tape.ops.len()];
+    let mut run = Run::<V, L>::new(&tape);
     // the solved chains, one after another (c_y is c[at[y]..at[y + 1]]): contiguous, so the
     // substitution reads them in order
     let mut c: Vec<T> = Vec::with_capacity(chains.iter().map(Vec::len).sum());
@@ -240,18 +148,21 @@ fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
         let need = x0 + batch - 1; // entries y < need are read
         nz.iter_mut().for_each(Vec::clear);
         if need >= 1 {
-            let stop = roots[..need].iter().copied().max().unwrap_or(0) as usize;
+            let stop = tape.stop(need);
             let targets: [&[Letter]; L] =
                 std::array::from_fn(|l| &words[class[x0 + l.min(batch - 1)]][..]);
-            tape.run(&targets, stop, &mut vals);
+            run.batch(&tape, &targets, stop);
             let zero = [V::default(); L];
-            for y in 0..need {
-                let v = &vals[roots[y] as usize];
-                // most pairing integers vanish: skip all eight lanes at once
-                if *v == zero {
+            for (y, &(ky, _)) in peeled.iter().enumerate().take(need) {
+                // a solved chain of zeros subtracts nothing (about half of them at even
+                // degree), and most pairing integers vanish: skip all eight lanes at once
+                if bits.get(y) == Some(&0) {
                     continue;
                 }
-                let ky = peeled[y].0;
+                let v = run.root(&tape, &targets, y);
+                if v == zero {
+                    continue;
+                }
                 for (l, list) in nz.iter_mut().enumerate().take(batch) {
                     let d: i64 = v[l].into();
                     if d != 0 && y < x0 + l && ky <= leading[x0 + l] {
