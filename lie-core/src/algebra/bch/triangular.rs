@@ -141,6 +141,8 @@ fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
     at.push(0);
     // bits[y]: the largest bit length in c[y] (u32::MAX for big integers)
     let mut bits: Vec<u32> = Vec::with_capacity(class.len());
+    // the solved elements whose chain is not all zero, ascending
+    let mut active: Vec<u32> = Vec::with_capacity(class.len());
     // nz[l] = the nonzero (y, ⟨P_{u_y}, w_{x0+l}⟩), y < x0+l, for the batch's targets
     let mut nz: Vec<Vec<(u32, i64)>> = vec![Vec::new(); L];
     for x0 in (0..class.len()).step_by(L) {
@@ -153,16 +155,18 @@ fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
                 std::array::from_fn(|l| &words[class[x0 + l.min(batch - 1)]][..]);
             run.batch(&tape, &targets, stop);
             let zero = [V::default(); L];
-            for (y, &(ky, _)) in peeled.iter().enumerate().take(need) {
-                // a solved chain of zeros subtracts nothing (about half of them at even
-                // degree), and most pairing integers vanish: skip all eight lanes at once
-                if bits.get(y) == Some(&0) {
-                    continue;
-                }
+            // the solved chains that are not all zero (about half of them at even degree),
+            // then this batch's own earlier targets
+            let solved = active.len();
+            active.extend(x0 as u32..need as u32);
+            for &y in &active {
+                let y = y as usize;
                 let v = run.root(&tape, &targets, y);
+                // most pairing integers vanish: skip all eight lanes at once
                 if v == zero {
                     continue;
                 }
+                let ky = peeled[y].0;
                 for (l, list) in nz.iter_mut().enumerate().take(batch) {
                     let d: i64 = v[l].into();
                     if d != 0 && y < x0 + l && ky <= leading[x0 + l] {
@@ -170,6 +174,7 @@ fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
                     }
                 }
             }
+            active.truncate(solved);
         }
         for (l, list) in nz.iter().enumerate().take(batch) {
             let x = x0 + l;
@@ -191,12 +196,15 @@ fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
                     }
                 }
             }
-            bits.push(
-                cx.iter()
-                    .map(|v| v.bits().unwrap_or(u32::MAX))
-                    .max()
-                    .unwrap_or(0),
-            );
+            let b = cx
+                .iter()
+                .map(|v| v.bits().unwrap_or(u32::MAX))
+                .max()
+                .unwrap_or(0);
+            if b != 0 {
+                active.push(x as u32);
+            }
+            bits.push(b);
             c.extend(cx);
             at.push(c.len());
         }
