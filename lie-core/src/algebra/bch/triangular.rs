@@ -48,22 +48,56 @@ fn solve_class_portable<T: ExactInt, const L: usize>(
     }
 }
 
-/// Whether `c_x − Σ c_y d` over `list` provably stays within `i128` from the bit lengths: every
-/// partial sum is below `2^(max(bits(c_x), max_y bits(c_y) + bits(d)) + bits(len) + 1)`, so 126
-/// bits leave room; then the substitution runs without overflow checks.
-fn fits_unchecked<T: ExactInt>(cx: &[T], list: &[(u32, i64)], bits: &[u32]) -> bool {
-    let start = cx
+/// Where a solved chain lies in the solved values, and the largest bit length in it
+/// (`u16::MAX` for big integers).
+#[derive(Clone, Copy)]
+struct Solved {
+    at: u32,
+    len: u16,
+    bits: u16,
+}
+
+/// `c_x = h_x − Σ c_y d` over `list` (`cx` holds `h_x`; the chains `c_y` lie in `c` as
+/// `solved` says). Machine integers run without overflow checks and are kept when the bit
+/// lengths prove that no partial sum left `i128`: every partial sum is below
+/// `2^(max(bits(h_x), max_y bits(c_y) + bits(d)) + bits(len) + 1)`, and 126 bits leave room;
+/// otherwise the substitution is redone with checks (`None` on overflow).
+fn substitute<T: ExactInt>(
+    cx: &mut [T],
+    list: &[(u32, i64)],
+    c: &[T],
+    solved: &[Solved],
+) -> Option<()> {
+    let exact = T::zero().bits().is_none(); // big integers: every operation is exact
+    let start: Vec<T> = if exact { Vec::new() } else { cx.to_vec() };
+    let mut bound = cx
         .iter()
         .map(|v| v.bits().unwrap_or(u32::MAX))
         .max()
         .unwrap_or(0);
-    let terms = list
-        .iter()
-        .map(|&(y, d)| bits[y as usize].saturating_add(64 - d.unsigned_abs().leading_zeros()))
-        .max()
-        .unwrap_or(0);
+    for &(y, d) in list {
+        let s = solved[y as usize];
+        let cy = &c[s.at as usize..s.at as usize + s.len as usize];
+        bound = bound.max(u32::from(s.bits) + 64 - d.unsigned_abs().leading_zeros());
+        for (ci, cyi) in cx.iter_mut().zip(cy) {
+            ci.sub_mul_unchecked(cyi, d);
+        }
+    }
     let count = usize::BITS - list.len().leading_zeros();
-    start.max(terms).saturating_add(count + 1) <= 126
+    if exact || bound.saturating_add(count + 1) <= 126 {
+        return Some(());
+    }
+    cx.clone_from_slice(&start);
+    for &(y, d) in list {
+        let s = solved[y as usize];
+        let cy = &c[s.at as usize..s.at as usize + s.len as usize];
+        for (ci, cyi) in cx.iter_mut().zip(cy) {
+            if !cyi.is_zero() {
+                *ci = ci.sub(&cyi.mul_i64(d)?)?;
+            }
+        }
+    }
+    Some(())
 }
 
 /// Peel the leading letter: `P_u = ad_a^{k} P_{u'}` with `u = a^k u'` and `P_{u'}` not of the
@@ -123,7 +157,7 @@ fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
         })
         .collect();
     let mut run = Run::<V, L>::new(&tape);
-    // the solved chains, one after another (c_y is c[at[y]..at[y + 1]]): contiguous, so the
+    // the solved chains, one after another (where: `solved`): contiguous, so the
     // substitution reads them in order
     let mut c: Vec<T> = Vec::with_capacity(chains.iter().map(Vec::len).sum());
     // the chains' word numerators, read under one lock (chain x is start[chain_at[x]..chain_at[x + 1]])
@@ -137,10 +171,7 @@ fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
             Some(*n)
         }))
         .collect();
-    let mut at: Vec<usize> = Vec::with_capacity(class.len() + 1);
-    at.push(0);
-    // bits[y]: the largest bit length in c[y] (u32::MAX for big integers)
-    let mut bits: Vec<u32> = Vec::with_capacity(class.len());
+    let mut solved: Vec<Solved> = Vec::with_capacity(class.len());
     // the solved elements whose chain is not all zero, ascending
     let mut active: Vec<u32> = Vec::with_capacity(class.len());
     // nz[l] = the nonzero (y, ⟨P_{u_y}, w_{x0+l}⟩), y < x0+l, for the batch's targets
@@ -179,23 +210,7 @@ fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
         for (l, list) in nz.iter().enumerate().take(batch) {
             let x = x0 + l;
             let mut cx: Vec<T> = start[chain_at[x]..chain_at[x + 1]].to_vec();
-            if fits_unchecked(&cx, list, &bits) {
-                for &(y, d) in list {
-                    let cy = &c[at[y as usize]..at[y as usize + 1]];
-                    for (ci, cyi) in cx.iter_mut().zip(cy) {
-                        ci.sub_mul_unchecked(cyi, d);
-                    }
-                }
-            } else {
-                for &(y, d) in list {
-                    let cy = &c[at[y as usize]..at[y as usize + 1]];
-                    for (ci, cyi) in cx.iter_mut().zip(cy) {
-                        if !cyi.is_zero() {
-                            *ci = ci.sub(&cyi.mul_i64(d)?)?;
-                        }
-                    }
-                }
-            }
+            substitute(&mut cx, list, &c, &solved)?;
             let b = cx
                 .iter()
                 .map(|v| v.bits().unwrap_or(u32::MAX))
@@ -204,9 +219,12 @@ fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
             if b != 0 {
                 active.push(x as u32);
             }
-            bits.push(b);
+            solved.push(Solved {
+                at: c.len() as u32,
+                len: cx.len() as u16,
+                bits: b.min(u32::from(u16::MAX)) as u16,
+            });
             c.extend(cx);
-            at.push(c.len());
         }
     }
     // this class's words (and their chains) belong to no other class: write back in place
