@@ -384,6 +384,9 @@ fn chunk_numerators<T: ExactInt>(
     // rows[j][kk] = R_kk[j] for the current word's prefix of length j.
     let mut rows: Vec<Vec<T>> = (0..=k).map(|j| vec![T::zero(); j + 1]).collect();
     rows[0][0] = T::from_u128(1)?;
+    // row_bits[j]: the largest bit length in rows[j] (u32::MAX for big integers)
+    let mut row_bits: Vec<u32> = vec![0; k + 1];
+    row_bits[0] = 1;
     let mut prev: &[Letter] = &[];
     let mut weights: Vec<T> = Vec::with_capacity(k);
     for (i, slot) in out.iter_mut().enumerate() {
@@ -399,15 +402,33 @@ fn chunk_numerators<T: ExactInt>(
             let (done, rest) = rows.split_at_mut(j);
             let row = &mut rest[0];
             row.iter_mut().for_each(|r| *r = T::zero());
+            // each entry of the row sums at most j products: below 2^126 when every product
+            // is below 2^(126 − bits(j)), then no check is needed
+            let room = 126 - (usize::BITS - j.leading_zeros());
             for (step, wt) in weights.iter().enumerate() {
                 let i = j - 1 - step;
                 let coef = wt.mul(&t.binom_t[j][i])?;
-                for (kk, src) in done[i].iter().enumerate() {
-                    if !src.is_zero() {
-                        row[kk + 1] = row[kk + 1].add(&src.mul(&coef)?)?;
+                let fits = coef.bits().and_then(|b| row_bits[i].checked_add(b));
+                match (fits, coef.small()) {
+                    (Some(b), Some(d)) if b <= room => {
+                        for (kk, src) in done[i].iter().enumerate() {
+                            row[kk + 1].sub_mul_unchecked(src, -d);
+                        }
+                    }
+                    _ => {
+                        for (kk, src) in done[i].iter().enumerate() {
+                            if !src.is_zero() {
+                                row[kk + 1] = row[kk + 1].add(&src.mul(&coef)?)?;
+                            }
+                        }
                     }
                 }
             }
+            row_bits[j] = row
+                .iter()
+                .map(|v| v.bits().unwrap_or(u32::MAX))
+                .max()
+                .unwrap_or(0);
         }
         let n = w.len();
         let mut num = T::zero();

@@ -19,6 +19,8 @@ pub(crate) trait ExactInt: Clone + Send + Sync + std::fmt::Debug {
     /// `self − c·d` where the caller has proved from [`ExactInt::bits`] that it cannot
     /// overflow (no check).
     fn sub_mul_unchecked(&mut self, c: &Self, d: i64);
+    /// `self` as an `i64` whose negation is an `i64` too (machine integers only).
+    fn small(&self) -> Option<i64>;
     fn pack(v: Vec<Self>) -> crate::lie_series::Numerators;
 }
 
@@ -52,6 +54,9 @@ impl ExactInt for i128 {
     }
     fn sub_mul_unchecked(&mut self, c: &Self, d: i64) {
         *self = self.wrapping_sub(c.wrapping_mul(d as i128));
+    }
+    fn small(&self) -> Option<i64> {
+        i64::try_from(*self).ok().filter(|&d| d != i64::MIN)
     }
     fn pack(v: Vec<Self>) -> crate::lie_series::Numerators {
         crate::lie_series::Numerators::Small(v)
@@ -88,6 +93,9 @@ impl ExactInt for BigInt {
     }
     fn sub_mul_unchecked(&mut self, c: &Self, d: i64) {
         *self -= c * d;
+    }
+    fn small(&self) -> Option<i64> {
+        None
     }
     fn pack(v: Vec<Self>) -> crate::lie_series::Numerators {
         crate::lie_series::Numerators::Big(v)
