@@ -134,18 +134,12 @@ pub(super) struct Tape {
     pairs: Vec<Pair>,
     lookup: Vec<u32>,
     keys: Keys,
-    /// Each class element's pairing node: on the tape, or (when no other node uses it) its
-    /// instruction, evaluated only for the elements the substitution still needs.
-    roots: Vec<Root>,
+    /// Each class element's pairing as `x11 x22 − x12 x21` of four values: its node's
+    /// children when no other node uses it (then it is left off the tape and evaluated only
+    /// for the elements the substitution still needs), else `(node, ONE, ZERO, ZERO)`.
+    roots: Vec<[u32; 4]>,
     /// `root_stop[y]`: the largest building-order index of the roots `0..=y`.
     root_stop: Vec<u32>,
-}
-
-/// Where the pairing of a class element is found.
-#[derive(Clone, Copy)]
-enum Root {
-    At(u32),
-    Op(Op),
 }
 
 /// Building state: hash-consed nodes in building order.
@@ -230,7 +224,10 @@ impl Tape {
             r
         };
         let mut order: Vec<u32> = (0..b.ops.len() as u32)
-            .filter(|&p| used[p as usize] || !is_root[p as usize])
+            .filter(|&p| {
+                let leaf = matches!(b.ops[p as usize], Op::Leaf { .. });
+                used[p as usize] || !is_root[p as usize] || leaf
+            })
             .collect();
         order.sort_by_key(|&p| (sig[p as usize], p));
         let mut new_of = vec![NONE; b.ops.len()];
@@ -272,12 +269,16 @@ impl Tape {
             }
             groups.last_mut().expect("a group was pushed").end = new as u32 + 1;
         }
-        let roots: Vec<Root> = root_orig
+        // two slots past the tape's values: all ones and all zeros
+        let (one, zero) = (order.len() as u32, order.len() as u32 + 1);
+        let roots = root_orig
             .iter()
-            .map(|&r| match new_of[r as usize] {
-                NONE => Root::Op(renumber(b.ops[r as usize])),
-                at => Root::At(at),
-            })
+            .map(
+                |&r| match (new_of[r as usize], renumber(b.ops[r as usize])) {
+                    (NONE, Op::Node { a11, a22, a12, a21 }) => [a11, a22, a12, a21],
+                    (at, _) => [at, one, zero, zero],
+                },
+            )
             .collect();
         Tape {
             ops,
@@ -307,6 +308,11 @@ impl Tape {
     pub(super) fn stop(&self, need: usize) -> u32 {
         self.root_stop[need - 1]
     }
+
+    /// The four values whose `x11 x22 − x12 x21` is class element `y`'s pairing.
+    pub(super) fn root(&self, y: usize) -> [u32; 4] {
+        self.roots[y]
+    }
 }
 
 /// The values of a tape over a sequence of batches.
@@ -325,7 +331,10 @@ pub(super) struct Run<V, const L: usize> {
 impl<V: Lane, const L: usize> Run<V, L> {
     pub(super) fn new(tape: &Tape) -> Self {
         Run {
-            vals: vec![[V::default(); L]; tape.len()],
+            // the tape's values, then ONE and ZERO (see `Tape::roots`)
+            vals: (0..tape.len() + 2)
+                .map(|p| [V::from(u8::from(p == tape.len())); L])
+                .collect(),
             stamp: vec![0; tape.groups.len()],
             cursor: vec![0; tape.groups.len()],
             live: Vec::new(),
@@ -406,14 +415,13 @@ impl<V: Lane, const L: usize> Run<V, L> {
         }
     }
 
-    /// The pairings of class element `y` with the batch's targets (after [`Run::batch`] with
-    /// a `stop` at or past `y`'s root).
+    /// The pairings with the batch's targets of a class element whose [`Tape::root`] is
+    /// `[a11, a22, a12, a21]` (after [`Run::batch`] with a `stop` at or past it).
     #[inline(always)]
-    pub(super) fn root(&self, tape: &Tape, words: &[&[Letter]; L], y: usize) -> [V; L] {
-        match tape.roots[y] {
-            Root::At(p) => self.vals[p as usize],
-            Root::Op(op) => value(&self.vals, words, op),
-        }
+    pub(super) fn pairing(&self, [a11, a22, a12, a21]: [u32; 4]) -> [V; L] {
+        let (x11, x22) = (self.vals[a11 as usize], self.vals[a22 as usize]);
+        let (x12, x21) = (self.vals[a12 as usize], self.vals[a21 as usize]);
+        std::array::from_fn(|l| x11[l] * x22[l] - x12[l] * x21[l])
     }
 }
 
@@ -490,7 +498,7 @@ mod tests {
                         let stop = tape.stop(need);
                         run.batch(&tape, &targets, stop);
                         for (y, &u) in class.iter().enumerate().take(need) {
-                            let got = run.root(&tape, &targets, y);
+                            let got = run.pairing(tape.root(y));
                             for l in 0..4 {
                                 let want = pairing(&basis, u, targets[l]);
                                 assert_eq!(

@@ -173,7 +173,8 @@ fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
         .collect();
     let mut solved: Vec<Solved> = Vec::with_capacity(class.len());
     // the solved elements whose chain is not all zero, ascending
-    let mut active: Vec<u32> = Vec::with_capacity(class.len());
+    // with their roots (read in order: no indirection)
+    let mut active: Vec<(u32, [u32; 4])> = Vec::with_capacity(class.len());
     // nz[l] = the nonzero (y, ⟨P_{u_y}, w_{x0+l}⟩), y < x0+l, for the batch's targets
     let mut nz: Vec<Vec<(u32, i64)>> = vec![Vec::new(); L];
     for x0 in (0..class.len()).step_by(L) {
@@ -189,10 +190,10 @@ fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
             // the solved chains that are not all zero (about half of them at even degree),
             // then this batch's own earlier targets
             let solved = active.len();
-            active.extend(x0 as u32..need as u32);
-            for &y in &active {
+            active.extend((x0..need).map(|y| (y as u32, tape.root(y))));
+            for &(y, root) in &active {
                 let y = y as usize;
-                let v = run.root(&tape, &targets, y);
+                let v = run.pairing(root);
                 // most pairing integers vanish: skip all eight lanes at once
                 if v == zero {
                     continue;
@@ -217,7 +218,7 @@ fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
                 .max()
                 .unwrap_or(0);
             if b != 0 {
-                active.push(x as u32);
+                active.push((x as u32, tape.root(x)));
             }
             solved.push(Solved {
                 at: c.len() as u32,
