@@ -38,7 +38,7 @@ use crate::basis::{check_size, memory_limit, Basis, BasisKind, Elem};
 use crate::exact_int::ExactInt;
 use crate::lie::{LieAlgebra, LieElement};
 use crate::lie_series::Numerators;
-use crate::rational::Rational;
+use crate::rational::{gcd_u128, Rational};
 use crate::word::Letter;
 use crate::LieError;
 use num_bigint::BigInt;
@@ -449,12 +449,6 @@ fn chunk_numerators<T: ExactInt>(
     Some(())
 }
 
-fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
-    while b != 0 {
-        (a, b) = (b, a % b);
-    }
-    a
-}
 
 mod tape;
 mod triangular;

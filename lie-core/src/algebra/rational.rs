@@ -44,13 +44,46 @@ enum Repr {
     Big(Box<BigRational>),
 }
 
-fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
-    while b != 0 {
-        let t = a % b;
-        a = b;
-        b = t;
+/// Greatest common divisor, `gcd(0, b) = b`: Stein's binary algorithm (shifts and
+/// subtractions; a 128-bit `%` is a slow library call), on `u64` once both fit.
+pub(crate) fn gcd_u128(a: u128, b: u128) -> u128 {
+    if a == 0 || b == 0 {
+        return a | b;
     }
-    a
+    let shift = (a | b).trailing_zeros();
+    let (mut a, mut b) = (a >> a.trailing_zeros(), b);
+    loop {
+        if (a | b) >> 64 == 0 {
+            return u128::from(gcd_u64(a as u64, b as u64)) << shift;
+        }
+        b >>= b.trailing_zeros();
+        if a > b {
+            std::mem::swap(&mut a, &mut b);
+        }
+        b -= a; // both odd: b − a is even, or zero when they are equal
+        if b == 0 {
+            return a << shift;
+        }
+    }
+}
+
+/// [`gcd_u128`] on `u64`.
+fn gcd_u64(a: u64, b: u64) -> u64 {
+    if a == 0 || b == 0 {
+        return a | b;
+    }
+    let shift = (a | b).trailing_zeros();
+    let (mut a, mut b) = (a >> a.trailing_zeros(), b);
+    loop {
+        b >>= b.trailing_zeros();
+        if a > b {
+            std::mem::swap(&mut a, &mut b);
+        }
+        b -= a;
+        if b == 0 {
+            return a << shift;
+        }
+    }
 }
 
 impl Rational {
@@ -532,7 +565,21 @@ mod tests {
         (any::<i64>(), 1..i64::MAX).prop_map(|(n, d)| Rational::new(n, d))
     }
 
+    fn euclid(mut a: u128, mut b: u128) -> u128 {
+        while b != 0 {
+            (a, b) = (b, a % b);
+        }
+        a
+    }
+
     proptest! {
+        #[test]
+        fn binary_gcd_is_euclid(a in any::<u128>(), b in any::<u128>(), s in 0u32..64, t in 0u32..64) {
+            for (x, y) in [(a, b), (a >> s, b >> t), (a >> 64, b >> 64), (a << s, b << t), (0, b), (a, a)] {
+                prop_assert_eq!(gcd_u128(x, y), euclid(x, y), "{} {}", x, y);
+            }
+        }
+
         #[test]
         fn agrees_with_bigrational(a in arb(), b in arb()) {
             let (x, y) = (a.to_big(), b.to_big());
