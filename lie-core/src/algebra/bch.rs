@@ -424,11 +424,7 @@ fn chunk_numerators<T: ExactInt>(
                     }
                 }
             }
-            row_bits[j] = row
-                .iter()
-                .map(|v| v.bits().unwrap_or(u32::MAX))
-                .max()
-                .unwrap_or(0);
+            row_bits[j] = T::bits_of(row).unwrap_or(u32::MAX);
         }
         let n = w.len();
         let mut num = T::zero();

@@ -16,6 +16,10 @@ pub(crate) trait ExactInt: Clone + Send + Sync + std::fmt::Debug {
     fn div_exact(&self, k: u64) -> Self;
     /// Bits of `|self|` for machine integers; `None` for big integers (no fast path).
     fn bits(&self) -> Option<u32>;
+    /// The largest [`ExactInt::bits`] in `v` (0 when empty or all zero).
+    fn bits_of(v: &[Self]) -> Option<u32> {
+        v.iter().map(Self::bits).try_fold(0, |m, b| Some(m.max(b?)))
+    }
     /// `self − c·d` where the caller has proved from [`ExactInt::bits`] that it cannot
     /// overflow (no check).
     fn sub_mul_unchecked(&mut self, c: &Self, d: i64);
@@ -51,6 +55,10 @@ impl ExactInt for i128 {
     }
     fn bits(&self) -> Option<u32> {
         Some(128 - self.unsigned_abs().leading_zeros())
+    }
+    fn bits_of(v: &[Self]) -> Option<u32> {
+        // the bit length of the OR of the magnitudes is the largest bit length
+        Some(128 - v.iter().fold(0, |m, x| m | x.unsigned_abs()).leading_zeros())
     }
     fn sub_mul_unchecked(&mut self, c: &Self, d: i64) {
         *self = self.wrapping_sub(c.wrapping_mul(d as i128));

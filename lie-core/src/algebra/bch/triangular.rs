@@ -70,11 +70,7 @@ fn substitute<T: ExactInt>(
 ) -> Option<()> {
     let exact = T::zero().bits().is_none(); // big integers: every operation is exact
     let start: Vec<T> = if exact { Vec::new() } else { cx.to_vec() };
-    let mut bound = cx
-        .iter()
-        .map(|v| v.bits().unwrap_or(u32::MAX))
-        .max()
-        .unwrap_or(0);
+    let mut bound = T::bits_of(cx).unwrap_or(u32::MAX);
     for &(y, d) in list {
         let s = solved[y as usize];
         let cy = &c[s.at as usize..s.at as usize + s.len as usize];
@@ -212,11 +208,7 @@ fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
             let x = x0 + l;
             let mut cx: Vec<T> = start[chain_at[x]..chain_at[x + 1]].to_vec();
             substitute(&mut cx, list, &c, &solved)?;
-            let b = cx
-                .iter()
-                .map(|v| v.bits().unwrap_or(u32::MAX))
-                .max()
-                .unwrap_or(0);
+            let b = T::bits_of(&cx).unwrap_or(u32::MAX);
             if b != 0 {
                 active.push((x as u32, tape.root(x)));
             }
