@@ -320,10 +320,18 @@ impl Basis {
             start[w.len()] + lo // factors of Lyndon words are Lyndon, so this is an exact hit
         };
         for (d, words) in by_len.iter().enumerate().skip(2) {
-            for w in words.chunks_exact(d) {
-                // the right standard factor is the lexicographically smallest proper suffix
-                let s = (2..d).fold(1, |best, i| if w[i..] < w[best..] { i } else { best });
-                let (a, b) = (find(&w[..s]), find(&w[s..]));
+            // the factors found in parallel (the suffix search is quadratic in d), pushed in order
+            use rayon::prelude::*;
+            let factors: Vec<(Elem, Elem)> = words
+                .par_chunks_exact(d)
+                .with_min_len(1024)
+                .map(|w| {
+                    // the right standard factor is the lexicographically smallest proper suffix
+                    let s = (2..d).fold(1, |best, i| if w[i..] < w[best..] { i } else { best });
+                    (find(&w[..s]), find(&w[s..]))
+                })
+                .collect();
+            for (a, b) in factors {
                 basis.push_bracket(a, b, d);
             }
         }
