@@ -305,29 +305,52 @@ impl Basis {
         for d in 1..=k {
             start[d + 1] = start[d] + by_len[d].len() / d;
         }
+        // a word as a number in base m (lexicographic = numeric within a degree), where the
+        // degree allows: the factor search then compares machine integers
+        let code = |w: &[Letter]| -> Option<u64> {
+            w.iter().try_fold(0u64, |c, &l| {
+                c.checked_mul(m as u64)?.checked_add(u64::from(l))
+            })
+        };
+        let codes: Vec<Option<Vec<u64>>> = by_len
+            .iter()
+            .enumerate()
+            .map(|(d, block)| match d {
+                0 => None,
+                _ => block.chunks_exact(d).map(code).collect(),
+            })
+            .collect();
         let find = |w: &[Letter]| -> Elem {
-            let block = &by_len[w.len()];
-            let n = block.len() / w.len();
-            let (mut lo, mut hi) = (0, n);
-            while lo < hi {
-                let mid = (lo + hi) / 2;
-                if &block[mid * w.len()..(mid + 1) * w.len()] < w {
-                    lo = mid + 1;
-                } else {
-                    hi = mid;
+            // factors of Lyndon words are Lyndon, so the search ends on an exact hit
+            let at = match (&codes[w.len()], code(w)) {
+                (Some(c), Some(x)) => c.partition_point(|&y| y < x),
+                _ => {
+                    let block = &by_len[w.len()];
+                    let n = block.len() / w.len();
+                    let (mut lo, mut hi) = (0, n);
+                    while lo < hi {
+                        let mid = (lo + hi) / 2;
+                        if word_less(&block[mid * w.len()..(mid + 1) * w.len()], w) {
+                            lo = mid + 1;
+                        } else {
+                            hi = mid;
+                        }
+                    }
+                    lo
                 }
-            }
-            start[w.len()] + lo // factors of Lyndon words are Lyndon, so this is an exact hit
+            };
+            start[w.len()] + at
         };
         for (d, words) in by_len.iter().enumerate().skip(2) {
-            // the factors found in parallel (the suffix search is quadratic in d), pushed in order
+            // the factors found in parallel, pushed in order
             use rayon::prelude::*;
             let factors: Vec<(Elem, Elem)> = words
                 .par_chunks_exact(d)
                 .with_min_len(1024)
                 .map(|w| {
                     // the right standard factor is the lexicographically smallest proper suffix
-                    let s = (2..d).fold(1, |best, i| if w[i..] < w[best..] { i } else { best });
+                    // (the last Lyndon factor of w[1..])
+                    let s = 1 + crate::word::min_suffix_start(&w[1..]);
                     (find(&w[..s]), find(&w[s..]))
                 })
                 .collect();
@@ -493,6 +516,18 @@ impl Basis {
             Tree::Br(a, b) => self.find(self.index_of(a)?, self.index_of(b)?),
         }
     }
+}
+
+/// `a < b` lexicographically, for the short words of a basis (a byte loop: the library
+/// comparison calls `memcmp`, which costs more than the comparison itself here).
+#[inline]
+fn word_less(a: &[Letter], b: &[Letter]) -> bool {
+    for (x, y) in a.iter().zip(b) {
+        if x != y {
+            return x < y;
+        }
+    }
+    a.len() < b.len()
 }
 
 #[cfg(test)]

@@ -17,9 +17,12 @@
 //! 2. **Lyndon coordinates.** `P_u = u + (larger words)` for the standard bracketing `P_u` of a
 //!    Lyndon word, so in each multidegree class the Lyndon coordinates solve the unit-triangular
 //!    system `c_w = h_w − Σ_{u<w} c_u ⟨P_u, w⟩`. The integers `⟨P_u, w⟩` are evaluated for all
-//!    `u` at once on a flat, hash-consed tape of nodes `(u, offset)` using
-//!    `⟨[P_a,P_b], v⟩ = ⟨P_a, v'⟩⟨P_b, v''⟩ − ⟨P_b, ·⟩⟨P_a, ·⟩` over the two splits of `v`.
-//!    Classes are independent and run in parallel.
+//!    `u` at once, eight targets `w` at a time, on a flat, hash-consed tape of nodes
+//!    `(u, offset)` using `⟨[P_a,P_b], v⟩ = ⟨P_a, v'⟩⟨P_b, v''⟩ − ⟨P_b, ·⟩⟨P_a, ·⟩` over the
+//!    two splits of `v`; a node whose window has another content than `u` is zero, so only the
+//!    groups of nodes some target's windows match are run (`bch/tape.rs`), and a `u` whose
+//!    solved coordinates are all zero is not paired at all. Classes are independent and run
+//!    in parallel.
 //!
 //! All arithmetic is integer: checked `i128`, rerun in big integers on overflow, so results are
 //! exact at any degree. Hall-basis coordinates are obtained from Lyndon ones by rewriting

@@ -92,7 +92,8 @@ pub fn standard_factorization(w: &[Letter]) -> Option<usize> {
     if w.len() < 2 || !is_lyndon(w) {
         return None;
     }
-    (1..w.len()).find(|&k| is_lyndon(&w[k..]))
+    // the longest proper Lyndon suffix is the smallest proper suffix
+    Some(1 + min_suffix_start(&w[1..]))
 }
 
 /// All Lyndon words over `m` letters of length `1..=max_len`, in lexicographic order
@@ -127,6 +128,31 @@ pub fn for_each_lyndon_word(m: usize, max_len: usize, mut visit: impl FnMut(&[Le
             Some(c) => *c += 1,
         }
     }
+}
+
+/// Where the lexicographically smallest suffix of a non-empty `s` starts: the start of the
+/// last factor of its Lyndon factorization (Duval's algorithm, linear time).
+///
+/// ```
+/// use lie_core::word::min_suffix_start;
+/// assert_eq!(min_suffix_start(&[0, 1, 0, 1, 1]), 2); // 011
+/// assert_eq!(min_suffix_start(&[1, 0, 0]), 2); // 0
+/// ```
+pub fn min_suffix_start(s: &[Letter]) -> usize {
+    let n = s.len();
+    let (mut i, mut last) = (0, 0);
+    while i < n {
+        let (mut j, mut k) = (i + 1, i);
+        while j < n && s[k] <= s[j] {
+            k = if s[k] < s[j] { i } else { k + 1 };
+            j += 1;
+        }
+        while i <= k {
+            last = i;
+            i += j - k;
+        }
+    }
+    last
 }
 
 /// Letter counts of a word (its multidegree) over `m` letters.
@@ -184,5 +210,25 @@ mod tests {
         assert_eq!(standard_factorization(&[0, 0, 1, 0, 1]), Some(3));
         assert_eq!(standard_factorization(&[0]), None);
         assert_eq!(standard_factorization(&[1, 0]), None);
+        // every Lyndon word to length 9 over three letters, against the definition
+        for w in lyndon_words(3, 9).iter().filter(|w| w.len() > 1) {
+            let longest = (1..w.len()).find(|&k| is_lyndon(&w[k..]));
+            assert_eq!(standard_factorization(w), longest, "{w:?}");
+        }
+    }
+
+    #[test]
+    fn min_suffix_is_the_smallest_suffix() {
+        for m in 1..=3usize {
+            for len in 1..=8usize {
+                for code in 0..m.pow(len as u32) {
+                    let w: Word = (0..len)
+                        .map(|i| ((code / m.pow(i as u32)) % m) as Letter)
+                        .collect();
+                    let smallest = (0..len).min_by(|&a, &b| w[a..].cmp(&w[b..])).unwrap();
+                    assert_eq!(min_suffix_start(&w), smallest, "{w:?}");
+                }
+            }
+        }
     }
 }

@@ -24,7 +24,8 @@ pub(super) fn solve_class<T: ExactInt>(
 /// The same code compiled with AVX2 enabled, so the tape's lanes become 256-bit vectors.
 /// (Sixteen lanes, with AVX-512 or two AVX2 vectors, and four were slower: 6.2–7.4 s and
 /// 4.2–4.9 s against 3.3–4.1 s at degree 22 — the tape's values no longer fit the cache, or
-/// the passes over it double.)
+/// the passes over it double; with the content groups, sixteen lanes still lose: 2.6–3.1 s
+/// against 2.2–2.5 s.)
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 unsafe fn solve_class_avx2<T: ExactInt>(
