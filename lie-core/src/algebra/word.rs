@@ -135,7 +135,8 @@ pub fn for_each_lyndon_word(m: usize, max_len: usize, mut visit: impl FnMut(&[Le
 ///
 /// ```
 /// use lie_core::word::min_suffix_start;
-/// assert_eq!(min_suffix_start(&[0, 1, 0, 1, 1]), 2); // 011
+/// assert_eq!(min_suffix_start(&[1, 0, 1, 1]), 1); // 011
+/// assert_eq!(min_suffix_start(&[0, 1, 0, 1, 1]), 0); // the word itself: it is Lyndon
 /// assert_eq!(min_suffix_start(&[1, 0, 0]), 2); // 0
 /// ```
 pub fn min_suffix_start(s: &[Letter]) -> usize {
