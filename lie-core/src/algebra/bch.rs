@@ -246,6 +246,43 @@ pub fn log_product(alg: &mut LieAlgebra, factors: &[LieElement]) -> Result<LieEl
 // ---------------------------------------------------------------------------------------------
 // Stage 1: word coefficients.
 
+/// The factors `lcm(1..n) / kk` of one degree `n` (`kk = 0..=n`, 0 at `kk = 0`), also as `i64`
+/// and with their largest bit length where they are machine integers.
+struct LcmOverK<T> {
+    exact: Vec<T>,
+    small: Option<Vec<i64>>,
+    bits: Option<u32>,
+}
+
+/// `Σ_kk (−1)^{kk+1} R_kk[n] · lcm(1..n)/kk`, the word's numerator; without overflow checks
+/// when the bit lengths prove that its at most n terms stay below 2^126.
+fn numerator<T: ExactInt>(row: &[T], row_bits: u32, l: &LcmOverK<T>) -> Option<T> {
+    let room = 126 - (usize::BITS - row.len().leading_zeros());
+    let fits = l.bits.and_then(|b| b.checked_add(row_bits));
+    let mut num = T::zero();
+    match (fits, &l.small) {
+        (Some(b), Some(small)) if b <= room => {
+            for (kk, (r, &d)) in row.iter().zip(small).enumerate().skip(1) {
+                num.sub_mul_unchecked(r, if kk % 2 == 1 { -d } else { d });
+            }
+        }
+        _ => {
+            for (kk, (r, d)) in row.iter().zip(&l.exact).enumerate().skip(1) {
+                if r.is_zero() {
+                    continue;
+                }
+                let term = r.mul(d)?;
+                num = if kk % 2 == 1 {
+                    num.add(&term)?
+                } else {
+                    num.sub(&term)?
+                };
+            }
+        }
+    }
+    Some(num)
+}
+
 fn binomials(n: usize) -> Vec<Vec<u128>> {
     let mut c = vec![vec![0u128; n + 1]; n + 1];
     for i in 0..=n {
@@ -336,14 +373,15 @@ fn word_numerators<T: ExactInt>(seq: &[Letter], basis: &Basis) -> Option<Vec<T>>
         .collect::<Option<_>>()?;
     // lcm(1..n) / kk, as T
     let mut lcm = 1u128;
-    let mut l_over_k: Vec<Vec<T>> = vec![vec![]];
-    for n in 1..=k as u128 {
-        lcm = lcm / gcd_u128(lcm, n) * n;
-        l_over_k.push(
-            (0..=n)
-                .map(|kk| lcm.checked_div(kk).map_or(Some(T::zero()), T::from_u128))
-                .collect::<Option<_>>()?,
-        );
+    let mut l_over_k: Vec<LcmOverK<T>> = Vec::with_capacity(k + 1);
+    for n in 0..=k as u128 {
+        lcm = lcm / gcd_u128(lcm, n.max(1)) * n.max(1);
+        let exact: Vec<T> = (0..=n)
+            .map(|kk| lcm.checked_div(kk).map_or(Some(T::zero()), T::from_u128))
+            .collect::<Option<_>>()?;
+        let small = exact.iter().map(T::small).collect();
+        let bits = T::bits_of(&exact);
+        l_over_k.push(LcmOverK { exact, small, bits });
     }
     // within a degree the basis is in lexicographic order, so consecutive words share
     // prefixes: each chunk of the basis runs the prefix recursion on its own (only its first
@@ -371,7 +409,7 @@ struct Tables<'a, T> {
     seq: &'a [Letter],
     binom: &'a [Vec<u128>],
     binom_t: &'a [Vec<T>],
-    l_over_k: &'a [Vec<T>],
+    l_over_k: &'a [LcmOverK<T>],
 }
 
 /// The word numerators of the basis elements `first..first + out.len()` into `out`, by the
@@ -430,19 +468,7 @@ fn chunk_numerators<T: ExactInt>(
             row_bits[j] = T::bits_of(row).unwrap_or(u32::MAX);
         }
         let n = w.len();
-        let mut num = T::zero();
-        for (kk, r) in rows[n].iter().enumerate().skip(1) {
-            if r.is_zero() {
-                continue;
-            }
-            let term = r.mul(&t.l_over_k[n][kk])?;
-            num = if kk % 2 == 1 {
-                num.add(&term)?
-            } else {
-                num.sub(&term)?
-            };
-        }
-        *slot = num;
+        *slot = numerator(&rows[n], row_bits[n], &t.l_over_k[n])?;
         prev = w;
     }
     Some(())
