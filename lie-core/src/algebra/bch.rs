@@ -474,7 +474,6 @@ fn chunk_numerators<T: ExactInt>(
     Some(())
 }
 
-
 mod tape;
 mod triangular;
 use triangular::solve_class;

@@ -58,7 +58,12 @@ impl ExactInt for i128 {
     }
     fn bits_of(v: &[Self]) -> Option<u32> {
         // the bit length of the OR of the magnitudes is the largest bit length
-        Some(128 - v.iter().fold(0, |m, x| m | x.unsigned_abs()).leading_zeros())
+        Some(
+            128 - v
+                .iter()
+                .fold(0, |m, x| m | x.unsigned_abs())
+                .leading_zeros(),
+        )
     }
     fn sub_mul_unchecked(&mut self, c: &Self, d: i64) {
         *self = self.wrapping_sub(c.wrapping_mul(d as i128));
