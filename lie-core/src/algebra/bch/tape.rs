@@ -8,7 +8,9 @@
 //! of targets runs only the groups whose content some target's window has — the *live*
 //! groups. Every other node is zero in every lane, and stays zero in the values: a group that
 //! was live in the previous batch and is not now is cleared before the run. At degree 22,
-//! 84 % of the node evaluations of the whole tape were zero in all eight lanes.
+//! 84 % of the node evaluations of the whole tape were zero in all eight lanes; with the
+//! groups (and the roots no other node uses left off the tape, see [`Tape::root`]) the
+//! evaluations fell from 746 M to 185 M.
 
 use crate::basis::{Basis, Elem};
 use crate::word::Letter;
