@@ -20,7 +20,10 @@ use crate::LieError;
 use std::fmt;
 use std::str::FromStr;
 
+mod brackets;
 mod content;
+pub(crate) use brackets::push_small;
+pub use brackets::Brackets;
 
 /// Which Hall set.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -78,22 +81,6 @@ pub struct Basis {
     by_children: std::sync::OnceLock<FxHashMap<(Elem, Elem), Elem>>,
     /// Foliage words (Lyndon basis only: its order is lexicographic on them).
     words: Words,
-}
-
-/// Append the decimal digits of a small positive `n`.
-fn push_small(out: &mut Vec<u8>, n: i128) {
-    let mut buf = [0u8; 8];
-    let mut i = buf.len();
-    let mut u = n;
-    loop {
-        i -= 1;
-        buf[i] = b'0' + (u % 10) as u8;
-        u /= 10;
-        if u == 0 {
-            break;
-        }
-    }
-    out.extend_from_slice(&buf[i..]);
 }
 
 /// Compact storage of a [`Node`]: 12 bytes instead of 40 (bases reach millions of elements).
@@ -459,56 +446,6 @@ impl Basis {
             _ => unreachable!("node is a letter or a bracket"),
         }
     }
-    /// Append the element's bracket, `[g1,[g1,g2]]` (or in LaTeX `[X_{1},[X_{1},X_{2}]]`), to
-    /// `out` without recursion; `stack` is scratch space kept between calls, so writing a
-    /// long series allocates nothing per term.
-    ///
-    /// ```
-    /// use lie_core::{Basis, BasisKind};
-    /// let b = Basis::new(BasisKind::Lyndon, 2, 3).unwrap();
-    /// let (mut out, mut stack) = (Vec::new(), Vec::new());
-    /// b.write_bracket(3, false, &mut out, &mut stack);
-    /// assert_eq!(String::from_utf8(out).unwrap(), b.tree(3).to_string());
-    /// ```
-    pub fn write_bracket(
-        &self,
-        e: Elem,
-        latex: bool,
-        out: &mut Vec<u8>,
-        stack: &mut Vec<(Elem, u8)>,
-    ) {
-        stack.clear();
-        stack.push((e, 0));
-        while let Some((e, state)) = stack.pop() {
-            let p = self.nodes[e];
-            if p.letter != 0 {
-                let n = p.letter as i128;
-                if latex {
-                    out.extend_from_slice(b"X_{");
-                    push_small(out, n);
-                    out.push(b'}');
-                } else {
-                    out.push(b'g');
-                    push_small(out, n);
-                }
-                continue;
-            }
-            match state {
-                0 => {
-                    out.push(b'[');
-                    stack.push((e, 1));
-                    stack.push((p.left as Elem, 0));
-                }
-                1 => {
-                    out.push(b',');
-                    stack.push((e, 2));
-                    stack.push((p.right as Elem, 0));
-                }
-                _ => out.push(b']'),
-            }
-        }
-    }
-
     /// Index of a bracket tree if it is literally a basis element.
     pub fn index_of(&self, t: &Tree) -> Option<Elem> {
         match t {

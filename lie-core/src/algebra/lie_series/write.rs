@@ -15,7 +15,7 @@
 //! ```
 
 use super::LieSeries;
-use crate::basis::Elem;
+use crate::basis::{push_small, Brackets, Elem};
 use rayon::prelude::*;
 use std::io::{self, Write};
 
@@ -93,6 +93,7 @@ fn text(z: &LieSeries, symmetric: bool, w: &mut impl Write) -> io::Result<()> {
         format!("log({})", factors.join(" "))
     };
     let counts = z.nonzero_per_degree();
+    let brackets = Brackets::new(b, false);
     writeln!(
         w,
         "# {what} to degree {k}, {kind} basis: {} nonzero terms",
@@ -109,7 +110,7 @@ fn text(z: &LieSeries, symmetric: bool, w: &mut impl Write) -> io::Result<()> {
             line.resize(line.len() + pad, b' ');
             line[start..].rotate_right(pad);
             line.extend_from_slice(b"  ");
-            b.write_bracket(e, false, line, stack);
+            brackets.write(e, line, stack);
             line.push(b'\n');
         })?;
     }
@@ -126,13 +127,14 @@ fn json(z: &LieSeries, symmetric: bool, w: &mut impl Write) -> io::Result<()> {
         b.degree()
     )?;
     let terms = b.iter().filter(|&e| !z.is_zero_at(e));
+    let brackets = Brackets::new(b, false);
     write_terms(terms, w, |i, e, line, stack| {
         if i > 0 {
             line.push(b',');
         }
         // brackets are `g`, digits, `[`, `,`, `]`; coefficients digits, `-`, `/`: no escaping
         line.extend_from_slice(b"{\"bracket\":\"");
-        b.write_bracket(e, false, line, stack);
+        brackets.write(e, line, stack);
         line.extend_from_slice(b"\",\"degree\":");
         push_small(line, b.degree_of(e));
         line.extend_from_slice(b",\"coeff\":\"");
@@ -146,17 +148,10 @@ fn json(z: &LieSeries, symmetric: bool, w: &mut impl Write) -> io::Result<()> {
     w.write_all(b"}\n")
 }
 
-/// The decimal digits of a small number (a degree).
-fn push_small(line: &mut Vec<u8>, n: usize) {
-    if n >= 10 {
-        push_small(line, n / 10);
-    }
-    line.push(b'0' + (n % 10) as u8);
-}
-
 fn latex(z: &LieSeries, w: &mut impl Write) -> io::Result<()> {
     let b = z.basis();
     w.write_all(b"\\log(\\cdots) = ")?;
+    let brackets = Brackets::new(b, true);
     let (mut line, mut stack) = (Vec::new(), Vec::new());
     let mut first = true;
     for e in b.iter().filter(|&e| !z.is_zero_at(e)) {
@@ -176,7 +171,7 @@ fn latex(z: &LieSeries, w: &mut impl Write) -> io::Result<()> {
             line.extend_from_slice(a.to_latex().as_bytes());
             line.push(b' ');
         }
-        b.write_bracket(e, true, &mut line, &mut stack);
+        brackets.write(e, &mut line, &mut stack);
         w.write_all(&line)?;
     }
     if first {
