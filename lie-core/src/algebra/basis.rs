@@ -22,7 +22,6 @@ use std::str::FromStr;
 
 mod brackets;
 mod content;
-pub(crate) use brackets::push_small;
 pub use brackets::Brackets;
 
 /// Which Hall set.

@@ -25,6 +25,7 @@ use std::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
 use std::str::FromStr;
 
 mod decimal;
+pub(crate) use decimal::push_int;
 
 /// The most bits an integer power of a constant may have ([`Rational::pow`]).
 pub const MAX_POW_BITS: u64 = 4096;

@@ -3,25 +3,10 @@
 //! low degree from a table written once, for long series.
 
 use super::{Basis, Elem};
+use crate::rational::push_int;
 
 /// How many elements (those of the lowest degrees) [`Brackets`] writes once and copies.
 const SHORT: usize = 4096;
-
-/// Append the decimal digits of `n` (a generator's number, a degree).
-pub(crate) fn push_small(out: &mut Vec<u8>, n: usize) {
-    let mut buf = [0u8; 20];
-    let mut i = buf.len();
-    let mut u = n;
-    loop {
-        i -= 1;
-        buf[i] = b'0' + (u % 10) as u8;
-        u /= 10;
-        if u == 0 {
-            break;
-        }
-    }
-    out.extend_from_slice(&buf[i..]);
-}
 
 impl Basis {
     /// Append the element's bracket, `[g1,[g1,g2]]` (or in LaTeX `[X_{1},[X_{1},X_{2}]]`), to
@@ -124,14 +109,14 @@ fn write(
         }
         let p = basis.nodes[e];
         if p.letter != 0 {
-            let n = p.letter as usize;
+            let n = i128::from(p.letter);
             if latex {
                 out.extend_from_slice(b"X_{");
-                push_small(out, n);
+                push_int(out, n);
                 out.push(b'}');
             } else {
                 out.push(b'g');
-                push_small(out, n);
+                push_int(out, n);
             }
             continue;
         }

@@ -15,7 +15,8 @@
 //! ```
 
 use super::LieSeries;
-use crate::basis::{push_small, Brackets, Elem};
+use crate::basis::{Brackets, Elem};
+use crate::rational::push_int;
 use rayon::prelude::*;
 use std::io::{self, Write};
 
@@ -136,7 +137,7 @@ fn json(z: &LieSeries, symmetric: bool, w: &mut impl Write) -> io::Result<()> {
         line.extend_from_slice(b"{\"bracket\":\"");
         brackets.write(e, line, stack);
         line.extend_from_slice(b"\",\"degree\":");
-        push_small(line, b.degree_of(e));
+        push_int(line, b.degree_of(e) as i128);
         line.extend_from_slice(b",\"coeff\":\"");
         z.coeff(e).write_decimal(line);
         line.extend_from_slice(b"\"}");

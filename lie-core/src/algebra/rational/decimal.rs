@@ -6,7 +6,7 @@ use super::{Rational, Repr};
 /// Append the decimal digits of `v` (with a `-` when negative) to `out`, no allocation: 19
 /// digits at a time from one 128-bit division, then `u64` arithmetic (a 128-bit `/ 10` per
 /// digit is a slow library call).
-fn push_int(out: &mut Vec<u8>, v: i128) {
+pub(crate) fn push_int(out: &mut Vec<u8>, v: i128) {
     const TEN19: u128 = 10_000_000_000_000_000_000;
     let mut buf = [0u8; 40];
     let mut i = buf.len();
