@@ -53,7 +53,11 @@ pub(super) fn binomials(n: usize) -> Vec<Vec<u128>> {
 
 /// `W(b) = |b|! · coeff(b, e^{X_{s_0}} ⋯ e^{X_{s_{r-1}}})`, a sum over the ways to split `b`
 /// into runs `X_{s_f}^{p_f}` of multinomials `|b|! / Π p_f!`.
-pub(super) fn block_weight<T: ExactInt>(seq: &[Letter], b: &[Letter], binom: &[Vec<u128>]) -> Option<T> {
+pub(super) fn block_weight<T: ExactInt>(
+    seq: &[Letter],
+    b: &[Letter],
+    binom: &[Vec<u128>],
+) -> Option<T> {
     if b.is_empty() {
         return T::from_u128(1);
     }
@@ -140,23 +144,50 @@ pub(super) fn word_numerators<T: ExactInt>(seq: &[Letter], basis: &Basis) -> Opt
         let bits = T::bits_of(&exact);
         l_over_k.push(LcmOverK { exact, small, bits });
     }
-    // within a degree the basis is in lexicographic order, so consecutive words share
-    // prefixes: each chunk of the basis runs the prefix recursion on its own (only its first
-    // word starts from scratch), in parallel, straight into its slice of the result
     let tables = Tables {
         seq,
         binom: &binom,
         binom_t: &binom_t,
         l_over_k: &l_over_k,
     };
-    let chunk = basis
+    // Within a degree the basis is in lexicographic order, so consecutive words share
+    // prefixes: each chunk of the top degree runs the prefix recursion on its own (only its
+    // first word starts from scratch), in parallel, straight into its slice of the result.
+    // The lower degrees come along: a Lyndon word u other than the largest letter z is a
+    // prefix of the top-degree Lyndon word u z^r, so its row is computed there, and the
+    // Lyndon prefixes met are recorded (about 45 % of stage 1 was the lower degrees' own
+    // recursion). The words no top-degree word starts with are then done on their own.
+    let top = basis.of_degree(basis.degree());
+    let chunk = top
         .len()
         .div_ceil(8 * rayon::current_num_threads())
         .max(256);
     let mut out = vec![T::zero(); basis.len()];
-    out.par_chunks_mut(chunk)
+    let (lower, upper) = out.split_at_mut(top.start);
+    let found = Mutex::new((lower, vec![false; top.start]));
+    upper
+        .par_chunks_mut(chunk)
         .enumerate()
-        .try_for_each(|(c, part)| chunk_numerators(&tables, basis, c * chunk, part))?;
+        .try_for_each(|(c, part)| {
+            let mut prefixes = Vec::new();
+            chunk_numerators(
+                &tables,
+                basis,
+                top.start + c * chunk,
+                part,
+                Some(&mut prefixes),
+            )?;
+            let mut found = lock(&found);
+            let (lower, seen) = &mut *found;
+            for (e, v) in prefixes {
+                (lower[e], seen[e]) = (v, true);
+            }
+            Some(())
+        })?;
+    let (lower, seen) = found.into_inner().unwrap_or_else(|p| p.into_inner());
+    for e in (0..top.start).filter(|&e| !seen[e]) {
+        chunk_numerators(&tables, basis, e, &mut lower[e..=e], None)?;
+    }
     Some(out)
 }
 
@@ -170,15 +201,20 @@ struct Tables<'a, T> {
 }
 
 /// The word numerators of the basis elements `first..first + out.len()` into `out`, by the
-/// prefix recursion.
+/// prefix recursion; with `prefixes`, also `(element, numerator)` of every shorter prefix met
+/// on the way that is itself an element of the basis.
 fn chunk_numerators<T: ExactInt>(
     t: &Tables<T>,
     basis: &Basis,
     first: Elem,
     out: &mut [T],
+    mut prefixes: Option<&mut Vec<(Elem, T)>>,
 ) -> Option<()> {
     let k = basis.degree();
     let words = basis.lyndon_words();
+    // the prefixes looked up are non-decreasing per degree (the words are sorted): the search
+    // goes on from the last hit
+    let mut cursor: Vec<Option<Elem>> = vec![None; k + 1];
     // rows[j][kk] = R_kk[j] for the current word's prefix of length j.
     let mut rows: Vec<Vec<T>> = (0..=k).map(|j| vec![T::zero(); j + 1]).collect();
     rows[0][0] = T::from_u128(1)?;
@@ -223,10 +259,44 @@ fn chunk_numerators<T: ExactInt>(
                 }
             }
             row_bits[j] = T::bits_of(row).unwrap_or(u32::MAX);
+            if let Some(found) = prefixes.as_deref_mut() {
+                if j < w.len() && crate::word::is_lyndon(&w[..j]) {
+                    if let Some(e) = find_prefix(basis, &w[..j], &mut cursor[j]) {
+                        found.push((e, numerator(&rows[j], row_bits[j], &t.l_over_k[j])?));
+                    }
+                }
+            }
         }
         let n = w.len();
         *slot = numerator(&rows[n], row_bits[n], &t.l_over_k[n])?;
         prev = w;
     }
     Some(())
+}
+
+/// The element whose Lyndon word is `p`, if the basis has it: searched from `cursor` (the last
+/// hit of this degree; the words of a degree are sorted and the `p` asked for never decrease).
+fn find_prefix(basis: &Basis, p: &[Letter], cursor: &mut Option<Elem>) -> Option<Elem> {
+    let words = basis.lyndon_words();
+    let degree = basis.of_degree(p.len());
+    let mut e = match *cursor {
+        Some(e) => e,
+        None => {
+            let (mut lo, mut hi) = (degree.start, degree.end);
+            while lo < hi {
+                let mid = lo + (hi - lo) / 2;
+                if &words[mid] < p {
+                    lo = mid + 1;
+                } else {
+                    hi = mid;
+                }
+            }
+            lo
+        }
+    };
+    while e < degree.end && &words[e] < p {
+        e += 1;
+    }
+    *cursor = Some(e);
+    (e < degree.end && &words[e] == p).then_some(e)
 }
