@@ -75,7 +75,7 @@ struct Keys {
 const LOOKUP_LIMIT: u64 = 1 << 22;
 
 impl Keys {
-    fn new(class_word: &[Letter], m: usize, pairs_per_len: &[u64], limit: u64) -> Keys {
+    fn new(class_word: &[Letter], m: usize, limit: u64) -> Keys {
         let k = class_word.len();
         let count = crate::word::content(class_word, m);
         let mut letters: Vec<Letter> = (0..m as Letter)
@@ -97,8 +97,9 @@ impl Keys {
             (stride, size)
         };
         let (stride, size) = build(&letters);
+        // windows of length len: k + 1 − len offsets
         let total: u64 = (1..=k)
-            .map(|len| u64::from(size[len]) * pairs_per_len[len])
+            .map(|len| u64::from(size[len]) * (k + 1 - len) as u64)
             .sum();
         if total > limit {
             let (stride, size) = build(&[]);
@@ -201,10 +202,7 @@ impl Tape {
         };
         let root_orig: Vec<u32> = peeled.iter().map(|&(k, u)| b.node(u, k as u8)).collect();
         drop(std::mem::take(&mut b.index));
-        let k = class_word.len();
-        // windows of length len: k + 1 − len offsets
-        let pairs_per_len: Vec<u64> = (0..=k).map(|len| (k + 1 - len) as u64).collect();
-        let keys = Keys::new(class_word, basis.generators(), &pairs_per_len, limit);
+        let keys = Keys::new(class_word, basis.generators(), limit);
         let words = basis.lyndon_words();
         let sig: Vec<(u8, u8, u32)> = b
             .sig
@@ -428,6 +426,8 @@ impl<V: Lane, const L: usize> Run<V, L> {
 }
 
 /// Evaluate the nodes `range` of the sorted tape (their children are evaluated or zero).
+/// Values are bounded by `2^{|u|-1}` and each product by `2^{|u|-2}`, so `i32` lanes are
+/// exact for degree ≤ 31 and `i64` lanes for degree ≤ 62 (the caller picks).
 #[inline(always)]
 fn eval<V: Lane, const L: usize>(
     vals: &mut [[V; L]],
