@@ -285,12 +285,13 @@ impl Basis {
 
     /// The Lyndon basis on the Lyndon words `by_len[d]` of each degree `d` (back to back,
     /// lexicographic, closed under standard factorisation, every letter at degree 1).
-    fn from_lyndon_words(m: usize, k: usize, by_len: Vec<Vec<Letter>>) -> Self {
+    fn from_lyndon_words(m: usize, k: usize, mut by_len: Vec<Vec<Letter>>) -> Self {
         let mut basis = Self::empty(BasisKind::Lyndon, m, k);
         let mut start = vec![0usize; k + 2];
         for d in 1..=k {
             start[d + 1] = start[d] + by_len[d].len() / d;
         }
+        basis.nodes.reserve_exact(start[k + 1] - m);
         // a word as a number in base m (lexicographic = numeric within a degree), where the
         // degree allows: the factor search then compares machine integers
         let code = |w: &[Letter]| -> Option<u64> {
@@ -344,18 +345,15 @@ impl Basis {
                 basis.push_bracket(a, b, d);
             }
         }
-        let data: Vec<Letter> = by_len.concat();
-        drop(by_len);
-        let offsets: Vec<usize> = (1..=k)
-            .flat_map(|d| {
-                let base: usize = (1..d).map(|e| (start[e + 1] - start[e]) * e).sum();
-                (0..start[d + 1] - start[d]).map(move |i| base + i * d)
-            })
-            .chain([data.len()])
-            .collect();
+        // one run of fixed stride per degree: no offsets stored
+        drop(codes);
+        basis.words = Words::with_capacity(by_len.iter().map(Vec::len).sum());
+        for (d, block) in by_len.iter_mut().enumerate() {
+            basis.words.extend_run(d, block);
+            drop(std::mem::take(block));
+        }
         basis.degree_start = start;
         basis.degree_start[1] = 0;
-        basis.words = Words::from_parts(data, offsets);
         basis
     }
 

@@ -19,46 +19,100 @@ pub type Letter = u8;
 pub type Word = Vec<Letter>;
 
 /// Many words stored back to back (one allocation instead of one per word); `words[i]` is the
-/// i-th word as a slice.
+/// i-th word as a slice. Consecutive words of equal length form a *run* that needs no
+/// offsets: a basis (words sorted by degree) is `k` runs, whatever its size.
+///
+/// ```
+/// use lie_core::word::Words;
+/// let mut w = Words::default();
+/// w.extend_run(2, &[0, 1, 1, 0]); // two words of length 2
+/// w.push(&[0, 0, 1]);
+/// assert_eq!((w.len(), &w[1], &w[2]), (3, &[1u8, 0][..], &[0u8, 0, 1][..]));
+/// ```
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Words {
     data: Vec<Letter>,
-    start: Vec<usize>,
+    runs: Vec<WordRun>,
+    count: usize,
+}
+
+/// Words `first..` of length `len`, starting at `data[offset]`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct WordRun {
+    first: usize,
+    offset: usize,
+    len: usize,
 }
 
 impl Words {
-    /// Pack words already laid out back to back, with `start` offsets (`start[0] = 0`, one
-    /// more entry than words).
-    pub fn from_parts(data: Vec<Letter>, start: Vec<usize>) -> Self {
-        Words { data, start }
+    /// Room for `letters` letters in all, reserved up front.
+    pub fn with_capacity(letters: usize) -> Self {
+        Words {
+            data: Vec::with_capacity(letters),
+            ..Words::default()
+        }
     }
     /// Pack a list of words.
     pub fn from_words<'a>(words: impl IntoIterator<Item = &'a Word>) -> Self {
-        let mut out = Words {
-            data: Vec::new(),
-            start: vec![0],
-        };
+        let mut out = Words::default();
         for w in words {
-            out.data.extend_from_slice(w);
-            out.start.push(out.data.len());
+            out.push(w);
         }
         out.data.shrink_to_fit();
         out
     }
+    /// Append one word (the empty word too).
+    pub fn push(&mut self, w: &[Letter]) {
+        self.start_run(w.len());
+        self.data.extend_from_slice(w);
+        self.count += 1;
+    }
+    /// Append the words of length `len ≥ 1` laid out back to back in `letters`; a trailing
+    /// part shorter than `len` is left out.
+    pub fn extend_run(&mut self, len: usize, letters: &[Letter]) {
+        let n = letters.len().checked_div(len).unwrap_or(0);
+        if n == 0 {
+            return;
+        }
+        self.start_run(len);
+        self.data.extend_from_slice(&letters[..n * len]);
+        self.count += n;
+    }
+    fn start_run(&mut self, len: usize) {
+        if self.runs.last().map(|r| r.len) != Some(len) {
+            self.runs.push(WordRun {
+                first: self.count,
+                offset: self.data.len(),
+                len,
+            });
+        }
+    }
     /// Number of words.
     pub fn len(&self) -> usize {
-        self.start.len().saturating_sub(1)
+        self.count
     }
     /// Whether there are none.
     pub fn is_empty(&self) -> bool {
-        self.len() == 0
+        self.count == 0
     }
 }
 
 impl std::ops::Index<usize> for Words {
     type Output = [Letter];
+    #[inline]
     fn index(&self, i: usize) -> &[Letter] {
-        &self.data[self.start[i]..self.start[i + 1]]
+        assert!(i < self.count, "word {i} of {}", self.count);
+        // the last run that starts at or before word i, searched from the end: runs are few
+        // (a basis has one per degree) and the last ones hold most words (the number of
+        // Lyndon words grows about m-fold per degree), so this takes about two steps
+        let r = self
+            .runs
+            .iter()
+            .rev()
+            .find(|r| r.first <= i)
+            .expect("run 0 starts at word 0");
+        let at = r.offset + (i - r.first) * r.len;
+        &self.data[at..at + r.len]
     }
 }
 
@@ -176,6 +230,29 @@ pub fn word_to_string(w: &[Letter]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// Packed words read back as the list they were packed from, whatever the mix of
+        /// lengths (empty words, runs of one length, alternations), pushed one by one or in
+        /// runs.
+        #[test]
+        fn words_read_back(list in prop::collection::vec(prop::collection::vec(0u8..3, 0..5), 0..40)) {
+            let packed = Words::from_words(&list);
+            prop_assert_eq!(packed.len(), list.len());
+            for (i, w) in list.iter().enumerate() {
+                prop_assert_eq!(&packed[i], &w[..]);
+            }
+            let mut by_runs = Words::default();
+            for chunk in list.chunk_by(|a, b| a.len() == b.len()) {
+                match chunk[0].len() {
+                    0 => chunk.iter().for_each(|w| by_runs.push(w)),
+                    len => by_runs.extend_run(len, &chunk.concat()),
+                }
+            }
+            prop_assert_eq!(by_runs, packed);
+        }
+    }
 
     fn brute_lyndon(w: &[Letter]) -> bool {
         !w.is_empty() && (1..w.len()).all(|k| w < &[&w[k..], &w[..k]].concat()[..])

@@ -3,6 +3,7 @@
 //! One file per command; each turns its options into a call of the libraries (`lie_core`,
 //! `lie_codegen`, `planner`) and renders the result. Nothing here is called by library code.
 
+mod alloc;
 mod args;
 mod bch;
 mod check;
@@ -22,6 +23,7 @@ use clap::Parser;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
+    alloc::tune();
     // an interrupted write leaves no temporary file behind (the target is never touched)
     let _ = ctrlc::set_handler(|| {
         planner::atomic::remove_temporaries();
