@@ -171,7 +171,13 @@ fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
     let mut solved: Vec<Solved> = Vec::with_capacity(class.len());
     // the solved elements whose chain is not all zero, ascending
     // with their roots (read in order: no indirection)
-    let mut active: Vec<(u32, [u32; 4])> = Vec::with_capacity(class.len());
+    let mut active: Vec<(u32, u32, [u32; 4])> = Vec::with_capacity(class.len());
+    // lanes[k] = how many of the batch's targets start with a^k: a prefix of the lanes, as
+    // the leading runs never grow along a class (a^k b… < a^j b… for k > j)
+    debug_assert!(leading.windows(2).all(|p| p[0] >= p[1]));
+    let top = leading.first().copied().unwrap_or(0);
+    let mut lanes = vec![0usize; top + 2];
+    let entry = |y: usize| (y as u32, peeled[y].0.min(top + 1) as u32, tape.root(y));
     // nz[l] = the nonzero (y, ⟨P_{u_y}, w_{x0+l}⟩), y < x0+l, for the batch's targets
     let mut nz: Vec<Vec<(u32, i64)>> = vec![Vec::new(); L];
     for x0 in (0..class.len()).step_by(L) {
@@ -184,21 +190,30 @@ fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
                 std::array::from_fn(|l| &words[class[x0 + l.min(batch - 1)]][..]);
             run.batch(&tape, &targets, stop);
             let zero = [V::default(); L];
+            for (k, n) in lanes.iter_mut().enumerate() {
+                *n = leading[x0..x0 + batch].partition_point(|&r| r >= k);
+            }
             // the solved chains that are not all zero (about half of them at even degree),
             // then this batch's own earlier targets
             let solved = active.len();
-            active.extend((x0..need).map(|y| (y as u32, tape.root(y))));
-            for &(y, root) in &active {
-                let y = y as usize;
+            active.extend((x0..need).map(entry));
+            for &(y, ky, root) in &active {
+                // ⟨P_{u_y}, w⟩ needs w to start with a^{k_y} (a tenth of the pairs do not)
+                let end = lanes[ky as usize];
+                if end == 0 {
+                    continue;
+                }
                 let v = run.pairing(root);
                 // most pairing integers vanish: skip all eight lanes at once
                 if v == zero {
                     continue;
                 }
-                let ky = peeled[y].0;
-                for (l, list) in nz.iter_mut().enumerate().take(batch) {
+                // the targets after y
+                let y = y as usize;
+                let first = (y + 1).saturating_sub(x0);
+                for (l, list) in nz.iter_mut().enumerate().take(end).skip(first) {
                     let d: i64 = v[l].into();
-                    if d != 0 && y < x0 + l && ky <= leading[x0 + l] {
+                    if d != 0 {
                         list.push((y as u32, d));
                     }
                 }
@@ -211,7 +226,7 @@ fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
             substitute(&mut cx, list, &c, &solved)?;
             let b = T::bits_of(&cx).unwrap_or(u32::MAX);
             if b != 0 {
-                active.push((x as u32, tape.root(x)));
+                active.push(entry(x));
             }
             solved.push(Solved {
                 at: c.len() as u32,
