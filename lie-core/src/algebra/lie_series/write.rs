@@ -31,25 +31,27 @@ fn write_terms(
     w: &mut impl Write,
     term: impl Fn(usize, Elem, &mut Vec<u8>, &mut Vec<(Elem, u8)>) + Sync,
 ) -> io::Result<()> {
-    let window = CHUNK * CHUNKS_PER_THREAD * rayon::current_num_threads();
+    let chunks = CHUNKS_PER_THREAD * rayon::current_num_threads();
+    let window = CHUNK * chunks;
     let mut elems = elems.peekable();
     let mut written = 0;
     let mut batch: Vec<Elem> = Vec::with_capacity(window);
+    // one buffer per chunk, reused by every window (fresh ones would fault their pages in
+    // again each time)
+    let mut bufs: Vec<(Vec<u8>, Vec<(Elem, u8)>)> = vec![Default::default(); chunks];
     while elems.peek().is_some() {
         batch.clear();
         batch.extend(elems.by_ref().take(window));
-        let bufs: Vec<Vec<u8>> = batch
-            .par_chunks(CHUNK)
-            .enumerate()
-            .map(|(c, part)| {
-                let (mut buf, mut stack) = (Vec::with_capacity(part.len() * 64), Vec::new());
+        let parts = batch.par_chunks(CHUNK).enumerate();
+        bufs.par_iter_mut()
+            .zip(parts)
+            .for_each(|((buf, stack), (c, part))| {
+                buf.clear();
                 for (i, &e) in part.iter().enumerate() {
-                    term(written + c * CHUNK + i, e, &mut buf, &mut stack);
+                    term(written + c * CHUNK + i, e, buf, stack);
                 }
-                buf
-            })
-            .collect();
-        for buf in &bufs {
+            });
+        for (buf, _) in bufs.iter().take(batch.len().div_ceil(CHUNK)) {
             w.write_all(buf)?;
         }
         written += batch.len();
