@@ -24,12 +24,15 @@ use std::io::{self, Write};
 const CHUNK: usize = 1024;
 const CHUNKS_PER_THREAD: usize = 2;
 
+/// The work stack of [`Brackets::write`].
+type BracketStack = Vec<(Elem, u8)>;
+
 /// Write the terms `elems` in order: `term(index, e, buf, stack)` appends term `e` (the
 /// `index`-th written) to `buf`. A window of chunks is formatted in parallel, then written.
 fn write_terms(
     elems: impl Iterator<Item = Elem>,
     w: &mut impl Write,
-    term: impl Fn(usize, Elem, &mut Vec<u8>, &mut Vec<(Elem, u8)>) + Sync,
+    term: impl Fn(usize, Elem, &mut Vec<u8>, &mut BracketStack) + Sync,
 ) -> io::Result<()> {
     let chunks = CHUNKS_PER_THREAD * rayon::current_num_threads();
     let window = CHUNK * chunks;
@@ -38,7 +41,7 @@ fn write_terms(
     let mut batch: Vec<Elem> = Vec::with_capacity(window);
     // one buffer per chunk, reused by every window (fresh ones would fault their pages in
     // again each time)
-    let mut bufs: Vec<(Vec<u8>, Vec<(Elem, u8)>)> = vec![Default::default(); chunks];
+    let mut bufs: Vec<(Vec<u8>, BracketStack)> = vec![Default::default(); chunks];
     while elems.peek().is_some() {
         batch.clear();
         batch.extend(elems.by_ref().take(window));
