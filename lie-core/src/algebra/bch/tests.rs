@@ -41,6 +41,26 @@ fn bignum_path_agrees_with_i128_path() {
     assert_eq!(small, big);
 }
 
+/// Every chain through the checked substitution (the path a failed overflow bound takes, which
+/// real tables reach only near the `i128` limit) gives the same coefficients.
+#[test]
+fn checked_substitution_agrees() {
+    use std::sync::atomic::Ordering::Relaxed;
+    for (seq, m, k) in [
+        (vec![0u8, 1], 2, 12),
+        (vec![0, 1, 2], 3, 7),
+        (vec![0, 1, 0], 2, 10),
+    ] {
+        let b = Basis::new(BasisKind::Lyndon, m, k).unwrap();
+        let series = |(n, d)| LieSeries::from_numerators(b.clone(), n, d).to_rationals();
+        let fast = series(lyndon_coefficients::<i128>(&seq, &b, None).unwrap());
+        triangular::ALWAYS_CHECKED.store(true, Relaxed);
+        let checked = lyndon_coefficients::<i128>(&seq, &b, None);
+        triangular::ALWAYS_CHECKED.store(false, Relaxed);
+        assert_eq!(series(checked.unwrap()), fast, "{seq:?} m={m} k={k}");
+    }
+}
+
 #[test]
 fn single_word_coefficient() {
     // coefficient of XY in log(e^X e^Y) is 1/2, of YX is -1/2

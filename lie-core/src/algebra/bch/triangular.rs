@@ -58,43 +58,92 @@ struct Solved {
     bits: u16,
 }
 
-/// `c_x = h_x − Σ c_y d` over `list` (`cx` holds `h_x`; the chains `c_y` lie in `c` as
-/// `solved` says). Machine integers run without overflow checks and are kept when the bit
-/// lengths prove that no partial sum left `i128`: every partial sum is below
-/// `2^(max(bits(h_x), max_y bits(c_y) + bits(d)) + bits(len) + 1)`, and 126 bits leave room;
-/// otherwise the substitution is redone with checks (`None` on overflow).
-fn substitute<T: ExactInt>(
-    cx: &mut [T],
-    list: &[(u32, i64)],
-    c: &[T],
-    solved: &[Solved],
-) -> Option<()> {
-    let exact = T::zero().bits().is_none(); // big integers: every operation is exact
-    let start: Vec<T> = if exact { Vec::new() } else { cx.to_vec() };
-    let mut bound = T::bits_of(cx).unwrap_or(u32::MAX);
-    for &(y, d) in list {
-        let s = solved[y as usize];
-        let cy = &c[s.at as usize..s.at as usize + s.len as usize];
-        bound = bound.max(u32::from(s.bits) + 64 - d.unsigned_abs().leading_zeros());
-        for (ci, cyi) in cx.iter_mut().zip(cy) {
+impl Solved {
+    /// The chain in the solved values `c`.
+    fn of<T>(self, c: &[T]) -> &[T] {
+        &c[self.at as usize..self.at as usize + self.len as usize]
+    }
+}
+
+/// A target's chain `c_x = h_x − Σ_y c_y d_xy` being accumulated. Machine integers run
+/// without overflow checks, and the result is kept when the bit lengths prove that no partial
+/// sum left `i128`: every partial sum is below
+/// `2^(max(bits(h_x), max_y bits(c_y) + bits(d)) + bits(terms) + 1)`, and 126 bits leave room;
+/// otherwise the chain is redone with checks ([`resolve_checked`]).
+struct Chain<T> {
+    c: Vec<T>,
+    bound: u32,
+    terms: usize,
+}
+
+impl<T: ExactInt> Chain<T> {
+    fn new() -> Self {
+        Chain {
+            c: Vec::new(),
+            bound: 0,
+            terms: 0,
+        }
+    }
+
+    /// Start again from the word numerators `h`.
+    fn start(&mut self, h: &[T]) {
+        self.c.clear();
+        self.c.extend_from_slice(h);
+        self.bound = T::bits_of(h).unwrap_or(u32::MAX);
+        self.terms = 0;
+    }
+
+    /// `c_x −= c_y d`, where `s.bits` bounds `c_y`.
+    #[inline(always)]
+    fn sub(&mut self, cy: &[T], s: Solved, d: i64) {
+        let bits = u32::from(s.bits) + 64 - d.unsigned_abs().leading_zeros();
+        self.bound = self.bound.max(bits);
+        self.terms += 1;
+        for (ci, cyi) in self.c.iter_mut().zip(cy) {
             ci.sub_mul_unchecked(cyi, d);
         }
     }
-    let count = usize::BITS - list.len().leading_zeros();
-    if exact || bound.saturating_add(count + 1) <= 126 {
-        return Some(());
+
+    /// Whether the bound proves the unchecked sums exact (always, for big integers).
+    fn exact(&self) -> bool {
+        #[cfg(test)]
+        if ALWAYS_CHECKED.load(std::sync::atomic::Ordering::Relaxed) {
+            return false;
+        }
+        let count = usize::BITS - self.terms.leading_zeros();
+        T::zero().bits().is_none() || self.bound.saturating_add(count + 1) <= 126
     }
-    cx.clone_from_slice(&start);
-    for &(y, d) in list {
-        let s = solved[y as usize];
-        let cy = &c[s.at as usize..s.at as usize + s.len as usize];
-        for (ci, cyi) in cx.iter_mut().zip(cy) {
+}
+
+/// Set by tests to send every chain through [`resolve_checked`], the path a failed bound takes.
+#[cfg(test)]
+pub(super) static ALWAYS_CHECKED: std::sync::atomic::AtomicBool =
+    std::sync::atomic::AtomicBool::new(false);
+
+/// `c_x = h_x − Σ c_y d` over `terms` with every operation checked (`None` on overflow).
+fn resolve_checked<T: ExactInt>(
+    h: &[T],
+    terms: impl Iterator<Item = (Solved, i64)>,
+    c: &[T],
+) -> Option<Vec<T>> {
+    let mut cx = h.to_vec();
+    for (s, d) in terms {
+        for (ci, cyi) in cx.iter_mut().zip(s.of(c)) {
             if !cyi.is_zero() {
                 *ci = ci.sub(&cyi.mul_i64(d)?)?;
             }
         }
     }
-    Some(())
+    Some(cx)
+}
+
+/// A solved element whose chain is not all zero, as the pairing scan reads it (in order: no
+/// indirection): its peeled run `k_y`, its tape root and where its chain lies.
+#[derive(Clone, Copy)]
+struct Active {
+    ky: u32,
+    root: [u32; 4],
+    s: Solved,
 }
 
 /// Peel the leading letter: `P_u = ad_a^{k} P_{u'}` with `u = a^k u'` and `P_{u'}` not of the
@@ -169,71 +218,96 @@ fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
         }))
         .collect();
     let mut solved: Vec<Solved> = Vec::with_capacity(class.len());
-    // the solved elements whose chain is not all zero, ascending
-    // with their roots (read in order: no indirection)
-    let mut active: Vec<(u32, u32, [u32; 4])> = Vec::with_capacity(class.len());
+    // the solved elements whose chain is not all zero (about half of them at even degree)
+    let mut active: Vec<Active> = Vec::with_capacity(class.len());
     // lanes[k] = how many of the batch's targets start with a^k: a prefix of the lanes, as
     // the leading runs never grow along a class (a^k b… < a^j b… for k > j)
     debug_assert!(leading.windows(2).all(|p| p[0] >= p[1]));
     let top = leading.first().copied().unwrap_or(0);
     let mut lanes = vec![0usize; top + 2];
-    let entry = |y: usize| (y as u32, peeled[y].0.min(top + 1) as u32, tape.root(y));
-    // nz[l] = the nonzero (y, ⟨P_{u_y}, w_{x0+l}⟩), y < x0+l, for the batch's targets
-    let mut nz: Vec<Vec<(u32, i64)>> = vec![Vec::new(); L];
+    let ky = |y: usize| peeled[y].0.min(top + 1);
+    // the batch's chains, one per lane, accumulated while the pairings are scanned
+    let mut cx: [Chain<T>; L] = std::array::from_fn(|_| Chain::new());
+    let zero = [V::default(); L];
     for x0 in (0..class.len()).step_by(L) {
         let batch = L.min(class.len() - x0);
+        for (l, ch) in cx.iter_mut().enumerate().take(batch) {
+            ch.start(&start[chain_at[x0 + l]..chain_at[x0 + l + 1]]);
+        }
         let need = x0 + batch - 1; // entries y < need are read
-        nz.iter_mut().for_each(Vec::clear);
+        let before = active.len();
+        // pairings with this batch's own earlier targets, applied once those are solved
+        let mut inner = [zero; L];
         if need >= 1 {
             let stop = tape.stop(need);
             let targets: [&[Letter]; L] =
                 std::array::from_fn(|l| &words[class[x0 + l.min(batch - 1)]][..]);
             run.batch(&tape, &targets, stop);
-            let zero = [V::default(); L];
             for (k, n) in lanes.iter_mut().enumerate() {
                 *n = leading[x0..x0 + batch].partition_point(|&r| r >= k);
             }
-            // the solved chains that are not all zero (about half of them at even degree),
-            // then this batch's own earlier targets
-            let solved = active.len();
-            active.extend((x0..need).map(entry));
-            for &(y, ky, root) in &active {
+            for a in &active {
                 // ⟨P_{u_y}, w⟩ needs w to start with a^{k_y} (a tenth of the pairs do not)
-                let end = lanes[ky as usize];
+                let end = lanes[a.ky as usize];
                 if end == 0 {
                     continue;
                 }
-                let v = run.pairing(root);
+                let v = run.pairing(a.root);
                 // most pairing integers vanish: skip all eight lanes at once
                 if v == zero {
                     continue;
                 }
-                // the targets after y
-                let y = y as usize;
-                let first = (y + 1).saturating_sub(x0);
-                for (l, list) in nz.iter_mut().enumerate().take(end).skip(first) {
-                    let d: i64 = v[l].into();
+                let cy = a.s.of(&c);
+                for (ch, &d) in cx.iter_mut().zip(&v).take(end) {
+                    let d: i64 = d.into();
                     if d != 0 {
-                        list.push((y as u32, d));
+                        ch.sub(cy, a.s, d);
                     }
                 }
             }
-            active.truncate(solved);
-        }
-        for (l, list) in nz.iter().enumerate().take(batch) {
-            let x = x0 + l;
-            let mut cx: Vec<T> = start[chain_at[x]..chain_at[x + 1]].to_vec();
-            substitute(&mut cx, list, &c, &solved)?;
-            let b = T::bits_of(&cx).unwrap_or(u32::MAX);
-            if b != 0 {
-                active.push(entry(x));
+            for y in x0..need {
+                inner[y - x0] = run.pairing(tape.root(y));
             }
-            solved.push(Solved {
+        }
+        for l in 0..batch {
+            let x = x0 + l;
+            let d_inner = |y: usize| -> i64 {
+                match ky(y) <= leading[x] {
+                    true => inner[y - x0][l].into(),
+                    false => 0,
+                }
+            };
+            for (y, &s) in solved.iter().enumerate().skip(x0) {
+                let d = d_inner(y);
+                if d != 0 {
+                    cx[l].sub(s.of(&c), s, d);
+                }
+            }
+            if !cx[l].exact() {
+                let outer = active[..before]
+                    .iter()
+                    .filter(|a| a.ky as usize <= leading[x])
+                    .map(|a| (a.s, run.pairing(a.root)[l].into()));
+                let inner = (x0..x).map(|y| (solved[y], d_inner(y)));
+                let h = &start[chain_at[x]..chain_at[x + 1]];
+                cx[l].c = resolve_checked(h, outer.chain(inner), &c)?;
+            }
+            let chain = &cx[l].c;
+            let b = T::bits_of(chain).unwrap_or(u32::MAX);
+            let s = Solved {
                 at: c.len() as u32,
-                len: cx.len() as u16,
+                len: chain.len() as u16,
                 bits: b.min(u32::from(u16::MAX)) as u16,
-            });
-            c.extend(cx);
+            };
+            if b != 0 {
+                active.push(Active {
+                    ky: ky(x) as u32,
+                    root: tape.root(x),
+                    s,
+                });
+            }
+            solved.push(s);
+            c.extend_from_slice(chain);
         }
     }
     // this class's words (and their chains) belong to no other class: write back in place
@@ -242,4 +316,44 @@ fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
         h[e] = v;
     }
     Some(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn solved(bits: u16) -> Solved {
+        Solved {
+            at: 0,
+            len: 1,
+            bits,
+        }
+    }
+
+    /// The bound keeps what it proves and sends the rest to the checked sums, which find a
+    /// true overflow.
+    #[test]
+    fn chain_bound_and_checked_sums() {
+        let mut ch = Chain::<i128>::new();
+        ch.start(&[1 << 100]);
+        ch.sub(&[1 << 60], solved(61), 3);
+        assert!(ch.exact());
+        assert_eq!(ch.c, [(1 << 100) - 3 * (1 << 60)]);
+        // 2^124 − 2^124 = 0 fits, but the bound (125 + 1 bits, one term) cannot prove it
+        let big = 1i128 << 124;
+        ch.start(&[big]);
+        ch.sub(&[big], solved(125), 1);
+        assert!(!ch.exact());
+        let terms = [(solved(125), 1)].into_iter();
+        assert_eq!(resolve_checked(&[big], terms, &[big]), Some(vec![0]));
+        // i128::MAX / 2 + 3 · (i128::MAX / 4) does not fit
+        let (h, cy) = (i128::MAX / 2, i128::MAX / 4);
+        ch.start(&[h]);
+        ch.sub(&[cy], solved(125), -3);
+        assert!(!ch.exact());
+        assert_eq!(
+            resolve_checked(&[h], [(solved(125), -3)].into_iter(), &[cy]),
+            None
+        );
+    }
 }
