@@ -87,6 +87,19 @@ impl Words {
             });
         }
     }
+    /// The last run that starts at or before word `i < len`. The last few runs are tried
+    /// first: in a basis (one run per degree) they hold most words, as the number of Lyndon
+    /// words grows about m-fold per degree, so this takes about two steps; the others are
+    /// searched by halves.
+    #[inline]
+    fn run_of(&self, i: usize) -> &WordRun {
+        const TAIL: usize = 4;
+        let head = self.runs.len().saturating_sub(TAIL);
+        match self.runs[head..].iter().rev().find(|r| r.first <= i) {
+            Some(r) => r,
+            None => &self.runs[self.runs[..head].partition_point(|r| r.first <= i) - 1],
+        }
+    }
     /// Number of words.
     pub fn len(&self) -> usize {
         self.count
@@ -102,15 +115,7 @@ impl std::ops::Index<usize> for Words {
     #[inline]
     fn index(&self, i: usize) -> &[Letter] {
         assert!(i < self.count, "word {i} of {}", self.count);
-        // the last run that starts at or before word i, searched from the end: runs are few
-        // (a basis has one per degree) and the last ones hold most words (the number of
-        // Lyndon words grows about m-fold per degree), so this takes about two steps
-        let r = self
-            .runs
-            .iter()
-            .rev()
-            .find(|r| r.first <= i)
-            .expect("run 0 starts at word 0");
+        let r = self.run_of(i);
         let at = r.offset + (i - r.first) * r.len;
         &self.data[at..at + r.len]
     }
