@@ -294,6 +294,8 @@ fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
             }
             let chain = &cx[l].c;
             let b = T::bits_of(chain).unwrap_or(u32::MAX);
+            // `c` holds at most one entry per basis element (whose indices are u32, see
+            // `Basis::push_bracket`), and a chain has at most one per degree (u16)
             let s = Solved {
                 at: c.len() as u32,
                 len: chain.len() as u16,
