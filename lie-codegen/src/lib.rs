@@ -120,24 +120,45 @@ pub enum CodegenError {
     Config(String),
 }
 
-/// `car_two_trailers` → `CarTwoTrailers`.
+/// The Rust type name of a spec's `name`: `car_two_trailers` → `CarTwoTrailers`.
+///
+/// The mapping, for any name a spec accepts: ASCII letters and digits are kept, the first of
+/// each run capitalised; every other ASCII character separates words; a non-ASCII character
+/// becomes `U` and its code point in hex (`名` → `U540D`), so the result is plain ASCII; a name
+/// that starts with a digit (or has nothing left) gets the prefix `S`; and `Self`, the one
+/// keyword that is capitalised, becomes `Self_`. Every result is a valid Rust identifier that
+/// is not a keyword.
+///
+/// ```
+/// use lie_codegen::type_name;
+/// assert_eq!(type_name("car_two_trailers"), "CarTwoTrailers");
+/// assert_eq!(type_name("self"), "Self_");
+/// assert_eq!(type_name("2link"), "S2link");
+/// assert_eq!(type_name("hand.名"), "HandU540D");
+/// ```
 pub fn type_name(name: &str) -> String {
     let mut out = String::new();
     let mut up = true;
     for c in name.chars() {
-        if c.is_alphanumeric() {
+        if c.is_ascii_alphanumeric() {
             if up {
-                out.extend(c.to_uppercase());
+                out.push(c.to_ascii_uppercase());
             } else {
                 out.push(c);
             }
             up = false;
+        } else if c.is_ascii() {
+            up = true;
         } else {
+            out.push_str(&format!("U{:X}", c as u32));
             up = true;
         }
     }
     if out.chars().next().is_none_or(|c| c.is_ascii_digit()) {
         out.insert(0, 'S');
+    }
+    if out == "Self" {
+        out.push('_');
     }
     out
 }

@@ -5,6 +5,7 @@
 //!
 //! | concept | module |
 //! |---|---|
+//! | input files: regular files only, bounded, remembered | [`input`] |
 //! | exact rationals | [`rational`] |
 //! | words, Lyndon words | [`word`] |
 //! | bracket trees `[g1,[g1,g2]]` | [`tree`] |
@@ -37,6 +38,7 @@
 mod algebra;
 mod coordinates;
 mod error;
+pub mod input;
 #[cfg(feature = "systems")]
 mod systems;
 

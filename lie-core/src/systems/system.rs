@@ -45,12 +45,48 @@ pub struct SpecError {
 /// cannot be read is a [`SpecError`] naming it. Every spec loader reads through this.
 pub fn read_spec(path: &std::path::Path) -> Result<(String, String), SpecError> {
     let label = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| SpecError {
-        file: label.clone(),
-        location: String::new(),
-        message: format!("cannot read: {e}"),
-    })?;
+    let text =
+        crate::input::read_text(path, crate::input::MAX_SPEC_BYTES).map_err(|e| SpecError {
+            file: label.clone(),
+            location: String::new(),
+            message: format!("cannot read: {e}"),
+        })?;
     Ok((text, label))
+}
+
+/// The longest TOML error message kept (a hostile file can make the parser's message as long
+/// as the file).
+const MAX_TOML_MESSAGE: usize = 300;
+
+/// A TOML parse error on one line: `line L, column C: message`, the message's own lines
+/// joined and clipped to a few hundred characters (the parser's multi-line display quotes the
+/// source, which can be as long as the file).
+pub fn toml_error(text: &str, e: &toml::de::Error) -> String {
+    let message = one_line(e.message(), MAX_TOML_MESSAGE);
+    match e.span() {
+        Some(span) => {
+            let mut end = span.start.min(text.len());
+            while !text.is_char_boundary(end) {
+                end -= 1;
+            }
+            let before = &text[..end];
+            let line = before.matches('\n').count() + 1;
+            let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+            format!("line {line}, column {column}: {message}")
+        }
+        None => message,
+    }
+}
+
+/// `text` on one line (every run of whitespace with a line break becomes one space), clipped
+/// to `max` characters with an ellipsis.
+pub fn one_line(text: &str, max: usize) -> String {
+    let joined = text.split_whitespace().collect::<Vec<_>>().join(" ");
+    if joined.chars().count() <= max {
+        return joined;
+    }
+    let clipped: String = joined.chars().take(max).collect();
+    format!("{clipped}… (clipped)")
 }
 
 impl fmt::Display for SpecError {
@@ -147,7 +183,7 @@ impl System {
         let raw: RawSpec = toml::from_str(text).map_err(|e| SpecError {
             file: file.into(),
             location: String::new(),
-            message: format!("not a valid spec: {}", e.to_string().trim()),
+            message: format!("not a valid spec: {}", toml_error(text, &e)),
         })?;
         let mut b = SystemBuilder::new(&raw.name)
             .source(file)

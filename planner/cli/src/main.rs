@@ -99,7 +99,8 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => code,
         Err(msg) => {
-            eprintln!("error: {msg}");
+            // one line, always: a message that quotes its input is joined and clipped
+            eprintln!("error: {}", lie_core::system::one_line(&msg, 1000));
             ExitCode::from(2)
         }
     }

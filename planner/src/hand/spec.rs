@@ -325,7 +325,10 @@ impl HandSpec {
             err(
                 file,
                 "",
-                format!("not a valid hand spec: {}", e.to_string().trim()),
+                format!(
+                    "not a valid hand spec: {}",
+                    lie_core::system::toml_error(text, &e)
+                ),
             )
         })?;
         let params: Vec<(String, f64)> = raw.parameters.into_iter().collect();

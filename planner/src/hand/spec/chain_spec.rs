@@ -51,18 +51,7 @@ pub(super) struct RawUrdf {
 const MAX_URDF_BYTES: u64 = 16 << 20;
 
 fn read_bounded(path: &std::path::Path) -> std::io::Result<String> {
-    use std::io::Read;
-    let mut text = String::new();
-    std::fs::File::open(path)?
-        .take(MAX_URDF_BYTES + 1)
-        .read_to_string(&mut text)?;
-    if text.len() as u64 > MAX_URDF_BYTES {
-        return Err(std::io::Error::new(
-            std::io::ErrorKind::InvalidData,
-            format!("larger than {MAX_URDF_BYTES} bytes"),
-        ));
-    }
-    Ok(text)
+    lie_core::input::read_text(path, MAX_URDF_BYTES)
 }
 
 /// Joint names, tip and link expressions, limits of an entry.
