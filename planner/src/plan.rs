@@ -184,6 +184,12 @@ impl<'a> Planner<'a> {
         if config.segments == 0 {
             return Err(PlanError::Input("segments must be at least 1".into()));
         }
+        if !(config.tol > 0.0 && config.tol.is_finite()) {
+            return Err(PlanError::Input(format!(
+                "the goal tolerance (--tol) must be positive and finite, got {}",
+                config.tol
+            )));
+        }
         if config.segments > MAX_SEGMENTS {
             return Err(PlanError::Input(format!(
                 "{} subsegments per pass is over the limit of {MAX_SEGMENTS} (each costs a least-squares solve and a simulation per pass; a few dozen are enough for any path, and --via gives a finer one)",

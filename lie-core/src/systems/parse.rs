@@ -219,6 +219,26 @@ fn operand_after(text: &str, i: usize) -> String {
     }
 }
 
+/// Whether `name` can stand for a state or parameter in an expression: it parses, alone, as
+/// that name (not as a number, a keyword, a constant or an operator).
+///
+/// ```
+/// use lie_core::parse::is_expression_name;
+/// assert!(is_expression_name("theta_1"));
+/// assert!(!is_expression_name("1") && !is_expression_name("joint-2") && !is_expression_name("fn"));
+/// ```
+pub fn is_expression_name(name: &str) -> bool {
+    if name.len() > 256 {
+        return false;
+    }
+    let mut pool = Pool::new();
+    let me = [name.to_string()];
+    match parse_expr(&mut pool, name, &me, &[]) {
+        Ok(id) => id == pool.state(0),
+        Err(_) => false,
+    }
+}
+
 /// Parse `text` over state names `states` and parameter names `params`.
 pub fn parse_expr(
     pool: &mut Pool,

@@ -386,11 +386,21 @@ impl SystemBuilder {
         }
     }
 
-    fn check_names(&self, what: &str, names: &[&str]) -> Result<(), SpecError> {
+    /// Names must be identifiers; states and parameters must also read as themselves inside
+    /// an expression (`in_expressions`: not a Rust keyword such as `fn`).
+    fn check_names(
+        &self,
+        what: &str,
+        names: &[&str],
+        in_expressions: bool,
+    ) -> Result<(), SpecError> {
         let mut seen = HashSet::new();
         for n in names {
             if !is_identifier(n) {
                 return Err(self.error(what, format!("`{n}` is not a valid name (letters, digits and _; not starting with a digit)")));
+            }
+            if in_expressions && !crate::parse::is_expression_name(n) {
+                return Err(self.error(what, format!("`{n}` cannot name a state or parameter: inside an expression it reads as a keyword or constant; rename it")));
             }
             if !seen.insert(*n) {
                 return Err(self.error(what, format!("duplicate name `{n}`")));
@@ -443,14 +453,14 @@ impl SystemBuilder {
             return Err(self.error("states", "a system needs at least one state"));
         }
         let states: Vec<&str> = self.states.iter().map(String::as_str).collect();
-        self.check_names("states", &states)?;
+        self.check_names("states", &states, true)?;
         let params: Vec<String> = self.params.iter().map(|p| p.0.clone()).collect();
         let all: Vec<&str> = states
             .iter()
             .copied()
             .chain(params.iter().map(String::as_str))
             .collect();
-        self.check_names("states and parameters", &all)?;
+        self.check_names("states and parameters", &all, true)?;
         for (n, v) in &self.params {
             if !v.is_finite() {
                 return Err(self.error(
@@ -468,13 +478,13 @@ impl SystemBuilder {
         }
         let mut pool = Pool::new();
         let fnames: Vec<&str> = self.fields.iter().map(|f| f.0.as_str()).collect();
-        self.check_names("fields", &fnames)?;
+        self.check_names("fields", &fnames, false)?;
         let mut fields = Vec::new();
         for (name, comps) in &self.fields {
             fields.push(self.parse_field(&mut pool, name, comps, &params)?);
         }
         let cnames: Vec<&str> = self.constraints.iter().map(|c| c.0.as_str()).collect();
-        self.check_names("constraints", &cnames)?;
+        self.check_names("constraints", &cnames, false)?;
         let mut constraints = Vec::new();
         for (name, phi) in &self.constraints {
             let id = parse_expr(&mut pool, phi, &self.states, &params).map_err(|e| {
@@ -517,7 +527,7 @@ impl SystemBuilder {
                 idx.push(i);
             }
             let names: Vec<&str> = sfields.iter().map(|f| f.0.as_str()).collect();
-            self.check_names(&format!("{loc} fields"), &names)?;
+            self.check_names(&format!("{loc} fields"), &names, false)?;
             let mut fs = Vec::new();
             for (name, comps) in sfields {
                 fs.push(

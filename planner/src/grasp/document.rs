@@ -4,7 +4,7 @@
 //! `{"mu_star": μ*, "rank": r, "forces": [[fx, fy, fz], …], "force_closure": bool|null}`.
 
 use super::{
-    least_friction_with, rank, squeeze, Certificate, Contact, ContactModel, GraspError, Method,
+    least_friction_bounds, rank, squeeze, Certificate, Contact, ContactModel, GraspError, Method,
 };
 use serde::{Deserialize, Serialize};
 
@@ -45,8 +45,12 @@ pub struct ContactEntry {
 /// What `strata grasp` reports.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct GraspReport {
-    /// μ* (`null` where no friction gives force closure).
+    /// μ* (`null` where no friction gives force closure): force closure at every μ above it.
     pub mu_star: Option<f64>,
+    /// A certified lower bound on μ* (no force closure at or below it): equal to `mu_star`
+    /// for the exact searches, within a relative 1e-9 of it for the cone programs unless the
+    /// solver could not resolve the optimum.
+    pub mu_star_lower: Option<f64>,
     /// Rank of the grasp map.
     pub rank: usize,
     /// Per contact `[fx, fy, fz]` (soft: `[fx, fy, fz, τ]`), normal components summing to 1:
@@ -127,13 +131,15 @@ impl GraspFile {
         }
         let (contacts, model) = self.contacts()?;
         let r = rank(&contacts, model)?;
-        let (mu_star, method, reason) = match least_friction_with(&contacts, model) {
-            Ok((m, how)) => (Some(m), Some(how), None),
+        let (bounds, reason) = match least_friction_bounds(&contacts, model) {
+            Ok(b) => (Some(b), None),
             Err(e @ (GraspError::RankDeficient(_) | GraspError::NoSqueeze)) => {
-                (None, None, Some(e.to_string()))
+                (None, Some(e.to_string()))
             }
             Err(e) => return Err(e.into()),
         };
+        let mu_star = bounds.map(|b| b.upper);
+        let method = bounds.map(|b| b.method);
         let at = mu.or(mu_star);
         let cert: Option<Certificate> = match (at, mu_star) {
             (Some(at), Some(_)) => Some(squeeze(&contacts, model, at)?),
@@ -149,6 +155,7 @@ impl GraspFile {
         });
         Ok(GraspReport {
             mu_star,
+            mu_star_lower: bounds.map(|b| b.lower),
             rank: r,
             forces: forces.collect(),
             margins: cert
@@ -156,13 +163,25 @@ impl GraspFile {
                 .flat_map(|c| c.forces.iter().map(|f| f.margin))
                 .collect(),
             residual: cert.as_ref().map(|c| c.residual),
-            force_closure: mu.map(|m| mu_star.is_some_and(|s| s < m)),
+            // closure is claimed only with a certificate: an internal force strictly inside
+            // every cone at μ, checked by its own margins
+            force_closure: mu.map(|_| cert.as_ref().is_some_and(Certificate::holds)),
             method: method.map(|m| match m {
                 Method::Primal => "primal",
                 Method::Dual => "dual",
+                Method::Conic => "conic",
             }),
             reason,
         })
+    }
+}
+
+/// A number to nine decimals, or in scientific notation where that would hide its digits.
+fn num(x: f64) -> String {
+    if x == 0.0 || (1e-3..1e6).contains(&x.abs()) {
+        format!("{x:.9}")
+    } else {
+        format!("{x:.9e}")
     }
 }
 
@@ -175,7 +194,17 @@ impl GraspReport {
             self.rank
         );
         match (self.mu_star, &self.reason) {
-            (Some(m), _) => out += &format!("mu* = {m:.9} (force closure for every mu > mu*)\n"),
+            (Some(m), _) => {
+                out += &format!("mu* = {} (force closure for every mu > mu*)", num(m));
+                match self.mu_star_lower {
+                    Some(l) if l < m * (1.0 - 1e-9) => out += &format!(
+                        "; certified only to [{}, {}]: the optimum is finer than f64 resolves\n",
+                        num(l),
+                        num(m)
+                    ),
+                    _ => out += "\n",
+                }
+            }
             (None, Some(r)) => out += &format!("mu* = none: {r}\n"),
             (None, None) => {}
         }

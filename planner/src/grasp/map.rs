@@ -48,6 +48,21 @@ fn columns(contacts: &[Contact], soft: Option<f64>, origin: [f64; 3], length: f6
     g
 }
 
+/// The contacts' centroid and their largest distance from it, overflow- and underflow-free
+/// at any scale f64 holds (`hypot`, means of `p/k`).
+pub(crate) fn centroid_and_radius(contacts: &[Contact]) -> ([f64; 3], f64) {
+    let k = contacts.len().max(1) as f64;
+    let mut o = [0.0; 3];
+    for c in contacts {
+        (0..3).for_each(|r| o[r] += c.p[r] / k);
+    }
+    let radius = contacts
+        .iter()
+        .map(|c| (c.p[0] - o[0]).hypot(c.p[1] - o[1]).hypot(c.p[2] - o[2]))
+        .fold(0.0, f64::max);
+    (o, radius)
+}
+
 /// A grasp in scale-free coordinates: contact points `p̃_i = (p_i − o)/L` about the centroid
 /// `o`, torsional moments divided by `L` (so the soft-finger coefficient becomes `γ/L`).
 #[derive(Clone, Debug)]
@@ -58,23 +73,18 @@ pub(crate) struct Scaled {
     pub n: Vec<[f64; 3]>,
     /// `L`.
     pub length: f64,
-    /// `γ/L` for soft fingers.
+    /// `γ/L` for soft fingers (may overflow to `∞` or underflow to 0: the cone programs use
+    /// [`Scaled::gamma`] and [`Scaled::length`] instead).
     pub torsion: Option<f64>,
+    /// `γ` as given, for soft fingers.
+    pub gamma: Option<f64>,
     /// `G̃` (6 × wk).
     pub g: DMatrix<f64>,
 }
 
 impl Scaled {
     pub fn new(contacts: &[Contact], torsion: Option<f64>) -> Scaled {
-        let k = contacts.len().max(1) as f64;
-        let mut o = [0.0; 3];
-        for c in contacts {
-            (0..3).for_each(|r| o[r] += c.p[r] / k);
-        }
-        let length = contacts
-            .iter()
-            .map(|c| (0..3).map(|r| (c.p[r] - o[r]).powi(2)).sum::<f64>().sqrt())
-            .fold(0.0, f64::max);
+        let (o, length) = centroid_and_radius(contacts);
         let length = if length > 0.0 { length } else { 1.0 };
         Scaled {
             p: contacts
@@ -84,6 +94,7 @@ impl Scaled {
             n: contacts.iter().map(|c| c.n).collect(),
             length,
             torsion: torsion.map(|g| g / length),
+            gamma: torsion,
             g: columns(contacts, torsion, o, length),
         }
     }

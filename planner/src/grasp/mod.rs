@@ -43,6 +43,7 @@
 //! ```
 
 mod cones;
+mod conic;
 pub mod document;
 mod dual;
 mod ellipsoid;
@@ -100,6 +101,30 @@ pub enum GraspError {
     /// A torsional coefficient that is not positive.
     #[error("the torsional coefficient must be positive and finite, got {0}")]
     Torsion(f64),
+    /// More contacts than the analysis takes.
+    #[error("{0} contacts is over the limit of {MAX_CONTACTS} (a whole hand touches at a few dozen points)")]
+    TooMany(usize),
+    /// The contacts' extent is one f64 cannot resolve.
+    #[error("the contacts span {span:e} {why}")]
+    Scale {
+        /// The largest distance of a contact from the contacts' centroid.
+        span: f64,
+        /// Why that cannot be resolved.
+        why: String,
+    },
+}
+
+/// The most contacts a grasp may have (each adds a cone to the cone programs; at this size one
+/// analysis takes about a second).
+pub const MAX_CONTACTS: usize = 1000;
+
+/// Point-contact grasps of at most this many contacts are solved by the exact primal and dual
+/// searches (fastest there); larger ones and every soft grasp by the cone programs.
+const SMALL: usize = 4;
+
+/// Whether a grasp goes to the cone programs.
+fn conic_path(sc: &Scaled) -> bool {
+    sc.torsion.is_some() || sc.n.len() > SMALL
 }
 
 /// Which search gave μ*.
@@ -109,6 +134,9 @@ pub enum Method {
     Primal,
     /// The dual search over twists (with contacts at rest).
     Dual,
+    /// Second-order cone programs: upper and lower bounds certified to a relative gap of
+    /// 1e-7, μ* reported as the upper one.
+    Conic,
 }
 
 /// The force of one contact in a [`Certificate`].
@@ -171,22 +199,58 @@ pub fn least_friction_soft(contacts: &[Contact], torsion: f64) -> Result<f64, Gr
 }
 
 /// μ* for either contact model, and the search that decided it: the floored primal where its
-/// floor is inactive (exact there), the dual otherwise.
+/// floor is inactive (exact there), the dual otherwise, the cone programs for grasps of more
+/// than four point contacts and for soft fingers (the upper of their certified bounds).
 pub fn least_friction_with(
     contacts: &[Contact],
     model: ContactModel,
 ) -> Result<(f64, Method), GraspError> {
+    least_friction_bounds(contacts, model).map(|b| (b.upper, b.method))
+}
+
+/// μ* bracketed: certified bounds and the search that found them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrictionBounds {
+    /// No force closure at any μ at or below it (a twist certifies it).
+    pub lower: f64,
+    /// Force closure at every μ above it (an internal force certifies it): μ* as reported.
+    pub upper: f64,
+    /// The search.
+    pub method: Method,
+}
+
+/// [`least_friction_with`] with its certified bracket. The exact searches give `lower = upper`;
+/// the cone programs stop at a relative gap of 1e-9, or where the solver cannot resolve more
+/// — typically a soft grasp whose optimum loads a finger by less than the torsion over the
+/// grasp's size (at torsion 1e-20 times the size: μ*(soft) is then below what forces of that
+/// resolution reach, and the bracket says how far).
+pub fn least_friction_bounds(
+    contacts: &[Contact],
+    model: ContactModel,
+) -> Result<FrictionBounds, GraspError> {
     let sc = prepare(contacts, model)?;
     let (rank, sigma) = sc.rank();
     if rank < 6 {
         return Err(GraspError::RankDeficient(rank));
     }
+    if conic_path(&sc) {
+        return conic_least_friction(&sc).map(|(lower, upper, _)| FrictionBounds {
+            lower,
+            upper,
+            method: Method::Conic,
+        });
+    }
+    let exact = |(mu, method): (f64, Method)| FrictionBounds {
+        lower: mu,
+        upper: mu,
+        method,
+    };
     let upper = match primal(&sc) {
-        Primal::Exact(mu) => return Ok((mu, Method::Primal)),
+        Primal::Exact(mu) => return Ok(exact((mu, Method::Primal))),
         Primal::Upper(mu) => Some(mu.min(unloaded_limit(&sc))),
         Primal::Unknown => Some(unloaded_limit(&sc)).filter(|u| u.is_finite()),
     };
-    dual(&sc, sigma, upper).map(|mu| (mu, Method::Dual))
+    dual(&sc, sigma, upper).map(|mu| exact((mu, Method::Dual)))
 }
 
 /// μ* by the dual search alone (what [`least_friction_with`] falls back to; for checks).
@@ -197,6 +261,16 @@ pub fn least_friction_dual(contacts: &[Contact], model: ContactModel) -> Result<
         return Err(GraspError::RankDeficient(rank));
     }
     dual(&sc, sigma, None)
+}
+
+/// μ* by the cone programs: 0 with frictionless closure, else the certified upper bound; with
+/// the force attaining it (contact coordinates of [`conic::Local`]).
+fn conic_least_friction(sc: &Scaled) -> Result<(f64, f64, Vec<f64>), GraspError> {
+    let local = conic::Local::new(sc);
+    if let Some(f) = conic::frictionless(&local) {
+        return Ok((0.0, 0.0, f));
+    }
+    conic::least_friction(&local)
 }
 
 /// The rank of the grasp map (6 for a grasp that can be force closure).
@@ -218,6 +292,9 @@ pub fn squeeze(
     if rank < 6 {
         return Err(GraspError::RankDeficient(rank));
     }
+    if conic_path(&sc) {
+        return conic_squeeze(&sc, mu);
+    }
     let internal = Internal::new(&sc).ok_or(GraspError::NoSqueeze)?;
     let gt = sc.torsion.unwrap_or(1.0).max(1.0);
     let radius = (1.0 + (mu * gt).powi(2)).sqrt();
@@ -233,6 +310,29 @@ pub fn squeeze(
                 force: [fi[0], fi[1], fi[2]],
                 torsion: if w == 4 { fi[3] * sc.length } else { 0.0 },
                 margin: mu * s - q.iter().map(|v| v * v).sum::<f64>().sqrt(),
+            }
+        })
+        .collect();
+    Ok(Certificate {
+        mu,
+        forces,
+        residual,
+    })
+}
+
+/// [`squeeze`] by the cone program of the largest margin.
+fn conic_squeeze(sc: &Scaled, mu: f64) -> Result<Certificate, GraspError> {
+    let local = conic::Local::new(sc);
+    let m = conic::largest_margin(&local, mu).ok_or(GraspError::NoSqueeze)?;
+    let residual = (&local.g * nalgebra::DVector::from_column_slice(&m.f)).norm();
+    let forces = (0..sc.n.len())
+        .map(|i| {
+            let (force, torsion) = local.force(&m.f, i);
+            let (n, q) = local.parts(&m.f, i);
+            ContactForce {
+                force,
+                torsion,
+                margin: mu * n - q,
             }
         })
         .collect();
@@ -266,6 +366,9 @@ fn prepare(contacts: &[Contact], model: ContactModel) -> Result<Scaled, GraspErr
     if contacts.len() < 2 {
         return Err(GraspError::TooFew(contacts.len()));
     }
+    if contacts.len() > MAX_CONTACTS {
+        return Err(GraspError::TooMany(contacts.len()));
+    }
     for (i, c) in contacts.iter().enumerate() {
         let index = i + 1;
         if !c.p.iter().all(|v| v.is_finite()) {
@@ -287,7 +390,37 @@ fn prepare(contacts: &[Contact], model: ContactModel) -> Result<Scaled, GraspErr
         ContactModel::Soft { torsion } if torsion > 0.0 && torsion.is_finite() => Some(torsion),
         ContactModel::Soft { torsion } => return Err(GraspError::Torsion(torsion)),
     };
+    check_scale(contacts)?;
     Ok(Scaled::new(contacts, torsion))
+}
+
+/// The smallest span of contacts resolved: well inside f64's normal range, so that the
+/// scaled points keep full precision.
+const MIN_SPAN: f64 = 1e-290;
+
+/// Refuse spans f64 cannot resolve: below [`MIN_SPAN`], or below 1e-12 of the contacts'
+/// distance from the origin (their differences would have lost twelve digits).
+fn check_scale(contacts: &[Contact]) -> Result<(), GraspError> {
+    let (o, span) = map::centroid_and_radius(contacts);
+    let far = o[0].abs().max(o[1].abs()).max(o[2].abs());
+    if span == 0.0 {
+        return Ok(()); // one point: rank-deficient, reported as such
+    }
+    if span < MIN_SPAN || !span.is_finite() {
+        return Err(GraspError::Scale {
+            span,
+            why: format!(
+                "(outside [{MIN_SPAN:e}, 1e290]: f64 cannot resolve the points; rescale the units)"
+            ),
+        });
+    }
+    if span < 1e-12 * far {
+        return Err(GraspError::Scale {
+            span,
+            why: format!("at a distance {far:e} from the origin: their differences lose twelve digits; give the points relative to the object"),
+        });
+    }
+    Ok(())
 }
 
 #[cfg(test)]

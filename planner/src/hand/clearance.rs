@@ -156,7 +156,7 @@ impl HandModel {
     pub fn fingers_apart(&self, joints: &[Vec<f64>], when: &str) -> Result<f64, HandError> {
         let (d, a, b) = self.finger_distance(joints);
         let radius = self.hand.radius;
-        if d <= 2.0 * radius || d <= 1e-9 {
+        if d <= 2.0 * radius || d <= self.contact_tol() {
             return Err(HandError::FingerCollision {
                 a: self.hand.fingers[a].name.clone(),
                 b: self.hand.fingers[b].name.clone(),

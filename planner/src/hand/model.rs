@@ -140,6 +140,17 @@ pub enum HandError {
         /// Dimension of the bottom stratum.
         dim: usize,
     },
+    /// A length or force of the spec that the planner's tolerances cannot resolve at the
+    /// object's size (or that makes the commanded forces meaningless).
+    #[error("{key} = {value:e}: {reason}")]
+    Scale {
+        /// The spec key (`contact lift`, `contact stiffness`, …).
+        key: &'static str,
+        /// Its value.
+        value: f64,
+        /// Why it is refused, with the object's size.
+        reason: String,
+    },
     /// Planning failed.
     #[error("subsegment {subsegment}: {source}")]
     Plan {
@@ -185,6 +196,7 @@ pub struct HandModel {
     pub(crate) params: Vec<f64>,
     pub(crate) geometry: Box<dyn HandGeometry>,
     orient: f64,
+    size: f64,
     cache: RefCell<HashMap<Vec<u64>, Result<f64, GraspError>>>,
     closure_time: RefCell<Duration>,
     mu: std::cell::Cell<f64>,
@@ -200,7 +212,12 @@ impl std::fmt::Debug for HandModel {
     }
 }
 
+/// A finger is in contact where `|h_i| ≤ CONTACT_TOL × size` (size: the object's radius).
 const CONTACT_TOL: f64 = 1e-9;
+
+/// The least lift, relative to the object's size: a thousand times the contact tolerance, so
+/// that a lifted finger is never taken for one in contact.
+pub const MIN_LIFT: f64 = 1e-6;
 
 impl HandModel {
     /// The model of a hand spec, evaluated by tapes compiled from its expressions.
@@ -217,19 +234,73 @@ impl HandModel {
             params,
             geometry,
             orient: 1.0,
+            size: 1.0,
             cache: RefCell::new(HashMap::new()),
             closure_time: RefCell::new(Duration::ZERO),
             mu: std::cell::Cell::new(0.0),
             grid: std::cell::OnceCell::new(),
         };
         m.mu.set(m.hand.mu);
-        m.orient = m.outward_sign();
+        let (orient, size) = m.outward_sign_and_size();
+        m.orient = orient;
+        m.size = size;
         m
     }
 
+    /// The object's size: the largest distance of a sample of its surface points from their
+    /// centroid (the length every tolerance of the hand is relative to).
+    pub fn size(&self) -> f64 {
+        self.size
+    }
+
+    /// The largest `|h_i|` of a finger in contact: `1e-9 ×` [`Self::size`].
+    pub fn contact_tol(&self) -> f64 {
+        CONTACT_TOL * self.size
+    }
+
+    /// Refuse lengths and forces of the spec that the planner cannot resolve at the object's
+    /// size: a lift below [`MIN_LIFT`] of it (a lifted finger would count as touching), a
+    /// fingertip radius above ten times it, a commanded penetration `squeeze / stiffness`
+    /// beyond it (the tip targets would be meaningless, `inf` at `stiffness = 5e-324`).
+    pub fn check_scale(&self) -> Result<(), HandError> {
+        let h = &self.hand;
+        let size = self.size;
+        if !(size.is_finite() && size > 0.0) {
+            return Err(HandError::Scale {
+                key: "object surface",
+                value: size,
+                reason: "the surface's sample points have no finite, nonzero extent".into(),
+            });
+        }
+        if h.lift < MIN_LIFT * size {
+            return Err(HandError::Scale {
+                key: "contact lift",
+                value: h.lift,
+                reason: format!("below {MIN_LIFT:e} of the object's size {size:.4e}: a lifted finger could not be told from one in contact (contact tolerance {:.1e}); lift by at least {:.1e}", self.contact_tol(), MIN_LIFT * size),
+            });
+        }
+        if h.radius > 10.0 * size {
+            return Err(HandError::Scale {
+                key: "contact radius",
+                value: h.radius,
+                reason: format!("more than ten times the object's size {size:.4e}"),
+            });
+        }
+        let depth = h.squeeze / h.stiffness;
+        if !(depth <= size) {
+            return Err(HandError::Scale {
+                key: "contact stiffness",
+                value: h.stiffness,
+                reason: format!("the commanded penetration squeeze / stiffness = {depth:.3e} is more than the object's size {size:.4e}; raise the stiffness or lower the squeeze"),
+            });
+        }
+        Ok(())
+    }
+
     /// +1 when `c_u × c_v` points out of the object, −1 otherwise (checked against the
-    /// centroid of a sample of surface points).
-    fn outward_sign(&self) -> f64 {
+    /// centroid of a sample of surface points), and the sample's size (its largest distance
+    /// from that centroid).
+    fn outward_sign_and_size(&self) -> (f64, f64) {
         let [u0, u1] = self.hand.u_range;
         let mut centroid = [0.0; 3];
         let mut pts = Vec::new();
@@ -248,11 +319,14 @@ impl HandModel {
             .iter()
             .map(|(c, nrm)| dot(*nrm, [0, 1, 2].map(|k| c[k] - centroid[k])))
             .sum();
-        if score >= 0.0 {
-            1.0
-        } else {
-            -1.0
-        }
+        let size = pts
+            .iter()
+            .map(|(c, _)| {
+                let d = [0, 1, 2].map(|k| c[k] - centroid[k]);
+                d[0].hypot(d[1]).hypot(d[2])
+            })
+            .fold(0.0, f64::max);
+        (if score >= 0.0 { 1.0 } else { -1.0 }, size)
     }
 
     pub(crate) fn raw(&self, u: f64, v: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
@@ -292,10 +366,11 @@ impl HandModel {
         [0, 1, 2].map(|k| x[k] + t[k])
     }
 
-    /// Which fingers touch the object in `x` (`|h_i| ≤ 1e-9`).
+    /// Which fingers touch the object in `x` (`|h_i| ≤` [`Self::contact_tol`]).
     pub fn in_contact(&self, x: &[f64]) -> Vec<bool> {
+        let tol = self.contact_tol();
         (0..self.hand.fingers.len())
-            .map(|i| x[Hand::finger_state(i) + 2].abs() <= CONTACT_TOL)
+            .map(|i| x[Hand::finger_state(i) + 2].abs() <= tol)
             .collect()
     }
 
@@ -399,6 +474,7 @@ impl HandModel {
                 min_singular_value: 1e-8,
             },
             lift: self.hand.lift,
+            contact_tol: self.contact_tol(),
             ..Default::default()
         }
     }
@@ -465,7 +541,7 @@ impl HandModel {
                     let shifted = uv[1] + turn * ((g[1] - uv[1]) / turn).round();
                     let (a, _) = self.surface(uv[0], uv[1]);
                     let (b, _) = self.surface(uv[0], shifted);
-                    if (0..3).all(|k| (a[k] - b[k]).abs() < 1e-12) {
+                    if (0..3).all(|k| (a[k] - b[k]).abs() < 1e-12 * self.size) {
                         uv[1] = shifted;
                     }
                 }
@@ -553,7 +629,7 @@ impl HandModel {
         }
         let (c, _) = self.surface(uv[0], uv[1]);
         let e = [0, 1, 2].map(|k| c[k] - s * ray[k]);
-        if dot(e, e).sqrt() > 1e-10 || s <= 0.0 || !(u0 < uv[0] && uv[0] < u1) {
+        if dot(e, e).sqrt() > 1e-10 * self.size || s <= 0.0 || !(u0 < uv[0] && uv[0] < u1) {
             return Err(format!(
                 "Newton ended at (u, v) = {uv:?}, s = {s:.3}, residual {:.2e}",
                 dot(e, e).sqrt()

@@ -22,6 +22,12 @@ impl Default for Motion {
     }
 }
 
+/// The range of `joint_speed` and `joint_acceleration`.
+pub const RATE_RANGE: [f64; 2] = [1e-6, 1e6];
+
+/// The longest dwell (s).
+pub const MAX_DWELL: f64 = 3600.0;
+
 /// The `[motion]` table of a hand spec, as written.
 #[derive(serde::Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -45,15 +51,18 @@ impl Motion {
             ),
         ] {
             if let Some(v) = given {
-                if !(v > 0.0 && v.is_finite()) {
-                    return Err((format!("motion {key}"), "must be positive"));
+                if !(RATE_RANGE[0]..=RATE_RANGE[1]).contains(&v) {
+                    return Err((
+                        format!("motion {key}"),
+                        "must be in [1e-6, 1e6] (per second, or per second squared)",
+                    ));
                 }
                 *slot = v;
             }
         }
         if let Some(v) = m.dwell {
-            if !(v >= 0.0 && v.is_finite()) {
-                return Err(("motion dwell".into(), "must be zero or positive"));
+            if !(0.0..=MAX_DWELL).contains(&v) {
+                return Err(("motion dwell".into(), "must be in [0, 3600] seconds"));
             }
             motion.dwell = v;
         }

@@ -212,7 +212,7 @@ fn snapshot(model: &HandModel, f: &Frame, ox: f64, oy: f64, scale: f64) -> Strin
             &format!("stroke=\"{c}\" stroke-width=\"2.5\" stroke-linejoin=\"round\""),
         ));
         let (x, y) = project(*chain.last().expect("a chain has a tip"));
-        let fill = if f.fingers[i][2].abs() <= 1e-9 {
+        let fill = if f.fingers[i][2].abs() <= model.contact_tol() {
             c
         } else {
             "white"
@@ -344,6 +344,7 @@ pub fn run_hand(
     let task = planner.task().ok_or_else(|| ReportError::NoTask {
         hand: model.hand.name.clone(),
     })?;
+    super::trajectory::check_rate(opts.rate).map_err(hand_err)?;
     let t0 = std::time::Instant::now();
     let plan = planner.plan_with(&task, true, progress).map_err(hand_err)?;
     let elapsed = t0.elapsed();

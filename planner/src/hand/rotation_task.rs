@@ -37,6 +37,16 @@ pub enum TaskError {
         /// The subsegments given.
         subsegments: usize,
     },
+    /// A subsegment would turn by more than π (a rotation by more is ambiguous to the chart).
+    #[error("an angle of {angle:e} rad in {subsegments} subsegments turns more than π per subsegment; use at least {need} subsegments")]
+    TooLarge {
+        /// The angle given.
+        angle: f64,
+        /// The subsegments given.
+        subsegments: usize,
+        /// The least number of subsegments that keeps each within π.
+        need: f64,
+    },
     /// Too many subsegments.
     #[error("{0} subsegments is over the limit of {MAX_SUBSEGMENTS} (each is a stratified plan of its own, about 1 ms; a full turn needs 10)")]
     TooManySubsegments(usize),
@@ -55,6 +65,13 @@ impl Task {
         }
         if subsegments > MAX_SUBSEGMENTS {
             return Err(TaskError::TooManySubsegments(subsegments));
+        }
+        if angle.abs() > std::f64::consts::PI * subsegments as f64 {
+            return Err(TaskError::TooLarge {
+                angle,
+                subsegments,
+                need: (angle.abs() / std::f64::consts::PI).ceil(),
+            });
         }
         Ok(Task {
             axis: axis.map(|v| v / n),

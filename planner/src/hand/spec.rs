@@ -282,6 +282,10 @@ pub struct Hand {
     pub motion: Motion,
 }
 
+/// The most fingers a hand spec may have (a human hand has five; see the refusal's message
+/// for how the cost grows).
+pub const MAX_FINGERS: usize = 8;
+
 fn err(file: &str, loc: impl Into<String>, msg: impl Into<String>) -> SpecError {
     SpecError {
         file: file.into(),
@@ -337,6 +341,13 @@ impl HandSpec {
             if !v.is_finite() {
                 return Err(err(file, format!("parameter `{n}`"), "value is not finite"));
             }
+            if !lie_core::parse::is_expression_name(n) {
+                return Err(err(
+                    file,
+                    format!("parameter `{n}`"),
+                    "not usable in expressions (letters, digits and _, not starting with a digit, not a keyword)",
+                ));
+            }
         }
         let uv = vec!["u".to_string(), "v".to_string()];
         if let Some(p) = pnames.iter().find(|p| uv.contains(p)) {
@@ -358,8 +369,24 @@ impl HandSpec {
         let cu = c.map(|id| surface_pool.diff(id, 0));
         let cv = c.map(|id| surface_pool.diff(id, 1));
         let [u0, u1] = raw.object.u;
-        if u0.partial_cmp(&u1) != Some(std::cmp::Ordering::Less) {
-            return Err(err(file, "object u", "needs [low, high] with low < high"));
+        if !(u0.is_finite() && u1.is_finite() && u0 < u1) {
+            return Err(err(
+                file,
+                "object u",
+                format!("needs finite [low, high] with low < high, got [{u0}, {u1}]"),
+            ));
+        }
+        if let Some(k) = raw
+            .kinematics
+            .iter()
+            .enumerate()
+            .find_map(|(i, k)| raw.kinematics[..i].iter().find(|e| e.name == k.name))
+        {
+            return Err(err(
+                file,
+                format!("kinematics `{}`", k.name),
+                "duplicate kinematics name (each [[kinematics]] needs its own)",
+            ));
         }
         let mut kinematics = Vec::new();
         let mut chains = Vec::new();
@@ -375,6 +402,30 @@ impl HandSpec {
             }
             if let Some(j) = k.joints.iter().find(|j| pnames.contains(j)) {
                 return Err(err(file, &loc, format!("joint `{j}` is also a parameter")));
+            }
+            if let Some(j) = k
+                .joints
+                .iter()
+                .find(|j| !lie_core::parse::is_expression_name(j))
+            {
+                return Err(err(
+                    file,
+                    &loc,
+                    format!("joint name `{j}` cannot be used in the chain's expressions (it reads as a number, keyword or operator there); rename it to letters, digits and _"),
+                ));
+            }
+            if let Some((i, j)) = k
+                .joints
+                .iter()
+                .enumerate()
+                .find(|(i, j)| k.joints[..*i].contains(j))
+                .map(|(i, j)| (i + 1, j))
+            {
+                return Err(err(
+                    file,
+                    &loc,
+                    format!("joint `{j}` is named twice (joint {i})"),
+                ));
             }
             let mut pool = Pool::new();
             let tip = three(
@@ -432,6 +483,16 @@ impl HandSpec {
         if raw.finger.len() < 2 {
             return Err(err(file, "finger", "a hand needs at least two fingers"));
         }
+        if raw.finger.len() > MAX_FINGERS {
+            return Err(err(
+                file,
+                "finger",
+                format!(
+                    "{} fingers is over the limit of {MAX_FINGERS}: every lifted finger is a stratum whose grasp is checked along the motion, so the plan's cost grows with the fingers (the egg: 4 fingers 0.05 s, 6 fingers 2 s); plan with the fingers that gait",
+                    raw.finger.len()
+                ),
+            ));
+        }
         let mut fingers: Vec<Finger> = Vec::new();
         for f in &raw.finger {
             let loc = format!("finger `{}`", f.name);
@@ -454,11 +515,36 @@ impl HandSpec {
                     )
                 })?;
             let rn = f.ray.iter().map(|v| v * v).sum::<f64>().sqrt();
-            if !(rn > 0.0 && rn.is_finite()) || f.base.iter().any(|v| !v.is_finite()) {
+            if !(rn > 0.0 && rn.is_finite()) {
                 return Err(err(
                     file,
-                    &loc,
-                    "ray must be a nonzero finite direction and base finite",
+                    format!("{loc} ray"),
+                    format!("must be a nonzero finite direction, got {:?}", f.ray),
+                ));
+            }
+            if f.base.iter().any(|v| !v.is_finite()) {
+                return Err(err(
+                    file,
+                    format!("{loc} base"),
+                    format!("must be three finite numbers, got {:?}", f.base),
+                ));
+            }
+            if !f.yaw.is_finite() {
+                return Err(err(
+                    file,
+                    format!("{loc} yaw"),
+                    format!("must be a finite angle (radians), got {}", f.yaw),
+                ));
+            }
+            if let Some(g) = f
+                .guess
+                .as_ref()
+                .filter(|g| g.iter().any(|v| !v.is_finite()))
+            {
+                return Err(err(
+                    file,
+                    format!("{loc} guess"),
+                    format!("joint values must be finite, got {g:?}"),
                 ));
             }
             if let Some(g) = &f.guess {

@@ -163,6 +163,7 @@ pub fn plan_rotation_from(
     trace: bool,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<HandPlan, HandError> {
+    planner.model().check_scale()?;
     match plan_once(planner, task, resume, trace, progress) {
         Err(HandError::Friction {
             when,

@@ -283,22 +283,68 @@ pub fn balance_load(
     out
 }
 
-/// Sample a traced hand plan at `rate` per second (see the module docs).
+/// The highest sample rate (per second): a servo loop's rate, not more.
+pub const MAX_RATE: f64 = 10_000.0;
+
+/// The most samples of a joint trajectory (each is a simulation and an inverse kinematics
+/// solve: about a minute of work, some hundreds of MB of output).
+pub const MAX_SAMPLES: usize = 1_000_000;
+
+/// How many samples [`trajectory`] takes for `plan` at `rate`, counted before any sampling
+/// work from the time law alone (dwells and move times).
+fn sample_count(plan: &HandPlan, motion: &super::Motion, rate: f64) -> f64 {
+    let steps = |d: f64| (d * rate).ceil().max(1.0);
+    let mut n = 1.0;
+    for (k, seg) in plan.segments.iter().enumerate() {
+        let (a, b) = (&plan.frames[k], &plan.frames[k + 1]);
+        let delta = a
+            .joints
+            .iter()
+            .flatten()
+            .zip(b.joints.iter().flatten())
+            .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+        n += steps(motion.move_time(delta));
+        if seg.role != Role::Flow && motion.dwell > 0.0 {
+            n += steps(motion.dwell);
+        }
+    }
+    n
+}
+
+/// Refuse a sample rate outside `(0, MAX_RATE]` (before any planning work).
+pub fn check_rate(rate: f64) -> Result<(), HandError> {
+    if rate > 0.0 && rate <= MAX_RATE {
+        return Ok(());
+    }
+    Err(HandError::Trajectory(format!(
+        "the sample rate (--rate) must be in (0, {MAX_RATE}] per second, got {rate:e}"
+    )))
+}
+
+/// Sample a traced hand plan at `rate` per second (see the module docs). The rate must be
+/// positive and at most [`MAX_RATE`], and the samples (counted first) at most [`MAX_SAMPLES`].
 pub fn trajectory(
     planner: &HandPlanner,
     plan: &HandPlan,
     rate: f64,
 ) -> Result<Trajectory, HandError> {
-    if !(rate.is_finite() && rate > 0.0 && plan.traced) {
-        return Err(HandError::Trajectory(if plan.traced {
-            format!("the sample rate must be positive, got {rate}")
-        } else {
-            "the plan was made without tracing (HandPlanner::plan_with(.., true, ..) traces)".into()
-        }));
+    if !plan.traced {
+        return Err(HandError::Trajectory(
+            "the plan was made without tracing (HandPlanner::plan_with(.., true, ..) traces)"
+                .into(),
+        ));
+    }
+    check_rate(rate)?;
+    let motion = planner.model().hand.motion;
+    let count = sample_count(plan, &motion, rate);
+    if count > MAX_SAMPLES as f64 {
+        return Err(HandError::Trajectory(format!(
+            "{count:.3e} samples at {rate}/s (joint speed {}, dwell {} s) is over the limit of {MAX_SAMPLES}: lower --rate, shorten [motion] dwell or raise joint_speed",
+            motion.joint_speed, motion.dwell
+        )));
     }
     let (model, layout) = (planner.model(), planner.layout());
     let (strata, _) = planner.systems();
-    let motion = model.hand.motion;
     let nf = model.hand.fingers.len();
     let mut s = Sampler {
         planner,

@@ -13,13 +13,22 @@ pub struct UrdfChain {
     pub limits: Vec<Option<[f64; 2]>>,
 }
 
+/// The deepest element nesting read (a URDF is four or five levels deep; a hostile file
+/// thousands deep would exhaust the stack of a recursive reader).
+pub const MAX_XML_DEPTH: usize = 256;
+
+fn number(t: &str, what: &str) -> Result<f64, String> {
+    match t.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(v) => Err(format!("{what}: `{v}` is not a finite number")),
+        Err(_) => Err(format!("{what}: `{t}` is not a number")),
+    }
+}
+
 fn numbers(s: &str, what: &str) -> Result<[f64; 3], String> {
     let v: Vec<f64> = s
         .split_whitespace()
-        .map(|t| {
-            t.parse::<f64>()
-                .map_err(|_| format!("{what}: `{t}` is not a number"))
-        })
+        .map(|t| number(t, what))
         .collect::<Result<_, _>>()?;
     <[f64; 3]>::try_from(v).map_err(|v| format!("{what}: needs 3 numbers, got {}", v.len()))
 }
@@ -28,12 +37,19 @@ fn numbers(s: &str, what: &str) -> Result<[f64; 3], String> {
 /// (`<joint type>` with `<origin xyz rpy>`, `<axis xyz>` — default `1 0 0` — and `<limit>`),
 /// or why there is none.
 pub fn urdf_chain(text: &str, base: &str, tip: &str) -> Result<UrdfChain, String> {
+    let depth = xml_depth(text);
+    if depth > MAX_XML_DEPTH {
+        return Err(format!(
+            "elements are nested {depth} deep, more than the limit of {MAX_XML_DEPTH}"
+        ));
+    }
     let doc = roxmltree::Document::parse(text).map_err(|e| format!("not a URDF document: {e}"))?;
     let joints: Vec<roxmltree::Node> = doc
         .root_element()
         .children()
         .filter(|n| n.has_tag_name("joint"))
         .collect();
+    check_tree(&joints)?;
     let child_of = |link: &str| {
         joints.iter().find(|j| {
             j.children()
@@ -95,12 +111,17 @@ pub fn urdf_chain(text: &str, base: &str, tip: &str) -> Result<UrdfChain, String
         if kind != JointKind::Fixed && axis.iter().all(|v| *v == 0.0) {
             return Err(format!("{what}: the axis is zero"));
         }
+        if let Some(m) = child("mimic") {
+            return Err(format!(
+                "{what} mimics joint `{}`: mimic joints are not supported (it would be planned as a free joint); write the chain with `chain = [...]` and one joint for the pair",
+                m.attribute("joint").unwrap_or("?")
+            ));
+        }
         if kind != JointKind::Fixed {
-            let limit = child("limit").and_then(|l| {
-                let lo = l.attribute("lower")?.parse().ok()?;
-                let hi = l.attribute("upper")?.parse().ok()?;
-                (j.attribute("type") != Some("continuous")).then_some([lo, hi])
-            });
+            let limit = match child("limit") {
+                Some(l) if j.attribute("type") != Some("continuous") => limit(l, &what)?,
+                _ => None,
+            };
             out.names.push(name);
             out.limits.push(limit);
         }
@@ -112,4 +133,94 @@ pub fn urdf_chain(text: &str, base: &str, tip: &str) -> Result<UrdfChain, String
         });
     }
     Ok(out)
+}
+
+/// `<limit lower upper>` of a joint: `None` where either is missing; an error where one is
+/// not a finite number or `lower > upper`.
+fn limit(l: roxmltree::Node, what: &str) -> Result<Option<[f64; 2]>, String> {
+    let (Some(lo), Some(hi)) = (l.attribute("lower"), l.attribute("upper")) else {
+        return Ok(None);
+    };
+    let lo = number(lo, &format!("{what} limit lower"))?;
+    let hi = number(hi, &format!("{what} limit upper"))?;
+    if lo > hi {
+        return Err(format!("{what} limit: lower {lo} is above upper {hi}"));
+    }
+    Ok(Some([lo, hi]))
+}
+
+/// Joint names are unique and every link has at most one parent joint (the joints form a
+/// tree), or the error names the offending joints.
+fn check_tree(joints: &[roxmltree::Node]) -> Result<(), String> {
+    let mut names = std::collections::HashSet::new();
+    let mut children = std::collections::HashMap::new();
+    for j in joints {
+        let name = j.attribute("name").unwrap_or("?");
+        if !names.insert(name) {
+            return Err(format!("two joints are named `{name}`"));
+        }
+        let child = j
+            .children()
+            .find(|c| c.has_tag_name("child"))
+            .and_then(|c| c.attribute("link"));
+        if let Some(link) = child {
+            if let Some(other) = children.insert(link, name) {
+                return Err(format!(
+                    "link `{link}` has two parent joints, `{other}` and `{name}` (a URDF is a tree)"
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The deepest nesting of elements in an XML text, by a scan of its tags (comments, CDATA,
+/// processing instructions and declarations skipped): cheap, and bounded before the parser
+/// sees the text.
+fn xml_depth(text: &str) -> usize {
+    let b = text.as_bytes();
+    let (mut i, mut depth, mut most) = (0usize, 0usize, 0usize);
+    let skip_to = |from: usize, end: &str| {
+        text[from..]
+            .find(end)
+            .map_or(b.len(), |k| from + k + end.len())
+    };
+    while i < b.len() {
+        if b[i] != b'<' {
+            i += 1;
+            continue;
+        }
+        let rest = &text[i..];
+        if rest.starts_with("<!--") {
+            i = skip_to(i, "-->");
+        } else if rest.starts_with("<![CDATA[") {
+            i = skip_to(i, "]]>");
+        } else if rest.starts_with("<?") || rest.starts_with("<!") {
+            i = skip_to(i, ">");
+        } else if rest.starts_with("</") {
+            depth = depth.saturating_sub(1);
+            i = skip_to(i, ">");
+        } else {
+            let end = skip_to(i, ">");
+            if !text[i..end].ends_with("/>") {
+                depth += 1;
+                most = most.max(depth);
+            }
+            i = end;
+        }
+    }
+    most
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn depth_counts_nesting_not_siblings() {
+        assert_eq!(xml_depth("<a><b/><c><d></d></c><!-- <x><y> --></a>"), 3);
+        let deep = format!("{}{}", "<a>".repeat(30_000), "</a>".repeat(30_000));
+        let err = urdf_chain(&deep, "a", "b").unwrap_err();
+        assert!(err.contains("nested 30000 deep"), "{err}");
+    }
 }

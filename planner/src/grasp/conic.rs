@@ -1,0 +1,432 @@
+//! μ* and the squeeze by second-order cone programming (Clarabel, an interior-point solver):
+//! polynomial in the number of contacts, with both bounds on μ* certified by arithmetic that
+//! does not trust the solver.
+//!
+//! **The margin problem** at μ with weights `d_i > 0`, in each contact's own frame
+//! (`f_i = f_n n_i + a e_1 + b e_2`, and for soft fingers `s = τ/γ`):
+//!
+//! ```text
+//! t(μ) = max t   subject to   G̃ f = 0,   Σ_i f_n,i = 1,   ‖(a_i, b_i, s_i)‖ ≤ μ f_n,i − d_i t
+//! ```
+//!
+//! A soft finger's torsional variable is `s = τ/γ`, so its column of `G̃` is `γ̃ (0, n_i)`
+//! (`γ̃ = γ/L`): scale-free in the torsion, tending to the point contact as `γ → 0` (the
+//! column vanishes, and μ*(soft) → μ*(point) from below) — never `1/γ`.
+//!
+//! **Upper bounds.** A solution with `t > 0` is an internal force strictly inside every cone
+//! at μ; projected exactly onto `ker G̃`, its largest ratio `‖(a, b, s)‖ / f_n` is a μ with
+//! force closure for every larger μ. Re-solving at that ratio with `d_i = f_n,i` (the weights of
+//! Crouzeix, Ferland and Schaible's generalised Dinkelbach method) lowers it superlinearly to μ*.
+//!
+//! **Lower bounds.** The multipliers `w` of `G̃ f = 0` are a twist; its contact velocities
+//! `y_i = G̃_iᵀ w` with `y_n,i ≥ μ' ‖z_i‖` for every contact prove that no internal force lies in
+//! the open cones at μ' (theorem of alternatives; see the module docs of `grasp`), so
+//! `μ' = min_i y_n,i / ‖z_i‖` is a lower bound on μ*, whatever the solver's accuracy. The search
+//! ends when the two bounds agree to [`GAP`]; μ* is reported as the upper one (the safe side:
+//! the grasp is force closure for every μ above it).
+
+use super::map::Scaled;
+use super::GraspError;
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+};
+use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
+
+/// The relative gap between the certified bounds at which μ* is accepted.
+pub(crate) const GAP: f64 = 1e-9;
+
+/// Rounds of the search (each one or two cone programs); it converges in a handful.
+const MAX_ROUNDS: usize = 40;
+
+/// The largest μ searched: a grasp that needs more is not force closure at any real friction.
+pub(crate) const MAX_MU: f64 = 1e6;
+
+/// A grasp in its contact frames: `G̃` with columns `(n_i, e_1, e_2[, γ̃ n_i])` per contact.
+pub(crate) struct Local {
+    /// `6 × wk`.
+    pub g: DMatrix<f64>,
+    /// Components per contact: 3 (point) or 4 (soft).
+    pub w: usize,
+    /// Per contact `[n, e_1, e_2]` (inward normal first).
+    pub frames: Vec<[[f64; 3]; 3]>,
+    /// Soft fingers: how the torsional variable enters (see [`Soft`]).
+    pub soft: Option<Soft>,
+}
+
+/// A soft finger's torsional variable `v`, kept of order one at any `γ̃ = γ/L`: its column of
+/// `G̃` is `col · (0, n_i)` and its cone coordinate `cone · v` (`= s = τ/γ`). For `γ̃ ≤ 1`,
+/// `v = s` (`col = γ̃`, `cone = 1`); for `γ̃ > 1`, `v = τ/L` (`col = 1`, `cone = 1/γ̃`). No
+/// entry exceeds 1, and neither `γ̃` nor `1/γ̃` is formed where it would overflow.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Soft {
+    /// The column factor.
+    pub col: f64,
+    /// The cone factor.
+    pub cone: f64,
+    /// The torsional moment of a unit `v`: `γ` for `γ̃ ≤ 1`, `L` beyond.
+    pub tau_per_v: f64,
+}
+
+/// An orthonormal tangent pair for the unit normal `n`.
+fn tangents(n: [f64; 3]) -> ([f64; 3], [f64; 3]) {
+    let a = if n[0].abs() < 0.6 {
+        [1.0, 0.0, 0.0]
+    } else {
+        [0.0, 1.0, 0.0]
+    };
+    let e1 = crate::rotation::cross(n, a);
+    let l = crate::rotation::dot(e1, e1).sqrt();
+    let e1 = e1.map(|v| v / l);
+    (e1, crate::rotation::cross(n, e1))
+}
+
+impl Local {
+    pub fn new(sc: &Scaled) -> Local {
+        let w = sc.width();
+        let k = sc.n.len();
+        let mut g = DMatrix::zeros(6, w * k);
+        let mut frames = Vec::with_capacity(k);
+        let soft = sc.gamma.map(|gamma| {
+            let l = sc.length;
+            if gamma <= l {
+                Soft {
+                    col: gamma / l,
+                    cone: 1.0,
+                    tau_per_v: gamma,
+                }
+            } else {
+                Soft {
+                    col: 1.0,
+                    cone: l / gamma,
+                    tau_per_v: l,
+                }
+            }
+        });
+        for i in 0..k {
+            let n = sc.n[i];
+            let (e1, e2) = tangents(n);
+            for (j, d) in [n, e1, e2].iter().enumerate() {
+                let m = crate::rotation::cross(sc.p[i], *d);
+                for r in 0..3 {
+                    g[(r, w * i + j)] = d[r];
+                    g[(3 + r, w * i + j)] = m[r];
+                }
+            }
+            if let Some(t) = soft {
+                for r in 0..3 {
+                    g[(3 + r, w * i + 3)] = t.col * n[r];
+                }
+            }
+            frames.push([n, e1, e2]);
+        }
+        Local { g, w, frames, soft }
+    }
+
+    fn k(&self) -> usize {
+        self.frames.len()
+    }
+
+    /// `f` made internal to rounding: `f − W G̃ᵀ (G̃ W G̃ᵀ)⁻¹ G̃ f`, twice, with `W` the squares of
+    /// the contacts' normal forces — the correction goes to the loaded contacts, so a nearly
+    /// unloaded finger's ratio is not disturbed by the solver's residual.
+    pub fn project(&self, f: &mut [f64]) {
+        let w = self.w;
+        let top = (0..self.k()).map(|i| f[w * i].abs()).fold(0.0, f64::max);
+        let weight: Vec<f64> = (0..self.k() * w)
+            .map(|c| (f[c - c % w].abs().max(1e-6 * top)).powi(2))
+            .collect();
+        let mut gw = self.g.clone();
+        for (c, wc) in weight.iter().enumerate() {
+            gw.column_mut(c).scale_mut(*wc);
+        }
+        let m: Matrix6<f64> = (&gw * self.g.transpose()).fixed_view::<6, 6>(0, 0).into();
+        let Some(chol) = m.cholesky() else { return };
+        for _ in 0..2 {
+            let r = &self.g * DVector::from_column_slice(f);
+            let y = chol.solve(&Vector6::from_column_slice(r.as_slice()));
+            let corr = gw.transpose() * DVector::from_column_slice(y.as_slice());
+            f.iter_mut().zip(corr.iter()).for_each(|(a, c)| *a -= c);
+        }
+    }
+
+    /// Per contact `(f_n, ‖(a, b, s)‖)`, `s = cone · v`.
+    pub fn parts(&self, f: &[f64], i: usize) -> (f64, f64) {
+        let c = &f[self.w * i..self.w * i + self.w];
+        let s = self.soft.map_or(0.0, |t| t.cone * c[3]);
+        (c[0], c[1].hypot(c[2]).hypot(s))
+    }
+
+    /// The largest ratio `‖(a, b, s)‖ / f_n` (`∞` where a normal force is not positive).
+    pub fn ratio(&self, f: &[f64]) -> f64 {
+        (0..self.k())
+            .map(|i| match self.parts(f, i) {
+                (n, q) if n > 0.0 => q / n,
+                _ => f64::INFINITY,
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// The lower bound `min_i y_n,i / ‖z_i‖` a twist certifies (0 where it certifies nothing);
+    /// a soft finger's `z_i = (y_a, y_b, y_v / cone)`.
+    pub fn lower(&self, twist: &[f64]) -> f64 {
+        let minus = twist.iter().map(|v| -v).collect::<Vec<_>>();
+        self.lower_signed(twist).max(self.lower_signed(&minus))
+    }
+
+    fn lower_signed(&self, twist: &[f64]) -> f64 {
+        let y = self.g.transpose() * DVector::from_column_slice(twist);
+        let mut lo = f64::INFINITY;
+        for i in 0..self.k() {
+            let c = &y.as_slice()[self.w * i..self.w * i + self.w];
+            let z = self.soft.map_or(0.0, |t| c[3] / t.cone);
+            let (n, q) = (c[0], c[1].hypot(c[2]).hypot(z));
+            if n < 0.0 || (n == 0.0 && q > 0.0) {
+                return 0.0;
+            }
+            if q > 0.0 {
+                lo = lo.min(n / q);
+            }
+        }
+        lo
+    }
+
+    /// The force of contact `i` in the object frame and its torsional moment `τ = s γ`.
+    pub fn force(&self, f: &[f64], i: usize) -> ([f64; 3], f64) {
+        let c = &f[self.w * i..self.w * i + self.w];
+        let [n, e1, e2] = self.frames[i];
+        let v = [0, 1, 2].map(|r| c[0] * n[r] + c[1] * e1[r] + c[2] * e2[r]);
+        let tau = self.soft.map_or(0.0, |t| c[3] * t.tau_per_v);
+        (v, tau)
+    }
+}
+
+/// A solution of the margin problem.
+pub(crate) struct Margin {
+    /// The optimal least weighted margin `t`.
+    pub t: f64,
+    /// The internal force in contact coordinates (projected onto `ker G̃`).
+    pub f: Vec<f64>,
+    /// The multipliers of `G̃ f = 0`: a twist.
+    pub twist: [f64; 6],
+}
+
+/// Solve the margin problem at `mu` with weights `d` (`None` where the solver fails).
+pub(crate) fn margin(local: &Local, mu: f64, d: &[f64]) -> Option<Margin> {
+    let (w, k) = (local.w, local.k());
+    let nx = w * k + 1;
+    let m = 7 + w * k;
+    let mut cols: Vec<Vec<(usize, f64)>> = Vec::with_capacity(nx);
+    for i in 0..k {
+        for j in 0..w {
+            let c = w * i + j;
+            let mut col: Vec<(usize, f64)> = (0..6)
+                .map(|r| (r, local.g[(r, c)]))
+                .filter(|e| e.1 != 0.0)
+                .collect();
+            let scale = if j == 3 {
+                local.soft.map_or(1.0, |t| t.cone)
+            } else {
+                1.0
+            };
+            if j == 0 {
+                col.push((6, 1.0));
+                col.push((7 + w * i, -mu));
+            } else if scale != 0.0 {
+                col.push((7 + w * i + j, -scale));
+            }
+            cols.push(col);
+        }
+    }
+    cols.push((0..k).map(|i| (7 + w * i, d[i])).collect());
+    let (mut colptr, mut rowval, mut nzval) = (vec![0], Vec::new(), Vec::new());
+    for col in cols {
+        for (r, v) in col {
+            rowval.push(r);
+            nzval.push(v);
+        }
+        colptr.push(rowval.len());
+    }
+    let a = CscMatrix::new(m, nx, colptr, rowval, nzval);
+    let p = CscMatrix::zeros((nx, nx));
+    let mut q = vec![0.0; nx];
+    q[nx - 1] = -1.0;
+    let mut b = vec![0.0; m];
+    b[6] = 1.0;
+    let mut cones = vec![SupportedConeT::ZeroConeT(7)];
+    cones.extend((0..k).map(|_| SupportedConeT::SecondOrderConeT(w)));
+    let settings = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .tol_gap_abs(1e-11)
+        .tol_gap_rel(1e-11)
+        .tol_feas(1e-11)
+        .max_iter(100)
+        .build()
+        .ok()?;
+    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).ok()?;
+    solver.solve();
+    let s = &solver.solution;
+    if !matches!(s.status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
+        return None;
+    }
+    let mut f = s.x[..nx - 1].to_vec();
+    local.project(&mut f);
+    let total: f64 = (0..k).map(|i| f[w * i]).sum();
+    if total > 0.0 {
+        f.iter_mut().for_each(|v| *v /= total);
+    }
+    let mut twist = [0.0; 6];
+    twist.copy_from_slice(&s.z[..6]);
+    Some(Margin {
+        t: s.x[nx - 1],
+        f,
+        twist,
+    })
+}
+
+/// μ* as certified bounds `(lower, upper)` and a force attaining the upper one (see the module
+/// docs), or why there is none: a μ with force closure first, then Dinkelbach rounds while
+/// they lower the upper bound fast, then bisection on the certified bracket.
+pub(crate) fn least_friction(local: &Local) -> Result<(f64, f64, Vec<f64>), GraspError> {
+    let (mut lo, first) = first_closure(local)?;
+    let mut hi = local.ratio(&first.f);
+    let mut best = first.f;
+    // Dinkelbach–CFS: re-solve at the current ratio with the current loads as weights
+    for _ in 0..MAX_ROUNDS {
+        let k = local.k();
+        let top = (0..k).map(|i| local.parts(&best, i).0).fold(0.0, f64::max);
+        let d: Vec<f64> = (0..k)
+            .map(|i| local.parts(&best, i).0.max(1e-3 * top))
+            .collect();
+        let Some(m) = margin(local, hi, &d) else {
+            break;
+        };
+        let r = local.ratio(&m.f);
+        if !(r < hi * (1.0 - 1e-3)) {
+            if r < hi {
+                (hi, best) = (r, m.f);
+            }
+            break;
+        }
+        (hi, best) = (r, m.f);
+    }
+    // bisection: each probe certifies from above (a force inside every cone) or below (a twist)
+    for _ in 0..MAX_ROUNDS {
+        if hi <= lo * (1.0 + GAP) || hi <= 1e-12 {
+            break;
+        }
+        let mid = if lo > 0.5 * hi {
+            0.5 * (lo + hi)
+        } else {
+            hi * (1.0 - 1e-4)
+        };
+        let Some(m) = margin(local, mid, &vec![1.0; local.k()]) else {
+            break;
+        };
+        let r = local.ratio(&m.f);
+        if r < mid {
+            (hi, best) = (r, m.f);
+            continue;
+        }
+        let l = local.lower(&m.twist).min(hi);
+        if l > lo {
+            lo = l;
+        } else {
+            break; // neither side certifies at this resolution
+        }
+    }
+    Ok((lo.min(hi), hi, best))
+}
+
+/// The first μ (from 1, tenfold) at which the margin problem certifies force closure, and
+/// the lower bound the failures on the way certified.
+fn first_closure(local: &Local) -> Result<(f64, Margin), GraspError> {
+    let ones = vec![1.0; local.k()];
+    let (mut lo, mut mu) = (0.0f64, 1.0f64);
+    loop {
+        let m = margin(local, mu, &ones).ok_or(GraspError::NoSqueeze)?;
+        if local.ratio(&m.f) < mu {
+            return Ok((lo, m));
+        }
+        lo = lo.max(local.lower(&m.twist));
+        if lo > MAX_MU || mu >= MAX_MU {
+            return Err(GraspError::NoSqueeze);
+        }
+        mu = (mu * 10.0).max(2.0 * lo).min(MAX_MU);
+    }
+}
+
+/// The internal force with the largest least cone margin at `mu` (weights 1).
+pub(crate) fn largest_margin(local: &Local, mu: f64) -> Option<Margin> {
+    margin(local, mu, &vec![1.0; local.k()])
+}
+
+/// Frictionless force closure: whether some internal force presses along the normals alone
+/// with every normal force positive (then μ* = 0). Solved as the margin problem at μ = 0 with
+/// the tangential parts left out.
+pub(crate) fn frictionless(local: &Local) -> Option<Vec<f64>> {
+    let (w, k) = (local.w, local.k());
+    let normals = Local {
+        g: DMatrix::from_fn(6, k, |r, i| local.g[(r, w * i)]),
+        w: 1,
+        frames: local.frames.clone(),
+        soft: None,
+    };
+    let m = margin_nonneg(&normals)?;
+    (m.t > 1e-9 / k as f64).then(|| {
+        let mut f = vec![0.0; w * k];
+        (0..k).for_each(|i| f[w * i] = m.f[i]);
+        f
+    })
+}
+
+/// `max t` subject to `G̃ f = 0`, `Σ f = 1`, `f_i ≥ t` (one normal component per contact).
+fn margin_nonneg(local: &Local) -> Option<Margin> {
+    let k = local.k();
+    let nx = k + 1;
+    let mut trip = (Vec::new(), Vec::new(), Vec::new());
+    let mut push = |r: usize, c: usize, v: f64| {
+        trip.0.push(r);
+        trip.1.push(c);
+        trip.2.push(v);
+    };
+    for i in 0..k {
+        for r in 0..6 {
+            if local.g[(r, i)] != 0.0 {
+                push(r, i, local.g[(r, i)]);
+            }
+        }
+        push(6, i, 1.0);
+        push(7 + i, i, -1.0);
+        push(7 + i, k, 1.0);
+    }
+    let a = CscMatrix::new_from_triplets(7 + k, nx, trip.0, trip.1, trip.2);
+    let p = CscMatrix::zeros((nx, nx));
+    let mut q = vec![0.0; nx];
+    q[k] = -1.0;
+    let mut b = vec![0.0; 7 + k];
+    b[6] = 1.0;
+    let cones = [
+        SupportedConeT::ZeroConeT(7),
+        SupportedConeT::NonnegativeConeT(k),
+    ];
+    let settings = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .max_iter(100)
+        .build()
+        .ok()?;
+    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).ok()?;
+    solver.solve();
+    let s = &solver.solution;
+    if !matches!(s.status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
+        return None;
+    }
+    let mut f = s.x[..k].to_vec();
+    local.project(&mut f);
+    let t = f.iter().copied().fold(f64::INFINITY, f64::min);
+    Some(Margin {
+        t,
+        f,
+        twist: [0.0; 6],
+    })
+}
