@@ -169,15 +169,78 @@ impl Local {
 
     /// The lower bound `min_i y_n,i / ‖z_i‖` a twist certifies (0 where it certifies nothing);
     /// a soft finger's `z_i = (y_a, y_b, y_v / cone)`.
+    ///
+    /// Contacts the twist nearly holds at rest (`‖y_i‖` below 1e-6 of the largest) are first
+    /// put exactly at rest — the twist projected onto those that keep them still — since an
+    /// optimum that unloads a finger is certified only by a twist that holds it still (the
+    /// solver's twist leaves it moving by its tolerance, with any direction). A contact at rest
+    /// to rounding (1e-12 of the largest velocity) imposes nothing: the bound holds to rounding.
     pub fn lower(&self, twist: &[f64]) -> f64 {
-        let minus = twist.iter().map(|v| -v).collect::<Vec<_>>();
-        self.lower_signed(twist).max(self.lower_signed(&minus))
+        [1.0, -1.0]
+            .iter()
+            .map(|sign| {
+                let w: Vec<f64> = twist.iter().map(|v| sign * v).collect();
+                self.lower_signed(&w)
+                    .max(self.lower_signed(&self.rest_projected(&w)))
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// Per contact the velocity `y_i = G̃_iᵀ w` (contact coordinates).
+    fn velocities(&self, twist: &[f64]) -> DVector<f64> {
+        self.g.transpose() * DVector::from_column_slice(twist)
+    }
+
+    fn speed(&self, y: &DVector<f64>, i: usize) -> f64 {
+        y.as_slice()[self.w * i..self.w * i + self.w]
+            .iter()
+            .map(|v| v * v)
+            .sum::<f64>()
+            .sqrt()
+    }
+
+    /// `twist` projected onto the twists that hold still the contacts it nearly holds still.
+    fn rest_projected(&self, twist: &[f64]) -> Vec<f64> {
+        let y = self.velocities(twist);
+        let top = (0..self.k()).map(|i| self.speed(&y, i)).fold(0.0, f64::max);
+        let rest: Vec<usize> = (0..self.k())
+            .filter(|&i| self.speed(&y, i) <= 1e-6 * top)
+            .collect();
+        if rest.is_empty() {
+            return twist.to_vec();
+        }
+        let w = self.w;
+        let b = DMatrix::from_fn(w * rest.len(), 6, |r, c| {
+            self.g[(c, w * rest[r / w] + r % w)]
+        });
+        let svd = b.svd(false, true);
+        let Some(vt) = svd.v_t else {
+            return twist.to_vec();
+        };
+        let smax = svd.singular_values.iter().fold(0.0f64, |a, &v| a.max(v));
+        // remove the components along the rows that the resting contacts constrain
+        let mut out = DVector::from_column_slice(twist);
+        for (r, &sigma) in svd.singular_values.iter().enumerate() {
+            if sigma > 1e-10 * smax {
+                let v = vt.row(r).transpose();
+                let along = v.dot(&out);
+                out -= &v * along;
+            }
+        }
+        out.as_slice().to_vec()
     }
 
     fn lower_signed(&self, twist: &[f64]) -> f64 {
-        let y = self.g.transpose() * DVector::from_column_slice(twist);
+        let y = self.velocities(twist);
+        let top = (0..self.k()).map(|i| self.speed(&y, i)).fold(0.0, f64::max);
+        if top == 0.0 {
+            return 0.0;
+        }
         let mut lo = f64::INFINITY;
         for i in 0..self.k() {
+            if self.speed(&y, i) <= 1e-12 * top {
+                continue; // at rest: inside its dual cone
+            }
             let c = &y.as_slice()[self.w * i..self.w * i + self.w];
             let z = self.soft.map_or(0.0, |t| c[3] / t.cone);
             let (n, q) = (c[0], c[1].hypot(c[2]).hypot(z));
@@ -315,8 +378,10 @@ pub(crate) fn least_friction(local: &Local) -> Result<(f64, f64, Vec<f64>), Gras
         if hi <= lo * (1.0 + GAP) || hi <= 1e-12 {
             break;
         }
+        // the twist bound is usually exact at once: probe near it, so a success closes most
+        // of the gap
         let mid = if lo > 0.5 * hi {
-            0.5 * (lo + hi)
+            lo + 0.125 * (hi - lo)
         } else {
             hi * (1.0 - 1e-4)
         };

@@ -197,11 +197,13 @@ impl GraspReport {
             (Some(m), _) => {
                 out += &format!("mu* = {} (force closure for every mu > mu*)", num(m));
                 match self.mu_star_lower {
-                    Some(l) if l < m * (1.0 - 1e-9) => out += &format!(
+                    Some(l) if l < m * (1.0 - 1e-9) => {
+                        out += &format!(
                         "; certified only to [{}, {}]: the optimum is finer than f64 resolves\n",
                         num(l),
                         num(m)
-                    ),
+                    )
+                    }
                     _ => out += "\n",
                 }
             }

@@ -111,15 +111,27 @@ fn primal_and_dual_agree_and_the_squeeze_certifies() {
             ContactModel::Soft { torsion: 0.2 }
         };
         let contacts = random_grasp(&mut rng, k, 1.2);
-        let Ok((mu, method)) = least_friction_with(&contacts, model) else {
+        let Ok(bounds) = least_friction_bounds(&contacts, model) else {
             continue;
         };
-        seen[(method == Method::Dual) as usize] += 1;
+        let mu = bounds.upper;
+        seen[(bounds.method != Method::Primal) as usize] += 1;
         let dual = least_friction_dual(&contacts, model).unwrap();
-        assert!(
-            (mu - dual).abs() <= 1e-9 * mu.max(1.0),
-            "{trial}: {mu} vs {dual}"
-        );
+        if bounds.method == Method::Conic {
+            // the exact dual search lies inside the cone programs' certified bracket, which
+            // is narrow (it is wider than 1e-9 only where the optimum unloads a finger)
+            let (lo, hi) = (bounds.lower, bounds.upper);
+            assert!(
+                lo <= dual * (1.0 + 1e-12) && dual <= hi * (1.0 + 1e-12),
+                "{trial}: {dual} outside [{lo}, {hi}]"
+            );
+            assert!(hi - lo <= 1e-6 * hi.max(1e-3), "{trial}: [{lo}, {hi}]");
+        } else {
+            assert!(
+                (mu - dual).abs() <= 1e-9 * mu.max(1.0),
+                "{trial}: {mu} vs {dual}"
+            );
+        }
         // just above μ* a strictly internal force exists; just below none does
         let above = squeeze(&contacts, model, mu * (1.0 + 1e-5)).unwrap();
         assert!(above.holds(), "{trial}: {above:?}");

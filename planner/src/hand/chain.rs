@@ -18,7 +18,7 @@
 //!     Joint { kind: JointKind::Revolute, origin: ["0".into(), "0".into(), "l".into()], rpy: [0.0; 3], axis: [0.0, 1.0, 0.0] },
 //! ];
 //! let names = ["a".to_string(), "b".to_string()];
-//! let (tip, links) = chain_expressions(&joints, &names, &["0".into(), "0".into(), "l".into()]);
+//! let (tip, links) = chain_expressions(&joints, &names, &["0".into(), "0".into(), "l".into()]).unwrap();
 //! assert_eq!(links.len(), 1);
 //! assert_eq!(links[0][0], "sin(a) * l");
 //! assert!(tip[2].contains("cos(a)"));
@@ -56,6 +56,13 @@ enum E {
 }
 
 impl E {
+    fn len(&self) -> usize {
+        match self {
+            E::N(_) => 24,
+            E::X(s) => s.len(),
+        }
+    }
+
     fn text(&self) -> String {
         match self {
             E::N(v) => format!("{v:?}"),
@@ -158,11 +165,15 @@ fn expr(s: &str) -> E {
 /// The fingertip and the link points of a chain (base frame) as expressions over the joint
 /// `names` (one per joint that moves, in order) and the spec's parameters (see the module
 /// docs): `tip` is in the last link's frame.
+///
+/// The text grows with every rotation composed; where an entry would pass
+/// [`lie_core::parse::MAX_EXPR_LEN`] the chain is refused at that joint (its 1-based index),
+/// before the text grows further (a 40-joint chain would otherwise fill memory).
 pub fn chain_expressions(
     joints: &[Joint],
     names: &[String],
     tip: &[String; 3],
-) -> ([String; 3], Vec<[String; 3]>) {
+) -> Result<([String; 3], Vec<[String; 3]>), usize> {
     let identity = numeric([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
     let (mut rot, mut pos): (M, V) = (identity, [E::N(0.0), E::N(0.0), E::N(0.0)]);
     let mut links = Vec::new();
@@ -190,10 +201,14 @@ pub fn chain_expressions(
             }
             JointKind::Fixed => {}
         }
+        let longest = rot.iter().flatten().chain(pos.iter()).map(E::len).max();
+        if longest.unwrap_or(0) > lie_core::parse::MAX_EXPR_LEN {
+            return Err(j + 1);
+        }
     }
     let t: V = std::array::from_fn(|k| expr(&tip[k]));
     let tip = add(&pos, &mat_vec(&rot, &t)).map(|e| e.text());
-    (tip, links)
+    Ok((tip, links))
 }
 
 mod urdf;

@@ -54,6 +54,18 @@ fn read_bounded(path: &std::path::Path) -> std::io::Result<String> {
     lie_core::input::read_text(path, MAX_URDF_BYTES)
 }
 
+/// The refusal of a chain whose composed expressions pass the expression limit at joint `j`.
+fn too_long(file: &str, loc: &str, j: usize) -> SpecError {
+    err(
+        file,
+        loc,
+        format!(
+            "the chain's kinematics, composed joint by joint as expression text, pass the limit of {} bytes at joint {j}: a chain is limited to the joints whose composed rotations fit that limit (typically three or four with general axes)",
+            lie_core::parse::MAX_EXPR_LEN
+        ),
+    )
+}
+
 /// Joint names, tip and link expressions, limits of an entry.
 pub(super) struct Resolved {
     pub joints: Vec<String>,
@@ -192,7 +204,8 @@ pub(super) fn resolve(
                 ));
             }
             let off = offset(&k.tip)?;
-            let (tip, links) = chain_expressions(&joints, &k.joints, &off);
+            let (tip, links) =
+                chain_expressions(&joints, &k.joints, &off).map_err(|j| too_long(file, &loc, j))?;
             Ok(Resolved {
                 joints: k.joints.clone(),
                 tip: tip.to_vec(),
@@ -223,7 +236,8 @@ pub(super) fn resolve(
                 ));
             }
             let off = offset(&k.tip)?;
-            let (tip, links) = chain_expressions(&c.joints, &c.names, &off);
+            let (tip, links) = chain_expressions(&c.joints, &c.names, &off)
+                .map_err(|j| too_long(file, &loc, j))?;
             let chain = Some(numeric(&c.joints, &off, params, &loc, file)?);
             let limits = match (&k.limits, c.limits.iter().all(Option::is_some)) {
                 (Some(l), _) => Some(l.clone()),
