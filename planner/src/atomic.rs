@@ -132,6 +132,41 @@ fn destination(path: &Path) -> std::io::Result<Destination> {
     ))
 }
 
+/// Refuse `path` as an output before any work: what [`write_with`] would refuse, and also a
+/// path that is one of `inputs` (same device and inode, through any links) though they are
+/// not read yet.
+pub fn check(path: &Path, inputs: &[&Path]) -> std::io::Result<()> {
+    if let Destination::File(target) = destination(path)? {
+        if let Ok(out) = std::fs::metadata(&target) {
+            for input in inputs {
+                if std::fs::metadata(input).is_ok_and(|m| same_file(&m, &out)) {
+                    return Err(refused(
+                        path,
+                        format!(
+                            "is this command's input {}; write the output elsewhere",
+                            input.display()
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn same_file(a: &std::fs::Metadata, b: &std::fs::Metadata) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        a.dev() == b.dev() && a.ino() == b.ino()
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = (a, b);
+        false
+    }
+}
+
 /// Stream into `path` atomically (a temporary file renamed over it once `fill` succeeds), or
 /// into standard output for `None`: for outputs too large to build as one string.
 ///

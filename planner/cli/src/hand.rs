@@ -10,6 +10,9 @@ use std::process::ExitCode;
 /// Plan `spec`'s task (interpreted evaluation), print the summary or the plan JSON, and write
 /// the plan and figures into `out`.
 pub fn run(spec: &Path, opts: &planner::hand::report::ReportOptions) -> Result<ExitCode, String> {
+    if let Some(out) = opts.trajectory {
+        planner::atomic::check(out, &[spec]).map_err(|e| format!("writing output: {e}"))?;
+    }
     // every kind of spec through the one loader
     let planner = match lie_codegen::load(spec).map_err(|e| e.to_string())? {
         lie_codegen::Spec::Hand(h) => {
