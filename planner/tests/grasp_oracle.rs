@@ -16,7 +16,7 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
-use planner::grasp::{least_friction_with, Contact, ContactModel, GraspError};
+use planner::grasp::{least_friction_with, Contact, ContactModel, GraspError, Method};
 
 #[path = "../benches/data/egg_grasps.rs"]
 mod egg_data;
@@ -381,12 +381,15 @@ fn least_friction_agrees_with_the_conic_oracle() {
         let fast = least_friction_with(&contacts, model);
         let truth = oracle(&contacts, torsion);
         match (fast, truth) {
-            (Ok((mu, _)), Some(t)) if t < 1e-3 => {
+            (Ok((mu, method)), Some(t)) if t < 1e-3 => {
                 // μ* (near) 0, e.g. an exact antipodal pair: the margin grows like μ², so the
-                // oracle resolves μ* only to ~1e-4; its answer is still an upper bound
+                // oracle resolves μ* only to ~1e-4; its answer is still an upper bound. The
+                // exact searches are at least as good; the cone programs certify their upper
+                // bound with a projected force, so they too resolve it only to ~1e-4 there
+                let resolution = if method == Method::Conic { 1e-4 } else { 0.0 };
                 assert!(
-                    mu <= t,
-                    "trial {trial}: μ* {mu} above the oracle's bound {t}"
+                    mu <= t.max(resolution),
+                    "trial {trial}: μ* {mu} ({method:?}) above the oracle's bound {t}"
                 );
                 near_zero += 1;
             }
@@ -420,7 +423,18 @@ fn least_friction_agrees_with_the_conic_oracle() {
                 };
                 if let Some(level) = confirmed {
                     by_level[level] += 1;
-                    if level > 1 {
+                    // the cone programs certify a bracket on both sides (a force above, a
+                    // twist below); where it holds the oracle's μ* (to the 1e-7 this test asks
+                    // of the oracle everywhere) and is narrow, the two agree to that bracket,
+                    // which is what the report states
+                    let bracketed = planner::grasp::least_friction_bounds(&contacts, model)
+                        .is_ok_and(|b| {
+                            b.method == Method::Conic
+                                && b.lower <= t * (1.0 + 1e-7)
+                                && t <= b.upper * (1.0 + 1e-7)
+                                && b.upper - b.lower <= 1e-6 * b.upper
+                        });
+                    if level > 1 && !bracketed {
                         coarse.push((trial, family, k, mu));
                     }
                 }
@@ -449,7 +463,7 @@ fn least_friction_agrees_with_the_conic_oracle() {
                 assert!((mu - t).abs() <= 1e-7 * t, "trial {trial}: {mu} vs {t}");
                 compared += 1;
             }
-            (f, t) => panic!("trial {trial}: fast {f:?}, oracle {t:?}\n{contacts:?}"),
+            (f, t) => panic!("trial {trial}: fast {f:?}, oracle {t:?}\n{model:?} {contacts:?}"),
         }
     }
     eprintln!(

@@ -37,7 +37,7 @@ use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
 pub(crate) const GAP: f64 = 1e-9;
 
 /// Rounds of the search (each one or two cone programs); it converges in a handful.
-const MAX_ROUNDS: usize = 40;
+const MAX_ROUNDS: usize = 60;
 
 /// The largest μ searched: a grasp that needs more is not force closure at any real friction.
 pub(crate) const MAX_MU: f64 = 1e6;
@@ -129,8 +129,11 @@ impl Local {
 
     /// `f` made internal to rounding: `f − W G̃ᵀ (G̃ W G̃ᵀ)⁻¹ G̃ f`, twice, with `W` the squares of
     /// the contacts' normal forces — the correction goes to the loaded contacts, so a nearly
-    /// unloaded finger's ratio is not disturbed by the solver's residual.
-    pub fn project(&self, f: &mut [f64]) {
+    /// unloaded finger's ratio is not disturbed by the solver's residual. Whether `‖G̃ f‖` is
+    /// then at rounding level (`1e-13 ‖f‖`): no certificate is made of an `f` for which it is
+    /// not.
+    #[must_use]
+    pub fn project(&self, f: &mut [f64]) -> bool {
         let w = self.w;
         let top = (0..self.k()).map(|i| f[w * i].abs()).fold(0.0, f64::max);
         let weight: Vec<f64> = (0..self.k() * w)
@@ -141,13 +144,17 @@ impl Local {
             gw.column_mut(c).scale_mut(*wc);
         }
         let m: Matrix6<f64> = (&gw * self.g.transpose()).fixed_view::<6, 6>(0, 0).into();
-        let Some(chol) = m.cholesky() else { return };
-        for _ in 0..2 {
-            let r = &self.g * DVector::from_column_slice(f);
-            let y = chol.solve(&Vector6::from_column_slice(r.as_slice()));
-            let corr = gw.transpose() * DVector::from_column_slice(y.as_slice());
-            f.iter_mut().zip(corr.iter()).for_each(|(a, c)| *a -= c);
+        if let Some(chol) = m.cholesky() {
+            for _ in 0..2 {
+                let r = &self.g * DVector::from_column_slice(f);
+                let y = chol.solve(&Vector6::from_column_slice(r.as_slice()));
+                let corr = gw.transpose() * DVector::from_column_slice(y.as_slice());
+                f.iter_mut().zip(corr.iter()).for_each(|(a, c)| *a -= c);
+            }
         }
+        let size = f.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let residual = (&self.g * DVector::from_column_slice(f)).norm();
+        size > 0.0 && residual <= 1e-13 * size
     }
 
     /// Per contact `(f_n, ‖(a, b, s)‖)`, `s = cone · v`.
@@ -278,7 +285,11 @@ pub(crate) struct Margin {
 pub(crate) fn margin(local: &Local, mu: f64, d: &[f64]) -> Option<Margin> {
     let (w, k) = (local.w, local.k());
     let nx = w * k + 1;
-    let m = 7 + w * k;
+    // rows: G̃ f = 0 (6), Σ f_n = 1, f_n,i ≥ 0 (k: bounds the loads, so the interior-point
+    // iterates stay bounded where the margin is negative; no certificate is lost, a force
+    // inside every cone has them), then the cones
+    let m = 7 + k + w * k;
+    let cone_row = |i: usize| 7 + k + w * i;
     let mut cols: Vec<Vec<(usize, f64)>> = Vec::with_capacity(nx);
     for i in 0..k {
         for j in 0..w {
@@ -294,14 +305,15 @@ pub(crate) fn margin(local: &Local, mu: f64, d: &[f64]) -> Option<Margin> {
             };
             if j == 0 {
                 col.push((6, 1.0));
-                col.push((7 + w * i, -mu));
+                col.push((7 + i, -1.0));
+                col.push((cone_row(i), -mu));
             } else if scale != 0.0 {
-                col.push((7 + w * i + j, -scale));
+                col.push((cone_row(i) + j, -scale));
             }
             cols.push(col);
         }
     }
-    cols.push((0..k).map(|i| (7 + w * i, d[i])).collect());
+    cols.push((0..k).map(|i| (cone_row(i), d[i])).collect());
     let (mut colptr, mut rowval, mut nzval) = (vec![0], Vec::new(), Vec::new());
     for col in cols {
         for (r, v) in col {
@@ -316,13 +328,16 @@ pub(crate) fn margin(local: &Local, mu: f64, d: &[f64]) -> Option<Margin> {
     q[nx - 1] = -1.0;
     let mut b = vec![0.0; m];
     b[6] = 1.0;
-    let mut cones = vec![SupportedConeT::ZeroConeT(7)];
+    let mut cones = vec![
+        SupportedConeT::ZeroConeT(7),
+        SupportedConeT::NonnegativeConeT(k),
+    ];
     cones.extend((0..k).map(|_| SupportedConeT::SecondOrderConeT(w)));
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
-        .tol_gap_abs(1e-11)
-        .tol_gap_rel(1e-11)
-        .tol_feas(1e-11)
+        .tol_gap_abs(1e-13)
+        .tol_gap_rel(1e-13)
+        .tol_feas(1e-13)
         .max_iter(100)
         .build()
         .ok()?;
@@ -333,7 +348,9 @@ pub(crate) fn margin(local: &Local, mu: f64, d: &[f64]) -> Option<Margin> {
         return None;
     }
     let mut f = s.x[..nx - 1].to_vec();
-    local.project(&mut f);
+    if !local.project(&mut f) {
+        return None;
+    }
     let total: f64 = (0..k).map(|i| f[w * i]).sum();
     if total > 0.0 {
         f.iter_mut().for_each(|v| *v /= total);
@@ -373,17 +390,27 @@ pub(crate) fn least_friction(local: &Local) -> Result<(f64, f64, Vec<f64>), Gras
         }
         (hi, best) = (r, m.f);
     }
-    // bisection: each probe certifies from above (a force inside every cone) or below (a twist)
+    // bisection: each probe certifies from above (a force inside every cone) or below (a
+    // twist); where neither certifies, the probe is the floor of what can be resolved and the
+    // upper bound is still lowered toward it
+    let (mut floor, mut near_hi_tried) = (lo, false);
     for _ in 0..MAX_ROUNDS {
-        if hi <= lo * (1.0 + GAP) || hi <= 1e-12 {
+        let base = lo.max(floor);
+        if hi <= base * (1.0 + GAP) || hi <= 1e-12 {
             break;
         }
-        // the twist bound is usually exact at once: probe near it, so a success closes most
-        // of the gap
-        let mid = if lo > 0.5 * hi {
-            lo + 0.125 * (hi - lo)
-        } else {
+        let mid = if base > 0.5 * hi {
+            // the twist bound is usually exact at once: probe near it, so that a success
+            // closes most of the gap
+            base + 0.125 * (hi - base)
+        } else if !near_hi_tried {
+            // Dinkelbach usually stops just above μ*: just under it a twist certifies
+            near_hi_tried = true;
             hi * (1.0 - 1e-4)
+        } else if base > 0.0 {
+            (base * hi).sqrt()
+        } else {
+            0.25 * hi
         };
         let Some(m) = margin(local, mid, &vec![1.0; local.k()]) else {
             break;
@@ -397,7 +424,7 @@ pub(crate) fn least_friction(local: &Local) -> Result<(f64, f64, Vec<f64>), Gras
         if l > lo {
             lo = l;
         } else {
-            break; // neither side certifies at this resolution
+            floor = floor.max(mid);
         }
     }
     Ok((lo.min(hi), hi, best))
@@ -407,15 +434,25 @@ pub(crate) fn least_friction(local: &Local) -> Result<(f64, f64, Vec<f64>), Gras
 /// the lower bound the failures on the way certified.
 fn first_closure(local: &Local) -> Result<(f64, Margin), GraspError> {
     let ones = vec![1.0; local.k()];
-    let (mut lo, mut mu) = (0.0f64, 1.0f64);
+    let (mut lo, mut mu, mut solved) = (0.0f64, 1.0f64, false);
     loop {
-        let m = margin(local, mu, &ones).ok_or(GraspError::NoSqueeze)?;
-        if local.ratio(&m.f) < mu {
-            return Ok((lo, m));
+        if let Some(m) = margin(local, mu, &ones) {
+            solved = true;
+            if local.ratio(&m.f) < mu {
+                return Ok((lo, m));
+            }
+            lo = lo.max(local.lower(&m.twist));
         }
-        lo = lo.max(local.lower(&m.twist));
-        if lo > MAX_MU || mu >= MAX_MU {
+        if lo > MAX_MU {
+            // a twist certifies that no friction up to MAX_MU gives closure
             return Err(GraspError::NoSqueeze);
+        }
+        if mu >= MAX_MU {
+            return Err(if solved {
+                GraspError::NoSqueeze
+            } else {
+                GraspError::Unresolved
+            });
         }
         mu = (mu * 10.0).max(2.0 * lo).min(MAX_MU);
     }
@@ -487,7 +524,9 @@ fn margin_nonneg(local: &Local) -> Option<Margin> {
         return None;
     }
     let mut f = s.x[..k].to_vec();
-    local.project(&mut f);
+    if !local.project(&mut f) {
+        return None;
+    }
     let t = f.iter().copied().fold(f64::INFINITY, f64::min);
     Some(Margin {
         t,

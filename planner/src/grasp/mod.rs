@@ -101,6 +101,9 @@ pub enum GraspError {
     /// A torsional coefficient that is not positive.
     #[error("the torsional coefficient must be positive and finite, got {0}")]
     Torsion(f64),
+    /// The cone solver failed at every friction coefficient it tried (no claim either way).
+    #[error("the cone solver could not decide this grasp at any friction coefficient up to 1e6 (numerical failure); no claim is made about force closure")]
+    Unresolved,
     /// More contacts than the analysis takes.
     #[error("{0} contacts is over the limit of {MAX_CONTACTS} (a whole hand touches at a few dozen points)")]
     TooMany(usize),
@@ -120,7 +123,7 @@ pub const MAX_CONTACTS: usize = 1000;
 
 /// Point-contact grasps of at most this many contacts are solved by the exact primal and dual
 /// searches (fastest there); larger ones and every soft grasp by the cone programs.
-const SMALL: usize = 4;
+const SMALL: usize = 5;
 
 /// Whether a grasp goes to the cone programs.
 fn conic_path(sc: &Scaled) -> bool {
