@@ -292,7 +292,7 @@ fn hand_spec_errors_say_where() {
         (
             "mu = 0.7",
             "mu = 0.7\nsafety = 0.9",
-            "contact safety, must be at least 1",
+            "contact safety, must be in [1, 100]",
         ),
         (
             "l * cos(t2) + l * cos(t2 - t3)",

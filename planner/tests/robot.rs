@@ -470,7 +470,7 @@ urdf = { file = "seed3_finger.urdf", base = "base", tip = "tip" }"#;
         // a hostile path is read only so far
         (
             urdf.replace("seed3_finger.urdf", "/dev/zero"),
-            "larger than 16777216 bytes",
+            "is a character device, not a regular file",
         ),
     ] {
         let text = egg_text();

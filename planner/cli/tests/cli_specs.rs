@@ -143,5 +143,8 @@ fn hand_writes_the_joint_trajectory_and_the_mujoco_model() {
     // a rate that is not positive is refused
     let (code, _, err) = strata(&["hand", EGG, "--rate", "0"]);
     assert_eq!(code, 2);
-    assert!(err.contains("sample rate must be positive"), "{err}");
+    assert!(
+        err.contains("sample rate (--rate) must be in (0, 10000]"),
+        "{err}"
+    );
 }

@@ -116,7 +116,7 @@ struct RawKinematics {
 
 mod chain_spec;
 mod contact;
-pub use contact::DEFAULT_SAFETY;
+pub use contact::{DEFAULT_SAFETY, FORCE_RANGE, MAX_SAFETY, MU_RANGE};
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
