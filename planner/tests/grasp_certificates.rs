@@ -108,9 +108,12 @@ fn verify(c: &[Entry], torsion: Option<f64>, mu: f64, forces: &[Vec<f64>]) -> Re
     Ok(())
 }
 
-fn grasp_strategy() -> impl Strategy<Value = (Vec<(f64, f64)>, [f64; 3], f64, [f64; 3])> {
+/// Contact angles on the ellipsoid, its axes, the decimal exponent of the scale, the offset.
+type Drawn = (Vec<(f64, f64)>, [f64; 3], f64, [f64; 3]);
+
+fn grasp_strategy() -> impl Strategy<Value = Drawn> {
     (
-        prop::collection::vec((0.0..6.283f64, 0.15..2.99f64), 2..12),
+        prop::collection::vec((0.0..std::f64::consts::TAU, 0.15..2.99f64), 2..12),
         [0.3..1.5f64, 0.3..1.5f64, 0.3..1.5f64],
         -200.0..200.0f64,
         [-2.0..2.0f64, -2.0..2.0f64, -2.0..2.0f64],

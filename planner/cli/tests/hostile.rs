@@ -5,7 +5,6 @@
 
 mod common;
 use common::*;
-use std::path::Path;
 
 #[test]
 fn deep_and_huge_expressions_are_refused_with_the_limit() {

@@ -48,38 +48,32 @@ fn is_fifo(p: &Path) -> bool {
     std::fs::symlink_metadata(p).is_ok_and(|m| m.file_type().is_fifo())
 }
 
+/// `strata hall -m 2 -k 4 --output OUT`.
+fn hall_to(out: &str) -> [&str; 7] {
+    ["hall", "-m", "2", "-k", "4", "--output", out]
+}
+
 #[cfg(unix)]
 #[test]
 fn outputs_are_never_renamed_over_devices_fifos_links_or_inputs() {
     let d = Scratch::new("outputs");
-    let hall = |out: &str| vec!["hall", "-m", "2", "-k", "4", "--output", out].join("\u{0}");
-    let run = |out: &str| {
-        let args = hall(out);
-        let args: Vec<&str> = args.split('\u{0}').collect();
-        strata(&args)
-    };
+    let run = |out: &str| strata(&hall_to(out));
     // /dev/null is written in place and stays a device
     let (code, err, _) = run("/dev/null");
     assert_eq!(code, Some(0), "{err}");
     assert!(!std::fs::metadata("/dev/null").unwrap().is_file());
     // /dev/full says it is full
     if Path::new("/dev/full").exists() {
-        let args = hall("/dev/full");
-        let args: Vec<&str> = args.split('\u{0}').collect();
-        refused("output /dev/full", &args, "No space left");
+        refused("output /dev/full", &hall_to("/dev/full"), "No space left");
     }
     // a FIFO is refused and left a FIFO (writing it would block without a reader)
     let fifo = d.join("out.fifo");
     if mkfifo(&fifo) {
-        let args = hall(s(&fifo));
-        let args: Vec<&str> = args.split('\u{0}').collect();
-        refused("output onto a FIFO", &args, "FIFO");
+        refused("output onto a FIFO", &hall_to(s(&fifo)), "FIFO");
         assert!(is_fifo(&fifo));
     }
     // a directory is refused
-    let args = hall(s(&d));
-    let args: Vec<&str> = args.split('\u{0}').collect();
-    refused("output onto a directory", &args, "is a directory");
+    refused("output onto a directory", &hall_to(s(&d)), "is a directory");
     // a symlink is written through: the link stays, its target gets the text
     std::fs::create_dir_all(d.join("real")).unwrap();
     let target = d.join("real").join("basis.txt");

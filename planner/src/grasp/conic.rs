@@ -382,7 +382,7 @@ pub(crate) fn least_friction(local: &Local) -> Result<(f64, f64, Vec<f64>), Gras
             break;
         };
         let r = local.ratio(&m.f);
-        if !(r < hi * (1.0 - 1e-3)) {
+        if r.is_nan() || r >= hi * (1.0 - 1e-3) {
             if r < hi {
                 (hi, best) = (r, m.f);
             }

@@ -287,7 +287,7 @@ impl HandModel {
             });
         }
         let depth = h.squeeze / h.stiffness;
-        if !(depth <= size) {
+        if depth.is_nan() || depth > size {
             return Err(HandError::Scale {
                 key: "contact stiffness",
                 value: h.stiffness,
