@@ -1,8 +1,9 @@
 //! Structure-aware grasp files: 2–40 contacts, point or soft, with points and torsions drawn
 //! from every scale f64 holds (1e-320 … 1e300, NaN, ±inf, denormals) and normals of any
-//! length, read as `strata grasp` reads them and analysed at a friction coefficient. Every
-//! outcome is an error or a report; and a report that claims force closure carries forces
-//! that this target's own arithmetic accepts: balanced (`Σ f`, `Σ (p − o) × f + τ n` small
+//! length, read as `strata grasp` reads them and analysed at a friction coefficient (the
+//! whole report for one input in eight, the squeeze certificate alone for the rest). Every
+//! outcome is an error or a result; and a report or certificate that claims force closure
+//! carries forces that this target's own arithmetic accepts: balanced (`Σ f`, `Σ (p − o) × f + τ n` small
 //! against the forces and the grasp's size) and each strictly inside its cone. μ*'s bounds are
 //! ordered. No run may take 10 s.
 #![no_main]
@@ -57,7 +58,12 @@ fn render(g: &Grasp) -> Option<(String, Vec<([f64; 3], [f64; 3])>, Option<f64>, 
     Some((text, contacts, torsion, 0.05 + f64::from(g.mu) / 64.0))
 }
 
-fn verify(c: &[([f64; 3], [f64; 3])], torsion: Option<f64>, mu: f64, forces: &[Vec<f64>]) {
+fn verify(
+    c: &[([f64; 3], [f64; 3])],
+    torsion: Option<f64>,
+    mu: f64,
+    forces: &[Vec<f64>],
+) -> Result<(), String> {
     let k = c.len() as f64;
     let o = [0, 1, 2].map(|r| c.iter().map(|(p, _)| p[r] / k).sum::<f64>());
     let size = c
@@ -73,7 +79,9 @@ fn verify(c: &[([f64; 3], [f64; 3])], torsion: Option<f64>, mu: f64, forces: &[V
         let ft = [0, 1, 2].map(|r| fv[r] - fn_ * n[r]);
         let ft = ft[0].hypot(ft[1]).hypot(ft[2]);
         let used = ft.hypot(torsion.map_or(0.0, |g| tau / g));
-        assert!(fn_ > 0.0 && mu * fn_ > used, "outside its cone: {fn_} {used} at μ {mu}");
+        if !(fn_ > 0.0 && mu * fn_ > used) {
+            return Err(format!("outside its cone: {fn_} {used} at μ {mu}"));
+        }
         let q = [0, 1, 2].map(|r| (p[r] - o[r]) / size);
         let arm = [
             q[1] * fv[2] - q[2] * fv[1],
@@ -87,7 +95,11 @@ fn verify(c: &[([f64; 3], [f64; 3])], torsion: Option<f64>, mu: f64, forces: &[V
         total += fv[0].hypot(fv[1]).hypot(fv[2]) + tau.abs() / size;
     }
     let norm = |v: [f64; 3]| v[0].hypot(v[1]).hypot(v[2]);
-    assert!(norm(force) <= 1e-9 * total && norm(moment) <= 1e-9 * total, "unbalanced {force:?} {moment:?}");
+    if norm(force) <= 1e-9 * total && norm(moment) <= 1e-9 * total {
+        Ok(())
+    } else {
+        Err(format!("unbalanced {force:?} {moment:?}"))
+    }
 }
 
 fuzz_target!(|data: &[u8]| {
@@ -101,12 +113,35 @@ fuzz_target!(|data: &[u8]| {
     let Ok(file) = planner::grasp::document::GraspFile::parse(&text) else {
         return;
     };
-    if let Ok(report) = file.analyse(Some(mu)) {
-        if let (Some(lo), Some(hi)) = (report.mu_star_lower, report.mu_star) {
-            assert!(lo <= hi && lo >= 0.0, "{lo} {hi}");
+    if g.mu % 8 == 0 {
+        // the whole report, μ* included (10–30 cone programs), for one input in 8
+        if let Ok(report) = file.analyse(Some(mu)) {
+            if let (Some(lo), Some(hi)) = (report.mu_star_lower, report.mu_star) {
+                assert!(lo <= hi && lo >= 0.0, "{lo} {hi}");
+            }
+            if report.force_closure == Some(true) {
+                let checked = verify(&contacts, torsion, mu, &report.forces);
+                assert!(checked.is_ok(), "{checked:?}\n{text}\n{report:?}");
+            }
         }
-        if report.force_closure == Some(true) {
-            verify(&contacts, torsion, mu, &report.forces);
+    } else if let Ok((cs, model)) = file.contacts() {
+        // the certificate alone: the squeeze at μ, checked where it claims closure
+        if let Ok(cert) = planner::grasp::squeeze(&cs, model, mu) {
+            if cert.holds() {
+                let forces: Vec<Vec<f64>> = cert
+                    .forces
+                    .iter()
+                    .map(|f| {
+                        let mut v = f.force.to_vec();
+                        if torsion.is_some() {
+                            v.push(f.torsion);
+                        }
+                        v
+                    })
+                    .collect();
+                let checked = verify(&contacts, torsion, mu, &forces);
+                assert!(checked.is_ok(), "{checked:?}\n{text}\n{cert:?}");
+            }
         }
     }
     assert!(t0.elapsed().as_secs_f64() < 10.0, "a grasp took {:?}", t0.elapsed());

@@ -79,8 +79,9 @@ fuzz_target!(|data: &[u8]| {
     for (site, tag, x) in e.values.iter().take(8) {
         text = edit(&text, *site as usize, &special(*tag, *x));
     }
-    if e.deep > 0 {
-        let n = e.deep as usize % 60_000;
+    // one input in 32 nests a parameter up to 60 000 deep
+    if e.deep % 32 == 1 {
+        let n = (e.deep as usize * 13) % 60_000;
         text = text.replacen("parameters = { l = 1.2 }", &format!("parameters = {{ l = 1.2, d = {}1{} }}", "[".repeat(n), "]".repeat(n)), 1);
     }
     let t0 = std::time::Instant::now();
@@ -104,8 +105,11 @@ fuzz_target!(|data: &[u8]| {
             assert!(h.u_range[0].is_finite() && h.u_range[1].is_finite());
             let m = h.motion;
             assert!(m.joint_speed.is_finite() && m.dwell.is_finite() && m.joint_acceleration.is_finite());
-            let model = planner::hand::HandModel::from_spec(&spec);
-            let _ = model.check_scale();
+            // the model (compiled tapes, a surface sample) for one accepted spec in 8
+            if e.deep % 8 == 0 {
+                let model = planner::hand::HandModel::from_spec(&spec);
+                let _ = model.check_scale();
+            }
         }
     }
     assert!(t0.elapsed().as_secs_f64() < 10.0, "a spec took {:?}", t0.elapsed());

@@ -84,7 +84,12 @@ fn render(d: &Doc) -> String {
         }
         s += "</joint>";
     }
-    let depth = d.depth as usize % 40_000;
+    // mostly shallow; one input in 64 nests up to 40 000 deep (past the limit of 256)
+    let depth = if d.depth % 64 == 0 {
+        (d.depth as usize * 7) % 40_000
+    } else {
+        d.depth as usize % 300
+    };
     s += &"<g>".repeat(depth);
     s += &"</g>".repeat(depth);
     s + "</robot>"

@@ -393,7 +393,7 @@ fn prepare(contacts: &[Contact], model: ContactModel) -> Result<Scaled, GraspErr
         ContactModel::Soft { torsion } if torsion > 0.0 && torsion.is_finite() => Some(torsion),
         ContactModel::Soft { torsion } => return Err(GraspError::Torsion(torsion)),
     };
-    check_scale(contacts)?;
+    check_scale(contacts, torsion.is_some())?;
     Ok(Scaled::new(contacts, torsion))
 }
 
@@ -402,12 +402,19 @@ fn prepare(contacts: &[Contact], model: ContactModel) -> Result<Scaled, GraspErr
 const MIN_SPAN: f64 = 1e-290;
 
 /// Refuse spans f64 cannot resolve: below [`MIN_SPAN`], or below 1e-12 of the contacts'
-/// distance from the origin (their differences would have lost twelve digits).
-fn check_scale(contacts: &[Contact]) -> Result<(), GraspError> {
+/// distance from the origin (their differences would have lost twelve digits); and soft
+/// contacts all at one point.
+fn check_scale(contacts: &[Contact], soft: bool) -> Result<(), GraspError> {
     let (o, span) = map::centroid_and_radius(contacts);
     let far = o[0].abs().max(o[1].abs()).max(o[2].abs());
+    if span == 0.0 && soft {
+        return Err(GraspError::Scale {
+            span,
+            why: "(all contacts at one point): a soft finger's torsion, a length, has nothing to be measured against".into(),
+        });
+    }
     if span == 0.0 {
-        return Ok(()); // one point: rank-deficient, reported as such
+        return Ok(()); // point contacts at one point: rank-deficient, reported as such
     }
     if span < MIN_SPAN || !span.is_finite() {
         return Err(GraspError::Scale {

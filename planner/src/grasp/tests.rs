@@ -260,3 +260,32 @@ fn soft_fingers_never_need_more_friction() {
         }
     }
 }
+
+#[test]
+fn soft_contacts_at_one_point_are_refused() {
+    // found by the grasp fuzz target (fuzz/regressions/grasp-soft-contacts-at-one-point-*):
+    // four soft contacts at the origin with torsion 1e300 were given a μ* though the torsion,
+    // a length, had no span to be measured against
+    let n = [
+        [0.65, 0.65, -0.39],
+        [0.70, 0.08, 0.70],
+        [0.69, -0.23, 0.69],
+        [-0.46, -0.46, 0.76],
+    ];
+    let contacts: Vec<Contact> = n
+        .iter()
+        .map(|v| {
+            let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            Contact {
+                p: [0.0; 3],
+                n: v.map(|x| x / l),
+            }
+        })
+        .collect();
+    let e = least_friction_with(&contacts, ContactModel::Soft { torsion: 1e300 }).unwrap_err();
+    assert!(matches!(e, GraspError::Scale { .. }), "{e}");
+    assert!(matches!(
+        least_friction_with(&contacts, ContactModel::Point),
+        Err(GraspError::RankDeficient(_))
+    ));
+}
