@@ -266,7 +266,7 @@ fn soft_contacts_at_one_point_are_refused() {
     // found by the grasp fuzz target (fuzz/regressions/grasp-soft-contacts-at-one-point-*):
     // four soft contacts at the origin with torsion 1e300 were given a μ* though the torsion,
     // a length, had no span to be measured against
-    let n = [
+    let n: [[f64; 3]; 4] = [
         [0.65, 0.65, -0.39],
         [0.70, 0.08, 0.70],
         [0.69, -0.23, 0.69],
