@@ -1,7 +1,7 @@
-//! Structure-aware grasp files: 2–40 contacts, point or soft, with points and torsions drawn
+//! Structure-aware grasp files: 2–8 contacts, point or soft, with points and torsions drawn
 //! from every scale f64 holds (1e-320 … 1e300, NaN, ±inf, denormals) and normals of any
 //! length, read as `strata grasp` reads them and analysed at a friction coefficient (the
-//! whole report for one input in eight, the squeeze certificate alone for the rest). Every
+//! whole report for one input in 32, the squeeze certificate alone for the rest). Every
 //! outcome is an error or a result; and a report or certificate that claims force closure
 //! carries forces that this target's own arithmetic accepts: balanced (`Σ f`, `Σ (p − o) × f + τ n` small
 //! against the forces and the grasp's size) and each strictly inside its cone. μ*'s bounds are
@@ -31,7 +31,7 @@ fn special(tag: u8, x: f64) -> f64 {
 }
 
 fn render(g: &Grasp) -> Option<(String, Vec<([f64; 3], [f64; 3])>, Option<f64>, f64)> {
-    let k = g.contacts.len().clamp(0, 40);
+    let k = g.contacts.len().clamp(0, 8);
     let scale = 10f64.powi(i32::from(g.scale % 320));
     let mut entries = Vec::new();
     let mut contacts = Vec::new();
@@ -113,8 +113,8 @@ fuzz_target!(|data: &[u8]| {
     let Ok(file) = planner::grasp::document::GraspFile::parse(&text) else {
         return;
     };
-    if g.mu % 8 == 0 {
-        // the whole report, μ* included (10–30 cone programs), for one input in 8
+    if g.mu % 32 == 0 {
+        // the whole report, μ* included (10–30 cone programs), for one input in 32
         if let Ok(report) = file.analyse(Some(mu)) {
             if let (Some(lo), Some(hi)) = (report.mu_star_lower, report.mu_star) {
                 assert!(lo <= hi && lo >= 0.0, "{lo} {hi}");

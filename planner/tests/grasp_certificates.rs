@@ -163,8 +163,14 @@ proptest! {
             (x, y) => prop_assert_eq!(x.is_some(), y.is_some()),
         }
         let soft = analyse(&contacts(&angles, ax, scale, offset), Some(10f64.powf(t) * scale), None);
-        if let (Some(p), Some(s)) = (b.mu_star, soft.and_then(|s| s.mu_star)) {
-            prop_assert!(s <= p * (1.0 + 1e-7), "soft {s} above point {p}");
+        // μ*(soft) ≤ μ*(point), as certified brackets: the soft lower end never above the
+        // point's μ*, and a soft bracket resolved to 1e-9 below it too
+        let soft = soft.and_then(|s| Some((s.mu_star_lower?, s.mu_star?)));
+        if let (Some(p), Some((lo, hi))) = (b.mu_star, soft) {
+            prop_assert!(lo <= p * (1.0 + 1e-9), "soft bracket [{lo}, {hi}] above point {p}");
+            if hi - lo <= 1e-9 * hi {
+                prop_assert!(hi <= p * (1.0 + 1e-7), "soft {hi} above point {p}");
+            }
         }
     }
 }

@@ -215,9 +215,8 @@ impl std::fmt::Debug for HandModel {
 /// A finger is in contact where `|h_i| ≤ CONTACT_TOL × size` (size: the object's radius).
 const CONTACT_TOL: f64 = 1e-9;
 
-/// The least lift, relative to the object's size: a thousand times the contact tolerance, so
-/// that a lifted finger is never taken for one in contact.
-pub const MIN_LIFT: f64 = 1e-6;
+mod scale;
+pub use scale::MIN_LIFT;
 
 impl HandModel {
     /// The model of a hand spec, evaluated by tapes compiled from its expressions.
@@ -256,45 +255,6 @@ impl HandModel {
     /// The largest `|h_i|` of a finger in contact: `1e-9 ×` [`Self::size`].
     pub fn contact_tol(&self) -> f64 {
         CONTACT_TOL * self.size
-    }
-
-    /// Refuse lengths and forces of the spec that the planner cannot resolve at the object's
-    /// size: a lift below [`MIN_LIFT`] of it (a lifted finger would count as touching), a
-    /// fingertip radius above ten times it, a commanded penetration `squeeze / stiffness`
-    /// beyond it (the tip targets would be meaningless, `inf` at `stiffness = 5e-324`).
-    pub fn check_scale(&self) -> Result<(), HandError> {
-        let h = &self.hand;
-        let size = self.size;
-        if !(size.is_finite() && size > 0.0) {
-            return Err(HandError::Scale {
-                key: "object surface",
-                value: size,
-                reason: "the surface's sample points have no finite, nonzero extent".into(),
-            });
-        }
-        if h.lift < MIN_LIFT * size {
-            return Err(HandError::Scale {
-                key: "contact lift",
-                value: h.lift,
-                reason: format!("below {MIN_LIFT:e} of the object's size {size:.4e}: a lifted finger could not be told from one in contact (contact tolerance {:.1e}); lift by at least {:.1e}", self.contact_tol(), MIN_LIFT * size),
-            });
-        }
-        if h.radius > 10.0 * size {
-            return Err(HandError::Scale {
-                key: "contact radius",
-                value: h.radius,
-                reason: format!("more than ten times the object's size {size:.4e}"),
-            });
-        }
-        let depth = h.squeeze / h.stiffness;
-        if depth.is_nan() || depth > size {
-            return Err(HandError::Scale {
-                key: "contact stiffness",
-                value: h.stiffness,
-                reason: format!("the commanded penetration squeeze / stiffness = {depth:.3e} is more than the object's size {size:.4e}; raise the stiffness or lower the squeeze"),
-            });
-        }
-        Ok(())
     }
 
     /// +1 when `c_u × c_v` points out of the object, −1 otherwise (checked against the

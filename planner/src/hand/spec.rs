@@ -115,6 +115,7 @@ struct RawKinematics {
 }
 
 mod chain_spec;
+mod checks;
 mod contact;
 pub use contact::{DEFAULT_SAFETY, FORCE_RANGE, MAX_SAFETY, MU_RANGE};
 
@@ -337,18 +338,7 @@ impl HandSpec {
         })?;
         let params: Vec<(String, f64)> = raw.parameters.into_iter().collect();
         let pnames: Vec<String> = params.iter().map(|p| p.0.clone()).collect();
-        for (n, v) in &params {
-            if !v.is_finite() {
-                return Err(err(file, format!("parameter `{n}`"), "value is not finite"));
-            }
-            if !lie_core::parse::is_expression_name(n) {
-                return Err(err(
-                    file,
-                    format!("parameter `{n}`"),
-                    "not usable in expressions (letters, digits and _, not starting with a digit, not a keyword)",
-                ));
-            }
-        }
+        checks::parameters(&params, file)?;
         let uv = vec!["u".to_string(), "v".to_string()];
         if let Some(p) = pnames.iter().find(|p| uv.contains(p)) {
             return Err(err(
@@ -368,26 +358,8 @@ impl HandSpec {
         )?;
         let cu = c.map(|id| surface_pool.diff(id, 0));
         let cv = c.map(|id| surface_pool.diff(id, 1));
-        let [u0, u1] = raw.object.u;
-        if !(u0.is_finite() && u1.is_finite() && u0 < u1) {
-            return Err(err(
-                file,
-                "object u",
-                format!("needs finite [low, high] with low < high, got [{u0}, {u1}]"),
-            ));
-        }
-        if let Some(k) = raw
-            .kinematics
-            .iter()
-            .enumerate()
-            .find_map(|(i, k)| raw.kinematics[..i].iter().find(|e| e.name == k.name))
-        {
-            return Err(err(
-                file,
-                format!("kinematics `{}`", k.name),
-                "duplicate kinematics name (each [[kinematics]] needs its own)",
-            ));
-        }
+        checks::u_range(raw.object.u, file)?;
+        checks::unique_kinematics(raw.kinematics.iter().map(|k| k.name.as_str()), file)?;
         let mut kinematics = Vec::new();
         let mut chains = Vec::new();
         let resolved: Vec<chain_spec::Resolved> = raw
@@ -403,30 +375,7 @@ impl HandSpec {
             if let Some(j) = k.joints.iter().find(|j| pnames.contains(j)) {
                 return Err(err(file, &loc, format!("joint `{j}` is also a parameter")));
             }
-            if let Some(j) = k
-                .joints
-                .iter()
-                .find(|j| !lie_core::parse::is_expression_name(j))
-            {
-                return Err(err(
-                    file,
-                    &loc,
-                    format!("joint name `{j}` cannot be used in the chain's expressions (it reads as a number, keyword or operator there); rename it to letters, digits and _"),
-                ));
-            }
-            if let Some((i, j)) = k
-                .joints
-                .iter()
-                .enumerate()
-                .find(|(i, j)| k.joints[..*i].contains(j))
-                .map(|(i, j)| (i + 1, j))
-            {
-                return Err(err(
-                    file,
-                    &loc,
-                    format!("joint `{j}` is named twice (joint {i})"),
-                ));
-            }
+            checks::joint_names(&k.joints, file, &loc)?;
             let mut pool = Pool::new();
             let tip = three(
                 &mut pool,
@@ -514,39 +463,7 @@ impl HandSpec {
                         ),
                     )
                 })?;
-            let rn = f.ray.iter().map(|v| v * v).sum::<f64>().sqrt();
-            if !(rn > 0.0 && rn.is_finite()) {
-                return Err(err(
-                    file,
-                    format!("{loc} ray"),
-                    format!("must be a nonzero finite direction, got {:?}", f.ray),
-                ));
-            }
-            if f.base.iter().any(|v| !v.is_finite()) {
-                return Err(err(
-                    file,
-                    format!("{loc} base"),
-                    format!("must be three finite numbers, got {:?}", f.base),
-                ));
-            }
-            if !f.yaw.is_finite() {
-                return Err(err(
-                    file,
-                    format!("{loc} yaw"),
-                    format!("must be a finite angle (radians), got {}", f.yaw),
-                ));
-            }
-            if let Some(g) = f
-                .guess
-                .as_ref()
-                .filter(|g| g.iter().any(|v| !v.is_finite()))
-            {
-                return Err(err(
-                    file,
-                    format!("{loc} guess"),
-                    format!("joint values must be finite, got {g:?}"),
-                ));
-            }
+            let rn = checks::finger_numbers(f, file, &loc)?;
             if let Some(g) = &f.guess {
                 if g.len() != resolved[kinematics].joints.len() {
                     return Err(err(
