@@ -323,9 +323,6 @@ pub(crate) fn margin(local: &Local, mu: f64, d: &[f64]) -> Option<Margin> {
         colptr.push(rowval.len());
     }
     let a = CscMatrix::new(m, nx, colptr, rowval, nzval);
-    let p = CscMatrix::zeros((nx, nx));
-    let mut q = vec![0.0; nx];
-    q[nx - 1] = -1.0;
     let mut b = vec![0.0; m];
     b[6] = 1.0;
     let mut cones = vec![
@@ -333,21 +330,8 @@ pub(crate) fn margin(local: &Local, mu: f64, d: &[f64]) -> Option<Margin> {
         SupportedConeT::NonnegativeConeT(k),
     ];
     cones.extend((0..k).map(|_| SupportedConeT::SecondOrderConeT(w)));
-    let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .tol_gap_abs(1e-13)
-        .tol_gap_rel(1e-13)
-        .tol_feas(1e-13)
-        .max_iter(100)
-        .build()
-        .ok()?;
-    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).ok()?;
-    solver.solve();
-    let s = &solver.solution;
-    if !matches!(s.status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
-        return None;
-    }
-    let mut f = s.x[..nx - 1].to_vec();
+    let (x, z) = maximise_last(&a, &b, &cones, Some(1e-13))?;
+    let mut f = x[..nx - 1].to_vec();
     if !local.project(&mut f) {
         return None;
     }
@@ -356,9 +340,9 @@ pub(crate) fn margin(local: &Local, mu: f64, d: &[f64]) -> Option<Margin> {
         f.iter_mut().for_each(|v| *v /= total);
     }
     let mut twist = [0.0; 6];
-    twist.copy_from_slice(&s.z[..6]);
+    twist.copy_from_slice(&z[..6]);
     Some(Margin {
-        t: s.x[nx - 1],
+        t: x[nx - 1],
         f,
         twist,
     })
@@ -503,27 +487,14 @@ fn margin_nonneg(local: &Local) -> Option<Margin> {
         push(7 + i, k, 1.0);
     }
     let a = CscMatrix::new_from_triplets(7 + k, nx, trip.0, trip.1, trip.2);
-    let p = CscMatrix::zeros((nx, nx));
-    let mut q = vec![0.0; nx];
-    q[k] = -1.0;
     let mut b = vec![0.0; 7 + k];
     b[6] = 1.0;
     let cones = [
         SupportedConeT::ZeroConeT(7),
         SupportedConeT::NonnegativeConeT(k),
     ];
-    let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .max_iter(100)
-        .build()
-        .ok()?;
-    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).ok()?;
-    solver.solve();
-    let s = &solver.solution;
-    if !matches!(s.status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
-        return None;
-    }
-    let mut f = s.x[..k].to_vec();
+    let (x, _) = maximise_last(&a, &b, &cones, None)?;
+    let mut f = x[..k].to_vec();
     if !local.project(&mut f) {
         return None;
     }
@@ -533,4 +504,28 @@ fn margin_nonneg(local: &Local) -> Option<Margin> {
         f,
         twist: [0.0; 6],
     })
+}
+
+/// Maximise the last variable of `x` subject to `A x + s = b`, `s ∈ cones` (Clarabel, quiet, at
+/// most 100 iterations, tolerances `tol` where given); the primal and dual solutions where the
+/// solver reports success.
+fn maximise_last(
+    a: &CscMatrix<f64>,
+    b: &[f64],
+    cones: &[SupportedConeT<f64>],
+    tol: Option<f64>,
+) -> Option<(Vec<f64>, Vec<f64>)> {
+    let nx = a.n;
+    let p = CscMatrix::zeros((nx, nx));
+    let mut q = vec![0.0; nx];
+    q[nx - 1] = -1.0;
+    let mut settings = DefaultSettingsBuilder::default();
+    settings.verbose(false).max_iter(100);
+    if let Some(t) = tol {
+        settings.tol_gap_abs(t).tol_gap_rel(t).tol_feas(t);
+    }
+    let mut solver = DefaultSolver::new(&p, &q, a, b, cones, settings.build().ok()?).ok()?;
+    solver.solve();
+    let s = solver.solution;
+    matches!(s.status, SolverStatus::Solved | SolverStatus::AlmostSolved).then_some((s.x, s.z))
 }
