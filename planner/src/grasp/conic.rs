@@ -39,6 +39,9 @@ pub(crate) const GAP: f64 = 1e-9;
 /// Rounds of the search (each one or two cone programs); it converges in a handful.
 const MAX_ROUNDS: usize = 60;
 
+/// Probes that certify neither side before the bisection gives up (the solver's resolution).
+const MAX_UNRESOLVED: usize = 3;
+
 /// The largest μ searched: a grasp that needs more is not force closure at any real friction.
 pub(crate) const MAX_MU: f64 = 1e6;
 
@@ -377,7 +380,7 @@ pub(crate) fn least_friction(local: &Local) -> Result<(f64, f64, Vec<f64>), Gras
     // bisection: each probe certifies from above (a force inside every cone) or below (a
     // twist); where neither certifies, the probe is the floor of what can be resolved and the
     // upper bound is still lowered toward it
-    let (mut floor, mut near_hi_tried) = (lo, false);
+    let (mut floor, mut near_hi_tried, mut unresolved) = (lo, false, 0);
     for _ in 0..MAX_ROUNDS {
         let base = lo.max(floor);
         if hi <= base * (1.0 + GAP) || hi <= 1e-12 {
@@ -408,7 +411,12 @@ pub(crate) fn least_friction(local: &Local) -> Result<(f64, f64, Vec<f64>), Gras
         if l > lo {
             lo = l;
         } else {
+            // the solver's resolution is reached near here: a few more probes above it, no more
             floor = floor.max(mid);
+            unresolved += 1;
+            if unresolved >= MAX_UNRESOLVED {
+                break;
+            }
         }
     }
     Ok((lo.min(hi), hi, best))
