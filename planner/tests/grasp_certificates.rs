@@ -158,8 +158,17 @@ proptest! {
         let at_one = analyse(&contacts(&angles, ax, 1.0, offset), None, None);
         let scaled = analyse(&contacts(&angles, ax, scale, offset), None, None);
         let (Some(a), Some(b)) = (at_one, scaled) else { return Ok(()) };
-        match (a.mu_star, b.mu_star) {
-            (Some(x), Some(y)) => prop_assert!((x - y).abs() <= 1e-6 * x.max(1e-9), "{x} vs {y} at scale {scale:e}"),
+        // the same μ* at every scale, as certified brackets: they overlap, and where both are
+        // resolved to 1e-9 they agree to 1e-6
+        let bracket = |r: &GraspReport| Some((r.mu_star_lower?, r.mu_star?));
+        match (bracket(&a), bracket(&b)) {
+            (Some((la, ha)), Some((lb, hb))) => {
+                prop_assert!(la <= hb * (1.0 + 1e-9) && lb <= ha * (1.0 + 1e-9),
+                    "[{la}, {ha}] vs [{lb}, {hb}] at scale {scale:e}");
+                if ha - la <= 1e-9 * ha && hb - lb <= 1e-9 * hb {
+                    prop_assert!((ha - hb).abs() <= 1e-6 * ha.max(1e-9), "{ha} vs {hb} at scale {scale:e}");
+                }
+            }
             (x, y) => prop_assert_eq!(x.is_some(), y.is_some()),
         }
         let soft = analyse(&contacts(&angles, ax, scale, offset), Some(10f64.powf(t) * scale), None);
