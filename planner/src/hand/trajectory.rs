@@ -290,6 +290,15 @@ pub const MAX_RATE: f64 = 10_000.0;
 /// solve: about a minute of work, some hundreds of MB of output).
 pub const MAX_SAMPLES: usize = 1_000_000;
 
+/// The largest joint change between two frames (what the time law moves by).
+fn joint_delta(a: &super::Frame, b: &super::Frame) -> f64 {
+    a.joints
+        .iter()
+        .flatten()
+        .zip(b.joints.iter().flatten())
+        .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()))
+}
+
 /// How many samples [`trajectory`] takes for `plan` at `rate`, counted before any sampling
 /// work from the time law alone (dwells and move times).
 fn sample_count(plan: &HandPlan, motion: &super::Motion, rate: f64) -> f64 {
@@ -297,12 +306,7 @@ fn sample_count(plan: &HandPlan, motion: &super::Motion, rate: f64) -> f64 {
     let mut n = 1.0;
     for (k, seg) in plan.segments.iter().enumerate() {
         let (a, b) = (&plan.frames[k], &plan.frames[k + 1]);
-        let delta = a
-            .joints
-            .iter()
-            .flatten()
-            .zip(b.joints.iter().flatten())
-            .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+        let delta = joint_delta(a, b);
         n += steps(motion.move_time(delta));
         if seg.role != Role::Flow && motion.dwell > 0.0 {
             n += steps(motion.dwell);
@@ -378,12 +382,7 @@ pub fn trajectory(
                 .map(|(p, q)| [0, 1, 2].map(|c| p[c] + w * (q[c] - p[c])))
                 .collect()
         };
-        let delta = a
-            .joints
-            .iter()
-            .flatten()
-            .zip(b.joints.iter().flatten())
-            .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+        let delta = joint_delta(a, b);
         let total = motion.move_time(delta);
         let steps = |d: f64| ((d * rate).ceil() as usize).max(1);
         let (dwell_before, dwell_after) = match seg.role {
