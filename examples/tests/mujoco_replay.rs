@@ -4,29 +4,34 @@
 //! at every subsegment end and at the end, never dropped — the egg (four point-contact
 //! fingers), the ellipsoid (three soft fingers) and the egg on its URDF finger chains.
 //!
-//! Needs Python 3 with the `mujoco` package (`.ci/run` installs it: `pip install mujoco`). Set
-//! `STRATA_SKIP_MUJOCO=1` to skip it on a machine without them (it says so when it does).
+//! Needs Python 3 with the `mujoco` package: the test finds it or provisions it itself (a venv
+//! under `target/strata-venv/`, created once and reused; `strata_tests::python`). Set
+//! `STRATA_SKIP_MUJOCO=1` to skip it on a machine without network access (it says so when it
+//! does).
 
+use std::path::PathBuf;
 use std::process::Command;
 
-fn mujoco_ready() -> bool {
+/// The interpreter with MuJoCo, or `None` where the replay is skipped.
+fn mujoco_python() -> Option<PathBuf> {
     if std::env::var_os("STRATA_SKIP_MUJOCO").is_some() {
         eprintln!("skipped: STRATA_SKIP_MUJOCO is set");
-        return false;
+        return None;
     }
-    let ready = Command::new("python3")
-        .args(["-c", "import mujoco"])
-        .status()
-        .is_ok_and(|s| s.success());
-    assert!(
-        ready,
-        "the physics replay needs python3 with mujoco: `python3 -m pip install mujoco` (or set STRATA_SKIP_MUJOCO=1)"
-    );
-    true
+    match strata_tests::python::python_with(&[("mujoco", "mujoco")]) {
+        Ok(p) => Some(p),
+        Err(e) => panic!(
+            "the physics replay needs python3 with mujoco: {e} (or set STRATA_SKIP_MUJOCO=1)"
+        ),
+    }
 }
 
 /// Replay the planner's task; the script's report.
-fn replay(planner: &planner::hand::HandPlanner, name: &str) -> serde_json::Value {
+fn replay(
+    python: &std::path::Path,
+    planner: &planner::hand::HandPlanner,
+    name: &str,
+) -> serde_json::Value {
     let dir = std::env::temp_dir().join(format!("strata_replay_{name}_{}", std::process::id()));
     let opts = planner::hand::report::ReportOptions {
         mjcf: Some(&dir),
@@ -34,11 +39,7 @@ fn replay(planner: &planner::hand::HandPlanner, name: &str) -> serde_json::Value
     };
     planner::hand::report::run_hand(planner, &opts, &mut |_, _| {}).unwrap();
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/replay/mujoco_replay.py");
-    let out = Command::new("python3")
-        .arg(script)
-        .arg(&dir)
-        .output()
-        .unwrap();
+    let out = Command::new(python).arg(script).arg(&dir).output().unwrap();
     let _ = std::fs::remove_dir_all(&dir);
     let report = String::from_utf8_lossy(&out.stdout);
     // exit 1 means "not within 5°": the caller judges; anything else is a failure to run
@@ -60,16 +61,23 @@ fn assert_held(v: &serde_json::Value, subsegments: usize) {
 
 #[test]
 fn the_egg_is_held_through_its_full_turn_in_mujoco() {
-    if mujoco_ready() {
-        assert_held(&replay(&strata_examples::egg_hand::planner(), "egg"), 10);
+    if let Some(py) = mujoco_python() {
+        assert_held(
+            &replay(&py, &strata_examples::egg_hand::planner(), "egg"),
+            10,
+        );
     }
 }
 
 #[test]
 fn the_ellipsoid_is_held_through_its_turn_in_mujoco() {
-    if mujoco_ready() {
+    if let Some(py) = mujoco_python() {
         assert_held(
-            &replay(&strata_examples::ellipsoid_hand::planner(), "ellipsoid"),
+            &replay(
+                &py,
+                &strata_examples::ellipsoid_hand::planner(),
+                "ellipsoid",
+            ),
             6,
         );
     }
@@ -81,9 +89,9 @@ fn the_egg_on_its_urdf_finger_chains_is_held_in_mujoco() {
     // has the finger chains (links colliding with the egg, fingertip servos through the
     // chain) instead of Cartesian fingertips. It drifts more than they do (3.6° at the end
     // against 0.2°, measured: the fingertip spheres turn with their links; BENCHMARKS.md)
-    if !mujoco_ready() {
+    let Some(py) = mujoco_python() else {
         return;
-    }
+    };
     let specs = concat!(env!("CARGO_MANIFEST_DIR"), "/specs");
     let text = std::fs::read_to_string(format!("{specs}/egg_hand.toml")).unwrap();
     let (a, b) = (
@@ -98,6 +106,6 @@ fn the_egg_on_its_urdf_finger_chains_is_held_in_mujoco() {
     let hand =
         planner::hand::HandSpec::from_toml(&spec, &format!("{specs}/egg_urdf.toml")).unwrap();
     let planner = planner::hand::HandPlanner::from_spec(&hand).unwrap();
-    let v = replay(&planner, "egg_urdf");
+    let v = replay(&py, &planner, "egg_urdf");
     assert_held(&v, 10);
 }
