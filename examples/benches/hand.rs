@@ -6,7 +6,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use lie_core::eval::{InterpretedSystem, SystemEval};
 use lie_core::stratified::StratifiedExtension;
-use planner::hand::{HandPlanner, HandSpec};
+use planner::hand::{HandData, HandPlanner, HandSpec};
 use std::path::PathBuf;
 
 fn hands(c: &mut Criterion) {
@@ -54,12 +54,20 @@ fn hands(c: &mut Criterion) {
         g.bench_function(format!("{name}/plan/generated"), |b| {
             // a fresh planner (generated: no I/O, no symbolic work): no force-closure results
             // carried between runs
-            b.iter(|| generated().plan_with(&task, false, &mut |_, _| {}).unwrap())
+            b.iter(|| {
+                let p = generated();
+                let untraced = p.settings().traced(false);
+                p.plan_with(&task, &untraced, &mut HandData::new(), &mut |_, _| {})
+                    .unwrap()
+            })
         });
         g.bench_function(format!("{name}/plan/interpreted"), |b| {
+            let untraced = interpreted.settings().traced(false);
+            // a fresh workspace each run: no force-closure results carried between runs
             b.iter(|| {
-                interpreted.model().clear_cache();
-                interpreted.plan_with(&task, false, &mut |_, _| {}).unwrap()
+                interpreted
+                    .plan_with(&task, &untraced, &mut HandData::new(), &mut |_, _| {})
+                    .unwrap()
             })
         });
         g.bench_function(format!("{name}/plan+trace/generated"), |b| {

@@ -62,10 +62,21 @@ fn a_generated_hand_planner_matches_the_run_time_one() {
         Some(strata_examples::egg_hand::FINGERPRINT)
     );
     let task = strata_examples::egg_hand::task();
-    let a = generated.plan_with(&task, false, &mut |_, _| {}).unwrap();
+    let untraced = generated.settings().traced(false);
+    let mut data = planner::hand::HandData::new();
+    let a = generated
+        .plan_with(&task, &untraced, &mut data, &mut |_, _| {})
+        .unwrap();
     let run_time = planner::hand::HandPlanner::from_file(&spec("egg_hand")).unwrap();
     assert_eq!(run_time.fingerprint(), None);
-    let b = run_time.plan_with(&task, false, &mut |_, _| {}).unwrap();
+    let b = run_time
+        .plan_with(
+            &task,
+            &untraced,
+            &mut planner::hand::HandData::new(),
+            &mut |_, _| {},
+        )
+        .unwrap();
     assert_eq!(a.segments.len(), b.segments.len());
     assert!((a.mu_max - b.mu_max).abs() < 1e-9);
     assert!(a.rotation_error < 1e-10 && b.rotation_error < 1e-10);

@@ -28,7 +28,7 @@ const COORDINATE_TOLERANCES: Tolerances = Tolerances {
 };
 
 /// Planner settings.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct PlannerConfig {
     /// Number of subsegments of the nominal path in each pass.
     pub segments: usize,

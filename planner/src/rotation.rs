@@ -1,6 +1,6 @@
 //! Rotations in 3D on nalgebra (products, axis–angle rotations, cross products), plus what
 //! nalgebra lacks: the Cayley (Gibbs) chart used for the object orientation of a hand
-//! (`R = cay(q) R_0`). Matrices travel as row-major arrays ([`Mat3`]), the form the plan
+//! (`R = R_0 cay(q)`). Matrices travel as row-major arrays ([`Mat3`]), the form the plan
 //! document writes.
 //!
 //! ```

@@ -79,7 +79,7 @@ pub struct StratSegment {
 pub const MIN_LIFTED_FLOW: f64 = 1e-13;
 
 /// Settings of the stratified planner.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct StratifiedConfig {
     /// Settings of the smooth planner on the bottom stratum.
     pub planner: PlannerConfig,

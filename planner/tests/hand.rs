@@ -97,7 +97,9 @@ fn verify(model: &HandModel, layout: &Layout, p: &HandPlan) -> (Mat3, f64, f64) 
                 x[s + 2] = 1.0; // out of contact
             }
         }
-        let mu = model.mu_star(&x).unwrap();
+        let mu = model
+            .mu_star(&mut planner::hand::HandData::new(), &x)
+            .unwrap();
         assert!(mu < model.hand.mu, "segment {k}: μ* = {mu}");
         worst_mu = worst_mu.max(mu);
     }

@@ -366,7 +366,10 @@ fn closed_loop_replans_from_the_measured_object_and_reanchors_the_fingertips() {
             .map(|f| [f[0] + 0.01, f[1] - 0.01])
             .collect(),
     };
-    let rest = planner.replan(&task, &resume).unwrap();
+    let (settings, mut data) = (planner.settings(), planner::hand::HandData::new());
+    let rest = planner
+        .replan(&task, &resume, &settings, &mut data)
+        .unwrap();
     assert_eq!(rest.pieces.len(), 6);
     assert!(rest.rotation_error < 1e-9, "{}", rest.rotation_error);
     assert!(rest.contact_error < 1e-8, "{}", rest.contact_error);
@@ -376,7 +379,10 @@ fn closed_loop_replans_from_the_measured_object_and_reanchors_the_fingertips() {
         contacts: vec![[0.0, 0.0]],
         ..resume
     };
-    let e = planner.replan(&task, &bad).unwrap_err().to_string();
+    let e = planner
+        .replan(&task, &bad, &settings, &mut data)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("1 contacts, the hand 4 fingers"), "{e}");
 }
 
@@ -504,14 +510,16 @@ fn first_subsegment(order_strata: bool, aim_visits: bool) -> (planner::stratifie
         let uv = m.nominal_contact(i, &r1, Some([x[s], x[s + 1]])).unwrap();
         goal[s..s + 2].copy_from_slice(&uv);
     }
-    let psi = |y: &[f64]| m.psi(y);
+    let settings = hp.settings();
+    let data = std::cell::RefCell::new(planner::hand::HandData::new());
+    let psi = |y: &[f64]| m.psi(&mut data.borrow_mut(), y, settings.planning_mu());
     let params: Vec<f64> = m.hand.params.iter().map(|p| p.1).collect();
     // the task's own settings, without halvings, the two gait choices as asked
     let cfg = StratifiedConfig {
         max_halvings: 0,
         order_strata,
         aim_visits,
-        ..m.stratified_config()
+        ..settings.stratified.clone()
     };
     let plan = StratifiedPlanner::new(strata, ext, hp.layout(), &params, cfg)
         .unwrap()
@@ -519,7 +527,7 @@ fn first_subsegment(order_strata: bool, aim_visits: bool) -> (planner::stratifie
         .plan(&x, &goal)
         .unwrap();
     assert!(plan.error < 1e-11);
-    (plan, m.planning_mu())
+    (plan, settings.planning_mu())
 }
 
 #[test]

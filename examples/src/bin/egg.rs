@@ -10,7 +10,7 @@
 //! (`specs/ellipsoid_hand.toml`); `--interpreted` uses the run-time tapes instead; `--time N`
 //! only plans (no figures), N times, and prints the median time split by stage.
 
-use planner::hand::HandPlanner;
+use planner::hand::{HandData, HandPlanner};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -146,11 +146,11 @@ fn time_plans(planner: &HandPlanner, n: usize) -> Result<String, String> {
     let task = planner.task().unwrap_or_default();
     let mut runs = Vec::new();
     for _ in 0..n.max(1) {
-        // as a fresh planner would: no force-closure results carried between runs
-        planner.model().clear_cache();
+        // a fresh workspace each run: no force-closure results carried between runs
+        let untraced = planner.settings().traced(false);
         let t0 = std::time::Instant::now();
         let plan = planner
-            .plan_with(&task, false, &mut |_, _| {})
+            .plan_with(&task, &untraced, &mut HandData::new(), &mut |_, _| {})
             .map_err(|e| e.to_string())?;
         runs.push((t0.elapsed(), plan.times));
     }

@@ -22,7 +22,7 @@ use crate::tape::Tape;
 use crate::LieError;
 
 /// Numeric evaluation of a system's fields, brackets, Jacobians and constraints.
-pub trait SystemEval {
+pub trait SystemEval: Send + Sync {
     /// Name of the system.
     fn name(&self) -> &str;
     /// Number of states n.

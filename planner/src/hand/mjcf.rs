@@ -30,8 +30,8 @@
 //! trajectory starts. Fingers given by tip expressions have no joints with axes to
 //! build, so they are Cartesian fingertips; their joint angles are in `joints.csv`.
 
+use super::hand_plan::HandPlan;
 use super::model::{HandError, HandModel};
-use super::task::HandPlan;
 use super::trajectory::Trajectory;
 use crate::rotation::{cross, dot, Mat3};
 use std::fmt::Write;

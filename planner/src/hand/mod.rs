@@ -9,7 +9,9 @@
 //! | the rotation task, the time law of the joints | [`rotation_task`], [`motion`] |
 //! | the stratified system of a hand | [`strata`] |
 //! | numeric evaluation of surface and chains (tapes or generated) | [`geometry`] |
-//! | surface, contact frames, μ* along the motion | [`model`] |
+//! | surface, contact frames, μ* along the motion (the immutable model) | [`model`] |
+//! | the per-run workspace (μ* memo, force-closure time) | [`HandData`] |
+//! | the settings of a plan (μ, safety, trace, the stratified planner's) | [`PlanSettings`] |
 //! | forward and inverse kinematics, the hand Jacobian | [`kinematics`] |
 //! | links against the object and each other | [`clearance`] |
 //! | the planner of a hand, generated or run-time | [`planner`] |
@@ -20,7 +22,9 @@
 
 pub mod chain;
 pub mod clearance;
+mod data;
 pub mod geometry;
+mod hand_plan;
 pub mod kinematics;
 pub mod mjcf;
 pub mod model;
@@ -28,19 +32,22 @@ pub mod motion;
 pub mod planner;
 pub mod report;
 pub mod rotation_task;
+mod settings;
 pub mod spec;
 pub mod strata;
+mod summary;
 pub mod task;
 pub mod trajectory;
 
+pub use data::HandData;
 pub use geometry::{HandGeometry, TapeGeometry};
+pub use hand_plan::{Frame, HandPlan, PieceReport, Resume, StageTimes};
 pub use model::{HandError, HandModel};
 pub use motion::Motion;
 pub use planner::{GeneratedHand, HandPlanner};
 pub use rotation_task::{Task, TaskError, MAX_SUBSEGMENTS};
+pub use settings::PlanSettings;
 pub use spec::{ChainExprs, ContactModel, Finger, Hand, HandSpec, Kinematics};
-pub use task::{
-    least_friction_for_task, plan_rotation, plan_rotation_from, Frame, HandPlan, PieceReport,
-    Resume, StageTimes,
-};
+pub use summary::PlanSummary;
+pub use task::{least_friction_for_task, plan_rotation, with_least_friction, HandSystems};
 pub use trajectory::{Sample, Trajectory};

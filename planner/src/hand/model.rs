@@ -2,14 +2,13 @@
 //! frames, nominal contacts on rays and force closure along the motion (the fingers'
 //! kinematics are in [`super::kinematics`]).
 
+use super::data::HandData;
 use super::geometry::{HandGeometry, TapeGeometry};
 use super::spec::{Hand, HandSpec};
 use crate::grasp::{least_friction_with, squeeze, Contact, ContactForce, GraspError};
 use crate::plan::PlanError;
 use crate::rotation::{apply, cayley, cross, dot, mul, transpose, Mat3};
-use std::cell::RefCell;
-use std::collections::HashMap;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 /// What went wrong with a hand or its task.
 #[derive(Debug, thiserror::Error)]
@@ -197,10 +196,7 @@ pub struct HandModel {
     pub(crate) geometry: Box<dyn HandGeometry>,
     orient: f64,
     size: f64,
-    cache: RefCell<HashMap<Vec<u64>, Result<f64, GraspError>>>,
-    closure_time: RefCell<Duration>,
-    mu: std::cell::Cell<f64>,
-    grid: std::cell::OnceCell<super::clearance::SurfaceGrid>,
+    grid: std::sync::OnceLock<super::clearance::SurfaceGrid>,
 }
 
 impl std::fmt::Debug for HandModel {
@@ -234,12 +230,8 @@ impl HandModel {
             geometry,
             orient: 1.0,
             size: 1.0,
-            cache: RefCell::new(HashMap::new()),
-            closure_time: RefCell::new(Duration::ZERO),
-            mu: std::cell::Cell::new(0.0),
-            grid: std::cell::OnceCell::new(),
+            grid: std::sync::OnceLock::new(),
         };
-        m.mu.set(m.hand.mu);
         let (orient, size) = m.outward_sign_and_size();
         m.orient = orient;
         m.size = size;
@@ -367,26 +359,31 @@ impl HandModel {
     }
 
     /// Least friction coefficient μ* for force closure of the fingers touching the object in
-    /// `x`, with the hand's contact model (the full search; memoised on the contact
+    /// `x`, with the hand's contact model (the full search; memoised in `data` on the contact
     /// coordinates).
-    pub fn mu_star(&self, x: &[f64]) -> Result<f64, GraspError> {
+    pub fn mu_star(&self, data: &mut HandData, x: &[f64]) -> Result<f64, GraspError> {
         let key = self.contact_key(x);
-        if let Some(r) = self.cache.borrow().get(&key) {
+        if let Some(r) = data.mu_star.get(&key) {
             return r.clone();
         }
         let t0 = Instant::now();
         let r = least_friction_with(&self.contacts(x), self.hand.model).map(|(m, _)| m);
-        *self.closure_time.borrow_mut() += t0.elapsed();
-        self.cache.borrow_mut().insert(key, r.clone());
+        data.closure_time += t0.elapsed();
+        data.mu_star.insert(key, r.clone());
         r
     }
 
-    /// The internal force with the largest cone margin at the hand's μ among the fingers
-    /// touching the object in `x` (see [`squeeze`]), spread over all fingers (`None` lifted).
-    pub fn squeeze(&self, x: &[f64]) -> Result<Vec<Option<ContactForce>>, GraspError> {
+    /// The internal force with the largest cone margin at `mu` among the fingers touching the
+    /// object in `x` (see [`squeeze`]), spread over all fingers (`None` lifted).
+    pub fn squeeze(
+        &self,
+        data: &mut HandData,
+        x: &[f64],
+        mu: f64,
+    ) -> Result<Vec<Option<ContactForce>>, GraspError> {
         let t0 = Instant::now();
-        let cert = squeeze(&self.contacts(x), self.hand.model, self.planning_mu());
-        *self.closure_time.borrow_mut() += t0.elapsed();
+        let cert = squeeze(&self.contacts(x), self.hand.model, mu);
+        data.closure_time += t0.elapsed();
         let mut forces = cert?.forces.into_iter();
         Ok(self
             .in_contact(x)
@@ -395,70 +392,34 @@ impl HandModel {
             .collect())
     }
 
-    /// `Ψ(x) = μ/s − μ*(x)`: positive only where the grasp is force closure with the hand's μ
-    /// divided by its safety factor `s` ([`Self::planning_mu`]).
+    /// `Ψ(x) = μ_p − μ*(x)` (seed eq. 17 as a stability function): positive only where the
+    /// grasp is force closure with `μ_p` ([`PlanSettings::planning_mu`], the hand's μ over its
+    /// safety factor).
     ///
     /// Adding a contact never needs more friction (its force may be taken arbitrarily small),
     /// so where the same grasp minus one finger is already known to be force closure with
-    /// `μ*' < μ`, `μ − μ*'` is returned: a lower bound of Ψ, positive, found without a search
-    /// (the gait places a finger right after the others held the object).
-    pub fn psi(&self, x: &[f64]) -> f64 {
+    /// `μ*' < μ_p`, `μ_p − μ*'` is returned: a lower bound of Ψ, positive, found without a
+    /// search (the gait places a finger right after the others held the object).
+    ///
+    /// [`PlanSettings::planning_mu`]: super::PlanSettings::planning_mu
+    pub fn psi(&self, data: &mut HandData, x: &[f64], planning_mu: f64) -> f64 {
         let mask = self.in_contact(x);
         if mask.iter().filter(|&&c| c).count() > 1 {
             let mut y = x.to_vec();
             for (i, _) in mask.iter().enumerate().filter(|&(_, &c)| c) {
                 let h = Hand::finger_state(i) + 2;
                 y[h] = 1.0;
-                let known = self.cache.borrow().get(&self.contact_key(&y)).cloned();
+                let known = data.mu_star.get(&self.contact_key(&y)).cloned();
                 y[h] = x[h];
-                let mu = self.planning_mu();
-                if let Some(Ok(m)) = known.filter(|r| r.as_ref().is_ok_and(|m| *m < mu)) {
-                    return mu - m;
+                if let Some(Ok(m)) = known.filter(|r| r.as_ref().is_ok_and(|m| *m < planning_mu)) {
+                    return planning_mu - m;
                 }
             }
         }
-        match self.mu_star(x) {
-            Ok(m) => self.planning_mu() - m,
+        match self.mu_star(data, x) {
+            Ok(m) => planning_mu - m,
             Err(_) => -1.0,
         }
-    }
-
-    /// The settings the rotation task plans every subsegment with: one straight step to the
-    /// subsegment's goal, converged to 1e-11, the spec's lift height.
-    pub fn stratified_config(&self) -> crate::stratified::StratifiedConfig {
-        crate::stratified::StratifiedConfig {
-            planner: crate::plan::PlannerConfig {
-                segments: 1,
-                tol: 1e-11,
-                max_iterations: 12,
-                min_singular_value: 1e-8,
-            },
-            lift: self.hand.lift,
-            contact_tol: self.contact_tol(),
-            ..Default::default()
-        }
-    }
-
-    /// The friction coefficient every grasp of a plan must hold with: `μ / s`, the hand's μ
-    /// over its safety factor (`[contact] safety`), so a real hand keeps a margin.
-    pub fn planning_mu(&self) -> f64 {
-        self.mu() / self.hand.safety
-    }
-
-    /// The friction coefficient the model plans with (the spec's `mu` unless changed).
-    pub fn mu(&self) -> f64 {
-        self.mu.get()
-    }
-
-    /// Plan with another friction coefficient (μ* values already computed are kept: they do
-    /// not depend on μ).
-    pub fn set_mu(&self, mu: f64) {
-        self.mu.set(mu);
-    }
-
-    /// Time spent in force-closure computations so far.
-    pub fn closure_time(&self) -> Duration {
-        *self.closure_time.borrow()
     }
 
     /// Contact frame of finger `i` in the object frame: the contact point and the columns
@@ -524,13 +485,6 @@ impl HandModel {
         self.grid
             .get_or_init(|| super::clearance::surface_grid(self))
             .1
-    }
-
-    /// Forget the μ* results cached so far and the force-closure time (for timing repeated
-    /// plans).
-    pub fn clear_cache(&self) {
-        self.cache.borrow_mut().clear();
-        *self.closure_time.borrow_mut() = Duration::ZERO;
     }
 
     /// The nominal grasp: object at rest at the origin with the identity orientation, every

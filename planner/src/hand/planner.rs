@@ -15,11 +15,14 @@
 //! # Ok::<(), planner::hand::HandError>(())
 //! ```
 
+use super::data::HandData;
 use super::geometry::HandGeometry;
+use super::hand_plan::{HandPlan, Resume};
 use super::model::{HandError, HandModel};
 use super::rotation_task::Task;
+use super::settings::PlanSettings;
 use super::spec::{Hand, HandSpec};
-use super::task::{least_friction_for_task, plan_rotation, HandPlan};
+use super::task::{least_friction_for_task, plan_rotation, with_least_friction, HandSystems};
 use crate::stratified::Layout;
 use lie_core::controllability::least_controllable_degree;
 use lie_core::eval::{InterpretedSystem, SystemEval};
@@ -67,6 +70,10 @@ impl std::fmt::Debug for HandPlanner {
             .finish_non_exhaustive()
     }
 }
+
+/// A planner is shared between threads (one [`HandData`] per thread): checked at compile time.
+const fn assert_send_sync<T: Send + Sync>() {}
+const _: () = assert_send_sync::<HandPlanner>();
 
 /// The highest bracket degree the degree search tries.
 pub const MAX_DEGREE: usize = 4;
@@ -130,28 +137,58 @@ impl HandPlanner {
         })
     }
 
-    /// Plan `task` with every segment end traced (world frames, joint angles, exact μ*, the
-    /// certifying squeeze).
-    pub fn plan(&self, task: &Task) -> Result<HandPlan, HandError> {
-        self.plan_with(task, true, &mut |_, _| {})
+    /// The spec's settings ([`PlanSettings::of`]): its μ and safety factor, traced.
+    pub fn settings(&self) -> PlanSettings {
+        PlanSettings::of(&self.model)
     }
 
-    /// Plan `task`; with `trace`, every segment end is recorded (see [`HandPlan::frames`]);
-    /// `progress(k, n)` is called as subsegment `k` of `n` starts.
+    /// Plan `task` with the spec's settings, every segment end traced (world frames, joint
+    /// angles, exact μ*, the certifying squeeze), in a fresh workspace.
+    pub fn plan(&self, task: &Task) -> Result<HandPlan, HandError> {
+        self.plan_with(task, &self.settings(), &mut HandData::new(), &mut |_, _| {})
+    }
+
+    /// Plan `task` with `settings` in the caller's workspace `data` (one per thread; its μ*
+    /// memo is reused by later plans of the same hand); `progress(k, n)` is called as
+    /// subsegment `k` of `n` starts ([`plan_rotation`]).
     pub fn plan_with(
         &self,
         task: &Task,
-        trace: bool,
+        settings: &PlanSettings,
+        data: &mut HandData,
         progress: &mut dyn FnMut(usize, usize),
     ) -> Result<HandPlan, HandError> {
-        plan_rotation(self, task, trace, progress)
+        plan_rotation(
+            &self.model,
+            self.parts(),
+            task,
+            None,
+            settings,
+            data,
+            progress,
+        )
     }
 
     /// Re-plan the rest of `task` from a measured state (closed-loop execution,
-    /// [`super::task::plan_rotation_from`]): from subsegment `resume.subsegment` on, where the
-    /// object and the contacts really are; traced, so [`Self::trajectory`] samples it.
-    pub fn replan(&self, task: &Task, resume: &super::task::Resume) -> Result<HandPlan, HandError> {
-        super::task::plan_rotation_from(self, task, Some(resume), true, &mut |_, _| {})
+    /// [`plan_rotation`]): from subsegment `resume.subsegment` on, where the object and the
+    /// contacts really are, with `settings` (traced, so that [`Self::trajectory`] samples it).
+    pub fn replan(
+        &self,
+        task: &Task,
+        resume: &Resume,
+        settings: &PlanSettings,
+        data: &mut HandData,
+    ) -> Result<HandPlan, HandError> {
+        let settings = settings.clone().traced(true);
+        plan_rotation(
+            &self.model,
+            self.parts(),
+            task,
+            Some(resume),
+            &settings,
+            data,
+            &mut |_, _| {},
+        )
     }
 
     /// The fingertip targets of trajectory sample `s` re-anchored on the measured object pose
@@ -190,12 +227,30 @@ impl HandPlanner {
         plan: &HandPlan,
         rate: f64,
     ) -> Result<super::trajectory::Trajectory, HandError> {
-        super::trajectory::trajectory(self, plan, rate)
+        super::trajectory::trajectory(&self.model, self.parts(), plan, rate)
     }
 
-    /// The least friction coefficient with which `task` plans ([`least_friction_for_task`]).
-    pub fn least_friction(&self, task: &Task) -> Result<Option<f64>, HandError> {
-        least_friction_for_task(self, task)
+    /// The least friction coefficient with which `task` plans with `settings`' safety factor
+    /// ([`least_friction_for_task`]: about twenty whole plans).
+    pub fn least_friction(
+        &self,
+        task: &Task,
+        settings: &PlanSettings,
+        data: &mut HandData,
+    ) -> Result<Option<f64>, HandError> {
+        least_friction_for_task(&self.model, self.parts(), task, settings, data)
+    }
+
+    /// `err` with the least μ that plans `task` filled in where it is a lost grasp
+    /// ([`with_least_friction`]); what the front doors report.
+    pub fn explain(
+        &self,
+        err: HandError,
+        task: &Task,
+        settings: &PlanSettings,
+        data: &mut HandData,
+    ) -> HandError {
+        with_least_friction(err, &self.model, self.parts(), task, settings, data)
     }
 
     /// The spec's task, if it has one.
@@ -216,6 +271,15 @@ impl HandPlanner {
     /// The strata's fields and the extended system.
     pub fn systems(&self) -> (&dyn SystemEval, &dyn SystemEval) {
         (self.strata.as_ref(), self.ext.as_ref())
+    }
+
+    /// The systems the hand plans over, with their layout.
+    pub fn parts(&self) -> HandSystems<'_> {
+        HandSystems {
+            strata: self.strata.as_ref(),
+            ext: self.ext.as_ref(),
+            layout: &self.layout,
+        }
     }
 
     /// State names.

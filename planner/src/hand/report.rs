@@ -2,7 +2,8 @@
 //! grasp data), the contact coordinates over the motion (seed Figure 6), snapshots of hand and
 //! object (seed Figure 7) and μ*(t), as SVG.
 
-use crate::hand::{Frame, HandError, HandModel, HandPlan, HandPlanner, Trajectory};
+use super::summary::PlanSummary;
+use crate::hand::{Frame, HandData, HandError, HandModel, HandPlan, HandPlanner, Task, Trajectory};
 use crate::rotation::apply;
 use crate::svg::{document, Curve, Panel};
 
@@ -92,7 +93,7 @@ pub fn mu_svg(model: &HandModel, plan: &HandPlan) -> String {
             label: "μ*(t)".into(),
             points: plan.frames.iter().map(|f| (f.t, f.mu_star)).collect(),
         },
-        flat(&format!("μ = {}", model.mu()), model.mu()),
+        flat(&format!("μ = {}", plan.settings.mu), plan.settings.mu),
     ];
     if model.hand.name == "egg_hand" {
         // the seed's value is for its own egg only (§5)
@@ -345,11 +346,32 @@ pub fn run_hand(
         hand: model.hand.name.clone(),
     })?;
     super::trajectory::check_rate(opts.rate).map_err(hand_err)?;
+    let (settings, mut data) = (planner.settings(), HandData::new());
     let t0 = std::time::Instant::now();
-    let plan = planner.plan_with(&task, true, progress).map_err(hand_err)?;
+    let plan = planner
+        .plan_with(&task, &settings, &mut data, progress)
+        .map_err(|e| hand_err(planner.explain(e, &task, &settings, &mut data)))?;
     let elapsed = t0.elapsed();
-    let traj = planner.trajectory(&plan, opts.rate).map_err(hand_err)?;
-    let doc = crate::document::PlanDocument::hand(planner, &plan, &traj).to_json();
+    write_plan(planner, &task, &plan, Some(elapsed), opts)
+}
+
+/// Write a plan already made: its joint trajectory sampled at `opts.rate`, and the outputs
+/// `opts` asks for (plan document, figures, joints CSV, MJCF); the text summary (or the
+/// JSON document) returned. `elapsed` is the plan's wall time, reported where given.
+pub fn write_plan(
+    planner: &HandPlanner,
+    task: &Task,
+    plan: &HandPlan,
+    elapsed: Option<std::time::Duration>,
+    opts: &ReportOptions,
+) -> Result<String, ReportError> {
+    let model = planner.model();
+    let hand_err = |source| ReportError::Plan {
+        hand: model.hand.name.clone(),
+        source: Box::new(source),
+    };
+    let traj = planner.trajectory(plan, opts.rate).map_err(hand_err)?;
+    let doc = crate::document::PlanDocument::hand(planner, plan, &traj).to_json();
     let write = |dir: &std::path::Path, name: &str, text: &str| {
         std::fs::create_dir_all(dir).map_err(|source| ReportError::Io {
             path: dir.to_path_buf(),
@@ -360,10 +382,10 @@ pub fn run_hand(
     };
     if let Some(dir) = opts.out {
         write(dir, "plan.json", &doc)?;
-        write(dir, "contacts.svg", &contacts_svg(model, &plan))?;
-        write(dir, "snapshots.svg", &snapshots_svg(model, &plan, 10))?;
-        write(dir, "mu.svg", &mu_svg(model, &plan))?;
-        write(dir, "joints.csv", &joints_csv(planner, &plan, &traj))?;
+        write(dir, "contacts.svg", &contacts_svg(model, plan))?;
+        write(dir, "snapshots.svg", &snapshots_svg(model, plan, 10))?;
+        write(dir, "mu.svg", &mu_svg(model, plan))?;
+        write(dir, "joints.csv", &joints_csv(planner, plan, &traj))?;
     }
     if let Some(path) = opts.trajectory {
         let dir = match path.parent() {
@@ -377,7 +399,7 @@ pub fn run_hand(
                 path: path.to_path_buf(),
                 source: std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a file name"),
             })?;
-        write(dir, name, &joints_csv(planner, &plan, &traj))?;
+        write(dir, name, &joints_csv(planner, plan, &traj))?;
     }
     if let Some(dir) = opts.mjcf {
         let model_xml = super::mjcf::model_xml(model, &traj).map_err(hand_err)?;
@@ -385,100 +407,20 @@ pub fn run_hand(
         write(
             dir,
             "targets.csv",
-            &super::mjcf::targets_csv(model, &plan, &traj),
+            &super::mjcf::targets_csv(model, plan, &traj),
         )?;
     }
     if opts.json {
         return Ok(doc);
     }
-    let lifts: usize = plan.pieces.iter().map(|p| p.lifts).sum();
-    let passes: Vec<String> = plan
-        .pieces
-        .iter()
-        .map(|p| p.iterations.to_string())
-        .collect();
-    let halvings: usize = plan.pieces.iter().map(|p| p.halvings).sum();
-    let cons = plan
-        .pieces
-        .iter()
-        .map(|p| p.conservative_step)
-        .fold(f64::INFINITY, f64::min);
-    let mut s = format!(
-        "# {}: rotate by {:.4} rad about ({:.4}, {:.4}, {:.4}) in {} subsegments, {} fingers\n",
-        model.hand.name,
-        task.angle,
-        task.axis[0],
-        task.axis[1],
-        task.axis[2],
-        task.subsegments,
-        model.hand.fingers.len()
-    );
-    s += &format!(
-        "segments: {} ({lifts} finger lifts), total input time {:.4}\n",
-        plan.segments.len(),
-        plan.frames.last().map_or(0.0, |f| f.t)
-    );
-    s += &format!(
-        "object rotation path: {:.4} rad for a turn of {:.4} rad\n",
-        plan.rotation_path,
-        task.angle.abs()
-    );
-    s += &format!("passes per subsegment: {}\n", passes.join(" "));
-    s += &format!(
-        "final orientation error: {:.3e} (max |R - R_goal|); fingers off their nominal contacts by {:.3e}\n",
-        plan.rotation_error, plan.contact_error
-    );
-    s += &format!(
-        "force closure: max mu* = {:.4} along the motion (every stratum visited), mu = {}, friction margin mu / max mu* = {:.3} (safety factor {})\n",
-        plan.mu_max, model.mu(), model.mu() / plan.mu_max, model.hand.safety
-    );
-    let per: Vec<String> = model
-        .hand
-        .fingers
-        .iter()
-        .zip(&traj.clearance)
-        .map(|(f, c)| format!("{} {c:.3}", f.name))
-        .collect();
-    s += &format!(
-        "clearance: every link outside the object by at least {:.3} ({}); fingers at least {:.3} apart\n",
-        traj.clearance.iter().copied().fold(f64::INFINITY, f64::min),
-        per.join(", "),
-        traj.finger_distance
-    );
-    s += &format!(
-        "commanded forces: squeeze {} against a load of {:?}, using at most {:.1} % of a friction cone (|f_t| / mu f_n)\n",
-        model.hand.squeeze,
-        model.hand.load,
-        100.0 * traj.cone_use
-    );
-    s += &format!(
-        "joint trajectory: {} samples at {}/s over {:.2} s (joint speed {}, acceleration {}, dwell {} s at every lift and placement)\n",
-        traj.samples.len(),
-        traj.rate,
-        traj.samples.last().map_or(0.0, |x| x.time),
-        model.hand.motion.joint_speed,
-        model.hand.motion.joint_acceleration,
-        model.hand.motion.dwell
-    );
-    let largest = plan.pieces.iter().map(|p| p.step).fold(0.0, f64::max);
-    s += &if cons.is_finite() {
-        format!(
-            "step control: {halvings} halvings; conservative step of seed eq. 15: {cons:.3e} (steps taken up to {largest:.3})\n"
-        )
-    } else {
-        // eq. 15 bounds the step by Ψ over its rate of change; where Ψ does not change along
-        // the motion (no turn, or nothing that moves the grasp) there is no bound to report
-        format!(
-            "step control: {halvings} halvings; seed eq. 15 sets no bound here (Ψ does not change along the motion; steps taken up to {largest:.3})\n"
-        )
-    };
-    s += &format!(
-        "time: {:.1} ms (kinematics {:.1} ms, planning {:.1} ms, force closure {:.1} ms)\n",
-        elapsed.as_secs_f64() * 1e3,
-        plan.times.kinematics.as_secs_f64() * 1e3,
-        plan.times.planning.as_secs_f64() * 1e3,
-        plan.times.closure.as_secs_f64() * 1e3
-    );
+    let mut s = PlanSummary {
+        model,
+        task,
+        plan,
+        trajectory: &traj,
+        elapsed,
+    }
+    .to_string();
     if let Some(dir) = opts.out {
         s += &format!(
             "wrote {0}/plan.json, {0}/joints.csv, {0}/contacts.svg, {0}/snapshots.svg, {0}/mu.svg\n",

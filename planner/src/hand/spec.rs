@@ -2,7 +2,7 @@
 //! chains, a contact model and friction — and the stratified system they define (seed §5).
 //!
 //! **Coordinates.** The configuration is the object pose and every fingertip. The object is at
-//! position `p` with orientation `R = cay(q) R_0` (Cayley / Gibbs chart `q` around a base
+//! position `p` with orientation `R = R_0 cay(q)` (Cayley / Gibbs chart `q` around a base
 //! orientation `R_0` that the planner re-centres between subsegments). Fingertip `i` is
 //! written in the object's tubular chart, `c(u_i, v_i) + h_i n(u_i, v_i)` in the object frame
 //! (`n` the outward unit normal), so the contact constraint is `Φ_i = h_i`, and "no sliding"
@@ -10,8 +10,8 @@
 //! `px py pz q1 q2 q3`, then `u_i v_i h_i` for every finger.
 //!
 //! **Strata.** The bottom stratum (all fingers in contact) carries the six object motions —
-//! spatial translations `∂p` and spatial rotations about the object's centre,
-//! `q̇ = ½(ω + ω × q + (q·ω) q)` for `ω = e_1, e_2, e_3` — with every contact held (grasp
+//! spatial translations `∂p` and rotations about the object's centre at the body angular
+//! velocities `ω = e_1, e_2, e_3`, `q̇ = ½(ω + q × ω + (q·ω) q)` (`Ṙ = R ω̂`) — with every contact held (grasp
 //! constraint, seed eq. 16: fingertip velocity = velocity of the object point it touches). Each
 //! stratum with one finger out of contact adds that finger's free fingertip motion in the
 //! tubular chart: `lift_i = ∂h_i` (the lift) and `slide_u_i = ∂u_i`, `slide_v_i = ∂v_i`. These

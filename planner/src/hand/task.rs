@@ -10,15 +10,31 @@
 //! the stability function, so every finger lift keeps the remaining fingers in force closure
 //! with a margin: every grasp visited holds with `μ/s`.
 
-use super::planner::HandPlanner;
+use super::data::HandData;
+use super::hand_plan::{Frame, HandPlan, PieceReport, Resume, StageTimes};
 use super::rotation_task::Task;
-use crate::grasp::ContactForce;
+use super::settings::PlanSettings;
 use crate::hand::Hand;
 use crate::hand::{HandError, HandModel};
 use crate::plan::PlanError;
 use crate::rotation::{cayley_inv, mul, rodrigues, transpose, Mat3};
-use crate::stratified::{StratPlan, StratSegment, StratifiedPlanner};
+use crate::stratified::{Layout, StratPlan, StratifiedPlanner};
+use lie_core::eval::SystemEval;
+use std::cell::RefCell;
 use std::time::{Duration, Instant};
+
+/// The systems a hand plans over: all strata's fields with the contact constraints, the
+/// stratified extended system on the bottom stratum, and their layout (generated or
+/// interpreted; [`super::HandPlanner::systems`]).
+#[derive(Clone, Copy)]
+pub struct HandSystems<'a> {
+    /// All strata's fields and the contact constraints.
+    pub strata: &'a dyn SystemEval,
+    /// The stratified extended system on the bottom stratum.
+    pub ext: &'a dyn SystemEval,
+    /// Fields per stratum, lifts, transfers.
+    pub layout: &'a Layout,
+}
 
 /// `(u_i, v_i, h_i)` of the `nf` fingers in state `x`.
 fn finger_coordinates(x: &[f64], nf: usize) -> Vec<[f64; 3]> {
@@ -30,211 +46,394 @@ fn finger_coordinates(x: &[f64], nf: usize) -> Vec<[f64; 3]> {
         .collect()
 }
 
-/// One moment of a hand plan, in world terms (chart-free).
-#[derive(Clone, Debug)]
-pub struct Frame {
-    /// Time since the start.
-    pub t: f64,
-    /// Object orientation.
-    pub r: Mat3,
-    /// Object position.
-    pub p: [f64; 3],
-    /// `(u_i, v_i, h_i)` of every finger.
-    pub fingers: Vec<[f64; 3]>,
-    /// Joint angles of every finger.
-    pub joints: Vec<Vec<f64>>,
-    /// μ* of the fingers in contact.
-    pub mu_star: f64,
-    /// The squeeze that certifies force closure at the hand's μ: per finger, its contact force
-    /// (object frame, normal components summing to 1 over the fingers in contact; `None` for a
-    /// lifted finger) and, for soft fingers, the torsional moment.
-    pub forces: Vec<Option<ContactForce>>,
-    /// Stratum of the segment that ended here (the bottom for the start).
-    pub stratum: usize,
-}
-
-/// Time split of a hand plan.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct StageTimes {
-    /// Nominal contacts and inverse kinematics.
-    pub kinematics: Duration,
-    /// Stratified planning and simulation (excluding force closure).
-    pub planning: Duration,
-    /// Force-closure (μ*) computations.
-    pub closure: Duration,
-}
-
-/// A planned rotation task.
-#[derive(Clone, Debug)]
-pub struct HandPlan {
-    /// All segments in time order.
-    pub segments: Vec<StratSegment>,
-    /// Index of the first segment of each subsegment (the chart is re-centred there).
-    pub charts: Vec<usize>,
-    /// The state (in the re-centred chart, so `q = 0`) at the start of each subsegment.
-    pub chart_states: Vec<Vec<f64>>,
-    /// The world state after every segment (and at the start).
-    pub frames: Vec<Frame>,
-    /// Per subsegment: the stratified plan's summary.
-    pub pieces: Vec<PieceReport>,
-    /// Final orientation error `max |R_final − R_goal|`.
-    pub rotation_error: f64,
-    /// Largest distance of a finger from its nominal contact at the end.
-    pub contact_error: f64,
-    /// Largest μ* over the motion (every stratum visited): exact when traced, else the
-    /// largest upper bound the planner's force-closure checks met.
-    pub mu_max: f64,
-    /// Whether every segment end was traced (frames, IK, exact μ*).
-    pub traced: bool,
-    /// Least `Ψ = μ/s − μ*` met (`s` the safety factor).
-    pub min_psi: f64,
-    /// Length of the object's rotation path (rad): every flow on the bottom stratum turns the
-    /// object at the constant body angular velocity `ω = (u_rx, u_ry, u_rz)` (the Cayley-chart
-    /// field `q̇ = ½(ω + q × ω + (q·ω) q)`), so this is `Σ ‖ω‖ t` over those flows. A task that turns by
-    /// `θ` needs at least `θ`.
-    pub rotation_path: f64,
-    /// Per finger, the least clearance of its links from the object over the frames
-    /// ([`super::clearance`]; the subsegment ends when not traced). Positive: a plan whose
-    /// links enter the object is refused.
-    pub clearance: Vec<f64>,
-    /// The least distance between the links of two fingers over the same frames.
-    pub finger_distance: f64,
-    /// Time split.
-    pub times: StageTimes,
-}
-
-/// Summary of one subsegment.
-#[derive(Clone, Debug)]
-pub struct PieceReport {
-    /// Passes of the stratified planner.
-    pub iterations: usize,
-    /// Goal error reached.
-    pub error: f64,
-    /// Finger lifts.
-    pub lifts: usize,
-    /// Halvings of the adaptive step.
-    pub halvings: usize,
-    /// Conservative step of seed eq. 15.
-    pub conservative_step: f64,
-    /// Step taken.
-    pub step: f64,
-}
-
-/// Plan the hand's rotation task (see the module docs) over the strata's fields `strata` and
-/// the extended system `ext` (generated or interpreted), with `layout` from the hand's system.
-/// With `trace`, every segment end is recorded as a [`Frame`] (inverse kinematics of every
-/// finger and the exact μ*); without, only the plan is made (force closure checked through Ψ,
-/// reachability at the end of every subsegment).
-///
-/// Where force closure is lost, the error names the least μ with which the task plans
-/// ([`least_friction_for_task`]).
-pub fn plan_rotation(
-    planner: &HandPlanner,
-    task: &Task,
-    trace: bool,
-    progress: &mut dyn FnMut(usize, usize),
-) -> Result<HandPlan, HandError> {
-    plan_rotation_from(planner, task, None, trace, progress)
-}
-
-/// Where a re-plan starts (closed-loop execution): the object's measured pose, every finger's
-/// measured contact `(u, v)` on it (all fingers touching: a controller re-plans between gait
-/// cycles, after a placement), and the subsegment of the task to go on with (0-based).
-#[derive(Clone, Debug)]
-pub struct Resume {
-    /// The next subsegment of the task (0-based).
-    pub subsegment: usize,
-    /// The measured object orientation (world; the task's start is the identity).
-    pub rotation: Mat3,
-    /// The measured object position.
-    pub position: [f64; 3],
-    /// Every finger's measured contact `(u, v)` on the object.
-    pub contacts: Vec<[f64; 2]>,
-}
-
-/// [`plan_rotation`] from a measured state: the rest of the task (subsegments
+/// Plan the hand's rotation task (see the module docs) over `sys`, from the nominal grasp or,
+/// with `resume`, from a measured state: the rest of the task (subsegments
 /// `resume.subsegment..`) planned from where the object and the contacts really are, toward the
 /// task's own subsegment goals — what the Lafferriere–Sussmann iterations do within a
-/// subsegment, applied to the real state. `None` plans the whole task from the nominal grasp.
-pub fn plan_rotation_from(
-    planner: &HandPlanner,
+/// subsegment, applied to the real state. With `settings.trace`, every segment end is recorded
+/// as a [`Frame`] (inverse kinematics of every finger and the exact μ*); without, only the plan
+/// is made (force closure checked through Ψ, reachability at the end of every subsegment).
+/// μ* is memoised in `data`.
+///
+/// Where force closure is lost the error says so; the least μ with which the task plans is a
+/// separate search ([`least_friction_for_task`], [`with_least_friction`]).
+pub fn plan_rotation(
+    model: &HandModel,
+    sys: HandSystems<'_>,
     task: &Task,
     resume: Option<&Resume>,
-    trace: bool,
+    settings: &PlanSettings,
+    data: &mut HandData,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<HandPlan, HandError> {
-    planner.model().check_scale()?;
-    match plan_once(planner, task, resume, trace, progress) {
-        Err(HandError::Friction {
-            when,
-            seen,
-            mu,
-            safety,
-            ..
-        }) => {
-            let least = least_friction_for_task(planner, task)?;
-            Err(HandError::Friction {
-                when,
-                seen,
-                mu,
-                safety,
-                least,
-            })
-        }
-        r => r,
+    model.check_scale()?;
+    task.check()?;
+    let data = RefCell::new(data);
+    let mu_p = settings.planning_mu();
+    let psi = |x: &[f64]| model.psi(&mut data.borrow_mut(), x, mu_p);
+    let stratified = StratifiedPlanner::new(
+        sys.strata,
+        sys.ext,
+        sys.layout,
+        &model.params,
+        settings.stratified.clone(),
+    )
+    .map_err(|e| HandError::Plan {
+        subsegment: 0,
+        source: e,
+    })?
+    .with_psi(&psi);
+    let mut run = Run::start(model, sys, settings, &data, resume)?;
+    for k in run.first..task.subsegments {
+        progress(k + 1, task.subsegments);
+        run.subsegment(&stratified, task, k)?;
     }
+    run.finish(task)
 }
 
-/// The least friction coefficient with which the hand's task plans, to 4 significant digits
-/// rounded up (re-planned with it, it plans; with 1 % less it does not), or `None` if it does
-/// not plan with μ = 10. Found by bisection over whole plans: where the planner meets a lost
-/// grasp it halves its step and tries other motions, so the answer is a property of the
-/// planner's search, not of one motion. The model's μ is left as it was.
-pub fn least_friction_for_task(
-    planner: &HandPlanner,
-    task: &Task,
-) -> Result<Option<f64>, HandError> {
-    let model = planner.model();
-    let original = model.mu();
-    let plans = |mu: f64| -> Result<bool, HandError> {
-        model.set_mu(mu);
-        match plan_once(planner, task, None, false, &mut |_, _| {}) {
-            Ok(_) => Ok(true),
-            Err(HandError::Friction { .. }) => Ok(false),
-            Err(e) => Err(e),
+/// One run of the rotation task: its context and what it has built so far.
+struct Run<'a, 'd> {
+    model: &'a HandModel,
+    sys: HandSystems<'a>,
+    settings: &'a PlanSettings,
+    data: &'a RefCell<&'d mut HandData>,
+    /// The first subsegment planned.
+    first: usize,
+    /// The chart's centre `R_0` and the state in that chart.
+    r0: Mat3,
+    x: Vec<f64>,
+    joints: Vec<Vec<f64>>,
+    clearance: Vec<f64>,
+    finger_distance: f64,
+    min_psi: f64,
+    t: f64,
+    frames: Vec<Frame>,
+    segments: Vec<crate::stratified::StratSegment>,
+    charts: Vec<usize>,
+    chart_states: Vec<Vec<f64>>,
+    pieces: Vec<PieceReport>,
+    kin_time: Duration,
+    plan_time: Duration,
+    closure0: Duration,
+}
+
+impl<'a, 'd> Run<'a, 'd> {
+    fn closure_time(&self) -> Duration {
+        self.data.borrow().closure_time
+    }
+
+    fn mu_star(&self, x: &[f64], when: &str) -> Result<f64, HandError> {
+        self.model
+            .mu_star(&mut self.data.borrow_mut(), x)
+            .map_err(|e| HandError::Closure {
+                when: when.into(),
+                source: e,
+            })
+    }
+
+    fn squeeze(
+        &self,
+        x: &[f64],
+        when: &str,
+    ) -> Result<Vec<Option<crate::grasp::ContactForce>>, HandError> {
+        self.model
+            .squeeze(&mut self.data.borrow_mut(), x, self.settings.planning_mu())
+            .map_err(|e| HandError::Closure {
+                when: when.into(),
+                source: e,
+            })
+    }
+
+    /// The initial grasp (seed §5): the nominal one or the measured one, every finger's joints
+    /// by inverse kinematics, its links clear of the object, force closure with `μ / s`.
+    fn start(
+        model: &'a HandModel,
+        sys: HandSystems<'a>,
+        settings: &'a PlanSettings,
+        data: &'a RefCell<&'d mut HandData>,
+        resume: Option<&Resume>,
+    ) -> Result<Self, HandError> {
+        let t_kin = Instant::now();
+        let nf = model.hand.fingers.len();
+        let (r0, x, first) = match resume {
+            None => (crate::rotation::IDENTITY, model.nominal_state()?, 0),
+            Some(m) => (m.rotation, resumed_state(m, nf)?, m.subsegment),
+        };
+        let p0 = [x[0], x[1], x[2]];
+        let mut joints: Vec<Vec<f64>> = Vec::new();
+        for i in 0..nf {
+            let target = model.tip_world(&x, &r0, i);
+            joints.push(model.inverse_clear(i, target, &r0, p0, "its contact at the start")?);
         }
-    };
-    let result = (|| {
-        let mut lo = original;
-        let mut hi = original;
-        loop {
-            hi = (hi * 1.25).max(hi + 0.01);
-            if hi > 10.0 {
-                return Ok(None);
-            }
-            if plans(hi)? {
-                break;
-            }
-            lo = hi;
+        let closure0 = data.borrow().closure_time;
+        let mut run = Run {
+            model,
+            sys,
+            settings,
+            data,
+            first,
+            r0,
+            x,
+            joints,
+            clearance: vec![f64::INFINITY; nf],
+            finger_distance: f64::INFINITY,
+            min_psi: f64::INFINITY,
+            t: 0.0,
+            frames: Vec::new(),
+            segments: Vec::new(),
+            charts: Vec::new(),
+            chart_states: Vec::new(),
+            pieces: Vec::new(),
+            kin_time: Duration::ZERO,
+            plan_time: Duration::ZERO,
+            closure0,
+        };
+        let x = run.x.clone();
+        run.check_clearance(&x, "at the start")?;
+        let mu0 = run.mu_star(&x, "at the start")?;
+        if mu0 >= settings.planning_mu() {
+            return Err(run.friction_lost("at the start".into(), mu0));
         }
-        while hi - lo > 1e-5 * hi {
-            let m = 0.5 * (lo + hi);
-            if plans(m)? {
-                hi = m;
-            } else {
-                lo = m;
-            }
+        run.kin_time += t_kin.elapsed();
+        let forces = if settings.trace {
+            run.squeeze(&x, "at the start")?
+        } else {
+            Vec::new()
+        };
+        run.frames.push(Frame {
+            t: 0.0,
+            r: r0,
+            p: p0,
+            fingers: finger_coordinates(&x, nf),
+            joints: run.joints.clone(),
+            mu_star: mu0,
+            forces,
+            stratum: sys.layout.bottom,
+        });
+        Ok(run)
+    }
+
+    fn friction_lost(&self, when: String, seen: f64) -> HandError {
+        HandError::Friction {
+            when,
+            seen,
+            mu: self.settings.mu,
+            safety: self.settings.safety,
+            least: None,
         }
-        // 4 significant digits, rounded up, as the user will type it, and checked
-        let decimals = (3 - hi.log10().floor() as i32).max(0) as usize;
-        let unit = 10f64.powi(-(decimals as i32));
-        let rounded: f64 = format!("{:.*}", decimals, (hi / unit).ceil() * unit)
-            .parse()
-            .unwrap_or(hi);
-        Ok(Some(if plans(rounded)? { rounded } else { hi }))
-    })();
-    model.set_mu(original);
-    result
+    }
+
+    /// Check every finger's links against the object (and each other) in state `y` (chart at
+    /// the run's `R_0`) with the run's joints; keep the least clearances seen; refuse a link
+    /// inside the object or two fingers touching.
+    fn check_clearance(&mut self, y: &[f64], when: &str) -> Result<(), HandError> {
+        let r = HandModel::orientation(y, &self.r0);
+        let p = [y[0], y[1], y[2]];
+        for (i, th) in self.joints.iter().enumerate() {
+            let (d, link) = self.model.clearance(i, th, &r, p);
+            if d <= 0.0 {
+                return Err(HandError::Collision {
+                    finger: self.model.hand.fingers[i].name.clone(),
+                    link,
+                    depth: -d,
+                    what: format!("its fingertip {when}"),
+                });
+            }
+            self.clearance[i] = self.clearance[i].min(d);
+        }
+        self.finger_distance = self
+            .finger_distance
+            .min(self.model.fingers_apart(&self.joints, when)?);
+        Ok(())
+    }
+
+    /// Every finger's joints by inverse kinematics (warm-started) for its tip in state `y`.
+    fn follow(&mut self, y: &[f64], what: &str) -> Result<(), HandError> {
+        for (i, j) in self.joints.iter_mut().enumerate() {
+            let target = self.model.tip_world(y, &self.r0, i);
+            *j = self.model.inverse(i, target, Some(j), what)?;
+        }
+        Ok(())
+    }
+
+    /// The goal of subsegment `k` in the chart re-centred at `R_0` (`R = R_0 cay(q)`): the
+    /// task's orientation after `k + 1` pieces, the object at the origin, every finger on its
+    /// nominal contact for that orientation.
+    fn goal(&self, task: &Task, k: usize) -> Result<Vec<f64>, HandError> {
+        let target_r = rodrigues(
+            task.axis,
+            task.angle * (k + 1) as f64 / task.subsegments as f64,
+        );
+        let rel = mul(&transpose(&self.r0), &target_r);
+        let q = cayley_inv(&rel).ok_or_else(|| HandError::Plan {
+            subsegment: k + 1,
+            source: PlanError::Input(
+                "a subsegment turns by half a turn or more: use more subsegments".into(),
+            ),
+        })?;
+        let mut goal = self.x.clone();
+        goal[..3].copy_from_slice(&[0.0; 3]);
+        goal[3..6].copy_from_slice(&q);
+        for i in 0..self.model.hand.fingers.len() {
+            let s = Hand::finger_state(i);
+            let uv = self
+                .model
+                .nominal_contact(i, &target_r, Some([self.x[s], self.x[s + 1]]))?;
+            goal[s] = uv[0];
+            goal[s + 1] = uv[1];
+            goal[s + 2] = 0.0;
+        }
+        Ok(goal)
+    }
+
+    /// Subsegment `k`: its goal, the stratified plan to it (seed §§3–4, `Ψ` as the stability
+    /// function), its world frames or reachability, then the chart re-centred where it ends.
+    fn subsegment(
+        &mut self,
+        stratified: &StratifiedPlanner<'_>,
+        task: &Task,
+        k: usize,
+    ) -> Result<(), HandError> {
+        let tk = Instant::now();
+        let goal = self.goal(task, k)?;
+        self.kin_time += tk.elapsed();
+        let tp = Instant::now();
+        let c0 = self.closure_time();
+        let plan: StratPlan = stratified.plan(&self.x, &goal).map_err(|e| match e {
+            PlanError::Unstable { psi, halvings, .. } => self.friction_lost(
+                format!(
+                    "in subsegment {} while a finger is lifted (even after {halvings} halvings of the step)",
+                    k + 1
+                ),
+                self.settings.planning_mu() - psi,
+            ),
+            e => HandError::Plan {
+                subsegment: k + 1,
+                source: e,
+            },
+        })?;
+        self.plan_time += tp.elapsed() - (self.closure_time() - c0);
+        self.charts.push(self.segments.len());
+        self.chart_states.push(self.x.clone());
+        let tk = Instant::now();
+        let c0 = self.closure_time();
+        if self.settings.trace {
+            self.trace(stratified, &plan, k)?;
+        } else {
+            self.reach(&plan, k)?;
+        }
+        self.kin_time += tk.elapsed() - (self.closure_time() - c0);
+        self.pieces.push(PieceReport {
+            iterations: plan.iterations,
+            error: plan.error,
+            lifts: plan.lifts,
+            halvings: plan.halvings,
+            conservative_step: plan.conservative_step,
+            step: plan.step,
+        });
+        self.segments.extend(plan.segments);
+        // re-centre the chart at the orientation reached
+        self.r0 = HandModel::orientation(&plan.final_state, &self.r0);
+        self.x = plan.final_state;
+        self.x[3..6].copy_from_slice(&[0.0; 3]);
+        Ok(())
+    }
+
+    /// Untraced: the fingers reach where the subsegment ends, clear of the object.
+    fn reach(&mut self, plan: &StratPlan, k: usize) -> Result<(), HandError> {
+        let y = &plan.final_state;
+        self.follow(y, &format!("its fingertip after subsegment {}", k + 1))?;
+        self.min_psi = self.min_psi.min(plan.min_psi);
+        self.check_clearance(y, &format!("after subsegment {}", k + 1))
+    }
+
+    /// Traced: every segment simulated from the subsegment's start, with the world frame at its
+    /// end (joints, clearance, exact μ*, the certifying squeeze).
+    fn trace(
+        &mut self,
+        stratified: &StratifiedPlanner<'_>,
+        plan: &StratPlan,
+        k: usize,
+    ) -> Result<(), HandError> {
+        let mut y = self.x.clone();
+        let when = format!("in subsegment {}", k + 1);
+        for seg in &plan.segments {
+            let (y1, _) = stratified
+                .simulate(&y, std::slice::from_ref(seg))
+                .map_err(|e| HandError::Plan {
+                    subsegment: k + 1,
+                    source: e,
+                })?;
+            y = y1;
+            self.t += seg.duration;
+            self.follow(&y, &format!("its fingertip in subsegment {}", k + 1))?;
+            self.check_clearance(&y, &when)?;
+            let mu = self.mu_star(&y, &when)?;
+            let forces = self.squeeze(&y, &when)?;
+            self.frames.push(Frame {
+                t: self.t,
+                r: HandModel::orientation(&y, &self.r0),
+                p: [y[0], y[1], y[2]],
+                fingers: finger_coordinates(&y, self.model.hand.fingers.len()),
+                joints: self.joints.clone(),
+                mu_star: mu,
+                forces,
+                stratum: seg.stratum,
+            });
+        }
+        Ok(())
+    }
+
+    /// The plan: final errors against the task's goal, the largest μ* met, the rotation path.
+    fn finish(self, task: &Task) -> Result<HandPlan, HandError> {
+        let model = self.model;
+        let goal_r = rodrigues(task.axis, task.angle);
+        let x = &self.x;
+        let mut contact_error = 0.0f64;
+        for i in 0..model.hand.fingers.len() {
+            let s = Hand::finger_state(i);
+            let uv = model.nominal_contact(i, &goal_r, Some([x[s], x[s + 1]]))?;
+            contact_error = contact_error
+                .max((uv[0] - x[s]).abs())
+                .max((uv[1] - x[s + 1]).abs())
+                .max(x[s + 2].abs());
+        }
+        let mu_p = self.settings.planning_mu();
+        let mu_max = if self.settings.trace {
+            self.frames.iter().map(|f| f.mu_star).fold(0.0, f64::max)
+        } else {
+            mu_p - self.min_psi
+        };
+        let bottom = self.sys.layout.bottom;
+        let rotation_path = self
+            .segments
+            .iter()
+            .filter(|s| s.stratum == bottom)
+            .map(|s| s.u[3..6].iter().map(|w| w * w).sum::<f64>().sqrt() * s.duration)
+            .sum();
+        let closure = self.closure_time() - self.closure0;
+        Ok(HandPlan {
+            clearance: self.clearance,
+            finger_distance: self.finger_distance,
+            rotation_path,
+            segments: self.segments,
+            charts: self.charts,
+            chart_states: self.chart_states,
+            rotation_error: crate::rotation::distance(&self.r0, &goal_r),
+            contact_error,
+            mu_max,
+            min_psi: mu_p - mu_max,
+            traced: self.settings.trace,
+            frames: self.frames,
+            pieces: self.pieces,
+            times: StageTimes {
+                kinematics: self.kin_time,
+                planning: self.plan_time,
+                closure,
+            },
+            settings: self.settings.clone(),
+        })
+    }
 }
 
 /// The chart state of a measured start (Cayley chart centred at the measured orientation).
@@ -254,293 +453,83 @@ fn resumed_state(m: &Resume, nf: usize) -> Result<Vec<f64>, HandError> {
     Ok(x)
 }
 
-/// Check every finger's links against the object (and each other) at `joints`, object pose
-/// `(r, p)`; keep the least clearances seen; refuse a link inside the object or two fingers
-/// touching.
-fn check_clearance(
+/// The least friction coefficient with which the hand's task plans, to 4 significant digits
+/// rounded up (re-planned with it, it plans; with 1 % less it does not), or `None` if it does
+/// not plan with μ = 10. Found by bisection over whole untraced plans (about twenty) with
+/// `settings`' safety factor, from `settings.mu` up: where the planner meets a lost grasp it
+/// halves its step and tries other motions, so the answer is a property of the planner's
+/// search, not of one motion. μ* is memoised in `data` (it does not depend on μ).
+pub fn least_friction_for_task(
     model: &HandModel,
-    joints: &[Vec<f64>],
-    r: &Mat3,
-    p: [f64; 3],
-    when: &str,
-    clearance: &mut [f64],
-    finger_distance: &mut f64,
-) -> Result<(), HandError> {
-    for (i, th) in joints.iter().enumerate() {
-        let (d, link) = model.clearance(i, th, r, p);
-        if d <= 0.0 {
-            return Err(HandError::Collision {
-                finger: model.hand.fingers[i].name.clone(),
-                link,
-                depth: -d,
-                what: format!("its fingertip {when}"),
-            });
+    sys: HandSystems<'_>,
+    task: &Task,
+    settings: &PlanSettings,
+    data: &mut HandData,
+) -> Result<Option<f64>, HandError> {
+    let mut plans = |mu: f64| -> Result<bool, HandError> {
+        let at = settings.clone().with_mu(mu).traced(false);
+        match plan_rotation(model, sys, task, None, &at, data, &mut |_, _| {}) {
+            Ok(_) => Ok(true),
+            Err(HandError::Friction { .. }) => Ok(false),
+            Err(e) => Err(e),
         }
-        clearance[i] = clearance[i].min(d);
+    };
+    let (mut lo, mut hi) = (settings.mu, settings.mu);
+    loop {
+        hi = (hi * 1.25).max(hi + 0.01);
+        if hi > 10.0 {
+            return Ok(None);
+        }
+        if plans(hi)? {
+            break;
+        }
+        lo = hi;
     }
-    *finger_distance = finger_distance.min(model.fingers_apart(joints, when)?);
-    Ok(())
+    while hi - lo > 1e-5 * hi {
+        let m = 0.5 * (lo + hi);
+        if plans(m)? {
+            hi = m;
+        } else {
+            lo = m;
+        }
+    }
+    // 4 significant digits, rounded up, as the user will type it, and checked
+    let decimals = (3 - hi.log10().floor() as i32).max(0) as usize;
+    let unit = 10f64.powi(-(decimals as i32));
+    let rounded: f64 = format!("{:.*}", decimals, (hi / unit).ceil() * unit)
+        .parse()
+        .unwrap_or(hi);
+    Ok(Some(if plans(rounded)? { rounded } else { hi }))
 }
 
-fn plan_once(
-    hand_planner: &HandPlanner,
+/// `err` with the least μ with which `task` plans filled in where it is a lost grasp
+/// ([`HandError::Friction`]; the search of [`least_friction_for_task`], called here explicitly
+/// by the front doors that report it); any other error as it is.
+pub fn with_least_friction(
+    err: HandError,
+    model: &HandModel,
+    sys: HandSystems<'_>,
     task: &Task,
-    resume: Option<&Resume>,
-    trace: bool,
-    progress: &mut dyn FnMut(usize, usize),
-) -> Result<HandPlan, HandError> {
-    let (model, layout) = (hand_planner.model(), hand_planner.layout());
-    let (strata, ext) = hand_planner.systems();
-    task.check()?;
-    let mut min_psi = f64::INFINITY;
-    let nf = model.hand.fingers.len();
-    let params = model.params.clone();
-    let psi = |x: &[f64]| model.psi(x);
-    let cfg = model.stratified_config();
-    let planner = StratifiedPlanner::new(strata, ext, layout, &params, cfg)
-        .map_err(|e| HandError::Plan {
-            subsegment: 0,
-            source: e,
-        })?
-        .with_psi(&psi);
-    let t_kin = Instant::now();
-    let closure0 = model.closure_time();
-    let mut kin_time = Duration::ZERO;
-    let (mut r0, mut x, first) = match resume {
-        None => (crate::rotation::IDENTITY, model.nominal_state()?, 0),
-        Some(m) => (m.rotation, resumed_state(m, nf)?, m.subsegment),
-    };
-    let p0 = [x[0], x[1], x[2]];
-    let mut joints: Vec<Vec<f64>> = Vec::new();
-    for i in 0..nf {
-        let target = model.tip_world(&x, &r0, i);
-        joints.push(model.inverse_clear(i, target, &r0, p0, "its contact at the start")?);
-    }
-    let mut clearance = vec![f64::INFINITY; nf];
-    let mut finger_distance = f64::INFINITY;
-    check_clearance(
-        model,
-        &joints,
-        &r0,
-        p0,
-        "at the start",
-        &mut clearance,
-        &mut finger_distance,
-    )?;
-    let mu0 = model.mu_star(&x).map_err(|e| HandError::Closure {
-        when: "at the start".into(),
-        source: e,
-    })?;
-    if mu0 >= model.planning_mu() {
-        return Err(HandError::Friction {
-            when: "at the start".into(),
-            seen: mu0,
-            mu: model.mu(),
-            safety: model.hand.safety,
+    settings: &PlanSettings,
+    data: &mut HandData,
+) -> HandError {
+    match err {
+        HandError::Friction {
+            when,
+            seen,
+            mu,
+            safety,
             least: None,
-        });
-    }
-    kin_time += t_kin.elapsed();
-    // the task is defined from the identity, wherever a re-plan starts
-    let start_r = crate::rotation::IDENTITY;
-    let mut frames = vec![Frame {
-        t: 0.0,
-        r: r0,
-        p: p0,
-        fingers: finger_coordinates(&x, nf),
-        joints: joints.clone(),
-        mu_star: mu0,
-        forces: if trace {
-            model.squeeze(&x).map_err(|e| HandError::Closure {
-                when: "at the start".into(),
-                source: e,
-            })?
-        } else {
-            Vec::new()
-        },
-        stratum: layout.bottom,
-    }];
-    let mut segments = Vec::new();
-    let mut charts = Vec::new();
-    let mut chart_states = Vec::new();
-    let mut pieces = Vec::new();
-    let mut plan_time = Duration::ZERO;
-    let mut t = 0.0;
-    for k in first..task.subsegments {
-        progress(k + 1, task.subsegments);
-        let tk = Instant::now();
-        let target_r = mul(
-            &rodrigues(
-                task.axis,
-                task.angle * (k + 1) as f64 / task.subsegments as f64,
-            ),
-            &start_r,
-        );
-        // the chart is R = R_0 cay(q): q of R_0ᵀ R_target
-        let rel = mul(&transpose(&r0), &target_r);
-        let q = cayley_inv(&rel).ok_or_else(|| HandError::Plan {
-            subsegment: k + 1,
-            source: PlanError::Input(
-                "a subsegment turns by half a turn or more: use more subsegments".into(),
-            ),
-        })?;
-        let mut goal = x.clone();
-        goal[..3].copy_from_slice(&[0.0; 3]);
-        goal[3..6].copy_from_slice(&q);
-        for i in 0..nf {
-            let s = Hand::finger_state(i);
-            let uv = model.nominal_contact(i, &target_r, Some([x[s], x[s + 1]]))?;
-            goal[s] = uv[0];
-            goal[s + 1] = uv[1];
-            goal[s + 2] = 0.0;
-        }
-        kin_time += tk.elapsed();
-        let tp = Instant::now();
-        let c0 = model.closure_time();
-        let plan: StratPlan = planner.plan(&x, &goal).map_err(|e| match e {
-            PlanError::Unstable { psi, halvings, .. } => HandError::Friction {
-                when: format!(
-                    "in subsegment {} while a finger is lifted (even after {halvings} halvings of the step)",
-                    k + 1
-                ),
-                seen: model.planning_mu() - psi,
-                mu: model.mu(),
-                safety: model.hand.safety,
-                least: None,
+        } => match least_friction_for_task(model, sys, task, settings, data) {
+            Ok(least) => HandError::Friction {
+                when,
+                seen,
+                mu,
+                safety,
+                least,
             },
-            e => HandError::Plan {
-                subsegment: k + 1,
-                source: e,
-            },
-        })?;
-        plan_time += tp.elapsed() - (model.closure_time() - c0);
-        charts.push(segments.len());
-        chart_states.push(x.clone());
-        // world frames after every segment, with inverse kinematics (warm-started) and the
-        // exact μ*; without `trace`, reachability is checked where each subsegment ends
-        let tk = Instant::now();
-        let c0 = model.closure_time();
-        let mut y = x.clone();
-        if !trace {
-            for (i, j) in joints.iter_mut().enumerate() {
-                let target = model.tip_world(&plan.final_state, &r0, i);
-                *j = model.inverse(
-                    i,
-                    target,
-                    Some(j),
-                    &format!("its fingertip after subsegment {}", k + 1),
-                )?;
-            }
-            min_psi = min_psi.min(plan.min_psi);
-            let y = &plan.final_state;
-            check_clearance(
-                model,
-                &joints,
-                &HandModel::orientation(y, &r0),
-                [y[0], y[1], y[2]],
-                &format!("after subsegment {}", k + 1),
-                &mut clearance,
-                &mut finger_distance,
-            )?;
-        }
-        for seg in plan.segments.iter().filter(|_| trace) {
-            let (y1, _) = planner
-                .simulate(&y, std::slice::from_ref(seg))
-                .map_err(|e| HandError::Plan {
-                    subsegment: k + 1,
-                    source: e,
-                })?;
-            y = y1;
-            t += seg.duration;
-            for (i, j) in joints.iter_mut().enumerate() {
-                let target = model.tip_world(&y, &r0, i);
-                *j = model.inverse(
-                    i,
-                    target,
-                    Some(j),
-                    &format!("its fingertip in subsegment {}", k + 1),
-                )?;
-            }
-            check_clearance(
-                model,
-                &joints,
-                &HandModel::orientation(&y, &r0),
-                [y[0], y[1], y[2]],
-                &format!("in subsegment {}", k + 1),
-                &mut clearance,
-                &mut finger_distance,
-            )?;
-            let mu = model.mu_star(&y).map_err(|e| HandError::Closure {
-                when: format!("in subsegment {}", k + 1),
-                source: e,
-            })?;
-            frames.push(Frame {
-                t,
-                r: HandModel::orientation(&y, &r0),
-                p: [y[0], y[1], y[2]],
-                fingers: finger_coordinates(&y, nf),
-                joints: joints.clone(),
-                mu_star: mu,
-                forces: model.squeeze(&y).map_err(|e| HandError::Closure {
-                    when: format!("in subsegment {}", k + 1),
-                    source: e,
-                })?,
-                stratum: seg.stratum,
-            });
-        }
-        kin_time += tk.elapsed() - (model.closure_time() - c0);
-        pieces.push(PieceReport {
-            iterations: plan.iterations,
-            error: plan.error,
-            lifts: plan.lifts,
-            halvings: plan.halvings,
-            conservative_step: plan.conservative_step,
-            step: plan.step,
-        });
-        segments.extend(plan.segments);
-        // re-centre the chart at the orientation reached
-        r0 = HandModel::orientation(&plan.final_state, &r0);
-        x = plan.final_state;
-        x[3..6].copy_from_slice(&[0.0; 3]);
-    }
-    let goal_r = mul(&rodrigues(task.axis, task.angle), &start_r);
-    let mut contact_error = 0.0f64;
-    for i in 0..nf {
-        let s = Hand::finger_state(i);
-        let uv = model.nominal_contact(i, &goal_r, Some([x[s], x[s + 1]]))?;
-        contact_error = contact_error
-            .max((uv[0] - x[s]).abs())
-            .max((uv[1] - x[s + 1]).abs())
-            .max(x[s + 2].abs());
-    }
-    let mu_max = if trace {
-        frames.iter().map(|f| f.mu_star).fold(0.0, f64::max)
-    } else {
-        model.planning_mu() - min_psi
-    };
-    let rotation_path = segments
-        .iter()
-        .filter(|s| s.stratum == layout.bottom)
-        .map(|s| s.u[3..6].iter().map(|w| w * w).sum::<f64>().sqrt() * s.duration)
-        .sum();
-    Ok(HandPlan {
-        clearance,
-        finger_distance,
-        rotation_path,
-        segments,
-        charts,
-        chart_states,
-        rotation_error: crate::rotation::distance(&r0, &goal_r),
-        contact_error,
-        mu_max,
-        min_psi: model.planning_mu() - mu_max,
-        traced: trace,
-        frames,
-        pieces,
-        times: StageTimes {
-            kinematics: kin_time,
-            planning: plan_time,
-            closure: model.closure_time() - closure0,
+            Err(e) => e,
         },
-    })
+        e => e,
+    }
 }

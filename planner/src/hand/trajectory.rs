@@ -24,9 +24,9 @@
 //! impedance-controlled fingertip of stiffness `k` (`[contact] stiffness`) needs to press so:
 //! the contact point moved into the object by `f / k`.
 
+use super::hand_plan::{Frame, HandPlan};
 use super::model::{HandError, HandModel};
-use super::planner::HandPlanner;
-use super::task::{Frame, HandPlan};
+use super::task::HandSystems;
 use super::Hand;
 use crate::rotation::{apply, Mat3};
 use crate::stratified::{simulate_strata, Role, StratSegment};
@@ -129,7 +129,9 @@ pub fn profile(t: f64, total: f64, d: f64, v: f64, a: f64) -> f64 {
 }
 
 struct Sampler<'a> {
-    planner: &'a HandPlanner,
+    model: &'a HandModel,
+    /// `μ / s` of the plan.
+    planning_mu: f64,
     joints: Vec<Vec<f64>>,
     out: Trajectory,
     /// The largest factor on the squeeze a sample needs to carry the load within the friction
@@ -149,7 +151,7 @@ impl Sampler<'_> {
         r0: &Mat3,
         f: &[[f64; 3]],
     ) -> Result<(), HandError> {
-        let model: &HandModel = self.planner.model();
+        let model: &HandModel = self.model;
         let nf = model.hand.fingers.len();
         let r = HandModel::orientation(y, r0);
         let p = [y[0], y[1], y[2]];
@@ -190,8 +192,8 @@ impl Sampler<'_> {
             let internal = apply(&r, *fi).map(|c| c * squeeze);
             let fw = [0, 1, 2].map(|c| internal[c] + carry[i][c]);
             if contact[i] {
-                let need = least_scale(internal, carry[i], n, model.planning_mu())
-                    .unwrap_or(f64::INFINITY);
+                let need =
+                    least_scale(internal, carry[i], n, self.planning_mu).unwrap_or(f64::INFINITY);
                 if need > self.need.0 {
                     self.need = (need, i, segment);
                 }
@@ -328,7 +330,8 @@ pub fn check_rate(rate: f64) -> Result<(), HandError> {
 /// Sample a traced hand plan at `rate` per second (see the module docs). The rate must be
 /// positive and at most [`MAX_RATE`], and the samples (counted first) at most [`MAX_SAMPLES`].
 pub fn trajectory(
-    planner: &HandPlanner,
+    model: &HandModel,
+    sys: HandSystems<'_>,
     plan: &HandPlan,
     rate: f64,
 ) -> Result<Trajectory, HandError> {
@@ -339,7 +342,7 @@ pub fn trajectory(
         ));
     }
     check_rate(rate)?;
-    let motion = planner.model().hand.motion;
+    let motion = model.hand.motion;
     let count = sample_count(plan, &motion, rate);
     if count > MAX_SAMPLES as f64 {
         return Err(HandError::Trajectory(format!(
@@ -347,11 +350,11 @@ pub fn trajectory(
             motion.joint_speed, motion.dwell
         )));
     }
-    let (model, layout) = (planner.model(), planner.layout());
-    let (strata, _) = planner.systems();
+    let (layout, strata) = (sys.layout, sys.strata);
     let nf = model.hand.fingers.len();
     let mut s = Sampler {
-        planner,
+        model,
+        planning_mu: plan.settings.planning_mu(),
         joints: plan.frames[0].joints.clone(),
         out: Trajectory {
             rate,

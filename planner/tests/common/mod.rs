@@ -16,7 +16,12 @@ pub fn spec(name: &str) -> String {
 pub fn plan(spec: HandSpec) -> Result<(HandPlanner, HandPlan), planner::hand::HandError> {
     let planner = HandPlanner::from_spec(&spec)?;
     let task = planner.task().ok_or(planner::hand::HandError::NoTask)?;
-    let p = planner.plan(&task)?;
+    // as the front doors do: a lost grasp is explained by the least μ that plans (an explicit
+    // search, not a side effect of the error)
+    let (settings, mut data) = (planner.settings(), planner::hand::HandData::new());
+    let p = planner
+        .plan_with(&task, &settings, &mut data, &mut |_, _| {})
+        .map_err(|e| planner.explain(e, &task, &settings, &mut data))?;
     Ok((planner, p))
 }
 

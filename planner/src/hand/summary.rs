@@ -1,0 +1,127 @@
+//! [`PlanSummary`]: the text a hand plan is reported by (what `strata hand` and the egg
+//! example print): segments, rotation path, errors, μ* against μ, clearances, commanded forces,
+//! the joint trajectory, step control and time.
+
+use super::hand_plan::HandPlan;
+use super::model::HandModel;
+use super::rotation_task::Task;
+use super::trajectory::Trajectory;
+use std::fmt;
+
+/// A plan and its trajectory as the report's text (`Display`).
+pub struct PlanSummary<'a> {
+    /// The hand.
+    pub model: &'a HandModel,
+    /// The task planned.
+    pub task: &'a Task,
+    /// The plan.
+    pub plan: &'a HandPlan,
+    /// Its joint trajectory.
+    pub trajectory: &'a Trajectory,
+    /// The wall time of the plan, where measured.
+    pub elapsed: Option<std::time::Duration>,
+}
+
+impl fmt::Display for PlanSummary<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.text())
+    }
+}
+
+impl PlanSummary<'_> {
+    fn text(&self) -> String {
+        let (model, task, plan, traj) = (self.model, self.task, self.plan, self.trajectory);
+        let mu = plan.settings.mu;
+        let lifts: usize = plan.pieces.iter().map(|p| p.lifts).sum();
+        let passes: Vec<String> = plan
+            .pieces
+            .iter()
+            .map(|p| p.iterations.to_string())
+            .collect();
+        let halvings: usize = plan.pieces.iter().map(|p| p.halvings).sum();
+        let cons = plan
+            .pieces
+            .iter()
+            .map(|p| p.conservative_step)
+            .fold(f64::INFINITY, f64::min);
+        let mut s = format!(
+            "# {}: rotate by {:.4} rad about ({:.4}, {:.4}, {:.4}) in {} subsegments, {} fingers\n",
+            model.hand.name,
+            task.angle,
+            task.axis[0],
+            task.axis[1],
+            task.axis[2],
+            task.subsegments,
+            model.hand.fingers.len()
+        );
+        s += &format!(
+            "segments: {} ({lifts} finger lifts), total input time {:.4}\n",
+            plan.segments.len(),
+            plan.frames.last().map_or(0.0, |f| f.t)
+        );
+        s += &format!(
+            "object rotation path: {:.4} rad for a turn of {:.4} rad\n",
+            plan.rotation_path,
+            task.angle.abs()
+        );
+        s += &format!("passes per subsegment: {}\n", passes.join(" "));
+        s += &format!(
+        "final orientation error: {:.3e} (max |R - R_goal|); fingers off their nominal contacts by {:.3e}\n",
+        plan.rotation_error, plan.contact_error
+    );
+        s += &format!(
+        "force closure: max mu* = {:.4} along the motion (every stratum visited), mu = {}, friction margin mu / max mu* = {:.3} (safety factor {})\n",
+        plan.mu_max, mu, mu / plan.mu_max, plan.settings.safety
+    );
+        let per: Vec<String> = model
+            .hand
+            .fingers
+            .iter()
+            .zip(&traj.clearance)
+            .map(|(f, c)| format!("{} {c:.3}", f.name))
+            .collect();
+        s += &format!(
+        "clearance: every link outside the object by at least {:.3} ({}); fingers at least {:.3} apart\n",
+        traj.clearance.iter().copied().fold(f64::INFINITY, f64::min),
+        per.join(", "),
+        traj.finger_distance
+    );
+        s += &format!(
+        "commanded forces: squeeze {} against a load of {:?}, using at most {:.1} % of a friction cone (|f_t| / mu f_n)\n",
+        model.hand.squeeze,
+        model.hand.load,
+        100.0 * traj.cone_use
+    );
+        s += &format!(
+        "joint trajectory: {} samples at {}/s over {:.2} s (joint speed {}, acceleration {}, dwell {} s at every lift and placement)\n",
+        traj.samples.len(),
+        traj.rate,
+        traj.samples.last().map_or(0.0, |x| x.time),
+        model.hand.motion.joint_speed,
+        model.hand.motion.joint_acceleration,
+        model.hand.motion.dwell
+    );
+        let largest = plan.pieces.iter().map(|p| p.step).fold(0.0, f64::max);
+        s += &if cons.is_finite() {
+            format!(
+            "step control: {halvings} halvings; conservative step of seed eq. 15: {cons:.3e} (steps taken up to {largest:.3})\n"
+        )
+        } else {
+            // eq. 15 bounds the step by Ψ over its rate of change; where Ψ does not change along
+            // the motion (no turn, or nothing that moves the grasp) there is no bound to report
+            format!(
+            "step control: {halvings} halvings; seed eq. 15 sets no bound here (Ψ does not change along the motion; steps taken up to {largest:.3})\n"
+        )
+        };
+        if let Some(elapsed) = self.elapsed {
+            s += &format!(
+                "time: {:.1} ms (kinematics {:.1} ms, planning {:.1} ms, force closure {:.1} ms)\n",
+                elapsed.as_secs_f64() * 1e3,
+                plan.times.kinematics.as_secs_f64() * 1e3,
+                plan.times.planning.as_secs_f64() * 1e3,
+                plan.times.closure.as_secs_f64() * 1e3
+            );
+        }
+        s
+    }
+}
