@@ -31,16 +31,10 @@ pub(crate) type SurfaceGrid = (Vec<(f64, f64, [f64; 3])>, f64);
 
 /// The [`SurfaceGrid`] of the model's surface.
 pub(crate) fn surface_grid(model: &HandModel) -> SurfaceGrid {
-    let [u0, u1] = model.hand.u_range;
-    let (nu, nv) = (24, 48);
-    let mut g = Vec::with_capacity(nu * nv);
-    for a in 0..nu {
-        for b in 0..nv {
-            let u = u0 + (u1 - u0) * (a as f64 + 0.5) / nu as f64;
-            let v = -std::f64::consts::PI + 2.0 * std::f64::consts::PI * b as f64 / nv as f64;
-            g.push((u, v, model.surface(u, v).0));
-        }
-    }
+    let g: Vec<(f64, f64, [f64; 3])> =
+        super::uv_grid::uv_grid(model.hand.u_range, 24, 48, super::uv_grid::Rows::Centres)
+            .map(|(u, v)| (u, v, model.surface(u, v).0))
+            .collect();
     let radius = g.iter().map(|p| dot(p.2, p.2).sqrt()).fold(0.0, f64::max);
     (g, radius)
 }

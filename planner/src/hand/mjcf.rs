@@ -67,15 +67,10 @@ pub type Mesh = (Vec<[f64; 3]>, Vec<[usize; 3]>);
 
 /// The object mesh.
 fn mesh(model: &HandModel) -> Mesh {
-    let [u0, u1] = model.hand.u_range;
     let (nu, nv) = MESH;
     let mut vs = Vec::with_capacity(nu * nv + 2);
-    for a in 0..nu {
-        for b in 0..nv {
-            let u = u0 + (u1 - u0) * a as f64 / (nu - 1) as f64;
-            let v = -std::f64::consts::PI + 2.0 * std::f64::consts::PI * b as f64 / nv as f64;
-            vs.push(model.surface(u, v).0);
-        }
+    for (u, v) in super::uv_grid::uv_grid(model.hand.u_range, nu, nv, super::uv_grid::Rows::Ends) {
+        vs.push(model.surface(u, v).0);
     }
     let ring_centre = |a: usize| {
         let mut c = [0.0; 3];
@@ -151,10 +146,10 @@ pub fn check_convex(model: &HandModel) -> Result<Mesh, HandError> {
     let (vs, faces) = mesh(model);
     match convexity(&vs, &faces) {
         Ok(()) => Ok((vs, faces)),
-        Err((h, at)) => Err(HandError::Trajectory(format!(
-            "the object is not convex (a surface point lies {h:.3e} outside the tangent plane at ({})): MuJoCo collides with a mesh's convex hull; decompose the object into convex parts first",
-            vec3(at)
-        ))),
+        Err((h, at)) => Err(HandError::NotConvex {
+            height: h,
+            at: vec3(at),
+        }),
     }
 }
 

@@ -38,6 +38,7 @@ pub mod strata;
 mod summary;
 pub mod task;
 pub mod trajectory;
+mod uv_grid;
 
 pub use data::HandData;
 pub use geometry::{HandGeometry, TapeGeometry};

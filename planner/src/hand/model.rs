@@ -5,6 +5,7 @@
 use super::data::HandData;
 use super::geometry::{HandGeometry, TapeGeometry};
 use super::spec::{Hand, HandSpec};
+use super::uv_grid::{uv_grid, Rows};
 use crate::grasp::{least_friction_with, squeeze, Contact, ContactForce, GraspError};
 use crate::plan::PlanError;
 use crate::rotation::{apply, cayley, cross, dot, mul, transpose, Mat3};
@@ -61,6 +62,23 @@ pub enum HandError {
     /// The trajectory cannot be sampled.
     #[error("trajectory: {0}")]
     Trajectory(String),
+    /// The object is not convex, so MuJoCo (which collides with a mesh's convex hull) cannot
+    /// model it.
+    #[error("the object is not convex (a surface point lies {height:.3e} outside the tangent plane at ({at})): MuJoCo collides with a mesh's convex hull; decompose the object into convex parts first")]
+    NotConvex {
+        /// How far the point lies outside.
+        height: f64,
+        /// The surface point whose tangent plane it is.
+        at: String,
+    },
+    /// A measured state to re-plan from does not fit the hand.
+    #[error("the measured state has {contacts} contacts, the hand {fingers} fingers")]
+    ResumeMismatch {
+        /// Contacts measured.
+        contacts: usize,
+        /// Fingers of the hand.
+        fingers: usize,
+    },
     /// The hand has no task.
     #[error("the hand spec has no [task]")]
     NoTask,
@@ -253,17 +271,12 @@ impl HandModel {
     /// centroid of a sample of surface points), and the sample's size (its largest distance
     /// from that centroid).
     fn outward_sign_and_size(&self) -> (f64, f64) {
-        let [u0, u1] = self.hand.u_range;
         let mut centroid = [0.0; 3];
         let mut pts = Vec::new();
-        for i in 0..9 {
-            for j in 0..12 {
-                let u = u0 + (u1 - u0) * (i as f64 + 0.5) / 9.0;
-                let v = -std::f64::consts::PI + 2.0 * std::f64::consts::PI * j as f64 / 12.0;
-                let (c, cu, cv) = self.raw(u, v);
-                pts.push((c, cross(cu, cv)));
-                (0..3).for_each(|k| centroid[k] += c[k]);
-            }
+        for (u, v) in uv_grid(self.hand.u_range, 9, 12, Rows::Centres) {
+            let (c, cu, cv) = self.raw(u, v);
+            pts.push((c, cross(cu, cv)));
+            (0..3).for_each(|k| centroid[k] += c[k]);
         }
         let n = pts.len() as f64;
         let centroid = centroid.map(|c| c / n);
@@ -502,17 +515,12 @@ impl HandModel {
 
     /// The surface point of a coarse grid best aligned with `ray` (object frame).
     fn ray_start(&self, ray: [f64; 3]) -> [f64; 2] {
-        let [u0, u1] = self.hand.u_range;
         let mut best = (f64::NEG_INFINITY, [0.0, 0.0]);
-        for a in 0..25 {
-            for b in 0..48 {
-                let u = u0 + (u1 - u0) * (a as f64 + 0.5) / 25.0;
-                let v = -std::f64::consts::PI + 2.0 * std::f64::consts::PI * b as f64 / 48.0;
-                let (c, _) = self.surface(u, v);
-                let s = dot(c, ray) / dot(c, c).sqrt();
-                if s > best.0 {
-                    best = (s, [u, v]);
-                }
+        for (u, v) in uv_grid(self.hand.u_range, 25, 48, Rows::Centres) {
+            let (c, _) = self.surface(u, v);
+            let s = dot(c, ray) / dot(c, c).sqrt();
+            if s > best.0 {
+                best = (s, [u, v]);
             }
         }
         best.1

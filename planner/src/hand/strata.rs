@@ -258,14 +258,11 @@ fn outward(
 ) -> f64 {
     let mut x = vec![0.0; n];
     let mut pts = Vec::new();
-    for a in 0..9 {
-        for b in 0..12 {
-            x[su] = u_range[0] + (u_range[1] - u_range[0]) * (a as f64 + 0.5) / 9.0;
-            x[su + 1] = -std::f64::consts::PI + std::f64::consts::TAU * b as f64 / 12.0;
-            let cp: Vec<f64> = c.iter().map(|&e| pool.eval(e, &x, p)).collect();
-            let np: Vec<f64> = raw.iter().map(|&e| pool.eval(e, &x, p)).collect();
-            pts.push((cp, np));
-        }
+    for (u, v) in super::uv_grid::uv_grid(*u_range, 9, 12, super::uv_grid::Rows::Centres) {
+        (x[su], x[su + 1]) = (u, v);
+        let cp: Vec<f64> = c.iter().map(|&e| pool.eval(e, &x, p)).collect();
+        let np: Vec<f64> = raw.iter().map(|&e| pool.eval(e, &x, p)).collect();
+        pts.push((cp, np));
     }
     let m = pts.len() as f64;
     let centroid: Vec<f64> = (0..3)

@@ -439,10 +439,10 @@ impl<'a, 'd> Run<'a, 'd> {
 /// The chart state of a measured start (Cayley chart centred at the measured orientation).
 fn resumed_state(m: &Resume, nf: usize) -> Result<Vec<f64>, HandError> {
     if m.contacts.len() != nf {
-        return Err(HandError::Trajectory(format!(
-            "the measured state has {} contacts, the hand {nf} fingers",
-            m.contacts.len()
-        )));
+        return Err(HandError::ResumeMismatch {
+            contacts: m.contacts.len(),
+            fingers: nf,
+        });
     }
     let mut x = vec![0.0; 6 + 3 * nf];
     x[..3].copy_from_slice(&m.position);
