@@ -43,7 +43,7 @@ fn main() {
     let degree3 = out.join("degree3");
     std::fs::create_dir_all(&degree3).expect("creating OUT_DIR/degree3");
     let generated = lie_codegen::load(std::path::Path::new("specs/car_two_trailers.toml"))
-        .and_then(|spec| spec.system())
+        .and_then(|spec| Ok(spec.system()?))
         .and_then(|sys| lie_codegen::generate(&sys, 3, "car_two_trailers.toml"));
     match generated {
         Ok(g) => std::fs::write(degree3.join("car_two_trailers.rs"), g.source)

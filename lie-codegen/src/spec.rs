@@ -1,4 +1,5 @@
-//! One front door for specs: [`load`] reads every kind (smooth, stratified, hand),
+//! Specs for the generator: [`load`] (planner's one loader) reads every kind (smooth,
+//! stratified, hand),
 //! [`resolve_degree`] finds the least bracket degree that works (or checks the one asked for),
 //! and [`generate_spec`] emits the complete module a program plans with.
 
@@ -7,7 +8,7 @@ use crate::{hand, type_name, CodegenError, OpCount};
 use lie_core::controllability::{least_controllable_degree, DegreeSearch};
 use lie_core::stratified::StratifiedExtension;
 use lie_core::system::System;
-use planner::hand::{HandPlanner, HandSpec};
+use planner::hand::HandPlanner;
 use proc_macro2::Literal;
 use quote::{format_ident, quote};
 use std::path::Path;
@@ -15,42 +16,11 @@ use std::path::Path;
 /// The highest bracket degree the degree search tries.
 pub const MAX_DEGREE: usize = 8;
 
-/// A parsed spec of any kind.
-#[derive(Clone, Debug)]
-pub enum Spec {
-    /// A smooth or stratified system (DESIGN.md §4).
-    System(Box<System>),
-    /// A hand (an `[object]` table: [`planner::hand::spec`]).
-    Hand(Box<HandSpec>),
-}
+pub use planner::spec::Spec;
 
-impl Spec {
-    /// The system the spec defines (for a hand, its stratified system).
-    pub fn system(&self) -> Result<System, CodegenError> {
-        match self {
-            Spec::System(s) => Ok((**s).clone()),
-            Spec::Hand(h) => Ok(h.hand.system()?),
-        }
-    }
-}
-
-/// Read any spec: a hand spec when it has an `[object]` table, a system spec otherwise. Errors
-/// name the file; an unknown key lists the keys of the kind it was read as.
+/// Read any spec ([`planner::spec::load`], the one loader; re-exported for `build.rs`).
 pub fn load(path: &Path) -> Result<Spec, CodegenError> {
-    let (text, label) = read(path)?;
-    parse(&text, &label)
-}
-
-fn read(path: &Path) -> Result<(String, String), CodegenError> {
-    Ok(lie_core::system::read_spec(path)?)
-}
-
-fn parse(text: &str, label: &str) -> Result<Spec, CodegenError> {
-    if HandSpec::is_hand_spec(text) {
-        Ok(Spec::Hand(Box::new(HandSpec::from_toml(text, label)?)))
-    } else {
-        Ok(Spec::System(Box::new(System::from_toml(text, label)?)))
-    }
+    Ok(planner::spec::load(path)?)
 }
 
 /// Points at which a smooth system's rank condition is tested: the origin and two generic
@@ -168,8 +138,8 @@ pub fn fingerprint(text: &str) -> u64 {
 /// for a hand also the surface and chains, the hand's data and its task — at `degree` (or the
 /// least that works).
 pub fn generate_spec(path: &Path, degree: Option<usize>) -> Result<GeneratedSpec, CodegenError> {
-    let (text, label) = read(path)?;
-    let spec = parse(&text, &label)?;
+    let (text, label) = lie_core::system::read_spec(path)?;
+    let spec = planner::spec::parse(&text, &label)?;
     let file = path
         .file_name()
         .map(|f| f.to_string_lossy().into_owned())
@@ -222,7 +192,7 @@ pub fn generate_spec(path: &Path, degree: Option<usize>) -> Result<GeneratedSpec
         match &spec {
             Spec::Hand(h) => {
                 kind = "hand";
-                let (t, o) = hand::hand_items(h, &ty, &ety, states);
+                let (t, o) = hand::hand_items(h.as_ref(), &ty, &ety, states);
                 push("geometry", o);
                 items.extend(t);
             }

@@ -6,7 +6,7 @@
 //! | concept | module |
 //! |---|---|
 //! | the owned planners of a system, generated or run-time | [`front`] |
-//! | the plan document of DESIGN.md §4 (serde) | [`document`] |
+//! | the plan document of DESIGN.md §4 (serde; feature `outputs`) | `document` |
 //! | Lafferriere–Sussmann planning for smooth systems (seed §2) | [`plan`] |
 //! | stratified planning: gaits, stability step control (seed §§3–4) | [`stratified`] |
 //! | grasp map, least friction coefficient μ* (seed eq. 17) | [`grasp`] |
@@ -15,11 +15,14 @@
 //! | Chebyshev interpolation of fictitious inputs | [`chebyshev`] |
 //! | one-sided Jacobi SVD, minimum-norm least squares | [`jacobi_svd`] |
 //! | rotations, Cayley chart | [`rotation`] |
-//! | SVG plots | [`svg`] |
+//! | the one loader of every spec (system or hand) | [`spec`] |
+//! | SVG plots (feature `outputs`) | `svg` |
+//! | XML escaping (SVG, MJCF) | [`xml`] |
 //! | atomic output files, removed on failure and on SIGINT/SIGTERM | [`atomic`] |
 
 pub mod atomic;
 pub mod chebyshev;
+#[cfg(feature = "outputs")]
 pub mod document;
 pub mod front;
 pub mod grasp;
@@ -28,7 +31,10 @@ pub mod integrate;
 pub mod jacobi_svd;
 pub mod plan;
 pub mod rotation;
+pub mod spec;
 pub mod stratified;
+#[cfg(feature = "outputs")]
 pub mod svg;
+pub mod xml;
 
 pub use front::{FrontError, StratifiedSystemPlanner, SystemPlanner};

@@ -165,22 +165,7 @@ fn panel(area: &DrawingArea<SVGBackend, plotters::coord::Shift>, p: &Panel) -> R
     Ok(())
 }
 
-/// `text` with `&`, `<`, `>` and quotes escaped for SVG text and attributes (for the figures
-/// drawn by hand, such as the hand snapshots).
-pub fn escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
-            c => out.push(c),
-        }
-    }
-    out
-}
+pub use crate::xml::escape;
 
 /// An SVG document with one panel per entry, stacked vertically.
 pub fn document(panels: &[Panel]) -> String {

@@ -178,11 +178,11 @@ pub fn run(
     max_degree: usize,
     format: Format,
 ) -> Result<std::process::ExitCode, String> {
-    let loaded = lie_codegen::load(spec).map_err(|e| e.to_string())?;
+    let loaded = planner::spec::load(spec).map_err(|e| e.to_string())?;
     let sys = loaded.system().map_err(|e| e.to_string())?;
     let at = match (at, &loaded) {
         (Some(t), _) => Some(parse_numbers(t, "--at").map_err(|e| e.to_string())?),
-        (None, lie_codegen::Spec::Hand(h)) => Some(
+        (None, planner::spec::Spec::Hand(h)) => Some(
             planner::hand::HandModel::from_spec(h)
                 .nominal_state()
                 .map_err(|e| e.to_string())?,

@@ -14,11 +14,11 @@ pub fn run(spec: &Path, opts: &planner::hand::report::ReportOptions) -> Result<E
         planner::atomic::check(out, &[spec]).map_err(|e| format!("writing output: {e}"))?;
     }
     // every kind of spec through the one loader
-    let planner = match lie_codegen::load(spec).map_err(|e| e.to_string())? {
-        lie_codegen::Spec::Hand(h) => {
+    let planner = match planner::spec::load(spec).map_err(|e| e.to_string())? {
+        planner::spec::Spec::Hand(h) => {
             planner::hand::HandPlanner::from_spec(&h).map_err(|e| e.to_string())?
         }
-        lie_codegen::Spec::System(_) => {
+        planner::spec::Spec::System(_) => {
             return Err(format!(
                 "{} is a system spec, not a hand spec (no [object] table): plan it with `strata plan {}`",
                 spec.display(),

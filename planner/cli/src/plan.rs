@@ -348,9 +348,9 @@ pub fn run(o: PlanOptions) -> Result<std::process::ExitCode, String> {
         .transpose()
         .map_err(|e| e.to_string())?
         .unwrap_or_default();
-    let sys = match lie_codegen::load(&o.spec).map_err(|e| e.to_string())? {
-        lie_codegen::Spec::System(s) => *s,
-        lie_codegen::Spec::Hand(_) => {
+    let sys = match planner::spec::load(&o.spec).map_err(|e| e.to_string())? {
+        planner::spec::Spec::System(s) => *s,
+        planner::spec::Spec::Hand(_) => {
             return Err(format!(
                 "{} is a hand spec: plan its task with `strata hand {}`",
                 o.spec.display(),

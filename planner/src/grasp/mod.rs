@@ -44,6 +44,7 @@
 
 mod cones;
 mod conic;
+#[cfg(feature = "outputs")]
 pub mod document;
 mod dual;
 mod ellipsoid;

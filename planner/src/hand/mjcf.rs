@@ -196,7 +196,7 @@ pub fn model_xml(model: &HandModel, traj: &Trajectory) -> Result<String, HandErr
         "<!-- strata: MuJoCo model of hand `{}` (object mesh from c(u, v), fingertip spheres on position servos); generated, do not edit -->",
         h.name
     );
-    let _ = writeln!(w, "<mujoco model=\"{}\">", crate::svg::escape(&h.name));
+    let _ = writeln!(w, "<mujoco model=\"{}\">", crate::xml::escape(&h.name));
     let _ = writeln!(w, "  <compiler angle=\"radian\"/>");
     // the spec's load on the object as gravity on its mass (the fingertips' servos hold their
     // own small weight)
@@ -236,7 +236,7 @@ pub fn model_xml(model: &HandModel, traj: &Trajectory) -> Result<String, HandErr
             chains::finger_xml(model, i, tip_radius, w);
             continue;
         }
-        let name = crate::svg::escape(&f.name);
+        let name = crate::xml::escape(&f.name);
         let _ = writeln!(
             w,
             "    <body name=\"{name}\" pos=\"{}\">",
@@ -276,7 +276,7 @@ pub fn model_xml(model: &HandModel, traj: &Trajectory) -> Result<String, HandErr
             chains::actuators_xml(model, i, h.stiffness, kv, w);
             continue;
         }
-        let name = crate::svg::escape(&f.name);
+        let name = crate::xml::escape(&f.name);
         for a in ["x", "y", "z"] {
             let _ = writeln!(
                 w,

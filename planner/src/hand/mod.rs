@@ -30,6 +30,7 @@ pub mod mjcf;
 pub mod model;
 pub mod motion;
 pub mod planner;
+#[cfg(feature = "outputs")]
 pub mod report;
 pub mod rotation_task;
 mod settings;

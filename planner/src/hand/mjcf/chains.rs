@@ -58,7 +58,7 @@ pub(super) fn finger_xml(model: &HandModel, i: usize, tip_radius: f64, w: &mut S
     let Some((joints, tip)) = &kin.chain else {
         return;
     };
-    let name = crate::svg::escape(&f.name);
+    let name = crate::xml::escape(&f.name);
     let yaw = rpy_quat([0.0, 0.0, f.yaw]);
     let _ = writeln!(
         w,
@@ -107,7 +107,7 @@ pub(super) fn finger_xml(model: &HandModel, i: usize, tip_radius: f64, w: &mut S
             let _ = writeln!(
                 w,
                 "{pad}<joint name=\"{name}.{}\" type=\"{kind}\" axis=\"{}\" armature=\"{}\" damping=\"{}\"{range}/>",
-                crate::svg::escape(jn),
+                crate::xml::escape(jn),
                 vec3(joint.axis),
                 num(ARMATURE),
                 num(DAMPING)
@@ -158,7 +158,7 @@ pub(super) const ORIGIN: &str = "<site name=\"origin\" pos=\"0 0 0\"/>";
 
 /// The fingertip servos of finger `i` (module docs): stiffness `k`, damping `kv`.
 pub(super) fn actuators_xml(model: &HandModel, i: usize, k: f64, kv: f64, w: &mut String) {
-    let name = crate::svg::escape(&model.hand.fingers[i].name);
+    let name = crate::xml::escape(&model.hand.fingers[i].name);
     for (a, gear) in ["x", "y", "z"]
         .iter()
         .zip(["1 0 0 0 0 0", "0 1 0 0 0 0", "0 0 1 0 0 0"])
