@@ -50,6 +50,7 @@ mod dual;
 mod ellipsoid;
 mod map;
 mod primal;
+mod search;
 
 pub use crate::hand::ContactModel;
 use dual::{dual, unloaded_limit};
@@ -274,7 +275,7 @@ fn conic_least_friction(sc: &Scaled) -> Result<(f64, f64, Vec<f64>), GraspError>
     if let Some(f) = conic::frictionless(&local) {
         return Ok((0.0, 0.0, f));
     }
-    conic::least_friction(&local)
+    search::least_friction(&local)
 }
 
 /// The rank of the grasp map (6 for a grasp that can be force closure).
