@@ -125,7 +125,7 @@ pub struct HandDetails {
     /// The certifying squeeze after every segment.
     pub contact_forces: Vec<ForcesDoc>,
     /// Per subsegment, the stratified planner's summary.
-    pub subsegments: Vec<SubsegmentDoc>,
+    pub subsegments: Vec<crate::hand::PieceReport>,
     /// The joint trajectory (see `planner::hand::trajectory`).
     pub trajectory: TrajectoryDoc,
 }
@@ -170,23 +170,6 @@ pub struct ForcesDoc {
     pub forces: Vec<Option<Vec<f64>>>,
     /// Margins `μ f_n − ‖f_t‖`.
     pub margins: Vec<Option<f64>>,
-}
-
-/// A subsegment's summary.
-#[derive(Clone, Debug, Serialize)]
-pub struct SubsegmentDoc {
-    /// Passes.
-    pub iterations: usize,
-    /// Goal error.
-    pub error: f64,
-    /// Finger lifts.
-    pub lifts: usize,
-    /// Step halvings.
-    pub halvings: usize,
-    /// Conservative step of seed eq. 15.
-    pub conservative_step: f64,
-    /// Step taken.
-    pub step: f64,
 }
 
 impl PlanDocument {
@@ -352,18 +335,7 @@ impl PlanDocument {
                     margins: f.forces.iter().map(|c| c.map(|c| c.margin)).collect(),
                 })
                 .collect(),
-            subsegments: plan
-                .pieces
-                .iter()
-                .map(|p| SubsegmentDoc {
-                    iterations: p.iterations,
-                    error: p.error,
-                    lifts: p.lifts,
-                    halvings: p.halvings,
-                    conservative_step: p.conservative_step,
-                    step: p.step,
-                })
-                .collect(),
+            subsegments: plan.pieces.clone(),
         };
         PlanDocument {
             system: model.hand.name.clone(),

@@ -83,8 +83,8 @@ pub struct HandPlan {
     pub settings: PlanSettings,
 }
 
-/// Summary of one subsegment.
-#[derive(Clone, Debug)]
+/// Summary of one subsegment (also the plan document's `subsegments` entry).
+#[derive(Clone, Debug, serde::Serialize)]
 pub struct PieceReport {
     /// Passes of the stratified planner.
     pub iterations: usize,
