@@ -4,11 +4,11 @@
 
 use crate::emit::{function_body, OpCount};
 use lie_core::expr::Id;
-use planner::hand::chain::JointKind;
-use planner::hand::{ContactModel, Finger, Hand, HandSpec, Kinematics, Task};
-use planner::stratified::Layout;
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
+use strata_spec::chain::JointKind;
+use strata_spec::Layout;
+use strata_spec::{ContactModel, Finger, Hand, HandSpec, Kinematics, Task};
 
 fn f(x: f64) -> TokenStream {
     let l = Literal::f64_suffixed(x.abs());
@@ -220,19 +220,8 @@ pub(crate) fn hand_items(
     let mut points = Vec::new();
     let mut jacobians = Vec::new();
     for (c, k) in spec.chains.iter().zip(&h.kinematics) {
-        let ids: Vec<Id> = c
-            .links
-            .iter()
-            .flatten()
-            .chain(c.tip.iter())
-            .copied()
-            .collect();
-        points.push(function_body(&c.pool, &ids));
-        let mut pool = c.pool.clone();
-        let jac: Vec<Id> = (0..k.joints.len() as u32)
-            .flat_map(|j| c.tip.map(|t| (t, j)))
-            .map(|(t, j)| pool.diff(t, j))
-            .collect();
+        let (pool, ids, jac) = c.points_and_jacobian(k.joints.len());
+        points.push(function_body(&pool, &ids));
         jacobians.push(function_body(&pool, &jac));
     }
     let points = chain_match(points, &mut pops);

@@ -66,14 +66,14 @@ pub enum CodegenError {
     /// The algebra refused (degree 0, too large).
     #[error(transparent)]
     Lie(#[from] lie_core::LieError),
-    /// The hand's numeric model refused (a ray missing the object, no manipulability).
+    /// The hand has no nominal grasp (a finger's ray misses the object).
     #[error("{file}: {source}")]
     Hand {
         /// The spec.
         file: String,
         /// Why.
         #[source]
-        source: Box<planner::hand::HandError>,
+        source: Box<strata_spec::DegreeError>,
     },
     /// The degree asked for does not work for the system.
     #[error("{file}: bracket degree {asked} {reason}; use .degree({least}) or leave the degree out (the least that works is found)")]

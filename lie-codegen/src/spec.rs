@@ -1,26 +1,23 @@
-//! Specs for the generator: [`load`] (planner's one loader) reads every kind (smooth,
+//! Specs for the generator: [`load`] (the spec layer's one loader) reads every kind (smooth,
 //! stratified, hand),
 //! [`resolve_degree`] finds the least bracket degree that works (or checks the one asked for),
 //! and [`generate_spec`] emits the complete module a program plans with.
 
 use crate::system::{render, system_items};
 use crate::{hand, type_name, CodegenError, OpCount};
-use lie_core::controllability::{least_controllable_degree, DegreeSearch};
 use lie_core::stratified::StratifiedExtension;
 use lie_core::system::System;
-use planner::hand::HandPlanner;
 use proc_macro2::Literal;
 use quote::{format_ident, quote};
 use std::path::Path;
+use std::sync::Arc;
+use strata_spec::{DegreeError, TapeGeometry};
 
-/// The highest bracket degree the degree search tries.
-pub const MAX_DEGREE: usize = 8;
+pub use strata_spec::Spec;
 
-pub use planner::spec::Spec;
-
-/// Read any spec ([`planner::spec::load`], the one loader; re-exported for `build.rs`).
+/// Read any spec ([`strata_spec::load`], the one loader; re-exported for `build.rs`).
 pub fn load(path: &Path) -> Result<Spec, CodegenError> {
-    Ok(planner::spec::load(path)?)
+    Ok(strata_spec::load(path)?)
 }
 
 /// Points at which a smooth system's rank condition is tested: the origin and two generic
@@ -48,18 +45,11 @@ pub fn resolve_degree(
     file: &str,
     asked: Option<usize>,
 ) -> Result<usize, CodegenError> {
-    let least = match spec {
-        Spec::Hand(h) => HandPlanner::least_degree(h).map_err(|source| CodegenError::Hand {
-            file: file.into(),
-            source: Box::new(source),
-        })?,
-        Spec::System(sys) => {
-            let found = least_controllable_degree(sys, &test_points(sys), MAX_DEGREE)?;
-            found
-                .degree
-                .ok_or_else(|| not_controllable(file, sys, &found))?
-        }
+    let found = match spec {
+        Spec::Hand(h) => strata_spec::hand_degree(&h.hand, Arc::new(TapeGeometry::new(h))),
+        Spec::System(sys) => strata_spec::least_degree(sys, &test_points(sys)),
     };
+    let least = found.map_err(|e| degree_error(file, e))?;
     match (spec, asked) {
         (_, None) => Ok(least),
         (Spec::Hand(_), Some(k)) if k != least => Err(CodegenError::Degree {
@@ -80,36 +70,23 @@ pub fn resolve_degree(
     }
 }
 
-fn not_controllable(file: &str, sys: &System, found: &DegreeSearch) -> CodegenError {
-    let worst = found
-        .reports
-        .iter()
-        .min_by_key(|m| m.rank as isize - m.dim as isize)
-        .cloned()
-        .unwrap_or(lie_core::controllability::Manipulability {
-            dim: sys.states().len(),
-            rank: 0,
-            missing: Vec::new(),
-        });
-    let missing: Vec<String> = worst
-        .missing
-        .iter()
-        .map(|d| {
-            let c: Vec<String> = d.iter().map(|v| format!("{v:.4}")).collect();
-            format!("({})", c.join(", "))
-        })
-        .collect();
-    CodegenError::NotControllable {
-        file: file.into(),
-        what: if sys.is_stratified() {
-            "not stratified manipulable".into()
-        } else {
-            "not controllable".into()
+/// A failed degree search as the generator reports it (naming the file).
+fn degree_error(file: &str, e: DegreeError) -> CodegenError {
+    match e {
+        DegreeError::NotControllable(f) => CodegenError::NotControllable {
+            file: file.into(),
+            what: format!("{} ({})", f.what, f.why),
+            degree: f.degree,
+            rank: f.rank,
+            dim: f.dim,
+            missing: strata_spec::degree::directions(&f.missing),
         },
-        degree: found.tried,
-        rank: worst.rank,
-        dim: worst.dim,
-        missing: missing.join(", "),
+        DegreeError::Lie(e) => CodegenError::Lie(e),
+        DegreeError::Spec(e) => CodegenError::Spec(e),
+        ray => CodegenError::Hand {
+            file: file.into(),
+            source: Box::new(ray),
+        },
     }
 }
 
@@ -139,7 +116,7 @@ pub fn fingerprint(text: &str) -> u64 {
 /// least that works).
 pub fn generate_spec(path: &Path, degree: Option<usize>) -> Result<GeneratedSpec, CodegenError> {
     let (text, label) = lie_core::system::read_spec(path)?;
-    let spec = planner::spec::parse(&text, &label)?;
+    let spec = strata_spec::parse(&text, &label)?;
     let file = path
         .file_name()
         .map(|f| f.to_string_lossy().into_owned())
@@ -185,9 +162,7 @@ pub fn generate_spec(path: &Path, degree: Option<usize>) -> Result<GeneratedSpec
         push("extended", o);
         items.extend(t);
         let ety = format_ident!("{}", type_name(ext.system.name()));
-        items.extend(hand::layout_fn(&planner::stratified::Layout::new(
-            &sys, &ext,
-        )));
+        items.extend(hand::layout_fn(&strata_spec::Layout::new(&sys, &ext)));
         let states = sys.states();
         match &spec {
             Spec::Hand(h) => {

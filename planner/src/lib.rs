@@ -5,7 +5,7 @@
 //!
 //! | concept | module |
 //! |---|---|
-//! | the owned planners of a system, generated or run-time | [`front`] |
+//! | the owned planners of a system, generated or run-time | [`SystemPlanner`], [`StratifiedSystemPlanner`] (`system_planner.rs`) |
 //! | the plan document of DESIGN.md §4 (serde; feature `outputs`) | `document` |
 //! | Lafferriere–Sussmann planning for smooth systems (seed §2) | [`plan`] |
 //! | stratified planning: gaits, stability step control (seed §§3–4) | [`stratified`] |
@@ -24,17 +24,18 @@ pub mod atomic;
 pub mod chebyshev;
 #[cfg(feature = "outputs")]
 pub mod document;
-pub mod front;
 pub mod grasp;
 pub mod hand;
 pub mod integrate;
 pub mod jacobi_svd;
 pub mod plan;
 pub mod rotation;
-pub mod spec;
 pub mod stratified;
 #[cfg(feature = "outputs")]
 pub mod svg;
+mod system_planner;
 pub mod xml;
 
-pub use front::{FrontError, StratifiedSystemPlanner, SystemPlanner};
+/// The spec layer (`strata-spec`): specs, their one loader, the degree search.
+pub use strata_spec as spec;
+pub use system_planner::{least_degree, BuildError, StratifiedSystemPlanner, SystemPlanner};

@@ -28,9 +28,8 @@ use lie_core::eval::SystemEval;
 
 mod aim;
 mod gait;
-mod layout;
 mod order;
-pub use layout::{Layout, StratumLayout};
+pub use strata_spec::{Layout, StratumLayout};
 
 /// What a segment of a stratified plan does.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]

@@ -17,6 +17,7 @@ use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
 use planner::grasp::{least_friction_with, Contact, ContactModel, GraspError, Method};
+use strata_tests::rng::SampleRng;
 
 #[path = "../benches/data/egg_grasps.rs"]
 mod egg_data;
@@ -231,40 +232,13 @@ fn certifies(
     least > 100.0 * residual.max(1e-17)
 }
 
-/// Deterministic test samples from proptest's RNG (ChaCha, seeded): the project's one
-/// test RNG.
-struct Lcg(proptest::test_runner::TestRng);
-impl Lcg {
-    fn seeded(seed: u64) -> Lcg {
-        let mut bytes = [0u8; 32];
-        bytes[..8].copy_from_slice(&seed.to_le_bytes());
-        Lcg(proptest::test_runner::TestRng::from_seed(
-            proptest::test_runner::RngAlgorithm::ChaCha,
-            &bytes,
-        ))
-    }
-    fn next(&mut self) -> f64 {
-        use proptest::prelude::Rng;
-        (self.0.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn unit(&mut self) -> [f64; 3] {
-        loop {
-            let v = [0, 1, 2].map(|_| 2.0 * self.next() - 1.0);
-            let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-            if l > 0.1 && l < 1.0 {
-                return v.map(|x| x / l);
-            }
-        }
-    }
-}
-
 fn normalise(v: [f64; 3]) -> [f64; 3] {
     let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
     v.map(|x| x / l)
 }
 
 /// A contact at `p` whose normal is the inward direction `inward` tilted by up to `tilt`.
-fn tilted(rng: &mut Lcg, p: [f64; 3], inward: [f64; 3], tilt: f64) -> Contact {
+fn tilted(rng: &mut SampleRng, p: [f64; 3], inward: [f64; 3], tilt: f64) -> Contact {
     let e = rng.unit();
     let t = tilt * rng.next();
     Contact {
@@ -274,7 +248,7 @@ fn tilted(rng: &mut Lcg, p: [f64; 3], inward: [f64; 3], tilt: f64) -> Contact {
 }
 
 /// The grasp families of the issue, drawn in turn.
-fn grasp(rng: &mut Lcg, family: usize, k: usize, egg: &[Vec<Contact>]) -> Vec<Contact> {
+fn grasp(rng: &mut SampleRng, family: usize, k: usize, egg: &[Vec<Contact>]) -> Vec<Contact> {
     let axes = [1.0 + rng.next(), 1.0 + rng.next(), 0.5 + rng.next()];
     let on_ellipsoid = |d: [f64; 3]| {
         let s = (0..3).map(|r| (d[r] / axes[r]).powi(2)).sum::<f64>().sqrt();
@@ -357,7 +331,7 @@ fn grasp(rng: &mut Lcg, family: usize, k: usize, egg: &[Vec<Contact>]) -> Vec<Co
 #[test]
 fn least_friction_agrees_with_the_conic_oracle() {
     let egg = egg_grasps();
-    let mut rng = Lcg::seeded(2026);
+    let mut rng = SampleRng::seeded(2026);
     let (mut compared, mut no_closure, mut near_zero) = (0, 0, 0);
     // agreement: 0 with the bisection to 1e-7, 1/2/3 confirmed directly at ±1e-7/1e-5/1e-3
     let mut by_level = [0usize; 4];

@@ -245,7 +245,7 @@ fn the_mujoco_export_refuses_a_concave_object() {
 
 #[test]
 fn a_load_on_the_object_is_carried_in_proportion_to_the_squeeze() {
-    use planner::hand::trajectory::balance_load;
+    use planner::hand::balance_load;
     let tips = [
         [1.0, 0.0, 0.0],
         [-1.0, 0.0, 0.0],
@@ -278,7 +278,7 @@ fn a_load_on_the_object_is_carried_in_proportion_to_the_squeeze() {
 
 #[test]
 fn a_load_beyond_the_friction_margin_is_refused_with_the_squeeze_it_needs() {
-    use planner::hand::trajectory::least_scale;
+    use planner::hand::least_scale;
     // pressing along the normal with 1, carrying 0.5 sideways, μ = 0.25: twice the squeeze
     let (n, a, b) = ([0.0, 0.0, 1.0], [0.0, 0.0, -1.0], [0.5, 0.0, 0.0]);
     assert!((least_scale(a, b, n, 0.25).unwrap() - 2.0).abs() < 1e-12);

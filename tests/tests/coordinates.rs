@@ -211,19 +211,9 @@ fn steer_the_step_3_model_to_a_goal() {
     }
 }
 
-/// `n` deterministic samples in [−1, 1) from proptest's RNG (ChaCha, seeded): the project's
-/// one test RNG.
+/// `n` deterministic samples in [−1, 1) from the one test RNG.
 fn pseudo_random(n: usize, seed: u64) -> Vec<f64> {
-    use proptest::prelude::Rng;
-    let mut bytes = [0u8; 32];
-    bytes[..8].copy_from_slice(&seed.to_le_bytes());
-    let mut rng = proptest::test_runner::TestRng::from_seed(
-        proptest::test_runner::RngAlgorithm::ChaCha,
-        &bytes,
-    );
-    (0..n)
-        .map(|_| ((rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0)
-        .collect()
+    strata_tests::rng::SampleRng::seeded(seed).symmetric(n)
 }
 
 #[test]

@@ -25,10 +25,10 @@ pub struct PlanArgs<'a> {
 }
 
 /// The least bracket degree at which the rank condition holds at every point of `points`
-/// (the one search: [`planner::front::least_degree`]).
+/// (the one search: [`planner::least_degree`]).
 pub fn least_degree(sys: &lie_core::system::System, points: &[&[f64]]) -> Result<usize, String> {
     let points: Vec<Vec<f64>> = points.iter().map(|x| x.to_vec()).collect();
-    planner::front::least_degree(sys, &points).map_err(|e| e.to_string())
+    planner::least_degree(sys, &points).map_err(|e| e.to_string())
 }
 
 /// `strata plan`: plan, verify by simulation, and render.

@@ -7,7 +7,7 @@
 //! from a Householder QR of `G̃ᵀ` (orthonormal, no squared conditioning), its rank from the
 //! singular values of `G̃`.
 
-use super::Contact;
+use super::{Contact, ContactModel};
 use crate::rotation::cross;
 use nalgebra::DMatrix;
 
@@ -80,10 +80,13 @@ pub(crate) struct Scaled {
     pub gamma: Option<f64>,
     /// `G̃` (6 × wk).
     pub g: DMatrix<f64>,
+    /// The contact model (its wrench size is the width of a contact's block of `G̃`).
+    pub model: ContactModel,
 }
 
 impl Scaled {
-    pub fn new(contacts: &[Contact], torsion: Option<f64>) -> Scaled {
+    pub fn new(contacts: &[Contact], model: ContactModel) -> Scaled {
+        let torsion = model.torsion();
         let (o, length) = centroid_and_radius(contacts);
         let length = if length > 0.0 { length } else { 1.0 };
         Scaled {
@@ -96,16 +99,13 @@ impl Scaled {
             torsion: torsion.map(|g| g / length),
             gamma: torsion,
             g: columns(contacts, torsion, o, length),
+            model,
         }
     }
 
     /// Force components per contact: 3 (point) or 4 (soft).
     pub fn width(&self) -> usize {
-        if self.torsion.is_some() {
-            4
-        } else {
-            3
-        }
+        self.model.wrench_size()
     }
 
     /// Rank of `G̃` (singular values above `1e-10 σ_max`) and its least singular value among
@@ -211,8 +211,8 @@ mod tests {
                 }
             })
             .collect();
-        for soft in [None, Some(0.1)] {
-            let s = Scaled::new(&contacts, soft);
+        for model in [ContactModel::Point, ContactModel::Soft { torsion: 0.1 }] {
+            let s = Scaled::new(&contacts, model);
             assert_eq!(s.rank().0, 6);
             let q = s.null_space();
             assert_eq!(q.ncols(), s.width() * 4 - 6);

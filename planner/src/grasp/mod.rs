@@ -52,12 +52,12 @@ mod map;
 mod primal;
 mod search;
 
-pub use crate::hand::ContactModel;
 use dual::{dual, unloaded_limit};
 use ellipsoid::Settings;
 use map::Scaled;
 pub use map::{grasp_map, grasp_map_soft};
 use primal::{primal, Internal, Primal};
+pub use strata_spec::ContactModel;
 
 /// A contact with friction.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -390,13 +390,12 @@ fn prepare(contacts: &[Contact], model: ContactModel) -> Result<Scaled, GraspErr
         }
         check_unit(index, c.n)?;
     }
-    let torsion = match model {
-        ContactModel::Point => None,
-        ContactModel::Soft { torsion } if torsion > 0.0 && torsion.is_finite() => Some(torsion),
-        ContactModel::Soft { torsion } => return Err(GraspError::Torsion(torsion)),
-    };
+    let torsion = model.torsion();
+    if let Some(t) = torsion.filter(|t| !(*t > 0.0 && t.is_finite())) {
+        return Err(GraspError::Torsion(t));
+    }
     check_scale(contacts, torsion.is_some())?;
-    Ok(Scaled::new(contacts, torsion))
+    Ok(Scaled::new(contacts, model))
 }
 
 /// The smallest span of contacts resolved: well inside f64's normal range, so that the

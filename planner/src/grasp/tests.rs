@@ -1,5 +1,6 @@
 use super::*;
 use std::f64::consts::PI;
+use strata_tests::rng::SampleRng;
 
 /// The seed's egg `c(u, v)` and its inward normal.
 fn egg(u: f64, v: f64) -> Contact {
@@ -16,35 +17,8 @@ fn egg(u: f64, v: f64) -> Contact {
     }
 }
 
-/// Deterministic test samples from proptest's RNG (ChaCha, seeded): the project's one
-/// test RNG.
-struct Lcg(proptest::test_runner::TestRng);
-impl Lcg {
-    fn seeded(seed: u64) -> Lcg {
-        let mut bytes = [0u8; 32];
-        bytes[..8].copy_from_slice(&seed.to_le_bytes());
-        Lcg(proptest::test_runner::TestRng::from_seed(
-            proptest::test_runner::RngAlgorithm::ChaCha,
-            &bytes,
-        ))
-    }
-    fn next(&mut self) -> f64 {
-        use proptest::prelude::Rng;
-        (self.0.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn unit(&mut self) -> [f64; 3] {
-        loop {
-            let v = [0, 1, 2].map(|_| 2.0 * self.next() - 1.0);
-            let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-            if l > 0.1 && l < 1.0 {
-                return v.map(|x| x / l);
-            }
-        }
-    }
-}
-
 /// Contacts on the unit sphere with normals tilted from the inward radius by up to `tilt`.
-fn random_grasp(rng: &mut Lcg, k: usize, tilt: f64) -> Vec<Contact> {
+fn random_grasp(rng: &mut SampleRng, k: usize, tilt: f64) -> Vec<Contact> {
     (0..k)
         .map(|_| {
             let p = rng.unit();
@@ -101,7 +75,7 @@ fn sphere_reference_value_for_every_method_and_scale() {
 
 #[test]
 fn primal_and_dual_agree_and_the_squeeze_certifies() {
-    let mut rng = Lcg::seeded(7);
+    let mut rng = SampleRng::seeded(7);
     let mut seen = [0usize; 2];
     for trial in 0..400 {
         let k = 3 + trial % 3;
@@ -251,7 +225,7 @@ fn balanced_normals_need_no_friction() {
 
 #[test]
 fn soft_fingers_never_need_more_friction() {
-    let mut rng = Lcg::seeded(11);
+    let mut rng = SampleRng::seeded(11);
     for _ in 0..100 {
         let contacts = random_grasp(&mut rng, 3, 1.0);
         if let Ok(point) = least_friction(&contacts) {
@@ -288,4 +262,34 @@ fn soft_contacts_at_one_point_are_refused() {
         least_friction_with(&contacts, ContactModel::Point),
         Err(GraspError::RankDeficient(_))
     ));
+}
+
+#[test]
+fn certificate_margins_are_the_models_cone_margins() {
+    // the squeeze reports each contact's margin in its own (scaled) coordinates; the contact
+    // model's cone, applied to the reported object-frame force, must give the same number
+    let contacts: Vec<Contact> = [(0.3, 0.2), (0.9, 2.4), (2.0, -1.9), (1.4, -0.1)]
+        .map(|(u, v)| egg(u, v))
+        .to_vec();
+    for model in [ContactModel::Point, ContactModel::Soft { torsion: 0.05 }] {
+        for small in [false, true] {
+            // the 4-contact point grasp takes the small-grasp path; 12 contacts the conic one
+            let cs: Vec<Contact> = if small {
+                contacts.clone()
+            } else {
+                (0..12)
+                    .map(|k| egg(0.2 + 0.2 * k as f64, 0.5 * k as f64 - 3.0))
+                    .collect()
+            };
+            let cert = squeeze(&cs, model, 1.0).unwrap();
+            for (c, f) in cs.iter().zip(&cert.forces) {
+                let m = model.cone_margin(cert.mu, c.n, f.force, f.torsion);
+                assert!(
+                    (m - f.margin).abs() < 1e-9,
+                    "{model:?}: {m} vs {}",
+                    f.margin
+                );
+            }
+        }
+    }
 }

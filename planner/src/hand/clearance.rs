@@ -25,68 +25,15 @@ use crate::rotation::{apply, dot, transpose, Mat3};
 /// Points checked per link.
 const PER_LINK: usize = 8;
 
-/// Surface points `(u, v, c(u, v))` over the chart (object frame), and the largest distance of
-/// one from the origin.
-pub(crate) type SurfaceGrid = (Vec<(f64, f64, [f64; 3])>, f64);
-
-/// The [`SurfaceGrid`] of the model's surface.
-pub(crate) fn surface_grid(model: &HandModel) -> SurfaceGrid {
-    let g: Vec<(f64, f64, [f64; 3])> =
-        super::uv_grid::uv_grid(model.hand.u_range, 24, 48, super::uv_grid::Rows::Centres)
-            .map(|(u, v)| (u, v, model.surface(u, v).0))
-            .collect();
-    let radius = g.iter().map(|p| dot(p.2, p.2).sqrt()).fold(0.0, f64::max);
-    (g, radius)
-}
-
 fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
 impl HandModel {
     /// The signed distance of `p` (object frame) to the object surface: negative inside
-    /// (see the module docs).
+    /// ([`super::Surface::signed_distance`]).
     pub fn signed_distance(&self, p: [f64; 3]) -> f64 {
-        let (mut best, mut u, mut v) = (f64::INFINITY, 0.0, 0.0);
-        for &(gu, gv, c) in self.grid() {
-            let d = sub(p, c);
-            if dot(d, d) < best {
-                (best, u, v) = (dot(d, d), gu, gv);
-            }
-        }
-        let [u0, u1] = self.hand.u_range;
-        // Gauss–Newton, each step halved until it brings the surface point nearer
-        for _ in 0..12 {
-            let (c, cu, cv) = self.raw(u, v);
-            let e = sub(p, c);
-            let (a, b, d) = (dot(cu, cu), dot(cu, cv), dot(cv, cv));
-            let (g1, g2) = (dot(cu, e), dot(cv, e));
-            let det = a * d - b * b;
-            if det.abs() < 1e-300 {
-                break;
-            }
-            let (du, dv) = ((d * g1 - b * g2) / det, (a * g2 - b * g1) / det);
-            let mut step = 1.0;
-            let improved = loop {
-                let (nu, nv) = ((u + step * du).clamp(u0, u1), v + step * dv);
-                let e = sub(p, self.surface(nu, nv).0);
-                if dot(e, e) < best {
-                    best = dot(e, e);
-                    (u, v) = (nu, nv);
-                    break true;
-                }
-                step *= 0.5;
-                if step < 1e-3 {
-                    break false;
-                }
-            };
-            if !improved {
-                break;
-            }
-        }
-        let (c, n) = self.surface(u, v);
-        let e = sub(p, c);
-        dot(e, e).sqrt().copysign(dot(e, n))
+        self.surface.signed_distance(&p.into())
     }
 
     /// The clearance of finger `i` at joint angles `theta` from the object at orientation `r`
@@ -108,7 +55,7 @@ impl HandModel {
                     sub([0, 1, 2].map(|j| w[0][j] + t * (w[1][j] - w[0][j])), p),
                 );
                 // no nearer than the sphere around the object's surface points allows
-                if dot(q, q).sqrt() - self.grid_radius() >= worst.0 {
+                if dot(q, q).sqrt() - self.surface.bounding_radius() >= worst.0 {
                     continue;
                 }
                 let d = self.signed_distance(q);

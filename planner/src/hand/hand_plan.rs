@@ -72,7 +72,7 @@ pub struct HandPlan {
     /// `θ` needs at least `θ`.
     pub rotation_path: f64,
     /// Per finger, the least clearance of its links from the object over the frames
-    /// ([`super::clearance`]; the subsegment ends when not traced). Positive: a plan whose
+    /// ([`HandModel::clearance`](super::HandModel::clearance); the subsegment ends when not traced). Positive: a plan whose
     /// links enter the object is refused.
     pub clearance: Vec<f64>,
     /// The least distance between the links of two fingers over the same frames.

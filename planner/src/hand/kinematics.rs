@@ -42,7 +42,7 @@ impl HandModel {
     /// Inverse kinematics of finger `i` for a world target that keeps the finger out of the
     /// object at orientation `r` and position `p`: of the solutions of every start tried
     /// within the joint limits, the one whose links clear the object most
-    /// ([`super::clearance`]) — or [`HandError::Collision`] when every one enters it. A spec
+    /// ([`HandModel::clearance`]) — or [`HandError::Collision`] when every one enters it. A spec
     /// pins a branch by joint `limits` that exclude the others.
     pub fn inverse_clear(
         &self,

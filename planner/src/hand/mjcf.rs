@@ -15,7 +15,7 @@
 //! point out by `r` along the surface normal: the sphere touches the object there) moved into
 //! the object by `f / stiffness` (the commanded squeeze of [`super::trajectory`]). With the spec's `radius`
 //! the plan moves the contact on the object as the object turns (the rolling of
-//! [`super::strata`]), so the sphere's centre keeps the velocity of the object's material point
+//! [`super::hand_system`]), so the sphere's centre keeps the velocity of the object's material point
 //! at the contact and nothing slips; a soft fingertip also spins with the object about the
 //! normal ([`super::trajectory::Sample::spins`]), so its torsion does not slip either.
 //! (Planned with point fingers and replayed with a sphere, it would slide by `r |ω × n|`,
@@ -69,7 +69,7 @@ pub type Mesh = (Vec<[f64; 3]>, Vec<[usize; 3]>);
 fn mesh(model: &HandModel) -> Mesh {
     let (nu, nv) = MESH;
     let mut vs = Vec::with_capacity(nu * nv + 2);
-    for (u, v) in super::uv_grid::uv_grid(model.hand.u_range, nu, nv, super::uv_grid::Rows::Ends) {
+    for (u, v) in model.surface.grid(nu, nv, strata_spec::Rows::Ends) {
         vs.push(model.surface(u, v).0);
     }
     let ring_centre = |a: usize| {

@@ -1,55 +1,57 @@
 //! Hands: the spec (object surface, finger chains, contact model → stratified system), the
 //! numeric model (kinematics, nominal contacts, force closure), the finger-gaiting task of seed
-//! §5 and its outputs.
+//! §5 and its outputs. The modules are private; what a user needs is re-exported here, the
+//! spec layer's part (`strata-spec`) under the same names.
 //!
-//! | concept | module |
+//! | concept | items (defined in) |
 //! |---|---|
-//! | hand specs | [`spec`] |
+//! | hand specs (object surface, fingers, contact model, friction, task) | [`HandSpec`], [`Hand`], [`Finger`], [`ContactModel`] ([`spec`]) |
 //! | finger chains as joints (URDF-style, or from a URDF file) | [`chain`] |
-//! | the rotation task, the time law of the joints | [`rotation_task`], [`motion`] |
-//! | the stratified system of a hand | [`strata`] |
-//! | numeric evaluation of surface and chains (tapes or generated) | [`geometry`] |
-//! | surface, contact frames, μ* along the motion (the immutable model) | [`model`] |
+//! | the rotation task, the time law of the joints | [`Task`], [`Motion`] |
+//! | the stratified system of a hand | [`hand_system`] |
+//! | numeric evaluation of surface and chains (tapes or generated) | [`HandGeometry`], [`TapeGeometry`] |
+//! | the object's surface: chart, normal, signed distance, ray contacts | [`Surface`] |
+//! | the immutable model: contacts, frames, μ*, kinematics, clearance | [`HandModel`] (`model.rs`, `kinematics.rs`, `clearance.rs`) |
 //! | the per-run workspace (μ* memo, force-closure time) | [`HandData`] |
 //! | the settings of a plan (μ, safety, trace, the stratified planner's) | [`PlanSettings`] |
-//! | forward and inverse kinematics, the hand Jacobian | [`kinematics`] |
-//! | links against the object and each other | [`clearance`] |
-//! | the planner of a hand, generated or run-time | [`planner`] |
-//! | the rotation task, the least μ that plans | [`task`] |
-//! | joint trajectory at a rate, time law, commanded squeeze | [`trajectory`] |
+//! | the planner of a hand, generated or run-time | [`HandPlanner`] (`hand_planner.rs`) |
+//! | the finger-gaiting algorithm, the least μ that plans | [`plan_rotation`], [`least_friction_for_task`] (`plan_rotation.rs`) |
+//! | a plan, its frames and pieces; its summary | [`HandPlan`], [`PlanSummary`] |
+//! | joint trajectory at a rate, time law, commanded squeeze | [`trajectory()`], [`Trajectory`] (`trajectory.rs`) |
+//! | what went wrong | [`HandError`] |
 //! | MuJoCo model and actuator targets | [`mjcf`] |
-//! | plan JSON and figures | [`report`] |
+//! | plan JSON, joints CSV and figures | [`report`] |
 
-pub mod chain;
-pub mod clearance;
+mod clearance;
 mod data;
-pub mod geometry;
+mod error;
 mod hand_plan;
-pub mod kinematics;
+mod hand_planner;
+mod kinematics;
 pub mod mjcf;
-pub mod model;
-pub mod motion;
-pub mod planner;
+mod model;
+mod plan_rotation;
 #[cfg(feature = "outputs")]
 pub mod report;
-pub mod rotation_task;
 mod settings;
-pub mod spec;
-pub mod strata;
 mod summary;
-pub mod task;
-pub mod trajectory;
-mod uv_grid;
+mod trajectory;
 
 pub use data::HandData;
-pub use geometry::{HandGeometry, TapeGeometry};
+// The spec layer (`strata-spec`), under the paths the hand's users and generated code name.
+pub use error::HandError;
 pub use hand_plan::{Frame, HandPlan, PieceReport, Resume, StageTimes};
-pub use model::{HandError, HandModel};
-pub use motion::Motion;
-pub use planner::{GeneratedHand, HandPlanner};
-pub use rotation_task::{Task, TaskError, MAX_SUBSEGMENTS};
+pub use hand_planner::{GeneratedHand, HandPlanner};
+pub use model::{HandModel, MIN_LIFT};
+pub use plan_rotation::{least_friction_for_task, plan_rotation, with_least_friction, HandSystems};
 pub use settings::PlanSettings;
-pub use spec::{ChainExprs, ContactModel, Finger, Hand, HandSpec, Kinematics};
+pub use strata_spec::hand_spec as spec;
+pub use strata_spec::{chain, hand_system, Surface};
+pub use strata_spec::{ChainExprs, ContactModel, Finger, Hand, HandSpec, Kinematics};
+pub use strata_spec::{HandGeometry, TapeGeometry};
+pub use strata_spec::{Motion, Task, TaskError, MAX_SUBSEGMENTS};
 pub use summary::PlanSummary;
-pub use task::{least_friction_for_task, plan_rotation, with_least_friction, HandSystems};
-pub use trajectory::{Sample, Trajectory};
+pub use trajectory::{
+    balance_load, check_rate, least_scale, profile, spin, trajectory, Sample, Trajectory, MAX_RATE,
+    MAX_SAMPLES,
+};

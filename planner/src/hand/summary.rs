@@ -4,8 +4,8 @@
 
 use super::hand_plan::HandPlan;
 use super::model::HandModel;
-use super::rotation_task::Task;
 use super::trajectory::Trajectory;
+use super::Task;
 use std::fmt;
 
 /// A plan and its trajectory as the report's text (`Display`).

@@ -26,7 +26,7 @@
 
 use super::hand_plan::{Frame, HandPlan};
 use super::model::{HandError, HandModel};
-use super::task::HandSystems;
+use super::plan_rotation::HandSystems;
 use super::Hand;
 use crate::rotation::{apply, Mat3};
 use crate::stratified::{simulate_strata, Role, StratSegment};
@@ -508,7 +508,7 @@ pub fn least_scale(a: [f64; 3], b: [f64; 3], n: [f64; 3], mu: f64) -> Option<f64
 /// object turns by the rotation vector `θ` of `R_{k+1} R_kᵀ` (world frame), and a fingertip in
 /// contact at both turns by `(θ · n) n` about its contact normal. Spinning about the normal
 /// through the contact leaves the material velocity at the contact unchanged, so the rolling
-/// of [`super::strata`] still holds.
+/// of [`super::hand_system`] still holds.
 pub fn spin(samples: &mut [Sample]) {
     use nalgebra::{Matrix3, Rotation3, Vector3};
     let nf = samples.first().map_or(0, |s| s.tips.len());

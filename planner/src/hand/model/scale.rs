@@ -14,7 +14,7 @@ impl HandModel {
     /// beyond it (the tip targets would be meaningless, `inf` at `stiffness = 5e-324`).
     pub fn check_scale(&self) -> Result<(), HandError> {
         let h = &self.hand;
-        let size = self.size;
+        let size = self.size();
         if !(size.is_finite() && size > 0.0) {
             return Err(HandError::Scale {
                 key: "object surface",

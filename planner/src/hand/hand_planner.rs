@@ -16,15 +16,16 @@
 //! ```
 
 use super::data::HandData;
-use super::geometry::HandGeometry;
 use super::hand_plan::{HandPlan, Resume};
 use super::model::{HandError, HandModel};
-use super::rotation_task::Task;
+use super::plan_rotation::{
+    least_friction_for_task, plan_rotation, with_least_friction, HandSystems,
+};
 use super::settings::PlanSettings;
 use super::spec::{Hand, HandSpec};
-use super::task::{least_friction_for_task, plan_rotation, with_least_friction, HandSystems};
+use super::HandGeometry;
+use super::Task;
 use crate::stratified::Layout;
-use lie_core::controllability::least_controllable_degree;
 use lie_core::eval::{InterpretedSystem, SystemEval};
 use lie_core::stratified::StratifiedExtension;
 use std::path::Path;
@@ -75,9 +76,6 @@ impl std::fmt::Debug for HandPlanner {
 const fn assert_send_sync<T: Send + Sync>() {}
 const _: () = assert_send_sync::<HandPlanner>();
 
-/// The highest bracket degree the degree search tries.
-pub const MAX_DEGREE: usize = 4;
-
 impl HandPlanner {
     /// Read, derive and compile a hand spec at run time (interpreted evaluation).
     pub fn from_file(path: &Path) -> Result<HandPlanner, HandError> {
@@ -123,18 +121,10 @@ impl HandPlanner {
         Self::least_degree_of(&HandModel::from_spec(spec))
     }
 
+    /// The one degree search ([`strata_spec::least_degree`]) at the model's nominal grasp.
     fn least_degree_of(model: &HandModel) -> Result<usize, HandError> {
         let x = model.nominal_state()?;
-        let sys = model.hand.system()?;
-        let found = least_controllable_degree(&sys, &[x], MAX_DEGREE)?;
-        found.degree.ok_or_else(|| {
-            let m = &found.reports[0];
-            HandError::NotManipulable {
-                degree: found.tried,
-                rank: m.rank,
-                dim: m.dim,
-            }
-        })
+        Ok(strata_spec::least_degree(&model.hand.system()?, &[x])?)
     }
 
     /// The spec's settings ([`PlanSettings::of`]): its μ and safety factor, traced.

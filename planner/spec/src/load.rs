@@ -1,15 +1,15 @@
 //! One loader for every spec: [`load`] reads a smooth or stratified system spec (DESIGN.md §4)
-//! or a hand spec (one with an `[object]` table, [`crate::hand::spec`]) through the one reader
+//! or a hand spec (one with an `[object]` table, [`crate::hand_spec`]) through the one reader
 //! of inputs (`lie_core::input`: regular files only, size-limited, recorded). The generator
 //! (`lie-codegen`) and every front door (the `strata` program, the examples, the tests) load
 //! through it.
 //!
 //! ```
-//! let spec = planner::spec::load("../examples/specs/egg_hand.toml".as_ref()).unwrap();
-//! assert!(matches!(spec, planner::spec::Spec::Hand(_)));
+//! let spec = strata_spec::load("../../examples/specs/egg_hand.toml".as_ref()).unwrap();
+//! assert!(matches!(spec, strata_spec::Spec::Hand(_)));
 //! ```
 
-use crate::hand::HandSpec;
+use crate::hand_spec::HandSpec;
 use lie_core::system::{SpecError, System};
 use std::path::Path;
 
@@ -18,7 +18,7 @@ use std::path::Path;
 pub enum Spec {
     /// A smooth or stratified system (DESIGN.md §4).
     System(Box<System>),
-    /// A hand (an `[object]` table: [`crate::hand::spec`]).
+    /// A hand (an `[object]` table: [`crate::hand_spec`]).
     Hand(Box<HandSpec>),
 }
 

@@ -1,4 +1,4 @@
-//! The stratified system of a hand (see [`super::spec`]): object pose and fingertips in the
+//! The stratified system of a hand (see [`crate::hand_spec`]): object pose and fingertips in the
 //! object's tubular chart; the bottom stratum with every finger in contact, one stratum per
 //! lifted finger.
 //!
@@ -14,7 +14,7 @@
 //! `(u̇, v̇)` are the `u_i, v_i` components of `rx, ry, rz`. With `r = 0` they vanish and the
 //! contacts stay put, point fingers exactly.
 
-use super::spec::Hand;
+use crate::hand_spec::Hand;
 use lie_core::expr::{Id, Pool};
 use lie_core::system::{SpecError, System, SystemBuilder};
 
@@ -246,7 +246,8 @@ fn dot(pool: &mut Pool, a: &[Id], b: &[Id]) -> Id {
     pool.sum(&t)
 }
 
-/// +1 when `c_u × c_v` (`raw`) points away from the centroid of surface samples, else −1.
+/// +1 when `c_u × c_v` (`raw`) points away from the centroid of surface samples, else −1
+/// ([`crate::surface::outward_sign`] over the one grid).
 fn outward(
     pool: &Pool,
     c: &[Id],
@@ -257,24 +258,15 @@ fn outward(
     n: usize,
 ) -> f64 {
     let mut x = vec![0.0; n];
-    let mut pts = Vec::new();
-    for (u, v) in super::uv_grid::uv_grid(*u_range, 9, 12, super::uv_grid::Rows::Centres) {
-        (x[su], x[su + 1]) = (u, v);
-        let cp: Vec<f64> = c.iter().map(|&e| pool.eval(e, &x, p)).collect();
-        let np: Vec<f64> = raw.iter().map(|&e| pool.eval(e, &x, p)).collect();
-        pts.push((cp, np));
-    }
-    let m = pts.len() as f64;
-    let centroid: Vec<f64> = (0..3)
-        .map(|k| pts.iter().map(|q| q.0[k]).sum::<f64>() / m)
+    let at = |x: &[f64], e: &[Id]| {
+        let v: Vec<f64> = e.iter().map(|&e| pool.eval(e, x, p)).collect();
+        [v[0], v[1], v[2]]
+    };
+    let samples: Vec<_> = crate::uv_grid::uv_grid(*u_range, 9, 12, crate::uv_grid::Rows::Centres)
+        .map(|(u, v)| {
+            (x[su], x[su + 1]) = (u, v);
+            (at(&x, c).into(), at(&x, raw).into())
+        })
         .collect();
-    let score: f64 = pts
-        .iter()
-        .map(|(cp, np)| (0..3).map(|k| np[k] * (cp[k] - centroid[k])).sum::<f64>())
-        .sum();
-    if score >= 0.0 {
-        1.0
-    } else {
-        -1.0
-    }
+    crate::surface::outward_sign(&samples).0
 }

@@ -1,9 +1,9 @@
 //! A `[[kinematics]]` entry given as joints (`chain = [...]`) or as a URDF file's chain
 //! (`urdf = { file, base, tip }`), turned into the joint names, fingertip and link expressions
-//! and limits every other entry has ([`crate::hand::chain`]).
+//! and limits every other entry has ([`crate::chain`]).
 
 use super::{err, RawKinematics};
-use crate::hand::chain::{chain_expressions, urdf_chain, Joint, JointKind};
+use crate::chain::{chain_expressions, urdf_chain, Joint, JointKind};
 use lie_core::system::SpecError;
 use serde::Deserialize;
 

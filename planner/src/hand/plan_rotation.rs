@@ -12,8 +12,8 @@
 
 use super::data::HandData;
 use super::hand_plan::{Frame, HandPlan, PieceReport, Resume, StageTimes};
-use super::rotation_task::Task;
 use super::settings::PlanSettings;
+use super::Task;
 use crate::hand::Hand;
 use crate::hand::{HandError, HandModel};
 use crate::plan::PlanError;

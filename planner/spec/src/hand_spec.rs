@@ -17,7 +17,7 @@
 //! tubular chart: `lift_i = ∂h_i` (the lift) and `slide_u_i = ∂u_i`, `slide_v_i = ∂v_i`. These
 //! commute with the lift, so they decouple (seed eq. 11) — the seed's own simplification of
 //! taking fingertip velocities as inputs, away from finger singularities. Joint angles follow
-//! by inverse kinematics ([`crate::hand::HandModel`]), which also checks reachability.
+//! by inverse kinematics (`planner::hand::HandModel`), which also checks reachability.
 //!
 //! **Spec fields** (TOML; expressions in the syntax of `DESIGN.md` §4):
 //!
@@ -27,7 +27,7 @@
 //! | `[object] surface` | `c(u, v)`: three expressions over `u`, `v` and the parameters (object frame) |
 //! | `[object] u` | `[low, high]`: the open range of `u` inside which the chart is regular (default ±1.5) |
 //! | `[object] load` | optional constant external force on the object, world frame (e.g. its weight `[0, 0, -m g]`): the commanded finger forces balance it on top of the squeeze (default none) |
-//! | `[[kinematics]]` | `name`, `joints` (at least three for a fingertip to reach points in space), `tip` (fingertip in the base frame), optional `links` (intermediate points, drawn and checked against the object), optional `limits` (`[low, high]` per joint, radians or lengths: every planned configuration keeps them). Or as joints, URDF-style ([`super::chain`]): `chain = [{ type = "revolute" \| "continuous" \| "prismatic" \| "fixed", origin = [x, y, z] (numbers or parameters), rpy = [r, p, y], axis = [x, y, z] }, …]` with `joints` naming those that move and `tip` the fingertip in the last link's frame; or `urdf = { file, base, tip }`: the chain between two links of a URDF file (relative to the spec), its joint names and limits with it |
+//! | `[[kinematics]]` | `name`, `joints` (at least three for a fingertip to reach points in space), `tip` (fingertip in the base frame), optional `links` (intermediate points, drawn and checked against the object), optional `limits` (`[low, high]` per joint, radians or lengths: every planned configuration keeps them). Or as joints, URDF-style ([`crate::chain`]): `chain = [{ type = "revolute" \| "continuous" \| "prismatic" \| "fixed", origin = [x, y, z] (numbers or parameters), rpy = [r, p, y], axis = [x, y, z] }, …]` with `joints` naming those that move and `tip` the fingertip in the last link's frame; or `urdf = { file, base, tip }`: the chain between two links of a URDF file (relative to the spec), its joint names and limits with it |
 //! | `[[finger]]` | `name`, `kinematics`, `base` (world position), `yaw` (base rotation about z, radians), `ray` (world direction from the object centre on which its nominal contact lies), optional `guess` (joint angles, radians, where inverse kinematics starts first). Of the branches (e.g. elbow up or down) the planner takes the one whose links clear the object most at the start and follows it continuously; a link inside the object anywhere refuses the plan; joint `limits` pin a branch |
 //! | `[contact]` | `model = "point"` (point contact with friction) or `"soft"` with `torsion = γ` (a length); `mu` (> 0); `safety` (friction safety factor s ≥ 1, default 1.1: every grasp the plan visits holds with μ/s); `lift` (height ε of a finger lift, a length); `radius` (fingertip sphere radius, default 0: point fingers; a sphere rolls on the object as it turns); `squeeze` (total normal force the fingers press with, default 1) and `stiffness` (of a fingertip's position or impedance control, force per length, default 1000: the commanded tip penetration is force / stiffness) |
 //! | `[task]` | optional: rotate by `angle` (radians) about `axis` in `subsegments` pieces (1 to 10 000) |
@@ -58,8 +58,9 @@
 //! mu = 0.5
 //! ```
 
-use super::motion::Motion;
-use super::rotation_task::Task;
+pub use crate::contact_model::ContactModel;
+use crate::motion::Motion;
+use crate::task::Task;
 use lie_core::expr::{Id, Pool};
 use lie_core::parse::parse_expr;
 use lie_core::system::SpecError;
@@ -79,7 +80,7 @@ struct RawHand {
     #[serde(default)]
     task: Option<RawTask>,
     #[serde(default)]
-    motion: Option<super::motion::RawMotion>,
+    motion: Option<crate::motion::RawMotion>,
 }
 
 #[derive(Deserialize)]
@@ -145,21 +146,8 @@ fn default_subsegments() -> usize {
     10
 }
 
-/// The contact model.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum ContactModel {
-    /// Point contact with Coulomb friction (wrench basis: the three force directions).
-    Point,
-    /// Soft finger: point contact plus a torsional moment about the normal,
-    /// `|τ_n| ≤ torsion · f_n`.
-    Soft {
-        /// Torsional friction coefficient (a length).
-        torsion: f64,
-    },
-}
-
 /// A finger's kinematic chain as the planner sees it: its joints and how many intermediate
-/// link points it has (evaluated by a [`super::HandGeometry`]).
+/// link points it has (evaluated by a [`crate::HandGeometry`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Kinematics {
     /// Name.
@@ -173,8 +161,8 @@ pub struct Kinematics {
     pub limits: Option<Vec<[f64; 2]>>,
     /// The chain as joints, when the spec gives it so (`chain` or `urdf`): origins evaluated
     /// with the spec's parameters, and the fingertip in the last link's frame — what the
-    /// MuJoCo export builds the finger from ([`super::mjcf`]).
-    pub chain: Option<(Vec<super::chain::Joint>, [f64; 3])>,
+    /// MuJoCo export builds the finger from (`planner::hand::mjcf`).
+    pub chain: Option<(Vec<crate::chain::Joint>, [f64; 3])>,
 }
 
 /// A kinematic chain's expressions: fingertip and link points over the joints and the hand's
@@ -190,7 +178,7 @@ pub struct ChainExprs {
 }
 
 impl ChainExprs {
-    /// What a [`super::HandGeometry`] evaluates, in one pool: the points (every link point,
+    /// What a [`crate::HandGeometry`] evaluates, in one pool: the points (every link point,
     /// then the tip) and the tip's Jacobian `∂tip/∂θ_j` for `joints` joints (3 × joints,
     /// column-major).
     pub fn points_and_jacobian(&self, joints: usize) -> (Pool, Vec<Id>, Vec<Id>) {
@@ -242,7 +230,7 @@ pub struct HandSpec {
 }
 
 /// A hand: what planning needs besides the evaluation of its surface and chains (a
-/// [`super::HandGeometry`]) — names, parameters, fingers, contact model, friction, task.
+/// [`crate::HandGeometry`]) — names, parameters, fingers, contact model, friction, task.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Hand {
     /// Name.
@@ -273,7 +261,7 @@ pub struct Hand {
     /// 1000): a finger commanded `f / stiffness` into the object presses with `f`.
     pub stiffness: f64,
     /// Fingertip radius `r ≥ 0`: fingertips are spheres whose centre is `c + r n`, rolling on
-    /// the object ([`super::strata`]); 0 is a point finger.
+    /// the object ([`crate::hand_system`]); 0 is a point finger.
     pub radius: f64,
     /// Lift height.
     pub lift: f64,

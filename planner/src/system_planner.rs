@@ -10,12 +10,11 @@
 //! let car = planner::SystemPlanner::from_file("examples/specs/car.toml".as_ref(), None)?;
 //! let plan = car.plan(&[0.0, 0.0, 0.0, 0.0], &[0.0, 1.0, 0.0, 0.0])?;
 //! println!("{} segments, error {:.1e}", plan.segments.len(), plan.error);
-//! # Ok::<(), planner::FrontError>(())
+//! # Ok::<(), planner::BuildError>(())
 //! ```
 
 use crate::plan::{Plan, PlanError, Planner, PlannerConfig};
 use crate::stratified::{Layout, StratPlan, StratifiedConfig, StratifiedPlanner};
-use lie_core::controllability::least_controllable_degree;
 use lie_core::eval::{InterpretedSystem, SystemEval};
 use lie_core::stratified::StratifiedExtension;
 use lie_core::system::{SpecError, System};
@@ -23,7 +22,7 @@ use std::path::Path;
 
 /// What stops a run-time planner from being built.
 #[derive(Debug, thiserror::Error)]
-pub enum FrontError {
+pub enum BuildError {
     /// The spec is invalid.
     #[error(transparent)]
     Spec(#[from] SpecError),
@@ -33,44 +32,15 @@ pub enum FrontError {
     /// Planning failed.
     #[error(transparent)]
     Plan(#[from] PlanError),
-    /// The rank condition fails up to the highest degree tried.
-    #[error("`{system}` is not controllable with brackets up to degree {degree} at {at:?}: rank {rank} of {dim}")]
-    NotControllable {
-        /// The system.
-        system: String,
-        /// Highest degree tried.
-        degree: usize,
-        /// The point.
-        at: Vec<f64>,
-        /// Rank reached.
-        rank: usize,
-        /// Dimension.
-        dim: usize,
-    },
+    /// No degree within the search's bound satisfies the rank condition.
+    #[error(transparent)]
+    Degree(#[from] strata_spec::DegreeError),
 }
 
-/// The highest degree a run-time degree search tries.
-pub const MAX_DEGREE: usize = 8;
-
-/// The least degree at which `sys`'s rank condition holds at every point of `points`.
-pub fn least_degree(sys: &System, points: &[Vec<f64>]) -> Result<usize, FrontError> {
-    let found = least_controllable_degree(sys, points, MAX_DEGREE)?;
-    found.degree.ok_or_else(|| {
-        let (i, m) = found
-            .reports
-            .iter()
-            .enumerate()
-            .min_by_key(|(_, m)| m.rank as isize - m.dim as isize)
-            .map(|(i, m)| (i, m.clone()))
-            .unwrap_or((0, found.reports[0].clone()));
-        FrontError::NotControllable {
-            system: sys.name().into(),
-            degree: found.tried,
-            at: points.get(i).cloned().unwrap_or_default(),
-            rank: m.rank,
-            dim: m.dim,
-        }
-    })
+/// The least degree at which `sys`'s rank condition holds at every point of `points`: the
+/// one search ([`strata_spec::least_degree`]).
+pub fn least_degree(sys: &System, points: &[Vec<f64>]) -> Result<usize, BuildError> {
+    Ok(strata_spec::least_degree(sys, points)?)
 }
 
 /// A smooth system's planner (Lafferriere–Sussmann on the extended system).
@@ -95,7 +65,7 @@ impl SystemPlanner {
 
     /// Read a smooth system spec and build its interpreted extended system at `degree`, or at
     /// the least degree at which the rank condition holds at the origin when `None`.
-    pub fn from_file(path: &Path, degree: Option<usize>) -> Result<Self, FrontError> {
+    pub fn from_file(path: &Path, degree: Option<usize>) -> Result<Self, BuildError> {
         let sys = System::from_file(path)?;
         let n = sys.states().len();
         let degree = match degree {
@@ -177,7 +147,7 @@ impl StratifiedSystemPlanner {
         sys: &System,
         degree: Option<usize>,
         points: &[Vec<f64>],
-    ) -> Result<Self, FrontError> {
+    ) -> Result<Self, BuildError> {
         let degree = match degree {
             Some(k) => k,
             None => least_degree(sys, points)?,

@@ -7,7 +7,7 @@ pub const MAX_SUBSEGMENTS: usize = 10_000;
 /// A rotation task: turn the object by `angle` about `axis` in `subsegments` pieces.
 ///
 /// ```
-/// use planner::hand::Task;
+/// use strata_spec::Task;
 /// let seed = Task::default(); // seed §5: 2π about (1, 1, 1)/√3 in 10 pieces
 /// assert_eq!(seed.subsegments, 10);
 /// let quarter = Task::new([0.0, 0.0, 2.0], std::f64::consts::FRAC_PI_2, 2).unwrap();

@@ -11,7 +11,7 @@
 //! from the previous one (origin ≠ 0), in the base frame.
 //!
 //! ```
-//! use planner::hand::chain::{chain_expressions, Joint, JointKind};
+//! use strata_spec::chain::{chain_expressions, Joint, JointKind};
 //! // a planar two-link arm: shoulder and elbow about y, links of length l along z
 //! let joints = [
 //!     Joint { kind: JointKind::Revolute, origin: ["0".into(), "0".into(), "0".into()], rpy: [0.0; 3], axis: [0.0, 1.0, 0.0] },

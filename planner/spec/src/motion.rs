@@ -73,7 +73,7 @@ impl Motion {
     /// profile; triangular when the top speed is not reached).
     ///
     /// ```
-    /// let m = planner::hand::Motion::default();
+    /// let m = strata_spec::Motion::default();
     /// assert_eq!(m.move_time(0.0), 0.0);
     /// assert!((m.move_time(0.25) - 0.5).abs() < 1e-12); // triangular: 2 √(0.25 / 4)
     /// assert!((m.move_time(2.0) - 2.25).abs() < 1e-12); // 2 / 1 + 1 / 4

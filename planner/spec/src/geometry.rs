@@ -1,8 +1,8 @@
 //! The numeric evaluation of a hand's surface and chains: [`HandGeometry`], implemented by the
 //! run-time tapes ([`TapeGeometry`], from a [`HandSpec`]) and by the code `lie-codegen`
-//! generates for a hand, so the same [`super::HandModel`] plans with either.
+//! generates for a hand, so the same `planner::hand::HandModel` plans with either.
 
-use super::spec::HandSpec;
+use crate::hand_spec::HandSpec;
 use lie_core::expr::Id;
 use lie_core::tape::Tape;
 
@@ -34,21 +34,11 @@ impl TapeGeometry {
             .iter()
             .zip(&spec.hand.kinematics)
             .map(|(c, k)| {
-                let mut pool = c.pool.clone();
-                let pts: Vec<Id> = c
-                    .links
-                    .iter()
-                    .flatten()
-                    .chain(c.tip.iter())
-                    .copied()
-                    .collect();
-                let mut jac = Vec::new();
-                for j in 0..k.joints.len() as u32 {
-                    for &t in &c.tip {
-                        jac.push(pool.diff(t, j));
-                    }
-                }
-                (Tape::compile(&pool, &pts), Tape::compile(&pool, &jac))
+                let (pool, points, jacobian) = c.points_and_jacobian(k.joints.len());
+                (
+                    Tape::compile(&pool, &points),
+                    Tape::compile(&pool, &jacobian),
+                )
             })
             .collect();
         TapeGeometry { surface, chains }

@@ -7,7 +7,7 @@ use std::f64::consts::PI;
 
 /// Where along `u` the grid's rows lie.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Rows {
+pub enum Rows {
     /// At the centres of `nu` equal cells (`(a + ½)/nu`): never on the chart's ends, where a
     /// surface of revolution may be singular.
     Centres,
@@ -17,7 +17,7 @@ pub(crate) enum Rows {
 
 /// The grid's points `(u, v)`, row by row (`u` outer, `v` inner), `nv` columns per row at
 /// `v = −π + 2π b/nv`.
-pub(crate) fn uv_grid(
+pub fn uv_grid(
     u_range: [f64; 2],
     nu: usize,
     nv: usize,
