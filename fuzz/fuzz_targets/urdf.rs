@@ -2,9 +2,8 @@
 //! names with dots, dashes, digits, duplicates and NaN-like words, origins, axes and limits
 //! drawn from the numbers that break arithmetic (NaN, ±inf, denormals, 1e±300, 0), mimic
 //! elements, links with two parents, cycles, and nesting thousands deep. The chain between two
-//! links is read and composed; every outcome is a chain whose numbers are all finite (and
-//! whose composition is an expression or a refusal naming its joint), or an error — never a
-//! panic, a stack overflow or a run that takes seconds.
+//! links is read and built as expression nodes; every outcome is a chain whose numbers are all
+//! finite and whose nodes build, or an error — never a panic, a stack overflow or a run that takes seconds.
 #![no_main]
 use arbitrary::{Arbitrary, Unstructured};
 use libfuzzer_sys::fuzz_target;
@@ -106,7 +105,9 @@ fuzz_target!(|data: &[u8]| {
             assert!(j.rpy.iter().chain(&j.axis).all(|v| v.is_finite()), "{j:?}");
         }
         assert!(chain.limits.iter().flatten().all(|l| l[0].is_finite() && l[1].is_finite() && l[0] <= l[1]));
-        let _ = planner::hand::chain::chain_expressions(&chain.joints, &chain.names, &["0".into(), "0".into(), "0".into()]);
+        let mut pool = lie_core::expr::Pool::new();
+        let built = planner::hand::chain::chain_nodes(&mut pool, &chain.joints, &["0".into(), "0".into(), "0".into()], &[]);
+        assert!(built.is_ok(), "a URDF chain's numbers always build: {built:?}");
     }
     assert!(t0.elapsed().as_secs_f64() < 10.0, "a URDF took {:?}", t0.elapsed());
 });

@@ -96,11 +96,19 @@ fn kinematics(k: &Kinematics) -> TokenStream {
                 };
                 let o = j.origin.iter();
                 let (rpy, axis) = (f3(j.rpy), f3(j.axis));
+                let mimic = match j.mimic {
+                    None => quote!(None),
+                    Some(m) => {
+                        let (l, k, o) = (m.leader, m.multiplier, m.offset);
+                        quote!(Some(::planner::hand::chain::Mimic { leader: #l, multiplier: #k, offset: #o }))
+                    }
+                };
                 quote!(::planner::hand::chain::Joint {
                     kind: ::planner::hand::chain::JointKind::#kind,
                     origin: [#(#o.to_string()),*],
                     rpy: #rpy,
                     axis: #axis,
+                    mimic: #mimic,
                 })
             });
             let t = f3(*tip);
@@ -112,7 +120,7 @@ fn kinematics(k: &Kinematics) -> TokenStream {
 }
 
 fn finger(x: &Finger) -> TokenStream {
-    let (n, k, b, y, r) = (&x.name, u(x.kinematics), f3(x.base), f(x.yaw), f3(x.ray));
+    let (n, k, b, y, r) = (&x.name, u(x.kinematics), f3(x.base), f3(x.rpy), f3(x.ray));
     let g = match &x.guess {
         Some(g) => {
             let g = g.iter().map(|v| f(*v));
@@ -120,7 +128,7 @@ fn finger(x: &Finger) -> TokenStream {
         }
         None => quote!(None),
     };
-    quote!(::planner::hand::Finger { name: #n.to_string(), kinematics: #k, base: #b, yaw: #y, ray: #r, guess: #g })
+    quote!(::planner::hand::Finger { name: #n.to_string(), kinematics: #k, base: #b, rpy: #y, ray: #r, guess: #g })
 }
 
 fn task(t: &Task) -> TokenStream {

@@ -3,6 +3,8 @@
 //! Numerical planning: smooth and stratified systems, hands and grasps. The `strata`
 //! command-line program is its own crate (`planner/cli`); nothing here depends on it.
 //!
+//! Start with the [`tutorial`].
+//!
 //! | concept | module |
 //! |---|---|
 //! | the owned planners of a system, generated or run-time | [`SystemPlanner`], [`StratifiedSystemPlanner`] (`system_planner.rs`) |
@@ -18,10 +20,12 @@
 //! | the one loader of every spec (system or hand) | [`spec`] |
 //! | SVG plots (feature `outputs`) | `svg` |
 //! | XML escaping (SVG, MJCF) | [`xml`] |
+//! | CSV fields (joints, actuator targets) | [`csv`] |
 //! | atomic output files, removed on failure and on SIGINT/SIGTERM | [`atomic`] |
 
 pub mod atomic;
 pub mod chebyshev;
+pub mod csv;
 #[cfg(feature = "outputs")]
 pub mod document;
 pub mod grasp;
@@ -31,6 +35,7 @@ pub mod jacobi_svd;
 pub mod plan;
 pub mod rotation;
 pub mod stratified;
+pub mod tutorial;
 #[cfg(feature = "outputs")]
 pub mod svg;
 mod system_planner;

@@ -335,7 +335,7 @@ fn urdf_defects_are_named() {
         .to_string();
     let spec = urdf_spec(&d, "inf_origin", (&origin, "inf 0 0"));
     refused("URDF origin inf", &["hand", &spec], "not a finite number");
-    // two joints of one name; a link with two parents; a mimic joint
+    // two joints of one name; a link with two parents; a mimic joint (honoured)
     let first = link_after(&urdf, "<joint name=\"");
     let second = urdf
         .split("<joint name=\"")
@@ -381,9 +381,9 @@ fn urdf_defects_are_named() {
             "<axis xyz=\"0 1 0\"/><mimic joint=\"t1\" multiplier=\"1\"/>",
         ),
     );
-    refused_or_fine("URDF mimic", &["hand", &spec], "mimic");
-    let (code, _, _) = strata(&["hand", &spec]);
-    assert_eq!(code, Some(2), "a mimic joint must not be planned as free");
+    // a mimic joint follows its leader, it is not planned as free: the finger has two joints,
+    // so the spec's three-value guess is refused, naming the count
+    refused("URDF mimic", &["hand", &spec], "has 2 joints");
     // 30 000 elements deep
     let deep = d.join("deep.urdf");
     std::fs::write(

@@ -11,17 +11,26 @@
 //! from the previous one (origin ≠ 0), in the base frame.
 //!
 //! ```
-//! use strata_spec::chain::{chain_expressions, Joint, JointKind};
+//! use lie_core::expr::Pool;
+//! use strata_spec::chain::{chain_nodes, Joint, JointKind};
 //! // a planar two-link arm: shoulder and elbow about y, links of length l along z
-//! let joints = [
-//!     Joint { kind: JointKind::Revolute, origin: ["0".into(), "0".into(), "0".into()], rpy: [0.0; 3], axis: [0.0, 1.0, 0.0] },
-//!     Joint { kind: JointKind::Revolute, origin: ["0".into(), "0".into(), "l".into()], rpy: [0.0; 3], axis: [0.0, 1.0, 0.0] },
-//! ];
-//! let names = ["a".to_string(), "b".to_string()];
-//! let (tip, links) = chain_expressions(&joints, &names, &["0".into(), "0".into(), "l".into()]).unwrap();
+//! let joint = |z: &str| Joint {
+//!     kind: JointKind::Revolute,
+//!     origin: ["0".into(), "0".into(), z.into()],
+//!     rpy: [0.0; 3],
+//!     axis: [0.0, 1.0, 0.0],
+//!     mimic: None,
+//! };
+//! let mut pool = Pool::new();
+//! let l = ["l".to_string()];
+//! let (tip, links) =
+//!     chain_nodes(&mut pool, &[joint("0"), joint("l")], &["0".into(), "0".into(), "l".into()], &l)
+//!         .unwrap();
 //! assert_eq!(links.len(), 1);
-//! assert_eq!(links[0][0], "sin(a) * l");
-//! assert!(tip[2].contains("cos(a)"));
+//! // at shoulder a = 0.3, elbow b = 0.2 and l = 2: the tip is l (sin a + sin(a + b), ·, cos a + cos(a + b))
+//! let (a, b) = (0.3f64, 0.2f64);
+//! let x = pool.eval(tip[0], &[a, b], &[2.0]);
+//! assert!((x - 2.0 * (a.sin() + (a + b).sin())).abs() < 1e-14);
 //! ```
 
 /// How a joint moves its link.
@@ -46,90 +55,155 @@ pub struct Joint {
     pub rpy: [f64; 3],
     /// The axis in the joint frame (normalised here).
     pub axis: [f64; 3],
+    /// The joint it follows, if any (URDF `<mimic>`).
+    pub mimic: Option<Mimic>,
 }
 
-/// A matrix or vector entry: a number (folded exactly as `f64`) or an expression.
-#[derive(Clone, Debug, PartialEq)]
+/// A joint that follows another (URDF `<mimic>`): its value is `multiplier · θ_leader + offset`.
+/// The planner's joints are the independent ones; a mimic joint adds none.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mimic {
+    /// The leader: its index among the chain's independent joints.
+    pub leader: usize,
+    /// Multiplier (URDF default 1).
+    pub multiplier: f64,
+    /// Offset (URDF default 0).
+    pub offset: f64,
+}
+
+/// A matrix or vector entry: a number (folded in `f64`, as the URDF gives it) or a node of
+/// the chain's expression pool.
+#[derive(Clone, Copy, Debug, PartialEq)]
 enum E {
     N(f64),
-    X(String),
+    X(Id),
 }
 
-impl E {
-    fn len(&self) -> usize {
-        match self {
-            E::N(_) => 24,
-            E::X(s) => s.len(),
-        }
-    }
-
-    fn text(&self) -> String {
-        match self {
-            E::N(v) => format!("{v:?}"),
-            E::X(s) => s.clone(),
-        }
-    }
-
-    fn factor(&self) -> String {
-        match self {
-            E::N(v) if *v < 0.0 => format!("({v:?})"),
-            E::N(v) => format!("{v:?}"),
-            E::X(s) if s.contains(['+', '-']) => format!("({s})"),
-            E::X(s) => s.clone(),
-        }
-    }
+/// The pool a chain is built in, with its numbers folded as they are met.
+struct Builder<'a> {
+    pool: &'a mut Pool,
 }
 
-fn mul(a: &E, b: &E) -> E {
-    match (a, b) {
-        (E::N(x), E::N(y)) => E::N(x * y),
-        (E::N(x), _) | (_, E::N(x)) if *x == 0.0 => E::N(0.0),
-        (E::N(x), e) | (e, E::N(x)) if *x == 1.0 => e.clone(),
-        _ => E::X(format!("{} * {}", a.factor(), b.factor())),
-    }
-}
-
-fn sum(terms: Vec<E>) -> E {
-    let mut c = 0.0;
-    let mut xs = Vec::new();
-    for t in terms {
-        match t {
-            E::N(v) => c += v,
-            E::X(s) => xs.push(s),
+impl Builder<'_> {
+    fn node(&mut self, e: E) -> Id {
+        match e {
+            E::N(v) => self.number(v),
+            E::X(id) => id,
         }
     }
-    if xs.is_empty() {
-        return E::N(c);
+
+    /// The exact value of `v`'s shortest decimal text (what the number reads as when typed).
+    fn number(&mut self, v: f64) -> Id {
+        let r = lie_core::parse::exact_decimal(&format!("{v:?}"))
+            .or_else(|| Rational::from_f64_exact(v))
+            .unwrap_or_else(|| Rational::int(0));
+        self.pool.num(r)
     }
-    if c != 0.0 {
-        xs.push(format!("{c:?}"));
+
+    fn mul(&mut self, a: E, b: E) -> E {
+        match (a, b) {
+            (E::N(x), E::N(y)) => E::N(x * y),
+            (E::N(x), _) | (_, E::N(x)) if x == 0.0 => E::N(0.0),
+            (E::N(x), e) | (e, E::N(x)) if x == 1.0 => e,
+            _ => {
+                let (a, b) = (self.node(a), self.node(b));
+                E::X(self.pool.mul(a, b))
+            }
+        }
     }
-    E::X(xs.join(" + "))
+
+    fn sum(&mut self, terms: &[E]) -> E {
+        let mut c = 0.0;
+        let mut xs = Vec::new();
+        for t in terms {
+            match *t {
+                E::N(v) => c += v,
+                E::X(id) => xs.push(id),
+            }
+        }
+        if xs.is_empty() {
+            return E::N(c);
+        }
+        if c != 0.0 {
+            xs.push(self.number(c));
+        }
+        E::X(self.pool.sum(&xs))
+    }
+
+    fn mat_mul(&mut self, a: &M, b: &M) -> M {
+        let mut out = [[E::N(0.0); 3]; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                let t: Vec<E> = (0..3).map(|k| self.mul(a[i][k], b[k][j])).collect();
+                out[i][j] = self.sum(&t);
+            }
+        }
+        out
+    }
+
+    fn mat_vec(&mut self, a: &M, v: &V) -> V {
+        let mut out = [E::N(0.0); 3];
+        for (i, o) in out.iter_mut().enumerate() {
+            let t: Vec<E> = (0..3).map(|k| self.mul(a[i][k], v[k])).collect();
+            *o = self.sum(&t);
+        }
+        out
+    }
+
+    fn add(&mut self, a: &V, b: &V) -> V {
+        std::array::from_fn(|i| self.sum(&[a[i], b[i]]))
+    }
+
+    /// The rotation by `q` about the unit `a`: `c I + s â + (1 − c) a aᵀ` (Rodrigues).
+    fn axis_rotation(&mut self, a: [f64; 3], q: Id) -> M {
+        let c = E::X(self.pool.func(Func::Cos, q));
+        let s = E::X(self.pool.func(Func::Sin, q));
+        let one = self.pool.int(1);
+        let cos = self.node(c);
+        let one_c = E::X(self.pool.sub(one, cos));
+        let hat = [[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]];
+        let mut out = [[E::N(0.0); 3]; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                let t = [
+                    self.mul(E::N(f64::from(u8::from(i == j))), c),
+                    self.mul(E::N(hat[i][j]), s),
+                    self.mul(E::N(a[i] * a[j]), one_c),
+                ];
+                out[i][j] = self.sum(&t);
+            }
+        }
+        out
+    }
+
+    /// A joint's value: state `k` of the chain's pool for the `k`-th independent joint, or
+    /// `multiplier · θ_leader + offset` for a mimic joint.
+    fn joint_value(&mut self, independent: &mut u32, mimic: Option<Mimic>) -> Id {
+        match mimic {
+            None => {
+                let q = self.pool.state(*independent);
+                *independent += 1;
+                q
+            }
+            Some(m) => {
+                let lead = E::X(self.pool.state(m.leader as u32));
+                let scaled = self.mul(E::N(m.multiplier), lead);
+                let v = self.sum(&[scaled, E::N(m.offset)]);
+                self.node(v)
+            }
+        }
+    }
 }
 
 type M = [[E; 3]; 3];
 type V = [E; 3];
-
-fn mat_mul(a: &M, b: &M) -> M {
-    std::array::from_fn(|i| {
-        std::array::from_fn(|j| sum((0..3).map(|k| mul(&a[i][k], &b[k][j])).collect()))
-    })
-}
-
-fn mat_vec(a: &M, v: &V) -> V {
-    std::array::from_fn(|i| sum((0..3).map(|k| mul(&a[i][k], &v[k])).collect()))
-}
-
-fn add(a: &V, b: &V) -> V {
-    std::array::from_fn(|i| sum(vec![a[i].clone(), b[i].clone()]))
-}
 
 fn numeric(m: [[f64; 3]; 3]) -> M {
     m.map(|r| r.map(E::N))
 }
 
 /// `R_z(yaw) R_y(pitch) R_x(roll)`.
-fn rpy_matrix([r, p, y]: [f64; 3]) -> [[f64; 3]; 3] {
+pub fn rpy_matrix([r, p, y]: [f64; 3]) -> [[f64; 3]; 3] {
     let (sr, cr, sp, cp, sy, cy) = (r.sin(), r.cos(), p.sin(), p.cos(), y.sin(), y.cos());
     [
         [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
@@ -138,78 +212,77 @@ fn rpy_matrix([r, p, y]: [f64; 3]) -> [[f64; 3]; 3] {
     ]
 }
 
-/// The rotation by `q` about the unit `a`: `c I + s â + (1 − c) a aᵀ` (Rodrigues).
-fn axis_rotation(a: [f64; 3], q: &str) -> M {
-    let c = E::X(format!("cos({q})"));
-    let s = E::X(format!("sin({q})"));
-    let one_c = E::X(format!("(1 - cos({q}))"));
-    let hat = [[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]];
-    std::array::from_fn(|i| {
-        std::array::from_fn(|j| {
-            sum(vec![
-                mul(&E::N(f64::from(u8::from(i == j))), &c),
-                mul(&E::N(hat[i][j]), &s),
-                mul(&E::N(a[i] * a[j]), &one_c),
-            ])
-        })
-    })
-}
-
-fn expr(s: &str) -> E {
-    match s.trim().parse::<f64>() {
-        Ok(v) => E::N(v),
-        Err(_) => E::X(s.trim().to_string()),
+/// A number's entry, or the node of an expression (a parameter such as `l`).
+fn entry(pool: &mut Pool, text: &str, params: &[String]) -> Result<E, String> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(E::N(v)),
+        _ => lie_core::parse::parse_expr(pool, text, &[], params)
+            .map(E::X)
+            .map_err(|e| format!("`{}`: {e}", text.trim())),
     }
 }
 
-/// The fingertip and the link points of a chain (base frame) as expressions over the joint
-/// `names` (one per joint that moves, in order) and the spec's parameters (see the module
-/// docs): `tip` is in the last link's frame.
+/// The fingertip and the link points of a chain (base frame) as nodes of `pool`, over the
+/// chain's independent joints (state `k` of the pool is the `k`-th joint that moves and mimics
+/// none) and the spec's `params` (see the module docs): `tip` is in the last link's frame.
 ///
-/// The text grows with every rotation composed; where an entry would pass
-/// [`lie_core::parse::MAX_EXPR_LEN`] the chain is refused at that joint (its 1-based index),
-/// before the text grows further (a 40-joint chain would otherwise fill memory).
-pub fn chain_expressions(
+/// The chain is built node by node — joint names never enter the expression parser, so any
+/// name works, and shared subexpressions are shared, so a long chain grows linearly: only the
+/// origins and the tip offset, which a user types (numbers or parameter expressions), are
+/// parsed. Errors name the joint (1-based) or `tip` and why its text does not parse.
+pub fn chain_nodes(
+    pool: &mut Pool,
     joints: &[Joint],
-    names: &[String],
     tip: &[String; 3],
-) -> Result<([String; 3], Vec<[String; 3]>), usize> {
+    params: &[String],
+) -> Result<([Id; 3], Vec<[Id; 3]>), String> {
     let identity = numeric([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
-    let (mut rot, mut pos): (M, V) = (identity, [E::N(0.0), E::N(0.0), E::N(0.0)]);
+    let (mut rot, mut pos): (M, V) = (identity, [E::N(0.0); 3]);
     let mut links = Vec::new();
-    let mut names = names.iter();
+    let mut independent = 0u32;
     for (j, joint) in joints.iter().enumerate() {
-        let origin: V = std::array::from_fn(|k| expr(&joint.origin[k]));
-        pos = add(&pos, &mat_vec(&rot, &origin));
+        let mut origin = [E::N(0.0); 3];
+        for (o, t) in origin.iter_mut().zip(&joint.origin) {
+            *o = entry(pool, t, params).map_err(|e| format!("joint {} origin {e}", j + 1))?;
+        }
+        let mut b = Builder { pool };
+        let step = b.mat_vec(&rot, &origin);
+        pos = b.add(&pos, &step);
         // a joint at the previous joint's place (origin 0) starts no new link
         let moved = origin.iter().any(|e| *e != E::N(0.0));
         if j > 0 && joint.kind != JointKind::Fixed && moved {
-            links.push(pos.clone().map(|e| e.text()));
+            links.push(pos.map(|e| b.node(e)));
         }
-        rot = mat_mul(&rot, &numeric(rpy_matrix(joint.rpy)));
+        rot = b.mat_mul(&rot, &numeric(rpy_matrix(joint.rpy)));
         let n = joint.axis.iter().map(|v| v * v).sum::<f64>().sqrt();
         let a = joint.axis.map(|v| v / n);
-        let q = match joint.kind {
-            JointKind::Fixed => continue,
-            _ => names.next().map_or("q", String::as_str),
-        };
         match joint.kind {
-            JointKind::Revolute => rot = mat_mul(&rot, &axis_rotation(a, q)),
-            JointKind::Prismatic => {
-                let d: V = a.map(|v| mul(&E::N(v), &E::X(q.to_string())));
-                pos = add(&pos, &mat_vec(&rot, &d));
-            }
             JointKind::Fixed => {}
-        }
-        let longest = rot.iter().flatten().chain(pos.iter()).map(E::len).max();
-        if longest.unwrap_or(0) > lie_core::parse::MAX_EXPR_LEN {
-            return Err(j + 1);
+            JointKind::Revolute => {
+                let q = b.joint_value(&mut independent, joint.mimic);
+                let turn = b.axis_rotation(a, q);
+                rot = b.mat_mul(&rot, &turn);
+            }
+            JointKind::Prismatic => {
+                let q = E::X(b.joint_value(&mut independent, joint.mimic));
+                let d: V = a.map(|v| b.mul(E::N(v), q));
+                let step = b.mat_vec(&rot, &d);
+                pos = b.add(&pos, &step);
+            }
         }
     }
-    let t: V = std::array::from_fn(|k| expr(&tip[k]));
-    let tip = add(&pos, &mat_vec(&rot, &t)).map(|e| e.text());
+    let mut t = [E::N(0.0); 3];
+    for (o, s) in t.iter_mut().zip(tip) {
+        *o = entry(pool, s, params).map_err(|e| format!("tip {e}"))?;
+    }
+    let mut b = Builder { pool };
+    let step = b.mat_vec(&rot, &t);
+    let tip = b.add(&pos, &step).map(|e| b.node(e));
     Ok((tip, links))
 }
 
+use lie_core::expr::{Func, Id, Pool};
+use lie_core::Rational;
+
 mod urdf;
-pub use urdf::{urdf_chain, UrdfChain};
+pub use urdf::{urdf_chain, urdf_link_spheres, UrdfChain};

@@ -74,6 +74,9 @@ struct RawHand {
     #[serde(default)]
     parameters: BTreeMap<String, f64>,
     object: RawObject,
+    #[serde(default)]
+    hand: Option<whole_hand::RawWholeHand>,
+    #[serde(default)]
     kinematics: Vec<RawKinematics>,
     finger: Vec<RawFinger>,
     contact: contact::RawContact,
@@ -118,16 +121,26 @@ struct RawKinematics {
 mod chain_spec;
 mod checks;
 mod contact;
+mod whole_hand;
 pub use contact::{DEFAULT_SAFETY, FORCE_RANGE, MAX_SAFETY, MU_RANGE};
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawFinger {
     name: String,
-    kinematics: String,
-    base: [f64; 3],
     #[serde(default)]
-    yaw: f64,
+    kinematics: Option<String>,
+    #[serde(default)]
+    base: Option<[f64; 3]>,
+    #[serde(default)]
+    yaw: Option<f64>,
+    #[serde(default)]
+    rpy: Option<[f64; 3]>,
+    /// With `[hand] urdf`: the finger's tip link, and the contact point in it.
+    #[serde(default)]
+    tip_link: Option<String>,
+    #[serde(default)]
+    contact: Option<[f64; 3]>,
     ray: [f64; 3],
     #[serde(default)]
     guess: Option<Vec<f64>>,
@@ -205,10 +218,10 @@ pub struct Finger {
     pub name: String,
     /// Index into [`Hand::kinematics`].
     pub kinematics: usize,
-    /// Base position (world).
+    /// Base position (world: relative to the object at rest).
     pub base: [f64; 3],
-    /// Base rotation about the world z axis.
-    pub yaw: f64,
+    /// Base rotation, roll, pitch, yaw: `R_z(yaw) R_y(pitch) R_x(roll)` (URDF's convention).
+    pub rpy: [f64; 3],
     /// Direction (world, from the object centre) on which its nominal contact lies.
     pub ray: [f64; 3],
     /// Initial joint guess for inverse kinematics.
@@ -311,10 +324,39 @@ fn three(
     Ok([out[0], out[1], out[2]])
 }
 
+/// A `[[kinematics]]` entry whose `tip` and `links` are expressions over its joints: parsed,
+/// with the joint names as the states (so they must be expression names, none a parameter).
+fn parsed_chain(
+    k: &chain_spec::Resolved,
+    pnames: &[String],
+    file: &str,
+    loc: &str,
+) -> Result<ChainExprs, SpecError> {
+    if let Some(j) = k.joints.iter().find(|j| pnames.contains(j)) {
+        return Err(err(file, loc, format!("joint `{j}` is also a parameter")));
+    }
+    checks::expression_joint_names(&k.joints, file, loc)?;
+    let mut pool = Pool::new();
+    let tip = three(
+        &mut pool,
+        &k.tip,
+        &k.joints,
+        pnames,
+        file,
+        &format!("{loc} tip"),
+    )?;
+    let mut links = Vec::new();
+    for (i, l) in k.links.iter().enumerate() {
+        let what = format!("{loc} link {}", i + 1);
+        links.push(three(&mut pool, l, &k.joints, pnames, file, &what)?);
+    }
+    Ok(ChainExprs { pool, tip, links })
+}
+
 impl HandSpec {
     /// Read a hand from TOML text; `file` labels errors.
     pub fn from_toml(text: &str, file: &str) -> Result<HandSpec, SpecError> {
-        let raw: RawHand = toml::from_str(text).map_err(|e| {
+        let mut raw: RawHand = toml::from_str(text).map_err(|e| {
             err(
                 file,
                 "",
@@ -324,7 +366,10 @@ impl HandSpec {
                 ),
             )
         })?;
-        let params: Vec<(String, f64)> = raw.parameters.into_iter().collect();
+        if let Some(r) = whole_hand::expand(&mut raw, file)? {
+            raw.contact.default_radius(r);
+        }
+        let params: Vec<(String, f64)> = std::mem::take(&mut raw.parameters).into_iter().collect();
         let pnames: Vec<String> = params.iter().map(|p| p.0.clone()).collect();
         checks::parameters(&params, file)?;
         let uv = vec!["u".to_string(), "v".to_string()];
@@ -360,30 +405,11 @@ impl HandSpec {
             if k.joints.is_empty() {
                 return Err(err(file, &loc, "needs at least one joint"));
             }
-            if let Some(j) = k.joints.iter().find(|j| pnames.contains(j)) {
-                return Err(err(file, &loc, format!("joint `{j}` is also a parameter")));
-            }
-            checks::joint_names(&k.joints, file, &loc)?;
-            let mut pool = Pool::new();
-            let tip = three(
-                &mut pool,
-                &k.tip,
-                &k.joints,
-                &pnames,
-                file,
-                &format!("{loc} tip"),
-            )?;
-            let mut links = Vec::new();
-            for (i, l) in k.links.iter().enumerate() {
-                links.push(three(
-                    &mut pool,
-                    l,
-                    &k.joints,
-                    &pnames,
-                    file,
-                    &format!("{loc} link {}", i + 1),
-                )?);
-            }
+            let exprs = match &k.exprs {
+                Some(e) => e.clone(),
+                None => parsed_chain(k, &pnames, file, &loc)?,
+            };
+            checks::unique_joints(&k.joints, file, &loc)?;
             if let Some(l) = &k.limits {
                 if l.len() != k.joints.len() {
                     return Err(err(
@@ -411,11 +437,11 @@ impl HandSpec {
             kinematics.push(Kinematics {
                 name: raw_k.name.clone(),
                 joints: k.joints.clone(),
-                links: links.len(),
+                links: exprs.links.len(),
                 limits: k.limits.clone(),
                 chain: k.chain.clone(),
             });
-            chains.push(ChainExprs { pool, tip, links });
+            chains.push(exprs);
         }
         if raw.finger.len() < 2 {
             return Err(err(file, "finger", "a hand needs at least two fingers"));
@@ -436,17 +462,17 @@ impl HandSpec {
             if fingers.iter().any(|g| g.name == f.name) {
                 return Err(err(file, &loc, "duplicate finger name"));
             }
+            let kin_name = f.kinematics_name(file)?;
             let kinematics = kinematics
                 .iter()
-                .position(|k| k.name == f.kinematics)
+                .position(|k| k.name == kin_name)
                 .ok_or_else(|| {
                     let known: Vec<&str> = kinematics.iter().map(|k| k.name.as_str()).collect();
                     err(
                         file,
                         &loc,
                         format!(
-                            "unknown kinematics `{}`; known: {}",
-                            f.kinematics,
+                            "unknown kinematics `{kin_name}`; known: {}",
                             known.join(", ")
                         ),
                     )
@@ -458,9 +484,8 @@ impl HandSpec {
                         file,
                         &loc,
                         format!(
-                            "guess has {} joint values, kinematics `{}` has {} joints",
+                            "guess has {} joint values, kinematics `{kin_name}` has {} joints",
                             g.len(),
-                            f.kinematics,
                             resolved[kinematics].joints.len()
                         ),
                     ));
@@ -469,8 +494,8 @@ impl HandSpec {
             fingers.push(Finger {
                 name: f.name.clone(),
                 kinematics,
-                base: f.base,
-                yaw: f.yaw,
+                base: f.base.unwrap_or([0.0; 3]),
+                rpy: f.base_rpy(),
                 ray: f.ray.map(|v| v / rn),
                 guess: f.guess.clone(),
             });

@@ -3,12 +3,12 @@
 //! warm start, or the branch whose links clear the object most ([`super::clearance`]).
 
 use super::model::{HandError, HandModel};
-use crate::rotation::{apply, dot, rodrigues, transpose, Mat3};
+use crate::rotation::{apply, dot, transpose, Mat3};
 
 impl HandModel {
     pub(crate) fn base_frame(&self, i: usize) -> (Mat3, [f64; 3]) {
         let f = &self.hand.fingers[i];
-        (rodrigues([0.0, 0.0, 1.0], f.yaw), f.base)
+        (strata_spec::chain::rpy_matrix(f.rpy), f.base)
     }
 
     /// Forward kinematics of finger `i`: base, link points and tip in the world.

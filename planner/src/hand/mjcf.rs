@@ -269,7 +269,11 @@ pub fn model_xml(model: &HandModel, traj: &Trajectory) -> Result<String, HandErr
             num(TIP_MASS)
         );
     }
-    let _ = writeln!(w, "  </worldbody>\n  <actuator>");
+    let _ = writeln!(w, "  </worldbody>");
+    if chained {
+        chains::mimic_xml(model, w);
+    }
+    let _ = writeln!(w, "  <actuator>");
     let kv_spin = 2.0 * (SPIN_STIFFNESS * SPIN_ARMATURE).sqrt();
     for (i, f) in h.fingers.iter().enumerate() {
         if chained {
@@ -345,7 +349,7 @@ pub fn targets_csv(model: &HandModel, plan: &HandPlan, traj: &Trajectory) -> Str
         }
     }
     header.extend(["px", "py", "pz", "qw", "qx", "qy", "qz"].map(String::from));
-    let mut out = header.join(",") + "\n";
+    let mut out = crate::csv::line(&header) + "\n";
     let extra = tip_radius - model.hand.radius;
     let start: Vec<[f64; 3]> = (0..nf).map(|i| rest(traj, i, extra)).collect();
     for (s, x) in traj.samples.iter().enumerate() {

@@ -29,7 +29,7 @@ pub fn joints_csv(planner: &HandPlanner, plan: &HandPlan, traj: &Trajectory) -> 
             header.push(format!("{}.{j}", f.name));
         }
     }
-    let mut out = header.join(",") + "\n";
+    let mut out = crate::csv::line(&header) + "\n";
     for s in &traj.samples {
         let (stratum, role) = match s.segment {
             None => (layout.bottom, "start"),
@@ -43,7 +43,7 @@ pub fn joints_csv(planner: &HandPlanner, plan: &HandPlan, traj: &Trajectory) -> 
             role.to_string(),
         ];
         row.extend(s.joints.iter().flatten().map(|v| format!("{v}")));
-        out += &(row.join(",") + "\n");
+        out += &(crate::csv::line(&row) + "\n");
     }
     out
 }

@@ -1,13 +1,13 @@
 //! A finger chain read from a URDF file: the joints from a base link to a tip link.
 
-use super::{Joint, JointKind};
+use super::{Joint, JointKind, Mimic};
 
 /// The chain between two links of a URDF robot.
 #[derive(Clone, Debug, PartialEq)]
 pub struct UrdfChain {
     /// The joints, base first (fixed ones included).
     pub joints: Vec<Joint>,
-    /// The names of the joints that move, in order.
+    /// The names of the independent joints (those that move and mimic none), in order.
     pub names: Vec<String>,
     /// Their `<limit lower upper>`, where given (revolute and prismatic joints).
     pub limits: Vec<Option<[f64; 2]>>,
@@ -111,13 +111,11 @@ pub fn urdf_chain(text: &str, base: &str, tip: &str) -> Result<UrdfChain, String
         if kind != JointKind::Fixed && axis.iter().all(|v| *v == 0.0) {
             return Err(format!("{what}: the axis is zero"));
         }
-        if let Some(m) = child("mimic") {
-            return Err(format!(
-                "{what} mimics joint `{}`: mimic joints are not supported (it would be planned as a free joint); write the chain with `chain = [...]` and one joint for the pair",
-                m.attribute("joint").unwrap_or("?")
-            ));
-        }
-        if kind != JointKind::Fixed {
+        let mimic = match child("mimic") {
+            Some(m) if kind != JointKind::Fixed => Some(mimic(m, &what, &out.names)?),
+            _ => None,
+        };
+        if kind != JointKind::Fixed && mimic.is_none() {
             let limit = match child("limit") {
                 Some(l) if j.attribute("type") != Some("continuous") => limit(l, &what)?,
                 _ => None,
@@ -130,7 +128,71 @@ pub fn urdf_chain(text: &str, base: &str, tip: &str) -> Result<UrdfChain, String
             origin: xyz.map(|v| format!("{v:?}")),
             rpy,
             axis,
+            mimic,
         });
+    }
+    Ok(out)
+}
+
+/// `<mimic joint multiplier offset>`: the leader must be an independent joint earlier on the
+/// chain (a leader on another finger, or later on this one, is refused by name).
+fn mimic(m: roxmltree::Node, what: &str, independent: &[String]) -> Result<Mimic, String> {
+    let leader = m
+        .attribute("joint")
+        .ok_or_else(|| format!("{what}: <mimic> has no `joint`"))?;
+    let index = independent.iter().position(|n| n == leader).ok_or_else(|| {
+        format!("{what} mimics `{leader}`, which is not an independent joint before it on this chain (the chain's joints: {independent:?})")
+    })?;
+    let attr = |key: &str, default: f64| match m.attribute(key) {
+        Some(t) => number(t, &format!("{what} mimic {key}")),
+        None => Ok(default),
+    };
+    Ok(Mimic {
+        leader: index,
+        multiplier: attr("multiplier", 1.0)?,
+        offset: attr("offset", 0.0)?,
+    })
+}
+
+/// The collision spheres of link `link` (`<collision><origin xyz/><geometry><sphere radius/>`):
+/// centre in the link's frame and radius, in document order; an error where the link is
+/// missing or a sphere's numbers are not finite and positive.
+pub fn urdf_link_spheres(text: &str, link: &str) -> Result<Vec<([f64; 3], f64)>, String> {
+    let depth = xml_depth(text);
+    if depth > MAX_XML_DEPTH {
+        return Err(format!(
+            "elements are nested {depth} deep, more than the limit of {MAX_XML_DEPTH}"
+        ));
+    }
+    let doc = roxmltree::Document::parse(text).map_err(|e| format!("not a URDF document: {e}"))?;
+    let node = doc
+        .root_element()
+        .children()
+        .find(|n| n.has_tag_name("link") && n.attribute("name") == Some(link))
+        .ok_or_else(|| format!("no link is named `{link}`"))?;
+    let mut out = Vec::new();
+    for c in node.children().filter(|c| c.has_tag_name("collision")) {
+        let what = format!("link `{link}` collision");
+        let origin = match c
+            .children()
+            .find(|o| o.has_tag_name("origin"))
+            .and_then(|o| o.attribute("xyz"))
+        {
+            Some(s) => numbers(s, &format!("{what} origin xyz"))?,
+            None => [0.0; 3],
+        };
+        let sphere = c
+            .children()
+            .filter(|g| g.has_tag_name("geometry"))
+            .flat_map(|g| g.children())
+            .find(|g| g.has_tag_name("sphere"));
+        if let Some(sp) = sphere {
+            let r = number(sp.attribute("radius").unwrap_or(""), &format!("{what} sphere radius"))?;
+            if r <= 0.0 {
+                return Err(format!("{what}: sphere radius {r} is not positive"));
+            }
+            out.push((origin, r));
+        }
     }
     Ok(out)
 }

@@ -3,7 +3,9 @@
 //! and limits every other entry has ([`crate::chain`]).
 
 use super::{err, RawKinematics};
-use crate::chain::{chain_expressions, urdf_chain, Joint, JointKind};
+use crate::chain::{chain_nodes, urdf_chain, Joint, JointKind, Mimic};
+use crate::hand_spec::ChainExprs;
+use lie_core::expr::Pool;
 use lie_core::system::SpecError;
 use serde::Deserialize;
 
@@ -35,6 +37,19 @@ pub(super) struct RawJoint {
     #[serde(default)]
     rpy: Option<[f64; 3]>,
     axis: Option<[f64; 3]>,
+    #[serde(default)]
+    mimic: Option<RawMimic>,
+}
+
+/// `mimic = { joint, multiplier, offset }` of a chain joint.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawMimic {
+    joint: String,
+    #[serde(default)]
+    multiplier: Option<f64>,
+    #[serde(default)]
+    offset: Option<f64>,
 }
 
 /// `urdf = { file, base, tip }`.
@@ -46,24 +61,39 @@ pub(super) struct RawUrdf {
     tip: String,
 }
 
+impl RawUrdf {
+    pub(super) fn new(file: String, base: String, tip: String) -> RawUrdf {
+        RawUrdf { file, base, tip }
+    }
+}
+
+impl super::RawKinematics {
+    /// The entry of a finger of a whole-hand URDF: the chain from `urdf.base` (the palm) to
+    /// `urdf.tip`, the fingertip at `contact` in the tip link.
+    pub(super) fn from_urdf(name: String, urdf: RawUrdf, contact: [f64; 3]) -> Self {
+        super::RawKinematics {
+            name,
+            joints: Vec::new(),
+            tip: Some(contact.iter().map(|v| format!("{v:?}")).collect()),
+            links: Vec::new(),
+            limits: None,
+            chain: None,
+            urdf: Some(urdf),
+        }
+    }
+}
+
 /// The largest URDF file read (a robot description is kilobytes; this keeps a hostile path
 /// such as `/dev/zero` from filling memory).
-const MAX_URDF_BYTES: u64 = 16 << 20;
+pub(super) const MAX_URDF_BYTES: u64 = 16 << 20;
 
 fn read_bounded(path: &std::path::Path) -> std::io::Result<String> {
     lie_core::input::read_text(path, MAX_URDF_BYTES)
 }
 
-/// The refusal of a chain whose composed expressions pass the expression limit at joint `j`.
-fn too_long(file: &str, loc: &str, j: usize) -> SpecError {
-    err(
-        file,
-        loc,
-        format!(
-            "the chain's kinematics, composed joint by joint as expression text, pass the limit of {} bytes at joint {j}: a chain is limited to the joints whose composed rotations fit that limit (typically three or four with general axes)",
-            lie_core::parse::MAX_EXPR_LEN
-        ),
-    )
+/// The refusal of a chain whose origin or tip text does not parse.
+fn bad_entry(file: &str, loc: &str, why: String) -> SpecError {
+    err(file, format!("{loc} chain"), why)
 }
 
 /// Joint names, tip and link expressions, limits of an entry.
@@ -74,6 +104,9 @@ pub(super) struct Resolved {
     pub limits: Option<Vec<[f64; 2]>>,
     /// The joints (origins evaluated) and the tip offset, for a chain.
     pub chain: Option<(Vec<Joint>, [f64; 3])>,
+    /// The tip and link nodes, built directly for a chain (`None`: `tip` and `links` are
+    /// expressions over the joints, parsed).
+    pub exprs: Option<ChainExprs>,
 }
 
 /// The joints with their origins, and the tip offset, evaluated with the spec's parameters.
@@ -110,7 +143,7 @@ fn numeric(
     Ok((out, t))
 }
 
-fn joint(j: &RawJoint, loc: &str, file: &str) -> Result<Joint, SpecError> {
+fn joint(j: &RawJoint, loc: &str, file: &str, names: &[String]) -> Result<Joint, SpecError> {
     let kind = match j.kind.as_str() {
         "revolute" | "continuous" => JointKind::Revolute,
         "prismatic" => JointKind::Prismatic,
@@ -135,7 +168,25 @@ fn joint(j: &RawJoint, loc: &str, file: &str) -> Result<Joint, SpecError> {
     if rpy.iter().any(|v| !v.is_finite()) {
         return Err(err(file, loc, "`rpy` must be finite"));
     }
+    let mimic = match &j.mimic {
+        None => None,
+        Some(_) if kind == JointKind::Fixed => {
+            return Err(err(file, loc, "a fixed joint cannot mimic another"))
+        }
+        Some(m) => Some(Mimic {
+            leader: names.iter().position(|n| *n == m.joint).ok_or_else(|| {
+                err(
+                    file,
+                    format!("{loc} mimic"),
+                    format!("`{}` is not one of `joints` {names:?}", m.joint),
+                )
+            })?,
+            multiplier: finite(m.multiplier.unwrap_or(1.0), file, loc, "mimic multiplier")?,
+            offset: finite(m.offset.unwrap_or(0.0), file, loc, "mimic offset")?,
+        }),
+    };
     Ok(Joint {
+        mimic,
         kind,
         origin: j
             .origin
@@ -146,6 +197,33 @@ fn joint(j: &RawJoint, loc: &str, file: &str) -> Result<Joint, SpecError> {
         rpy,
         axis,
     })
+}
+
+fn finite(v: f64, file: &str, loc: &str, what: &str) -> Result<f64, SpecError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(err(
+            file,
+            format!("{loc} {what}"),
+            format!("must be finite, got {v}"),
+        ))
+    }
+}
+
+/// The chain's nodes in a fresh pool (state `k`: the `k`-th independent joint).
+fn nodes(
+    joints: &[Joint],
+    off: &[String; 3],
+    params: &[(String, f64)],
+    loc: &str,
+    file: &str,
+) -> Result<ChainExprs, SpecError> {
+    let names: Vec<String> = params.iter().map(|p| p.0.clone()).collect();
+    let mut pool = Pool::new();
+    let (tip, links) =
+        chain_nodes(&mut pool, joints, off, &names).map_err(|e| bad_entry(file, loc, e))?;
+    Ok(ChainExprs { pool, tip, links })
 }
 
 /// The entry `k` as joint names, expressions and limits (unchanged when it gives `tip` as
@@ -184,33 +262,36 @@ pub(super) fn resolve(
             links: k.links.clone(),
             limits: k.limits.clone(),
             chain: None,
+            exprs: None,
         }),
         (Some(_), Some(_)) => Err(err(file, &loc, "give either `chain` or `urdf`, not both")),
         (Some(chain), None) => {
             let joints: Vec<Joint> = chain
                 .iter()
                 .enumerate()
-                .map(|(i, j)| joint(j, &format!("{loc} chain, joint {}", i + 1), file))
+                .map(|(i, j)| joint(j, &format!("{loc} chain, joint {}", i + 1), file, &k.joints))
                 .collect::<Result<_, _>>()?;
-            let moving = joints.iter().filter(|j| j.kind != JointKind::Fixed).count();
+            let moving = joints
+                .iter()
+                .filter(|j| j.kind != JointKind::Fixed && j.mimic.is_none())
+                .count();
             if moving != k.joints.len() {
                 return Err(err(
                     file,
                     &loc,
                     format!(
-                        "`joints` names {} joints, the chain has {moving} that move",
+                        "`joints` names {} joints, the chain has {moving} that move and mimic none",
                         k.joints.len()
                     ),
                 ));
             }
             let off = offset(&k.tip)?;
-            let (tip, links) =
-                chain_expressions(&joints, &k.joints, &off).map_err(|j| too_long(file, &loc, j))?;
             Ok(Resolved {
                 joints: k.joints.clone(),
-                tip: tip.to_vec(),
-                links: links.into_iter().map(|l| l.to_vec()).collect(),
+                tip: Vec::new(),
+                links: Vec::new(),
                 limits: k.limits.clone(),
+                exprs: Some(nodes(&joints, &off, params, &loc, file)?),
                 chain: Some(numeric(&joints, &off, params, &loc, file)?),
             })
         }
@@ -236,8 +317,7 @@ pub(super) fn resolve(
                 ));
             }
             let off = offset(&k.tip)?;
-            let (tip, links) = chain_expressions(&c.joints, &c.names, &off)
-                .map_err(|j| too_long(file, &loc, j))?;
+            let exprs = Some(nodes(&c.joints, &off, params, &loc, file)?);
             let chain = Some(numeric(&c.joints, &off, params, &loc, file)?);
             let limits = match (&k.limits, c.limits.iter().all(Option::is_some)) {
                 (Some(l), _) => Some(l.clone()),
@@ -246,10 +326,11 @@ pub(super) fn resolve(
             };
             Ok(Resolved {
                 joints: c.names,
-                tip: tip.to_vec(),
-                links: links.into_iter().map(|l| l.to_vec()).collect(),
+                tip: Vec::new(),
+                links: Vec::new(),
                 limits,
                 chain,
+                exprs,
             })
         }
     }

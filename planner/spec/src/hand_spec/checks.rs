@@ -53,15 +53,25 @@ pub(super) fn unique_kinematics<'a>(
     Ok(())
 }
 
-/// A chain's joint names: each reads as itself inside an expression, none twice.
-pub(super) fn joint_names(joints: &[String], file: &str, loc: &str) -> Result<(), SpecError> {
-    if let Some(j) = joints.iter().find(|j| !is_expression_name(j)) {
-        return Err(err(
+/// A chain's joint names read as themselves inside its `tip` and `links` expressions.
+pub(super) fn expression_joint_names(
+    joints: &[String],
+    file: &str,
+    loc: &str,
+) -> Result<(), SpecError> {
+    match joints.iter().find(|j| !is_expression_name(j)) {
+        Some(j) => Err(err(
             file,
             loc,
-            format!("joint name `{j}` cannot be used in the chain's expressions (it reads as a number, keyword or operator there); rename it to letters, digits and _"),
-        ));
+            format!("joint name `{j}` cannot be used in the chain's `tip` and `links` expressions (it reads as a number, keyword or operator there); rename it to letters, digits and _, or give the chain as joints (`chain = [...]` or `urdf = {{...}}`), where any name works"),
+        )),
+        None => Ok(()),
     }
+}
+
+/// Joint names are unique within a chain (any text otherwise: they never reach the expression
+/// parser unless the chain is given as `tip` expressions over them).
+pub(super) fn unique_joints(joints: &[String], file: &str, loc: &str) -> Result<(), SpecError> {
     if let Some((i, j)) = joints
         .iter()
         .enumerate()
@@ -87,18 +97,45 @@ pub(super) fn finger_numbers(f: &RawFinger, file: &str, loc: &str) -> Result<f64
             format!("must be a nonzero finite direction, got {:?}", f.ray),
         ));
     }
-    if f.base.iter().any(|v| !v.is_finite()) {
-        return Err(err(
-            file,
-            format!("{loc} base"),
-            format!("must be three finite numbers, got {:?}", f.base),
-        ));
+    match f.base {
+        None if f.tip_link.is_none() => {
+            return Err(err(file, loc, "needs `base` (the chain's base position)"))
+        }
+        Some(b) if b.iter().any(|v| !v.is_finite()) => {
+            return Err(err(
+                file,
+                format!("{loc} base"),
+                format!("must be three finite numbers, got {b:?}"),
+            ))
+        }
+        _ => {}
     }
-    if !f.yaw.is_finite() {
+    if f.yaw.is_some() && f.rpy.is_some() {
         return Err(err(
             file,
             format!("{loc} yaw"),
-            format!("must be a finite angle (radians), got {}", f.yaw),
+            "give either `yaw` (a rotation about z) or `rpy`, not both",
+        ));
+    }
+    if let Some(r) = f.rpy.filter(|r| r.iter().any(|v| !v.is_finite())) {
+        return Err(err(
+            file,
+            format!("{loc} rpy"),
+            format!("must be three finite angles (radians), got {r:?}"),
+        ));
+    }
+    if let Some(y) = f.yaw.filter(|y| !y.is_finite()) {
+        return Err(err(
+            file,
+            format!("{loc} yaw"),
+            format!("must be a finite angle (radians), got {y}"),
+        ));
+    }
+    if let Some(c) = f.contact.filter(|c| c.iter().any(|v| !v.is_finite())) {
+        return Err(err(
+            file,
+            format!("{loc} contact"),
+            format!("must be three finite numbers, got {c:?}"),
         ));
     }
     if let Some(g) = f

@@ -50,6 +50,46 @@ fn rpy_quat([r, p, y]: [f64; 3]) -> [f64; 4] {
     [q.w, q.i, q.j, q.k]
 }
 
+/// The MJCF name (after the finger's) of the mimic joint at chain index `j` following
+/// independent joint `leader`.
+fn mimic_name(joints: &[String], leader: usize, j: usize) -> String {
+    format!(
+        "{}~mimic{}",
+        joints.get(leader).map_or("q", String::as_str),
+        j + 1
+    )
+}
+
+/// The `<equality>` of every mimic joint (URDF `<mimic>`): `q = multiplier · q_leader + offset`,
+/// MuJoCo's `polycoef` `(offset, multiplier, 0, 0, 0)`. Nothing when no chain has one.
+pub(super) fn mimic_xml(model: &HandModel, w: &mut String) {
+    let mut lines = String::new();
+    for f in &model.hand.fingers {
+        let kin = &model.hand.kinematics[f.kinematics];
+        let Some((joints, _)) = &kin.chain else {
+            continue;
+        };
+        let finger = crate::xml::escape(&f.name);
+        for (j, m) in joints
+            .iter()
+            .enumerate()
+            .filter_map(|(j, jt)| jt.mimic.map(|m| (j, m)))
+        {
+            let _ = writeln!(
+                lines,
+                "    <joint joint1=\"{finger}.{}\" joint2=\"{finger}.{}\" polycoef=\"{} {} 0 0 0\"/>",
+                crate::xml::escape(&mimic_name(&kin.joints, m.leader, j)),
+                crate::xml::escape(&kin.joints[m.leader]),
+                num(m.offset),
+                num(m.multiplier)
+            );
+        }
+    }
+    if !lines.is_empty() {
+        let _ = write!(w, "  <equality>\n{lines}  </equality>\n");
+    }
+}
+
 /// The bodies of finger `i` (its base, one per joint, the fingertip).
 pub(super) fn finger_xml(model: &HandModel, i: usize, tip_radius: f64, w: &mut String) {
     let h = &model.hand;
@@ -59,7 +99,7 @@ pub(super) fn finger_xml(model: &HandModel, i: usize, tip_radius: f64, w: &mut S
         return;
     };
     let name = crate::xml::escape(&f.name);
-    let yaw = rpy_quat([0.0, 0.0, f.yaw]);
+    let yaw = rpy_quat(f.rpy);
     let _ = writeln!(
         w,
         "    <body name=\"{name}_base\" pos=\"{}\" quat=\"{} {} {} {}\" gravcomp=\"1\">",
@@ -94,20 +134,25 @@ pub(super) fn finger_xml(model: &HandModel, i: usize, tip_radius: f64, w: &mut S
             num(LINK_MASS)
         );
         if joint.kind != JointKind::Fixed {
-            let jn = names.next().map_or("q", String::as_str);
+            let (jn, limit) = match joint.mimic {
+                Some(m) => (mimic_name(&kin.joints, m.leader, j), None),
+                None => (
+                    names.next().map_or("q", String::as_str).to_string(),
+                    limits.next(),
+                ),
+            };
             let kind = if joint.kind == JointKind::Prismatic {
                 "slide"
             } else {
                 "hinge"
             };
-            let range = limits
-                .next()
+            let range = limit
                 .map(|l| format!(" range=\"{} {}\"", num(l[0]), num(l[1])))
                 .unwrap_or_default();
             let _ = writeln!(
                 w,
                 "{pad}<joint name=\"{name}.{}\" type=\"{kind}\" axis=\"{}\" armature=\"{}\" damping=\"{}\"{range}/>",
-                crate::xml::escape(jn),
+                crate::xml::escape(&jn),
                 vec3(joint.axis),
                 num(ARMATURE),
                 num(DAMPING)
