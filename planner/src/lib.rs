@@ -35,10 +35,10 @@ pub mod jacobi_svd;
 pub mod plan;
 pub mod rotation;
 pub mod stratified;
-pub mod tutorial;
 #[cfg(feature = "outputs")]
 pub mod svg;
 mod system_planner;
+pub mod tutorial;
 pub mod xml;
 
 /// The spec layer (`strata-spec`): specs, their one loader, the degree search.

@@ -83,26 +83,7 @@ fn any_joint_name_plans_exactly_like_t1_t2_t3() {
     }
 }
 
-/// A URDF chain of `n` revolute joints with general axes and rotations.
-fn long_chain(n: usize) -> String {
-    let mut s = String::from("<robot name=\"snake\">\n<link name=\"l0\"/>\n");
-    for j in 1..=n {
-        let a = j as f64;
-        s += &format!(
-            "<link name=\"l{j}\"/>\n<joint name=\"q{j}\" type=\"revolute\"><parent link=\"l{}\"/><child link=\"l{j}\"/>\
-             <origin xyz=\"0.01 {:.4} 0.05\" rpy=\"{:.4} {:.4} {:.4}\"/><axis xyz=\"{:.3} {:.3} 1\"/>\
-             <limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n",
-            j - 1,
-            0.002 * a,
-            0.1 * a.sin(),
-            0.2 * a.cos(),
-            0.05 * a,
-            0.3 * (2.0 * a).sin(),
-            0.2 * a.cos()
-        );
-    }
-    s + "</robot>\n"
-}
+use strata_tests::urdf::long_chain;
 
 #[test]
 fn a_40_joint_chain_builds_a_linear_expression() {
@@ -123,6 +104,7 @@ fn a_40_joint_chain_builds_a_linear_expression() {
         pool.len()
     };
     let (n20, n40) = (nodes(20), nodes(40));
+    eprintln!("pool nodes: 20 joints {n20}, 40 joints {n40}");
     assert!(
         n40 < 2 * n20 + 200,
         "20 joints: {n20} nodes, 40 joints: {n40}"

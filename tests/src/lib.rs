@@ -3,7 +3,8 @@
 //!
 //! The library part is what those tests share with the rest of the workspace's tests:
 //! [`python::python_with`], the Python interpreter a test needs, provisioned under `target/`,
-//! and [`rng::SampleRng`], the one test RNG.
+//! [`rng::SampleRng`], the one test RNG, and [`urdf`], URDF documents tests and benches share.
 
 pub mod python;
 pub mod rng;
+pub mod urdf;

@@ -11,17 +11,19 @@ impl HandModel {
         (strata_spec::chain::rpy_matrix(f.rpy), f.base)
     }
 
-    /// Forward kinematics of finger `i`: base, link points and tip in the world.
+    /// Forward kinematics of finger `i`: the first link's start (the base, or the first
+    /// joint of a chain on a shared palm), link points and tip in the world.
     pub fn forward(&self, i: usize, theta: &[f64]) -> Vec<[f64; 3]> {
         let (r, b) = self.base_frame(i);
         let k = self.hand.fingers[i].kinematics;
         let mut o = vec![0.0; 3 * (self.hand.kinematics[k].links + 1)];
         self.geometry.chain_points(k, theta, &self.params, &mut o);
-        std::iter::once(b)
-            .chain(o.chunks(3).map(|p| {
+        std::iter::once(&self.roots[k][..])
+            .chain(o.chunks(3))
+            .map(|p| {
                 let w = apply(&r, [p[0], p[1], p[2]]);
                 [b[0] + w[0], b[1] + w[1], b[2] + w[2]]
-            }))
+            })
             .collect()
     }
 

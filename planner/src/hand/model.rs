@@ -20,6 +20,9 @@ pub struct HandModel {
     pub(crate) geometry: Arc<dyn HandGeometry>,
     /// The object's surface, evaluated by the same geometry.
     pub surface: Surface,
+    /// Per kinematics, where its first link starts in its base frame: the first joint's
+    /// origin for a chain given as joints (a knuckle on a shared palm), else the base itself.
+    pub(crate) roots: Vec<[f64; 3]>,
 }
 
 impl std::fmt::Debug for HandModel {
@@ -37,6 +40,14 @@ const CONTACT_TOL: f64 = 1e-9;
 mod scale;
 pub use scale::MIN_LIFT;
 
+/// Where a chain's first link starts in its base frame (see [`HandModel`]'s `roots`).
+fn root(k: &strata_spec::Kinematics) -> [f64; 3] {
+    let first = k.chain.as_ref().and_then(|(joints, _)| joints.first());
+    first.map_or([0.0; 3], |j| {
+        j.origin.clone().map(|s| s.parse().unwrap_or(0.0))
+    })
+}
+
 impl HandModel {
     /// The model of a hand spec, evaluated by tapes compiled from its expressions.
     pub fn from_spec(spec: &HandSpec) -> HandModel {
@@ -48,7 +59,9 @@ impl HandModel {
     pub fn new(hand: Hand, geometry: Box<dyn HandGeometry>) -> HandModel {
         let geometry: Arc<dyn HandGeometry> = Arc::from(geometry);
         let surface = Surface::new(geometry.clone(), &hand);
+        let roots = hand.kinematics.iter().map(root).collect();
         HandModel {
+            roots,
             params: surface.params().to_vec(),
             hand,
             geometry,

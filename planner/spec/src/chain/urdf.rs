@@ -187,7 +187,10 @@ pub fn urdf_link_spheres(text: &str, link: &str) -> Result<Vec<([f64; 3], f64)>,
             .flat_map(|g| g.children())
             .find(|g| g.has_tag_name("sphere"));
         if let Some(sp) = sphere {
-            let r = number(sp.attribute("radius").unwrap_or(""), &format!("{what} sphere radius"))?;
+            let r = number(
+                sp.attribute("radius").unwrap_or(""),
+                &format!("{what} sphere radius"),
+            )?;
             if r <= 0.0 {
                 return Err(format!("{what}: sphere radius {r} is not positive"));
             }

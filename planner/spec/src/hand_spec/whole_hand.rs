@@ -51,9 +51,14 @@ pub(super) fn expand(raw: &mut RawHand, file: &str) -> Result<Option<f64>, SpecE
     let path = std::path::Path::new(file)
         .parent()
         .map_or_else(|| hand.urdf.clone().into(), |d| d.join(&hand.urdf));
-    let text = lie_core::input::read_text(&path, super::chain_spec::MAX_URDF_BYTES).map_err(|e| {
-        err(file, "hand urdf", format!("cannot read {}: {e}", path.display()))
-    })?;
+    let text =
+        lie_core::input::read_text(&path, super::chain_spec::MAX_URDF_BYTES).map_err(|e| {
+            err(
+                file,
+                "hand urdf",
+                format!("cannot read {}: {e}", path.display()),
+            )
+        })?;
     let mut radii: Vec<(String, f64)> = Vec::new();
     for f in raw.finger.iter_mut() {
         let Some(tip_link) = f.tip_link.clone() else {
@@ -107,7 +112,10 @@ fn tip_radius(radii: &[(String, f64)], file: &str) -> Result<Option<f64>, SpecEr
     let Some((first, r)) = radii.first() else {
         return Ok(None);
     };
-    if let Some((other, s)) = radii.iter().find(|(_, s)| (s - r).abs() > 1e-12 * r.abs().max(1.0)) {
+    if let Some((other, s)) = radii
+        .iter()
+        .find(|(_, s)| (s - r).abs() > 1e-12 * r.abs().max(1.0))
+    {
         return Err(err(
             file,
             "contact radius",

@@ -1,0 +1,53 @@
+//! The Allegro hand from its URDF (issue 25): the whole hand from one file
+//! (examples/hands/allegro), palm up, turning a sphere of radius 0.035 m by 2π about the palm
+//! normal.
+
+use planner::hand::{HandPlanner, HandSpec};
+
+fn allegro(spec: &str) -> HandSpec {
+    let path = format!("{}/../examples/hands/allegro/{spec}", env!("CARGO_MANIFEST_DIR"));
+    HandSpec::from_file(path.as_ref()).unwrap()
+}
+
+#[test]
+fn the_whole_hand_comes_from_one_urdf() {
+    let spec = allegro("sphere.toml");
+    let h = &spec.hand;
+    let joints: Vec<&str> = h
+        .kinematics
+        .iter()
+        .flat_map(|k| k.joints.iter().map(String::as_str))
+        .collect();
+    let want: Vec<String> = (0..16).map(|j| format!("joint_{j}.0")).collect();
+    assert_eq!(joints, want.iter().map(String::as_str).collect::<Vec<_>>());
+    // limits, tip radius and contact point from the URDF; every base is the palm's pose
+    assert_eq!(h.kinematics[0].limits.as_ref().unwrap()[1], [-0.196, 1.61]);
+    assert_eq!(h.radius, 0.012);
+    for f in &h.fingers {
+        assert_eq!(f.base, [0.05, 0.0, -0.05]);
+        assert_eq!(f.rpy, [0.0, -std::f64::consts::FRAC_PI_2, 0.0]);
+    }
+}
+
+#[test]
+fn the_allegro_turns_a_sphere_by_two_pi() {
+    let planner = HandPlanner::from_spec(&allegro("sphere.toml")).unwrap();
+    let task = planner.task().unwrap();
+    assert!((task.angle - 2.0 * std::f64::consts::PI).abs() < 1e-15);
+    let plan = planner.plan(&task).unwrap();
+    let hand = &planner.model().hand;
+    assert!(plan.rotation_error < 1e-9, "{}", plan.rotation_error);
+    assert!(plan.mu_max * hand.safety <= hand.mu);
+    // every link clears the sphere, the fingers (on one palm) clear each other
+    let least = plan.clearance.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(least > 0.005, "clearance {least}");
+    for f in &plan.frames {
+        assert!(planner.model().fingers_apart(&f.joints, "in the test").is_ok());
+        for (i, th) in f.joints.iter().enumerate() {
+            let k = &hand.kinematics[hand.fingers[i].kinematics];
+            for (q, l) in th.iter().zip(k.limits.as_ref().unwrap()) {
+                assert!(l[0] <= *q && *q <= l[1], "{}: {q} outside {l:?}", k.name);
+            }
+        }
+    }
+}
