@@ -5,7 +5,10 @@
 use planner::hand::{HandPlanner, HandSpec};
 
 fn allegro(spec: &str) -> HandSpec {
-    let path = format!("{}/../examples/hands/allegro/{spec}", env!("CARGO_MANIFEST_DIR"));
+    let path = format!(
+        "{}/../examples/hands/allegro/{spec}",
+        env!("CARGO_MANIFEST_DIR")
+    );
     HandSpec::from_file(path.as_ref()).unwrap()
 }
 
@@ -42,7 +45,10 @@ fn the_allegro_turns_a_sphere_by_two_pi() {
     let least = plan.clearance.iter().copied().fold(f64::INFINITY, f64::min);
     assert!(least > 0.005, "clearance {least}");
     for f in &plan.frames {
-        assert!(planner.model().fingers_apart(&f.joints, "in the test").is_ok());
+        assert!(planner
+            .model()
+            .fingers_apart(&f.joints, "in the test")
+            .is_ok());
         for (i, th) in f.joints.iter().enumerate() {
             let k = &hand.kinematics[hand.fingers[i].kinematics];
             for (q, l) in th.iter().zip(k.limits.as_ref().unwrap()) {

@@ -353,18 +353,140 @@ fn parsed_chain(
     Ok(ChainExprs { pool, tip, links })
 }
 
+/// The object's chart `c(u, v)` and its derivatives `c_u`, `c_v`, in one pool.
+fn object_surface(
+    object: &RawObject,
+    pnames: &[String],
+    file: &str,
+) -> Result<(Pool, [[Id; 3]; 3]), SpecError> {
+    let uv = vec!["u".to_string(), "v".to_string()];
+    if let Some(p) = pnames.iter().find(|p| uv.contains(p)) {
+        return Err(err(
+            file,
+            format!("parameter `{p}`"),
+            "`u` and `v` are the surface coordinates",
+        ));
+    }
+    let mut pool = Pool::new();
+    let c = three(
+        &mut pool,
+        &object.surface,
+        &uv,
+        pnames,
+        file,
+        "object surface",
+    )?;
+    let cu = c.map(|id| pool.diff(id, 0));
+    let cv = c.map(|id| pool.diff(id, 1));
+    checks::u_range(object.u, file)?;
+    Ok((pool, [c, cu, cv]))
+}
+
+/// Every `[[kinematics]]` entry as the planner's [`Kinematics`] and its expressions.
+fn kinematics_of(
+    raw: &[RawKinematics],
+    params: &[(String, f64)],
+    file: &str,
+) -> Result<(Vec<Kinematics>, Vec<ChainExprs>), SpecError> {
+    checks::unique_kinematics(raw.iter().map(|k| k.name.as_str()), file)?;
+    let pnames: Vec<String> = params.iter().map(|p| p.0.clone()).collect();
+    let (mut kinematics, mut chains) = (Vec::new(), Vec::new());
+    for raw_k in raw {
+        let k = chain_spec::resolve(raw_k, file, params)?;
+        let loc = format!("kinematics `{}`", raw_k.name);
+        if k.joints.is_empty() {
+            return Err(err(file, &loc, "needs at least one joint"));
+        }
+        let exprs = match &k.exprs {
+            Some(e) => e.clone(),
+            None => parsed_chain(&k, &pnames, file, &loc)?,
+        };
+        checks::unique_joints(&k.joints, file, &loc)?;
+        if let Some(l) = &k.limits {
+            checks::limits(l, &k.joints, file, &loc)?;
+        }
+        kinematics.push(Kinematics {
+            name: raw_k.name.clone(),
+            joints: k.joints,
+            links: exprs.links.len(),
+            limits: k.limits,
+            chain: k.chain,
+        });
+        chains.push(exprs);
+    }
+    Ok((kinematics, chains))
+}
+
+/// Every `[[finger]]`, its kinematics found by name, its ray normalised.
+fn fingers_of(
+    raw: &[RawFinger],
+    kinematics: &[Kinematics],
+    file: &str,
+) -> Result<Vec<Finger>, SpecError> {
+    if raw.len() < 2 {
+        return Err(err(file, "finger", "a hand needs at least two fingers"));
+    }
+    if raw.len() > MAX_FINGERS {
+        return Err(err(
+            file,
+            "finger",
+            format!(
+                "{} fingers is over the limit of {MAX_FINGERS}: every lifted finger is a stratum whose grasp is checked along the motion, so the plan's cost grows with the fingers (the egg: 4 fingers 0.05 s, 6 fingers 2 s); plan with the fingers that gait",
+                raw.len()
+            ),
+        ));
+    }
+    let mut fingers: Vec<Finger> = Vec::new();
+    for f in raw {
+        let loc = format!("finger `{}`", f.name);
+        if fingers.iter().any(|g| g.name == f.name) {
+            return Err(err(file, &loc, "duplicate finger name"));
+        }
+        let kin_name = f.kinematics_name(file)?;
+        let index = kinematics
+            .iter()
+            .position(|k| k.name == kin_name)
+            .ok_or_else(|| {
+                let known: Vec<&str> = kinematics.iter().map(|k| k.name.as_str()).collect();
+                let known = known.join(", ");
+                err(
+                    file,
+                    &loc,
+                    format!("unknown kinematics `{kin_name}`; known: {known}"),
+                )
+            })?;
+        let rn = checks::finger_numbers(f, file, &loc)?;
+        let joints = kinematics[index].joints.len();
+        if let Some(g) = f.guess.as_ref().filter(|g| g.len() != joints) {
+            return Err(err(
+                file,
+                &loc,
+                format!(
+                    "guess has {} joint values, kinematics `{kin_name}` has {joints} joints",
+                    g.len()
+                ),
+            ));
+        }
+        fingers.push(Finger {
+            name: f.name.clone(),
+            kinematics: index,
+            base: f.base.unwrap_or([0.0; 3]),
+            rpy: f.base_rpy(),
+            ray: f.ray.map(|v| v / rn),
+            guess: f.guess.clone(),
+        });
+    }
+    Ok(fingers)
+}
+
 impl HandSpec {
-    /// Read a hand from TOML text; `file` labels errors.
+    /// Read a hand from TOML text; `file` labels errors: the whole-hand URDF expanded
+    /// ([`whole_hand`]), then the parameters, the surface, the chains, the fingers and the
+    /// contact, task and motion tables, each checked where it is read.
     pub fn from_toml(text: &str, file: &str) -> Result<HandSpec, SpecError> {
         let mut raw: RawHand = toml::from_str(text).map_err(|e| {
-            err(
-                file,
-                "",
-                format!(
-                    "not a valid hand spec: {}",
-                    lie_core::system::toml_error(text, &e)
-                ),
-            )
+            let why = lie_core::system::toml_error(text, &e);
+            err(file, "", format!("not a valid hand spec: {why}"))
         })?;
         if let Some(r) = whole_hand::expand(&mut raw, file)? {
             raw.contact.default_radius(r);
@@ -372,134 +494,9 @@ impl HandSpec {
         let params: Vec<(String, f64)> = std::mem::take(&mut raw.parameters).into_iter().collect();
         let pnames: Vec<String> = params.iter().map(|p| p.0.clone()).collect();
         checks::parameters(&params, file)?;
-        let uv = vec!["u".to_string(), "v".to_string()];
-        if let Some(p) = pnames.iter().find(|p| uv.contains(p)) {
-            return Err(err(
-                file,
-                format!("parameter `{p}`"),
-                "`u` and `v` are the surface coordinates",
-            ));
-        }
-        let mut surface_pool = Pool::new();
-        let c = three(
-            &mut surface_pool,
-            &raw.object.surface,
-            &uv,
-            &pnames,
-            file,
-            "object surface",
-        )?;
-        let cu = c.map(|id| surface_pool.diff(id, 0));
-        let cv = c.map(|id| surface_pool.diff(id, 1));
-        checks::u_range(raw.object.u, file)?;
-        checks::unique_kinematics(raw.kinematics.iter().map(|k| k.name.as_str()), file)?;
-        let mut kinematics = Vec::new();
-        let mut chains = Vec::new();
-        let resolved: Vec<chain_spec::Resolved> = raw
-            .kinematics
-            .iter()
-            .map(|k| chain_spec::resolve(k, file, &params))
-            .collect::<Result<_, _>>()?;
-        for (raw_k, k) in raw.kinematics.iter().zip(&resolved) {
-            let loc = format!("kinematics `{}`", raw_k.name);
-            if k.joints.is_empty() {
-                return Err(err(file, &loc, "needs at least one joint"));
-            }
-            let exprs = match &k.exprs {
-                Some(e) => e.clone(),
-                None => parsed_chain(k, &pnames, file, &loc)?,
-            };
-            checks::unique_joints(&k.joints, file, &loc)?;
-            if let Some(l) = &k.limits {
-                if l.len() != k.joints.len() {
-                    return Err(err(
-                        file,
-                        format!("{loc} limits"),
-                        format!(
-                            "needs one [low, high] per joint ({}), got {}",
-                            k.joints.len(),
-                            l.len()
-                        ),
-                    ));
-                }
-                if let Some((j, b)) = l
-                    .iter()
-                    .enumerate()
-                    .find(|(_, b)| !(b[0].is_finite() && b[1].is_finite() && b[0] < b[1]))
-                {
-                    return Err(err(
-                        file,
-                        format!("{loc} limits of `{}`", k.joints[j]),
-                        format!("needs finite low < high, got [{}, {}]", b[0], b[1]),
-                    ));
-                }
-            }
-            kinematics.push(Kinematics {
-                name: raw_k.name.clone(),
-                joints: k.joints.clone(),
-                links: exprs.links.len(),
-                limits: k.limits.clone(),
-                chain: k.chain.clone(),
-            });
-            chains.push(exprs);
-        }
-        if raw.finger.len() < 2 {
-            return Err(err(file, "finger", "a hand needs at least two fingers"));
-        }
-        if raw.finger.len() > MAX_FINGERS {
-            return Err(err(
-                file,
-                "finger",
-                format!(
-                    "{} fingers is over the limit of {MAX_FINGERS}: every lifted finger is a stratum whose grasp is checked along the motion, so the plan's cost grows with the fingers (the egg: 4 fingers 0.05 s, 6 fingers 2 s); plan with the fingers that gait",
-                    raw.finger.len()
-                ),
-            ));
-        }
-        let mut fingers: Vec<Finger> = Vec::new();
-        for f in &raw.finger {
-            let loc = format!("finger `{}`", f.name);
-            if fingers.iter().any(|g| g.name == f.name) {
-                return Err(err(file, &loc, "duplicate finger name"));
-            }
-            let kin_name = f.kinematics_name(file)?;
-            let kinematics = kinematics
-                .iter()
-                .position(|k| k.name == kin_name)
-                .ok_or_else(|| {
-                    let known: Vec<&str> = kinematics.iter().map(|k| k.name.as_str()).collect();
-                    err(
-                        file,
-                        &loc,
-                        format!(
-                            "unknown kinematics `{kin_name}`; known: {}",
-                            known.join(", ")
-                        ),
-                    )
-                })?;
-            let rn = checks::finger_numbers(f, file, &loc)?;
-            if let Some(g) = &f.guess {
-                if g.len() != resolved[kinematics].joints.len() {
-                    return Err(err(
-                        file,
-                        &loc,
-                        format!(
-                            "guess has {} joint values, kinematics `{kin_name}` has {} joints",
-                            g.len(),
-                            resolved[kinematics].joints.len()
-                        ),
-                    ));
-                }
-            }
-            fingers.push(Finger {
-                name: f.name.clone(),
-                kinematics,
-                base: f.base.unwrap_or([0.0; 3]),
-                rpy: f.base_rpy(),
-                ray: f.ray.map(|v| v / rn),
-                guess: f.guess.clone(),
-            });
-        }
+        let (surface_pool, surface) = object_surface(&raw.object, &pnames, file)?;
+        let (kinematics, chains) = kinematics_of(&raw.kinematics, &params, file)?;
+        let fingers = fingers_of(&raw.finger, &kinematics, file)?;
         let contact::Contact {
             model,
             mu,
@@ -543,7 +540,7 @@ impl HandSpec {
         Ok(HandSpec {
             hand,
             surface_pool,
-            surface: [c, cu, cv],
+            surface,
             chains,
         })
     }

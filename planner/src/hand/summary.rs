@@ -69,10 +69,16 @@ impl PlanSummary<'_> {
         "final orientation error: {:.3e} (max |R - R_goal|); fingers off their nominal contacts by {:.3e}\n",
         plan.rotation_error, plan.contact_error
     );
+        // below 1e-9 μ* is zero to rounding: opposing normals balance without friction
+        let margin = if plan.mu_max > 1e-9 {
+            format!("friction margin mu / max mu* = {:.3}", mu / plan.mu_max)
+        } else {
+            "friction margin unbounded (opposing normals balance without friction)".into()
+        };
         s += &format!(
-        "force closure: max mu* = {:.4} along the motion (every stratum visited), mu = {}, friction margin mu / max mu* = {:.3} (safety factor {})\n",
-        plan.mu_max, mu, mu / plan.mu_max, plan.settings.safety
-    );
+            "force closure: max mu* = {:.4} along the motion (every stratum visited), mu = {}, {margin} (safety factor {})\n",
+            plan.mu_max, mu, plan.settings.safety
+        );
         let per: Vec<String> = model
             .hand
             .fingers

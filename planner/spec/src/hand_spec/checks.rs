@@ -151,3 +151,35 @@ pub(super) fn finger_numbers(f: &RawFinger, file: &str, loc: &str) -> Result<f64
     }
     Ok(rn)
 }
+
+/// A chain's joint limits: one finite `[low, high]` with `low < high` per joint.
+pub(super) fn limits(
+    l: &[[f64; 2]],
+    joints: &[String],
+    file: &str,
+    loc: &str,
+) -> Result<(), SpecError> {
+    if l.len() != joints.len() {
+        return Err(err(
+            file,
+            format!("{loc} limits"),
+            format!(
+                "needs one [low, high] per joint ({}), got {}",
+                joints.len(),
+                l.len()
+            ),
+        ));
+    }
+    match l
+        .iter()
+        .enumerate()
+        .find(|(_, b)| !(b[0].is_finite() && b[1].is_finite() && b[0] < b[1]))
+    {
+        Some((j, b)) => Err(err(
+            file,
+            format!("{loc} limits of `{}`", joints[j]),
+            format!("needs finite low < high, got [{}, {}]", b[0], b[1]),
+        )),
+        None => Ok(()),
+    }
+}
