@@ -54,6 +54,12 @@ fn the_allegro_turns_a_sphere_by_two_pi() {
             for (q, l) in th.iter().zip(k.limits.as_ref().unwrap()) {
                 assert!(l[0] <= *q && *q <= l[1], "{}: {q} outside {l:?}", k.name);
             }
+            // four joints for a three-dimensional contact: inverse kinematics spends the spare
+            // one keeping the posture off its limits (toward their centre), and the finger
+            // stays away from singular postures
+            let (limit, manipulability) = planner.model().posture(i, th);
+            assert!(limit > 0.1, "{}: {limit} from a limit", k.name);
+            assert!(manipulability > 1e-5, "{}: manipulability {manipulability}", k.name);
         }
     }
 }

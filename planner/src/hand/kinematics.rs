@@ -188,6 +188,7 @@ impl HandModel {
         let local = apply(&transpose(&r), [0, 1, 2].map(|k| target[k] - b[k]));
         let k = self.hand.fingers[i].kinematics;
         let nj = th.len();
+        let centre = self.limit_centre(k, nj);
         let mut o = vec![0.0; 3 * (self.hand.kinematics[k].links + 1)];
         let mut jv = vec![0.0; 3 * nj];
         let mut res = f64::INFINITY;
@@ -196,18 +197,23 @@ impl HandModel {
             let tip = &o[o.len() - 3..];
             let e = [0, 1, 2].map(|k| local[k] - tip[k]);
             res = dot(e, e).sqrt();
-            if res < 1e-13 {
-                break;
-            }
             self.geometry.tip_jacobian(k, &th, &self.params, &mut jv);
             let j = nalgebra::DMatrix::from_column_slice(3, nj, &jv);
+            let null = centre.as_ref().map(|c| null_step(&j, &th, c));
+            let null_norm = null.as_ref().map_or(0.0, |n| n.norm());
+            if res < 1e-13 && null_norm < 1e-7 {
+                break;
+            }
             let jt = j.transpose();
             let lambda = 1e-6 + 1e-3 * res.min(1.0);
             let a = &j * &jt + nalgebra::DMatrix::identity(3, 3) * lambda;
             let Some(y) = a.lu().solve(&nalgebra::DVector::from_column_slice(&e)) else {
                 break;
             };
-            let step = jt * y;
+            let mut step = jt * y;
+            if let Some(n) = null {
+                step += n;
+            }
             let sn = step.norm();
             let scale = if sn > 0.5 { 0.5 / sn } else { 1.0 };
             th.iter_mut()
@@ -216,4 +222,47 @@ impl HandModel {
         }
         (res, th)
     }
+
+    /// The posture of finger `i` at `theta`: its least distance to a joint limit (`∞` without
+    /// limits) and its manipulability `√det(J Jᵀ)` (the volume of the tip's velocity
+    /// ellipsoid per unit joint speed; 0 at a singularity).
+    pub fn posture(&self, i: usize, theta: &[f64]) -> (f64, f64) {
+        let k = self.hand.fingers[i].kinematics;
+        let limits = self.hand.kinematics[k].limits.as_deref().unwrap_or(&[]);
+        let margin = theta
+            .iter()
+            .zip(limits)
+            .map(|(q, l)| (q - l[0]).min(l[1] - q))
+            .fold(f64::INFINITY, f64::min);
+        let j = self.hand_jacobian(i, theta);
+        let m = (&j * j.transpose()).determinant().max(0.0).sqrt();
+        (margin, m)
+    }
+
+    /// The centre of chain `k`'s joint limits, for a redundant finger (more than the three
+    /// joints its contact point needs) that has limits; `None` otherwise (no null space to use).
+    fn limit_centre(&self, k: usize, nj: usize) -> Option<Vec<f64>> {
+        let limits = self.hand.kinematics[k].limits.as_ref()?;
+        (nj > 3).then(|| limits.iter().map(|l| 0.5 * (l[0] + l[1])).collect())
+    }
 }
+
+/// The step of a redundant finger's inverse kinematics in the null space of its tip Jacobian
+/// `J` (3 × n), toward the centre of its limits: `N g` with `N = I − J⁺J` and
+/// `g = NULL_GAIN (θ_c − θ)` — the posture drifts to the middle of its range while the tip,
+/// to first order, stays (continuous along the motion: each solve starts from the last).
+fn null_step(j: &nalgebra::DMatrix<f64>, th: &[f64], centre: &[f64]) -> nalgebra::DVector<f64> {
+    let n = th.len();
+    let g = nalgebra::DVector::from_iterator(
+        n,
+        th.iter().zip(centre).map(|(t, c)| NULL_GAIN * (c - t)),
+    );
+    let Some(pinv) = j.clone().pseudo_inverse(1e-12).ok() else {
+        return nalgebra::DVector::zeros(n);
+    };
+    let proj = nalgebra::DMatrix::identity(n, n) - pinv * j;
+    proj * g
+}
+
+/// The gain of [`null_step`] (per Newton iteration, on radians or lengths).
+const NULL_GAIN: f64 = 0.5;

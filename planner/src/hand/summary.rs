@@ -92,6 +92,7 @@ impl PlanSummary<'_> {
         per.join(", "),
         traj.finger_distance
     );
+        s += &posture_line(model, traj);
         s += &format!(
         "commanded forces: squeeze {} against a load of {:?}, using at most {:.1} % of a friction cone (|f_t| / mu f_n)\n",
         model.hand.squeeze,
@@ -130,4 +131,30 @@ impl PlanSummary<'_> {
         }
         s
     }
+}
+
+/// Per finger over the trajectory: the least distance to a joint limit and the least
+/// manipulability ([`HandModel::posture`]).
+fn posture_line(model: &HandModel, traj: &Trajectory) -> String {
+    let per: Vec<String> = (0..model.hand.fingers.len())
+        .map(|i| {
+            let (limit, manip) = traj
+                .samples
+                .iter()
+                .map(|x| model.posture(i, &x.joints[i]))
+                .fold((f64::INFINITY, f64::INFINITY), |(a, b), (c, d)| {
+                    (a.min(c), b.min(d))
+                });
+            let limit = if limit.is_finite() {
+                format!("{limit:.3}")
+            } else {
+                "no limits".into()
+            };
+            format!("{} {limit} / {manip:.2e}", model.hand.fingers[i].name)
+        })
+        .collect();
+    format!(
+        "posture: least distance to a joint limit / least manipulability sqrt(det(J J^T)) along the trajectory: {}\n",
+        per.join(", ")
+    )
 }
