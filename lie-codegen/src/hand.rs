@@ -164,6 +164,20 @@ fn hand_fn(h: &Hand) -> TokenStream {
         }
         None => quote!(None),
     };
+    let servo = match &h.servo {
+        None => quote!(None),
+        Some(s) => {
+            let (kp, kd) = (f(s.kp), f(s.kd));
+            let tl = match s.torque_limit {
+                None => quote!(None),
+                Some(t) => {
+                    let t = f(t);
+                    quote!(Some(#t))
+                }
+            };
+            quote!(Some(::planner::hand::Servo { kp: #kp, kd: #kd, torque_limit: #tl }))
+        }
+    };
     let (vs, va, dw) = (
         f(h.motion.joint_speed),
         f(h.motion.joint_acceleration),
@@ -190,6 +204,7 @@ fn hand_fn(h: &Hand) -> TokenStream {
                 lift: #lift,
                 task: #t,
                 motion: ::planner::hand::Motion { joint_speed: #vs, joint_acceleration: #va, dwell: #dw },
+                servo: #servo,
             }
         }
     }

@@ -59,7 +59,11 @@ fn the_allegro_turns_a_sphere_by_two_pi() {
             // stays away from singular postures
             let (limit, manipulability) = planner.model().posture(i, th);
             assert!(limit > 0.1, "{}: {limit} from a limit", k.name);
-            assert!(manipulability > 1e-5, "{}: manipulability {manipulability}", k.name);
+            assert!(
+                manipulability > 1e-5,
+                "{}: manipulability {manipulability}",
+                k.name
+            );
         }
     }
 }

@@ -28,10 +28,12 @@
 //! | `[object] u` | `[low, high]`: the open range of `u` inside which the chart is regular (default ±1.5) |
 //! | `[object] load` | optional constant external force on the object, world frame (e.g. its weight `[0, 0, -m g]`): the commanded finger forces balance it on top of the squeeze (default none) |
 //! | `[[kinematics]]` | `name`, `joints` (at least three for a fingertip to reach points in space), `tip` (fingertip in the base frame), optional `links` (intermediate points, drawn and checked against the object), optional `limits` (`[low, high]` per joint, radians or lengths: every planned configuration keeps them). Or as joints, URDF-style ([`crate::chain`]): `chain = [{ type = "revolute" \| "continuous" \| "prismatic" \| "fixed", origin = [x, y, z] (numbers or parameters), rpy = [r, p, y], axis = [x, y, z] }, …]` with `joints` naming those that move and `tip` the fingertip in the last link's frame; or `urdf = { file, base, tip }`: the chain between two links of a URDF file (relative to the spec), its joint names and limits with it |
-//! | `[[finger]]` | `name`, `kinematics`, `base` (world position), `yaw` (base rotation about z, radians), `ray` (world direction from the object centre on which its nominal contact lies), optional `guess` (joint angles, radians, where inverse kinematics starts first). Of the branches (e.g. elbow up or down) the planner takes the one whose links clear the object most at the start and follows it continuously; a link inside the object anywhere refuses the plan; joint `limits` pin a branch |
+//! | `[hand]` | optional, a whole hand from one URDF: `urdf` (file, relative to the spec), `palm` (the link every finger hangs from), `pose = { xyz, rpy }` (the palm link's frame relative to the object at rest); its fingers give `tip_link` instead of `kinematics` and `base` |
+//! | `[[finger]]` | `name`, `kinematics`, `base` (world position), `yaw` (base rotation about z, radians) or `rpy` (roll, pitch, yaw: `R_z R_y R_x`); with `[hand]` (see `whole_hand`): `tip_link` (the finger's last link; its collision sphere gives the contact point and the fingertip radius) and optional `contact` (the contact point in that link); `ray` (world direction from the object centre on which its nominal contact lies), optional `guess` (joint angles, radians, where inverse kinematics starts first). Of the branches (e.g. elbow up or down) the planner takes the one whose links clear the object most at the start and follows it continuously; a link inside the object anywhere refuses the plan; joint `limits` pin a branch |
 //! | `[contact]` | `model = "point"` (point contact with friction) or `"soft"` with `torsion = γ` (a length); `mu` (> 0); `safety` (friction safety factor s ≥ 1, default 1.1: every grasp the plan visits holds with μ/s); `lift` (height ε of a finger lift, a length); `radius` (fingertip sphere radius, default 0: point fingers; a sphere rolls on the object as it turns); `squeeze` (total normal force the fingers press with, default 1) and `stiffness` (of a fingertip's position or impedance control, force per length, default 1000: the commanded tip penetration is force / stiffness) |
 //! | `[task]` | optional: rotate by `angle` (radians) about `axis` in `subsegments` pieces (1 to 10 000) |
 //! | `[motion]` | optional time law of the joint trajectory: `joint_speed` (rad/s, default 1), `joint_acceleration` (rad/s², default 4), `dwell` at every make and break of contact (s, default 0.1) |
+//! | `[servo]` | optional, the joints' position servos ([`Servo`]): `kp` (torque per radian), `kd` (default 0), `torque_limit` (default none); `joints.csv` then carries each joint's servo target `q + τ / kp` |
 //!
 //! Lengths are in the units of the surface expression. Each expression is at most
 //! [`lie_core::parse::MAX_EXPR_LEN`] bytes and [`lie_core::parse::MAX_DEPTH`] levels deep.
@@ -60,6 +62,7 @@
 
 pub use crate::contact_model::ContactModel;
 use crate::motion::Motion;
+use crate::servo::Servo;
 use crate::task::Task;
 use lie_core::expr::{Id, Pool};
 use lie_core::parse::parse_expr;
@@ -84,6 +87,19 @@ struct RawHand {
     task: Option<RawTask>,
     #[serde(default)]
     motion: Option<crate::motion::RawMotion>,
+    #[serde(default)]
+    servo: Option<RawServo>,
+}
+
+/// `[servo]`: every joint's position servo.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawServo {
+    kp: f64,
+    #[serde(default)]
+    kd: Option<f64>,
+    #[serde(default)]
+    torque_limit: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -282,6 +298,8 @@ pub struct Hand {
     pub task: Option<Task>,
     /// The time law of the joint trajectory.
     pub motion: Motion,
+    /// The joints' position servos (`[servo]`), when the spec gives them.
+    pub servo: Option<Servo>,
 }
 
 /// The most fingers a hand spec may have (a human hand has five; see the refusal's message
@@ -519,7 +537,14 @@ impl HandSpec {
             Some(m) => Motion::from_raw(m).map_err(|(key, msg)| err(file, key, msg))?,
             None => Motion::default(),
         };
+        let servo = raw
+            .servo
+            .as_ref()
+            .map(|s| Servo::new(s.kp, s.kd, s.torque_limit))
+            .transpose()
+            .map_err(|(key, msg)| err(file, key, msg))?;
         let hand = Hand {
+            servo,
             motion,
             name: raw.name,
             params,

@@ -98,6 +98,20 @@ pub enum HandError {
         /// What was to be reached.
         what: String,
     },
+    /// A joint's feed-forward torque passes the servo's limit.
+    #[error("finger `{finger}` joint `{joint}` needs a torque of {torque:.4} at t = {time:.3} s, past the servo's torque_limit {limit}: lower the squeeze or the load, or raise the limit")]
+    TorqueLimit {
+        /// The finger.
+        finger: String,
+        /// The joint.
+        joint: String,
+        /// When (time law, s).
+        time: f64,
+        /// The torque.
+        torque: f64,
+        /// The limit.
+        limit: f64,
+    },
     /// Two fingers come within twice the fingertip radius of each other (their links or tips
     /// touch).
     #[error("fingers `{a}` and `{b}` come within {distance:.4} of each other {when} (fingertip radius {radius}): move the bases, change the kinematics or the task")]

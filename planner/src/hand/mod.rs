@@ -27,6 +27,7 @@ mod data;
 mod error;
 mod hand_plan;
 mod hand_planner;
+mod joint_space;
 mod kinematics;
 pub mod mjcf;
 mod model;
@@ -42,6 +43,7 @@ pub use data::HandData;
 pub use error::HandError;
 pub use hand_plan::{Frame, HandPlan, PieceReport, Resume, StageTimes};
 pub use hand_planner::{GeneratedHand, HandPlanner};
+pub use joint_space::{check_torques, joint_space, JointSample};
 pub use model::{HandModel, MIN_LIFT};
 pub use plan_rotation::{least_friction_for_task, plan_rotation, with_least_friction, HandSystems};
 pub use settings::PlanSettings;
@@ -49,7 +51,7 @@ pub use strata_spec::hand_spec as spec;
 pub use strata_spec::{chain, hand_system, Surface};
 pub use strata_spec::{ChainExprs, ContactModel, Finger, Hand, HandSpec, Kinematics};
 pub use strata_spec::{HandGeometry, TapeGeometry};
-pub use strata_spec::{Motion, Task, TaskError, MAX_SUBSEGMENTS};
+pub use strata_spec::{Motion, Servo, Task, TaskError, MAX_SUBSEGMENTS};
 pub use summary::PlanSummary;
 pub use trajectory::{
     balance_load, check_rate, least_scale, profile, spin, trajectory, Sample, Trajectory, MAX_RATE,

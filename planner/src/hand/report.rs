@@ -3,7 +3,9 @@
 //! object (seed Figure 7) and μ*(t), as SVG.
 
 use super::summary::PlanSummary;
-use crate::hand::{Frame, HandData, HandError, HandModel, HandPlan, HandPlanner, Task, Trajectory};
+use crate::hand::{
+    joint_space, Frame, HandData, HandError, HandModel, HandPlan, HandPlanner, Task, Trajectory,
+};
 use crate::rotation::apply;
 use crate::svg::{document, Curve, Panel};
 
@@ -12,11 +14,16 @@ use crate::svg::{document, Curve, Panel};
 /// `[motion]`: each segment a rest-to-rest move of its largest joint change at the joint speed
 /// and acceleration limits, with `dwell` before every lift and after every placement), `t` (the
 /// plan's input time), `segment` (1-based; 0 for the start), the segment's stratum (its
-/// contacts) and role, then every finger's joints (`finger.joint`, radians or lengths). Each
-/// configuration comes from inverse kinematics warm-started at the previous one (a continuous
-/// branch) and keeps the spec's joint limits.
+/// contacts) and role, then every finger's joints (`finger.joint`, radians or lengths: the
+/// kinematic angles), their velocities (`finger.joint.velocity`, per s), the feed-forward
+/// torques with which they press the planned contact forces (`finger.joint.torque` = `Jᵀ f`:
+/// what a torque-controlled hand is sent) and, when the spec has `[servo]`, every joint's
+/// position-servo target (`finger.joint.target` = `q + τ / kp`: what a position-servo hand is
+/// sent) — see [`joint_space`]. Each configuration comes from inverse kinematics warm-started
+/// at the previous one (a continuous branch) and keeps the spec's joint limits.
 pub fn joints_csv(planner: &HandPlanner, plan: &HandPlan, traj: &Trajectory) -> String {
     let (model, layout) = (planner.model(), planner.layout());
+    let servo = model.hand.servo;
     let mut header = vec![
         "time".to_string(),
         "t".into(),
@@ -24,13 +31,23 @@ pub fn joints_csv(planner: &HandPlanner, plan: &HandPlan, traj: &Trajectory) -> 
         "stratum".into(),
         "role".into(),
     ];
-    for f in &model.hand.fingers {
-        for j in &model.hand.kinematics[f.kinematics].joints {
-            header.push(format!("{}.{j}", f.name));
-        }
+    let names: Vec<String> = model
+        .hand
+        .fingers
+        .iter()
+        .flat_map(|f| {
+            let joints = &model.hand.kinematics[f.kinematics].joints;
+            joints.iter().map(move |j| format!("{}.{j}", f.name))
+        })
+        .collect();
+    header.extend(names.iter().cloned());
+    header.extend(names.iter().map(|n| format!("{n}.velocity")));
+    header.extend(names.iter().map(|n| format!("{n}.torque")));
+    if servo.is_some() {
+        header.extend(names.iter().map(|n| format!("{n}.target")));
     }
     let mut out = crate::csv::line(&header) + "\n";
-    for s in &traj.samples {
+    for (s, js) in traj.samples.iter().zip(joint_space(model, traj)) {
         let (stratum, role) = match s.segment {
             None => (layout.bottom, "start"),
             Some(k) => (plan.segments[k].stratum, plan.segments[k].role.as_str()),
@@ -43,6 +60,15 @@ pub fn joints_csv(planner: &HandPlanner, plan: &HandPlan, traj: &Trajectory) -> 
             role.to_string(),
         ];
         row.extend(s.joints.iter().flatten().map(|v| format!("{v}")));
+        row.extend(js.velocity.iter().flatten().map(|v| format!("{v}")));
+        row.extend(js.torque.iter().flatten().map(|v| format!("{v}")));
+        if let Some(sv) = servo {
+            let q = s.joints.iter().flatten();
+            row.extend(
+                q.zip(js.torque.iter().flatten())
+                    .map(|(q, t)| format!("{}", sv.target(*q, *t))),
+            );
+        }
         out += &(crate::csv::line(&row) + "\n");
     }
     out

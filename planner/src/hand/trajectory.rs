@@ -466,6 +466,7 @@ pub fn trajectory(
     }
     let mut out = s.out;
     spin(&mut out.samples);
+    super::joint_space::check_torques(model, &out)?;
     Ok(out)
 }
 
