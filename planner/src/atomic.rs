@@ -246,7 +246,9 @@ mod tests {
         let err = write(Some(&blocked), "x").unwrap_err();
         assert!(err.to_string().contains("is a directory"), "{err}");
         assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
-        assert!(LIVE.lock().unwrap().is_empty());
+        // none of this test's temporaries is still registered (other tests of this binary may
+        // hold their own while they run)
+        assert!(!LIVE.lock().unwrap().iter().any(|p| p.starts_with(&dir)));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

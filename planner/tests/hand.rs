@@ -443,8 +443,10 @@ fn joint_limits_are_kept_or_the_plan_is_refused_naming_the_joint() {
             assert!((a - b).abs() < 1e-7, "segment {k}: {a} vs {b}");
         }
     }
+    // the joint columns (velocities, torques and servo targets follow them)
+    let joint_columns: usize = p.frames[0].joints.iter().map(Vec::len).sum();
     for row in &lines[1..] {
-        for (k, v) in row.split(',').skip(5).enumerate() {
+        for (k, v) in row.split(',').skip(5).take(joint_columns).enumerate() {
             let v: f64 = v.parse().unwrap();
             let (lo, hi) = [(-3.2, 3.2), (-0.5, 3.0), (-3.0, 0.5)][k % 3];
             assert!(lo <= v && v <= hi, "{row}");

@@ -158,6 +158,9 @@ pub struct Pool {
     nodes: Vec<Node>,
     index: HashMap<Node, Id>,
     diff_memo: HashMap<(Id, u32), Id>,
+    /// Whether a node depends on a state, memoised for [`Pool::diff`] (a walk per node would
+    /// cost exponential time on a deeply shared expression such as a long kinematic chain).
+    dep_memo: HashMap<(Id, u32), bool>,
     weight: usize,
     budget: usize,
     exhausted: bool,
@@ -174,6 +177,7 @@ impl Default for Pool {
             nodes: Vec::new(),
             index: HashMap::default(),
             diff_memo: HashMap::default(),
+            dep_memo: HashMap::default(),
             weight: 0,
             budget,
             exhausted: false,

@@ -381,9 +381,10 @@ fn urdf_defects_are_named() {
             "<axis xyz=\"0 1 0\"/><mimic joint=\"t1\" multiplier=\"1\"/>",
         ),
     );
-    // a mimic joint follows its leader, it is not planned as free: the finger has two joints,
-    // so the spec's three-value guess is refused, naming the count
-    refused("URDF mimic", &["hand", &spec], "has 2 joints");
+    // a mimic joint follows its leader, it is not planned as free: the finger plans with the
+    // two joints that remain (planner/tests/urdf_import.rs checks the kinematics)
+    let (code, err, _) = strata(&["hand", &spec]);
+    assert_eq!(code, Some(0), "URDF mimic: {err}");
     // 30 000 elements deep
     let deep = d.join("deep.urdf");
     std::fs::write(
@@ -397,7 +398,7 @@ fn urdf_defects_are_named() {
     .unwrap();
     let spec = urdf_hand(&d, "deep", "deep.urdf");
     refused("URDF 30 000 deep", &["hand", &spec], "nested");
-    // a 40-joint chain (5.7 kB): refused at the joint where its text passes the limit
+    // a 40-joint chain (5.7 kB)
     let mut chain = String::from("<robot name=\"long\"><link name=\"l0\"/>");
     for i in 1..=40 {
         chain += &format!(
@@ -415,7 +416,11 @@ fn urdf_defects_are_named() {
             "[[kinematics]]\nname = \"u\"\nurdf = { file = \"long.urdf\", base = \"l0\", tip = \"l40\" }\ntip = [\"0\", \"0\", \"0\"]\n\n[[kinematics]]\nname = \"seed3\"",
         )],
     );
-    refused("a 40-joint URDF chain", &["hand", &spec], "at joint");
+    // built as expression nodes it imports (issue 25), and the hand plans with it beside the
+    // fingers' chains, inside the harness's 20 s
+    let (code, err, secs) = strata(&["hand", &spec]);
+    assert_eq!(code, Some(0), "a 40-joint URDF chain: {err}");
+    assert!(secs < 20.0);
 }
 
 #[test]

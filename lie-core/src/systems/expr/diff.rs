@@ -23,9 +23,28 @@ impl Pool {
         d
     }
 
+    /// [`Pool::depends_on`], memoised per (node, state): linear in the expression's size
+    /// however much of it is shared.
+    fn depends_memo(&mut self, id: Id, i: u32) -> bool {
+        if let Some(&d) = self.dep_memo.get(&(id, i)) {
+            return d;
+        }
+        let d = match self.node(id).clone() {
+            Node::State(j) => j == i,
+            Node::Num(_) | Node::Param(_) | Node::Pi | Node::E => false,
+            Node::Add(_, t) | Node::Mul(_, t) => t.iter().any(|&(x, _)| self.depends_memo(x, i)),
+            Node::Powf(a, b) | Node::Atan2(a, b) => {
+                self.depends_memo(a, i) || self.depends_memo(b, i)
+            }
+            Node::Func(_, a) => self.depends_memo(a, i),
+        };
+        self.dep_memo.insert((id, i), d);
+        d
+    }
+
     fn diff_uncached(&mut self, id: Id, i: u32) -> Id {
         let zero = self.int(0);
-        if !self.depends_on(id, i) {
+        if !self.depends_memo(id, i) {
             return zero;
         }
         match self.node(id).clone() {

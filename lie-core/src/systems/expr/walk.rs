@@ -22,17 +22,24 @@ impl Pool {
         needed
     }
 
-    /// Whether the expression mentions state `i`.
+    /// Whether the expression mentions state `i`: a walk that visits each node once (linear in
+    /// the expression's size however much of it is shared).
     pub fn depends_on(&self, id: Id, i: u32) -> bool {
-        match self.node(id) {
-            Node::State(j) => *j == i,
-            Node::Num(_) | Node::Param(_) | Node::Pi | Node::E => false,
-            Node::Add(_, t) | Node::Mul(_, t) => t.iter().any(|&(x, _)| self.depends_on(x, i)),
-            Node::Powf(a, b) | Node::Atan2(a, b) => {
-                self.depends_on(*a, i) || self.depends_on(*b, i)
+        let mut seen = vec![false; self.nodes.len()];
+        let mut stack = vec![id];
+        while let Some(x) = stack.pop() {
+            if std::mem::replace(&mut seen[x.index()], true) {
+                continue;
             }
-            Node::Func(_, a) => self.depends_on(*a, i),
+            match self.node(x) {
+                Node::State(j) if *j == i => return true,
+                Node::State(_) | Node::Num(_) | Node::Param(_) | Node::Pi | Node::E => {}
+                Node::Add(_, t) | Node::Mul(_, t) => stack.extend(t.iter().map(|&(y, _)| y)),
+                Node::Powf(a, b) | Node::Atan2(a, b) => stack.extend([*a, *b]),
+                Node::Func(_, a) => stack.push(*a),
+            }
         }
+        false
     }
 
     /// Replace states by expressions (`subs[i]` for `x_i`; states beyond `subs` stay).
