@@ -499,7 +499,7 @@ fn fingers_of(
 
 impl HandSpec {
     /// Read a hand from TOML text; `file` labels errors: the whole-hand URDF expanded
-    /// ([`whole_hand`]), then the parameters, the surface, the chains, the fingers and the
+    /// (`whole_hand.rs`), then the parameters, the surface, the chains, the fingers and the
     /// contact, task and motion tables, each checked where it is read.
     pub fn from_toml(text: &str, file: &str) -> Result<HandSpec, SpecError> {
         let mut raw: RawHand = toml::from_str(text).map_err(|e| {
