@@ -17,7 +17,8 @@ impl HandModel {
         let (r, b) = self.base_frame(i);
         let k = self.hand.fingers[i].kinematics;
         let mut o = vec![0.0; 3 * (self.hand.kinematics[k].links + 1)];
-        self.geometry.chain_points(k, theta, &self.params, &mut o);
+        self.geometry
+            .chain_points(k, theta, self.surface.params(), &mut o);
         std::iter::once(&self.roots[k][..])
             .chain(o.chunks(3))
             .map(|p| {
@@ -175,7 +176,8 @@ impl HandModel {
         let k = self.hand.fingers[i].kinematics;
         let nj = theta.len();
         let mut jv = vec![0.0; 3 * nj];
-        self.geometry.tip_jacobian(k, theta, &self.params, &mut jv);
+        self.geometry
+            .tip_jacobian(k, theta, self.surface.params(), &mut jv);
         let local = nalgebra::DMatrix::from_column_slice(3, nj, &jv);
         let rm = nalgebra::Matrix3::from_fn(|a, b| r[a][b]);
         nalgebra::DMatrix::from_fn(3, nj, |a, c| {
@@ -193,11 +195,13 @@ impl HandModel {
         let mut jv = vec![0.0; 3 * nj];
         let mut res = f64::INFINITY;
         for _ in 0..60 {
-            self.geometry.chain_points(k, &th, &self.params, &mut o);
+            self.geometry
+                .chain_points(k, &th, self.surface.params(), &mut o);
             let tip = &o[o.len() - 3..];
             let e = [0, 1, 2].map(|k| local[k] - tip[k]);
             res = dot(e, e).sqrt();
-            self.geometry.tip_jacobian(k, &th, &self.params, &mut jv);
+            self.geometry
+                .tip_jacobian(k, &th, self.surface.params(), &mut jv);
             let j = nalgebra::DMatrix::from_column_slice(3, nj, &jv);
             let null = centre.as_ref().map(|c| null_step(&j, &th, c));
             let null_norm = null.as_ref().map_or(0.0, |n| n.norm());

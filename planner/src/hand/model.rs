@@ -16,7 +16,6 @@ pub use super::error::HandError;
 pub struct HandModel {
     /// The spec.
     pub hand: Hand,
-    pub(crate) params: Vec<f64>,
     pub(crate) geometry: Arc<dyn HandGeometry>,
     /// The object's surface, evaluated by the same geometry.
     pub surface: Surface,
@@ -62,7 +61,6 @@ impl HandModel {
         let roots = hand.kinematics.iter().map(root).collect();
         HandModel {
             roots,
-            params: surface.params().to_vec(),
             hand,
             geometry,
             surface,

@@ -75,7 +75,7 @@ pub fn plan_rotation(
         sys.strata,
         sys.ext,
         sys.layout,
-        &model.params,
+        model.surface.params(),
         settings.stratified.clone(),
     )
     .map_err(|e| HandError::Plan {

@@ -419,7 +419,7 @@ pub fn trajectory(
             let (y, _) = simulate_strata(
                 strata,
                 layout,
-                &model.params,
+                model.surface.params(),
                 &x0,
                 std::slice::from_ref(&part),
                 None,
