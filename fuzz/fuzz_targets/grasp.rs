@@ -7,6 +7,9 @@
 //! against the forces and the grasp's size) and each strictly inside its cone. μ*'s bounds are
 //! ordered. No run may take 10 s.
 #![no_main]
+
+#[path = "cpu_clock.rs"]
+mod cpu_clock;
 use arbitrary::{Arbitrary, Unstructured};
 use libfuzzer_sys::fuzz_target;
 
@@ -109,7 +112,7 @@ fuzz_target!(|data: &[u8]| {
     let Some((text, contacts, torsion, mu)) = render(&g) else {
         return;
     };
-    let t0 = std::time::Instant::now();
+    let t0 = cpu_clock::thread_seconds();
     let Ok(file) = planner::grasp::document::GraspFile::parse(&text) else {
         return;
     };
@@ -144,5 +147,6 @@ fuzz_target!(|data: &[u8]| {
             }
         }
     }
-    assert!(t0.elapsed().as_secs_f64() < 10.0, "a grasp took {:?}", t0.elapsed());
+    let used = cpu_clock::thread_seconds() - t0;
+    assert!(used < 10.0, "a grasp took {used:.2} s of CPU time");
 });

@@ -6,6 +6,9 @@
 //! the documented ranges; the hand's model then checks its lengths against the object's size
 //! without a panic. No run may take 10 s.
 #![no_main]
+
+#[path = "cpu_clock.rs"]
+mod cpu_clock;
 use arbitrary::{Arbitrary, Unstructured};
 use libfuzzer_sys::fuzz_target;
 
@@ -84,7 +87,7 @@ fuzz_target!(|data: &[u8]| {
         let n = (e.deep as usize * 13) % 60_000;
         text = text.replacen("parameters = { l = 1.2 }", &format!("parameters = {{ l = 1.2, d = {}1{} }}", "[".repeat(n), "]".repeat(n)), 1);
     }
-    let t0 = std::time::Instant::now();
+    let t0 = cpu_clock::thread_seconds();
     match planner::hand::HandSpec::from_toml(&text, "fuzz.toml") {
         Err(err) => {
             let msg = err.to_string();
@@ -99,7 +102,7 @@ fuzz_target!(|data: &[u8]| {
                 assert!(v.is_finite() && v >= 0.0, "{v}");
             }
             for f in &h.fingers {
-                assert!(f.yaw.is_finite() && f.base.iter().chain(&f.ray).all(|v| v.is_finite()));
+                assert!(f.rpy.iter().chain(&f.base).chain(&f.ray).all(|v| v.is_finite()));
             }
             assert!(h.load.iter().all(|v| v.is_finite()));
             assert!(h.u_range[0].is_finite() && h.u_range[1].is_finite());
@@ -112,5 +115,6 @@ fuzz_target!(|data: &[u8]| {
             }
         }
     }
-    assert!(t0.elapsed().as_secs_f64() < 10.0, "a spec took {:?}", t0.elapsed());
+    let used = cpu_clock::thread_seconds() - t0;
+    assert!(used < 10.0, "a spec took {used:.2} s of CPU time");
 });

@@ -5,6 +5,9 @@
 //! links is read and built as expression nodes; every outcome is a chain whose numbers are all
 //! finite and whose nodes build, or an error — never a panic, a stack overflow or a run that takes seconds.
 #![no_main]
+
+#[path = "cpu_clock.rs"]
+mod cpu_clock;
 use arbitrary::{Arbitrary, Unstructured};
 use libfuzzer_sys::fuzz_target;
 
@@ -99,7 +102,7 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     let text = render(&doc);
-    let t0 = std::time::Instant::now();
+    let t0 = cpu_clock::thread_seconds();
     if let Ok(chain) = planner::hand::chain::urdf_chain(&text, &link(doc.base), &link(doc.tip)) {
         for j in &chain.joints {
             assert!(j.rpy.iter().chain(&j.axis).all(|v| v.is_finite()), "{j:?}");
@@ -109,5 +112,6 @@ fuzz_target!(|data: &[u8]| {
         let built = planner::hand::chain::chain_nodes(&mut pool, &chain.joints, &["0".into(), "0".into(), "0".into()], &[]);
         assert!(built.is_ok(), "a URDF chain's numbers always build: {built:?}");
     }
-    assert!(t0.elapsed().as_secs_f64() < 10.0, "a URDF took {:?}", t0.elapsed());
+    let used = cpu_clock::thread_seconds() - t0;
+    assert!(used < 10.0, "a URDF took {used:.2} s of CPU time");
 });

@@ -62,9 +62,37 @@ pub fn function_body(pool: &Pool, outputs: &[Id]) -> (TokenStream, OpCount) {
     let mut body = TokenStream::new();
     let mut ops = OpCount::default();
     let mut temp = 0usize;
-    // a division by a parameter power becomes a product with its reciprocal, computed once
-    // per call: divisions cost several multiplications, and parameters divide everywhere
-    // (hitch lengths, link lengths)
+    for j in reciprocal_params(pool, &needed) {
+        let (r, jl) = (
+            format_ident!("r{}", j),
+            Literal::usize_unsuffixed(j as usize),
+        );
+        ops.div += 1;
+        body.extend(quote!(let #r: f64 = 1.0 / p[#jl];));
+    }
+    for id in pool.ids() {
+        if !needed[id.index()] {
+            continue;
+        }
+        if let Some(l) = leaf(pool.node(id)) {
+            names.insert(id, l);
+            continue;
+        }
+        let expr = node_expr(pool, id, &names, &mut ops);
+        let t = format_ident!("t{}", temp);
+        temp += 1;
+        body.extend(quote!(let #t: f64 = #expr;));
+        names.insert(id, quote!(#t));
+    }
+    store_outputs(pool, outputs, &names, &mut body);
+    (body, ops)
+}
+
+/// The parameters some needed product divides by (an integer power): a division by a
+/// parameter power becomes a product with its reciprocal, computed once per call — divisions
+/// cost several multiplications, and parameters divide everywhere (hitch lengths, link
+/// lengths).
+fn reciprocal_params(pool: &Pool, needed: &[bool]) -> Vec<u32> {
     let mut recip: Vec<u32> = pool
         .ids()
         .filter(|id| needed[id.index()])
@@ -83,158 +111,181 @@ pub fn function_body(pool: &Pool, outputs: &[Id]) -> (TokenStream, OpCount) {
         .collect();
     recip.sort_unstable();
     recip.dedup();
-    for &j in &recip {
-        let (r, jl) = (
-            format_ident!("r{}", j),
-            Literal::usize_unsuffixed(j as usize),
-        );
-        ops.div += 1;
-        body.extend(quote!(let #r: f64 = 1.0 / p[#jl];));
-    }
-    for id in pool.ids() {
-        if !needed[id.index()] {
-            continue;
+    recip
+}
+
+/// A leaf's tokens (constants, states, parameters, π, e); `None` for an inner node.
+fn leaf(node: &Node) -> Option<TokenStream> {
+    match node {
+        Node::Num(c) => Some(lit(rat(c))),
+        Node::State(i) => {
+            let i = Literal::usize_unsuffixed(*i as usize);
+            Some(quote!(x[#i]))
         }
-        let r = |x: &Id, names: &HashMap<Id, TokenStream>| names[x].clone();
-        let leaf = match pool.node(id) {
-            Node::Num(c) => Some(lit(rat(c))),
-            Node::State(i) => {
-                let i = Literal::usize_unsuffixed(*i as usize);
-                Some(quote!(x[#i]))
-            }
-            Node::Param(j) => {
-                let j = Literal::usize_unsuffixed(*j as usize);
-                Some(quote!(p[#j]))
-            }
-            Node::Pi => Some(quote!(::core::f64::consts::PI)),
-            Node::E => Some(quote!(::core::f64::consts::E)),
+        Node::Param(j) => {
+            let j = Literal::usize_unsuffixed(*j as usize);
+            Some(quote!(p[#j]))
+        }
+        Node::Pi => Some(quote!(::core::f64::consts::PI)),
+        Node::E => Some(quote!(::core::f64::consts::E)),
+        _ => None,
+    }
+}
+
+/// An inner node's expression over the names of its children, its operations counted.
+fn node_expr(
+    pool: &Pool,
+    id: Id,
+    names: &HashMap<Id, TokenStream>,
+    ops: &mut OpCount,
+) -> TokenStream {
+    let r = |x: &Id| names[x].clone();
+    match pool.node(id) {
+        Node::Add(c, terms) => sum_expr(c, terms, names, ops),
+        Node::Mul(c, factors) => product_expr(pool, c, factors, names, ops),
+        Node::Powf(a, b) => {
+            ops.call += 1;
+            let (a, b) = (r(a), r(b));
+            quote!(#a.powf(#b))
+        }
+        Node::Func(f, a) => {
+            ops.call += 1;
+            let a = r(a);
+            let m = Ident::new(f.name(), Span::call_site());
+            quote!(#a.#m())
+        }
+        Node::Atan2(y, x) => {
+            ops.call += 1;
+            let (y, x) = (r(y), r(x));
+            quote!(#y.atan2(#x))
+        }
+        _ => unreachable!("leaves are named, not emitted"),
+    }
+}
+
+/// `c₀ + Σ cᵢ tᵢ` with the signs folded into `+`/`−`.
+fn sum_expr(
+    c: &Rational,
+    terms: &[(Id, Rational)],
+    names: &HashMap<Id, TokenStream>,
+    ops: &mut OpCount,
+) -> TokenStream {
+    let mut parts: Vec<(bool, TokenStream)> = Vec::new();
+    for (t, k) in terms {
+        let v = names[t].clone();
+        let (neg, a) = (k.signum() < 0, k.abs());
+        if a.is_one() {
+            parts.push((neg, v));
+        } else {
+            let kl = lit(rat(&a));
+            ops.mul += 1;
+            parts.push((neg, quote!(#kl * #v)));
+        }
+    }
+    if !c.is_zero() {
+        parts.push((c.signum() < 0, lit(rat(&c.abs()))));
+    }
+    ops.add += parts.len() - 1;
+    let (first_neg, first) = parts[0].clone();
+    let mut e = if first_neg { quote!(-#first) } else { first };
+    for (neg, p) in parts.into_iter().skip(1) {
+        e = if neg {
+            quote!(#e - #p)
+        } else {
+            quote!(#e + #p)
+        };
+    }
+    e
+}
+
+/// `c · Π bᵢ^{eᵢ}` as a numerator over one denominator (a parameter's negative integer power
+/// through its reciprocal).
+fn product_expr(
+    pool: &Pool,
+    c: &Rational,
+    factors: &[(Id, Rational)],
+    names: &HashMap<Id, TokenStream>,
+    ops: &mut OpCount,
+) -> TokenStream {
+    let mut num: Vec<TokenStream> = Vec::new();
+    let mut den: Vec<TokenStream> = Vec::new();
+    for (b, e) in factors {
+        let reciprocal = match pool.node(*b) {
+            Node::Param(j) if e.signum() < 0 && e.is_integer() => Some(*j),
             _ => None,
         };
-        if let Some(l) = leaf {
-            names.insert(id, l);
-            continue;
-        }
-        let expr = match pool.node(id) {
-            Node::Add(c, terms) => {
-                let mut parts: Vec<(bool, TokenStream)> = Vec::new();
-                for (t, k) in terms {
-                    let v = r(t, &names);
-                    let (neg, a) = (k.signum() < 0, k.abs());
-                    if a.is_one() {
-                        parts.push((neg, v));
-                    } else {
-                        let kl = lit(rat(&a));
-                        ops.mul += 1;
-                        parts.push((neg, quote!(#kl * #v)));
-                    }
-                }
-                if !c.is_zero() {
-                    parts.push((c.signum() < 0, lit(rat(&c.abs()))));
-                }
-                ops.add += parts.len() - 1;
-                let (first_neg, first) = parts[0].clone();
-                let mut e = if first_neg { quote!(-#first) } else { first };
-                for (neg, p) in parts.into_iter().skip(1) {
-                    e = if neg {
-                        quote!(#e - #p)
-                    } else {
-                        quote!(#e + #p)
-                    };
-                }
-                e
+        let v = match reciprocal {
+            Some(j) => {
+                let r = format_ident!("r{}", j);
+                quote!(#r)
             }
-            Node::Mul(c, factors) => {
-                let mut num: Vec<TokenStream> = Vec::new();
-                let mut den: Vec<TokenStream> = Vec::new();
-                for (b, e) in factors {
-                    let reciprocal = match pool.node(*b) {
-                        Node::Param(j) if e.signum() < 0 && e.is_integer() => Some(*j),
-                        _ => None,
-                    };
-                    let v = match reciprocal {
-                        Some(j) => {
-                            let r = format_ident!("r{}", j);
-                            quote!(#r)
-                        }
-                        None => r(b, &names),
-                    };
-                    let (list, e) = if reciprocal.is_some() {
-                        (&mut num, e.abs())
-                    } else if e.signum() < 0 {
-                        (&mut den, e.abs())
-                    } else {
-                        (&mut num, e.clone())
-                    };
-                    let term = if e.is_one() {
-                        v
-                    } else if e == Rational::new(1, 2) {
-                        ops.call += 1;
-                        quote!(#v.sqrt())
-                    } else if e.is_integer() {
-                        ops.call += 1;
-                        let n = Literal::i32_unsuffixed(e.to_f64() as i32);
-                        quote!(#v.powi(#n))
-                    } else {
-                        ops.call += 1;
-                        let l = lit(rat(&e));
-                        quote!(#v.powf(#l))
-                    };
-                    list.push(term);
-                }
-                let neg = c.signum() < 0;
-                let a = c.abs();
-                if !a.is_one() || num.is_empty() {
-                    num.insert(0, lit(rat(&a)));
-                }
-                ops.mul += num.len() - 1;
-                let mut e = num[0].clone();
-                for t in &num[1..] {
-                    e = quote!(#e * #t);
-                }
-                if !den.is_empty() {
-                    ops.div += 1;
-                    ops.mul += den.len() - 1;
-                    let mut d = den[0].clone();
-                    for t in &den[1..] {
-                        d = quote!(#d * #t);
-                    }
-                    e = if den.len() > 1 {
-                        quote!(#e / (#d))
-                    } else {
-                        quote!(#e / #d)
-                    };
-                }
-                if neg {
-                    quote!(-(#e))
-                } else {
-                    e
-                }
-            }
-            Node::Powf(a, b) => {
-                ops.call += 1;
-                let (a, b) = (r(a, &names), r(b, &names));
-                quote!(#a.powf(#b))
-            }
-            Node::Func(f, a) => {
-                ops.call += 1;
-                let a = r(a, &names);
-                let m = Ident::new(f.name(), Span::call_site());
-                quote!(#a.#m())
-            }
-            Node::Atan2(y, x) => {
-                ops.call += 1;
-                let (y, x) = (r(y, &names), r(x, &names));
-                quote!(#y.atan2(#x))
-            }
-            _ => unreachable!("leaves handled above"),
+            None => names[b].clone(),
         };
-        let t = format_ident!("t{}", temp);
-        temp += 1;
-        body.extend(quote!(let #t: f64 = #expr;));
-        names.insert(id, quote!(#t));
+        let (list, e) = if reciprocal.is_some() {
+            (&mut num, e.abs())
+        } else if e.signum() < 0 {
+            (&mut den, e.abs())
+        } else {
+            (&mut num, e.clone())
+        };
+        list.push(power(v, &e, ops));
     }
-    // sparse outputs (most entries of a hand's field matrix are 0): one vectorised fill, then
-    // only the nonzero entries
+    let neg = c.signum() < 0;
+    let a = c.abs();
+    if !a.is_one() || num.is_empty() {
+        num.insert(0, lit(rat(&a)));
+    }
+    ops.mul += num.len() - 1;
+    let mut e = num[0].clone();
+    for t in &num[1..] {
+        e = quote!(#e * #t);
+    }
+    if !den.is_empty() {
+        ops.div += 1;
+        ops.mul += den.len() - 1;
+        let mut d = den[0].clone();
+        for t in &den[1..] {
+            d = quote!(#d * #t);
+        }
+        e = if den.len() > 1 {
+            quote!(#e / (#d))
+        } else {
+            quote!(#e / #d)
+        };
+    }
+    if neg {
+        quote!(-(#e))
+    } else {
+        e
+    }
+}
+
+/// `v^e` for a positive exponent: `v`, `sqrt`, `powi` or `powf`.
+fn power(v: TokenStream, e: &Rational, ops: &mut OpCount) -> TokenStream {
+    if e.is_one() {
+        v
+    } else if *e == Rational::new(1, 2) {
+        ops.call += 1;
+        quote!(#v.sqrt())
+    } else if e.is_integer() {
+        ops.call += 1;
+        let n = Literal::i32_unsuffixed(e.to_f64() as i32);
+        quote!(#v.powi(#n))
+    } else {
+        ops.call += 1;
+        let l = lit(rat(e));
+        quote!(#v.powf(#l))
+    }
+}
+
+/// The stores to `out`: sparse outputs (most entries of a hand's field matrix are 0) get one
+/// vectorised fill, then only the nonzero entries.
+fn store_outputs(
+    pool: &Pool,
+    outputs: &[Id],
+    names: &HashMap<Id, TokenStream>,
+    body: &mut TokenStream,
+) {
     let is_zero = |o: &Id| matches!(pool.node(*o), Node::Num(c) if c.signum() == 0);
     let zeros = outputs.iter().filter(|o| is_zero(o)).count();
     let fill = zeros >= 16 && 4 * zeros >= outputs.len();
@@ -256,5 +307,4 @@ pub fn function_body(pool: &Pool, outputs: &[Id]) -> (TokenStream, OpCount) {
         let i = Literal::usize_unsuffixed(i);
         body.extend(quote!(out[#i] = #v;));
     }
-    (body, ops)
 }

@@ -38,122 +38,12 @@ pub(crate) fn system_items(
     let c = outputs.constraints.len();
     let pool = sys.pool();
     let ty = format_ident!("{}", type_name(sys.name()));
-    let functions: [(&'static str, &[lie_core::expr::Id], &str); 5] = [
-        (
-            "fields",
-            &outputs.fields,
-            "The fields as an n × m column-major matrix.",
-        ),
-        (
-            "extended",
-            &outputs.extended,
-            "The extended system [b_1(x) … b_s(x)] (Hall brackets), n × s column-major.",
-        ),
-        (
-            "extended_jacobians",
-            &outputs.jacobians,
-            "Jacobians ∂b_j/∂x, s column-major n × n blocks.",
-        ),
-        (
-            "constraints",
-            &outputs.constraints,
-            "Constraint values Φ_i(x).",
-        ),
-        (
-            "constraint_gradients",
-            &outputs.gradients,
-            "Constraint gradients dΦ_i, n × c column-major.",
-        ),
-    ];
-    let mut ops = Vec::new();
-    let mut methods = TokenStream::new();
-    for (name, ids, doc) in functions {
-        let (body, count) = emit::function_body(pool, ids);
-        let f = format_ident!("{}", name);
-        let len = Literal::usize_unsuffixed(ids.len());
-        let out_check = if ids.is_empty() {
-            quote!()
-        } else {
-            quote!(&& out.len() >= #len)
-        };
-        let doc2 = format!(" After CSE: {count}.");
-        let doc = format!(" {doc}");
-        methods.extend(quote! {
-            #[doc = #doc]
-            #[doc = #doc2]
-            #[inline]
-            #[allow(unused_variables, clippy::all)]
-            fn #f(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
-                assert!(x.len() >= Self::DIM && p.len() >= Self::PARAMS #out_check, "wrong slice lengths for this system");
-                #body
-            }
-        });
-        ops.push((name, count));
-    }
-    // one field alone, for simulating a flow along it (its own CSE pass per field)
-    let mut arms = TokenStream::new();
-    let mut field_ops = Vec::with_capacity(m);
-    for j in 0..m {
-        let (body, count) = emit::function_body(pool, &outputs.fields[j * n..(j + 1) * n]);
-        let jl = Literal::usize_unsuffixed(j);
-        arms.extend(quote!(#jl => { #body }));
-        field_ops.push(count.total());
-    }
-    let field_doc = format!(
-        " Field `j` alone (n entries). After CSE, per field: {} ops.",
-        field_ops
-            .iter()
-            .map(|c| c.to_string())
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
-    let nlen = Literal::usize_unsuffixed(n);
-    let mlen = Literal::usize_unsuffixed(m);
-    methods.extend(quote! {
-        #[doc = #field_doc]
-        #[inline]
-        #[allow(unused_variables, clippy::all)]
-        fn field(&self, j: usize, x: &[f64], p: &[f64], out: &mut [f64]) {
-            assert!(x.len() >= Self::DIM && p.len() >= Self::PARAMS && out.len() >= #nlen && j < #mlen, "wrong slice lengths or field index for this system");
-            match j {
-                #arms
-                _ => unreachable!("field index checked above"),
-            }
-        }
-    });
+    let (mut methods, ops) = eval_methods(pool, &outputs);
+    methods.extend(field_method(pool, &outputs, n, m));
     let name = sys.name().to_string();
     let (nl, npl, ml, sl, cl) = [n, np, m, s, c].map(Literal::usize_unsuffixed).into();
-    let defaults: Vec<TokenStream> = sys
-        .params()
-        .iter()
-        .map(|(_, v)| {
-            let l = Literal::f64_suffixed(v.abs());
-            if *v < 0.0 {
-                quote!(-#l)
-            } else {
-                quote!(#l)
-            }
-        })
-        .collect();
-    let brackets: Vec<String> = outputs
-        .basis
-        .iter()
-        .map(|e| {
-            let mut t = outputs.basis.tree(e).to_string();
-            let names: Vec<&str> = if sys.is_stratified() {
-                sys.strata()
-                    .iter()
-                    .flat_map(|s| s.fields.iter().map(|f| f.name.as_str()))
-                    .collect()
-            } else {
-                sys.fields().iter().map(|f| f.name.as_str()).collect()
-            };
-            for (i, nm) in names.iter().enumerate().rev() {
-                t = t.replace(&format!("g{}", i + 1), nm);
-            }
-            t
-        })
-        .collect();
+    let defaults = param_defaults(&sys);
+    let brackets = bracket_names(&sys, &outputs);
     let constant = &outputs.constant_fields;
     let state_names: Vec<&str> = sys.states().iter().map(String::as_str).collect();
     let param_names: Vec<&str> = sys.params().iter().map(|(p, _)| p.as_str()).collect();
@@ -207,6 +97,142 @@ pub(crate) fn system_items(
         }
     };
     Ok((tokens, ops))
+}
+
+/// The five evaluation methods of `SystemEval` (fields, extended fields, their Jacobians,
+/// constraints and their gradients), each with its op count.
+fn eval_methods(pool: &lie_core::expr::Pool, outputs: &SystemOutputs) -> (TokenStream, Ops) {
+    let functions: [(&'static str, &[lie_core::expr::Id], &str); 5] = [
+        (
+            "fields",
+            &outputs.fields,
+            "The fields as an n × m column-major matrix.",
+        ),
+        (
+            "extended",
+            &outputs.extended,
+            "The extended system [b_1(x) … b_s(x)] (Hall brackets), n × s column-major.",
+        ),
+        (
+            "extended_jacobians",
+            &outputs.jacobians,
+            "Jacobians ∂b_j/∂x, s column-major n × n blocks.",
+        ),
+        (
+            "constraints",
+            &outputs.constraints,
+            "Constraint values Φ_i(x).",
+        ),
+        (
+            "constraint_gradients",
+            &outputs.gradients,
+            "Constraint gradients dΦ_i, n × c column-major.",
+        ),
+    ];
+    let mut ops = Vec::new();
+    let mut methods = TokenStream::new();
+    for (name, ids, doc) in functions {
+        let (body, count) = emit::function_body(pool, ids);
+        let f = format_ident!("{}", name);
+        let len = Literal::usize_unsuffixed(ids.len());
+        let out_check = if ids.is_empty() {
+            quote!()
+        } else {
+            quote!(&& out.len() >= #len)
+        };
+        let doc2 = format!(" After CSE: {count}.");
+        let doc = format!(" {doc}");
+        methods.extend(quote! {
+            #[doc = #doc]
+            #[doc = #doc2]
+            #[inline]
+            #[allow(unused_variables, clippy::all)]
+            fn #f(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+                assert!(x.len() >= Self::DIM && p.len() >= Self::PARAMS #out_check, "wrong slice lengths for this system");
+                #body
+            }
+        });
+        ops.push((name, count));
+    }
+    (methods, ops)
+}
+
+/// `field(j, ..)`: one field alone, for simulating a flow along it (its own CSE pass per
+/// field).
+fn field_method(
+    pool: &lie_core::expr::Pool,
+    outputs: &SystemOutputs,
+    n: usize,
+    m: usize,
+) -> TokenStream {
+    let mut arms = TokenStream::new();
+    let mut field_ops = Vec::with_capacity(m);
+    for j in 0..m {
+        let (body, count) = emit::function_body(pool, &outputs.fields[j * n..(j + 1) * n]);
+        let jl = Literal::usize_unsuffixed(j);
+        arms.extend(quote!(#jl => { #body }));
+        field_ops.push(count.total());
+    }
+    let field_doc = format!(
+        " Field `j` alone (n entries). After CSE, per field: {} ops.",
+        field_ops
+            .iter()
+            .map(|c| c.to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let nlen = Literal::usize_unsuffixed(n);
+    let mlen = Literal::usize_unsuffixed(m);
+    quote! {
+        #[doc = #field_doc]
+        #[inline]
+        #[allow(unused_variables, clippy::all)]
+        fn field(&self, j: usize, x: &[f64], p: &[f64], out: &mut [f64]) {
+            assert!(x.len() >= Self::DIM && p.len() >= Self::PARAMS && out.len() >= #nlen && j < #mlen, "wrong slice lengths or field index for this system");
+            match j {
+                #arms
+                _ => unreachable!("field index checked above"),
+            }
+        }
+    }
+}
+
+/// The parameters' default values as `f64` literals.
+fn param_defaults(sys: &System) -> Vec<TokenStream> {
+    sys.params()
+        .iter()
+        .map(|(_, v)| {
+            let l = Literal::f64_suffixed(v.abs());
+            if *v < 0.0 {
+                quote!(-#l)
+            } else {
+                quote!(#l)
+            }
+        })
+        .collect()
+}
+
+/// The extended fields' brackets, written with the fields' names.
+fn bracket_names(sys: &System, outputs: &SystemOutputs) -> Vec<String> {
+    outputs
+        .basis
+        .iter()
+        .map(|e| {
+            let mut t = outputs.basis.tree(e).to_string();
+            let names: Vec<&str> = if sys.is_stratified() {
+                sys.strata()
+                    .iter()
+                    .flat_map(|s| s.fields.iter().map(|f| f.name.as_str()))
+                    .collect()
+            } else {
+                sys.fields().iter().map(|f| f.name.as_str()).collect()
+            };
+            for (i, nm) in names.iter().enumerate().rev() {
+                t = t.replace(&format!("g{}", i + 1), nm);
+            }
+            t
+        })
+        .collect()
 }
 
 /// Format `tokens` as a module: the banner (`what` says the degree and kind), op counts per

@@ -263,37 +263,7 @@ impl PlanDocument {
         }
         final_state[..3].copy_from_slice(&last.p);
         let soft = matches!(model.hand.model, crate::hand::ContactModel::Soft { .. });
-        let names = model
-            .hand
-            .fingers
-            .iter()
-            .flat_map(|f| {
-                model.hand.kinematics[f.kinematics]
-                    .joints
-                    .iter()
-                    .map(move |j| format!("{}.{j}", f.name))
-            })
-            .collect();
-        let trajectory = TrajectoryDoc {
-            rate: traj.rate,
-            names,
-            time: traj.samples.iter().map(|s| s.time).collect(),
-            segment: traj
-                .samples
-                .iter()
-                .map(|s| s.segment.map_or(0, |k| k + 1))
-                .collect(),
-            joints: traj
-                .samples
-                .iter()
-                .map(|s| s.joints.iter().flatten().copied().collect())
-                .collect(),
-            forces: (0..model.hand.fingers.len())
-                .map(|i| traj.samples.iter().map(|s| s.forces[i]).collect())
-                .collect(),
-            clearance: traj.clearance.clone(),
-            finger_distance: traj.finger_distance,
-        };
+        let trajectory = TrajectoryDoc::of(model, traj);
         let details = HandDetails {
             trajectory,
             charts: plan.charts.clone(),
@@ -314,27 +284,7 @@ impl PlanDocument {
                     mu_star: f.mu_star,
                 })
                 .collect(),
-            contact_forces: plan
-                .frames
-                .iter()
-                .map(|f| ForcesDoc {
-                    t: f.t,
-                    forces: f
-                        .forces
-                        .iter()
-                        .map(|c| {
-                            c.map(|c| {
-                                let mut v = c.force.to_vec();
-                                if soft {
-                                    v.push(c.torsion);
-                                }
-                                v
-                            })
-                        })
-                        .collect(),
-                    margins: f.forces.iter().map(|c| c.map(|c| c.margin)).collect(),
-                })
-                .collect(),
+            contact_forces: plan.frames.iter().map(|f| ForcesDoc::of(f, soft)).collect(),
             subsegments: plan.pieces.clone(),
         };
         PlanDocument {
@@ -363,5 +313,65 @@ impl PlanDocument {
     /// The document as compact JSON.
     pub fn to_json(&self) -> String {
         serde_json::to_string(self).expect("a plan document serialises")
+    }
+}
+
+impl TrajectoryDoc {
+    /// The joint trajectory as written: names `finger.joint`, samples, forces, clearances.
+    fn of(model: &crate::hand::HandModel, traj: &Trajectory) -> Self {
+        let names = model
+            .hand
+            .fingers
+            .iter()
+            .flat_map(|f| {
+                model.hand.kinematics[f.kinematics]
+                    .joints
+                    .iter()
+                    .map(move |j| format!("{}.{j}", f.name))
+            })
+            .collect();
+        TrajectoryDoc {
+            rate: traj.rate,
+            names,
+            time: traj.samples.iter().map(|s| s.time).collect(),
+            segment: traj
+                .samples
+                .iter()
+                .map(|s| s.segment.map_or(0, |k| k + 1))
+                .collect(),
+            joints: traj
+                .samples
+                .iter()
+                .map(|s| s.joints.iter().flatten().copied().collect())
+                .collect(),
+            forces: (0..model.hand.fingers.len())
+                .map(|i| traj.samples.iter().map(|s| s.forces[i]).collect())
+                .collect(),
+            clearance: traj.clearance.clone(),
+            finger_distance: traj.finger_distance,
+        }
+    }
+}
+
+impl ForcesDoc {
+    /// A frame's contact forces (a soft finger's torsion appended) and margins.
+    fn of(f: &crate::hand::Frame, soft: bool) -> Self {
+        ForcesDoc {
+            t: f.t,
+            forces: f
+                .forces
+                .iter()
+                .map(|c| {
+                    c.map(|c| {
+                        let mut v = c.force.to_vec();
+                        if soft {
+                            v.push(c.torsion);
+                        }
+                        v
+                    })
+                })
+                .collect(),
+            margins: f.forces.iter().map(|c| c.map(|c| c.margin)).collect(),
+        }
     }
 }

@@ -313,41 +313,12 @@ fn gbs_steps<F: FnMut(f64, &[f64], &mut [f64])>(
         for j in 0..COLUMNS {
             let nj = 2 * (j + 1);
             let h = big_h / nj as f64;
-            z0.copy_from_slice(y);
-            for ((a, &b), &d) in z1.iter_mut().zip(&*y).zip(&*f0) {
-                *a = b + h * d;
-            }
-            for step in 1..nj {
-                f(t + step as f64 * h, z1, fz);
-                for ((a, b), &d) in z0.iter_mut().zip(z1.iter_mut()).zip(&*fz) {
-                    let z2 = *a + 2.0 * h * d;
-                    *a = *b;
-                    *b = z2;
-                }
-            }
-            // extrapolate in place: before, table[k] = T_{j−1,k}; after, table[k] = T_{j,k}
-            // (T_{j,k} = T_{j,k−1} + (T_{j,k−1} − T_{j−1,k−1}) / ((n_j/n_{j−k})² − 1))
-            fz.copy_from_slice(z1); // fz: T_{j,k−1}
-            for k in 1..=j {
-                let inv = 1.0 / ((nj as f64 / (2 * (j - k + 1)) as f64).powi(2) - 1.0);
-                let row = &mut table[(k - 1) * n..k * n];
-                for (r, z) in row.iter_mut().zip(fz.iter_mut()) {
-                    let next = *z + (*z - *r) * inv;
-                    *r = *z;
-                    *z = next;
-                }
-            }
-            table[j * n..(j + 1) * n].copy_from_slice(fz);
+            modified_midpoint(&mut f, t, h, nj, y, f0, [&mut *z0, &mut *z1, &mut *fz]);
+            extrapolate(table, z1, fz, j);
             if j == 0 {
                 continue;
             }
-            let mut err = 0.0f64;
-            for i in 0..n {
-                let (best, prev) = (table[j * n + i], table[(j - 1) * n + i]);
-                let sc = tol.atol + tol.rtol * y[i].abs().max(best.abs());
-                err += ((best - prev) / sc).powi(2);
-            }
-            let err = (err / n.max(1) as f64).sqrt();
+            let err = error_norm(table, y, j, &tol);
             if !err.is_finite() {
                 return Err(IntegrateError::NonFinite(t));
             }
@@ -363,20 +334,7 @@ fn gbs_steps<F: FnMut(f64, &[f64], &mut [f64])>(
                 if y.iter().any(|v| !v.is_finite()) {
                     return Err(IntegrateError::NonFinite(t));
                 }
-                let grow = if err == 0.0 {
-                    4.0
-                } else {
-                    (0.94 * (0.65 / err).powf(1.0 / (2 * j + 1) as f64)).clamp(0.2, 4.0)
-                };
-                // prefer columns 4–6: grow while converging early, shrink when late
-                let bias = if j < 4 {
-                    1.5
-                } else if j > 6 {
-                    0.7
-                } else {
-                    1.0
-                };
-                let proposed = big_h.abs() * grow * bias;
+                let proposed = next_step(big_h.abs(), err, j);
                 // a step cut short by the end of the interval says little about the next one
                 big = if clipped { proposed.max(big) } else { proposed };
                 if (t1 - t) * dir <= 0.0 {
@@ -392,6 +350,82 @@ fn gbs_steps<F: FnMut(f64, &[f64], &mut [f64])>(
         }
     }
     Err(IntegrateError::TooManySteps(tol.max_steps))
+}
+
+/// The modified midpoint rule over `n_j` substeps of `h` from `(t, y)` (Hairer–Nørsett–Wanner
+/// II.9, eq. 9.13): on return `z[1]` holds the estimate `T_{j,1}`; `z[0]` and `z[2]` are scratch.
+#[allow(clippy::too_many_arguments)]
+fn modified_midpoint<F: FnMut(f64, &[f64], &mut [f64])>(
+    f: &mut F,
+    t: f64,
+    h: f64,
+    nj: usize,
+    y: &[f64],
+    f0: &[f64],
+    z: [&mut [f64]; 3],
+) {
+    let [z0, z1, fz] = z;
+    z0.copy_from_slice(y);
+    for ((a, &b), &d) in z1.iter_mut().zip(y).zip(f0) {
+        *a = b + h * d;
+    }
+    for step in 1..nj {
+        f(t + step as f64 * h, z1, fz);
+        for ((a, b), &d) in z0.iter_mut().zip(z1.iter_mut()).zip(&*fz) {
+            let z2 = *a + 2.0 * h * d;
+            *a = *b;
+            *b = z2;
+        }
+    }
+}
+
+/// Aitken–Neville extrapolation of row `j` in place: before, `table[k]` holds `T_{j−1,k}`;
+/// after, `T_{j,k}` (`T_{j,k} = T_{j,k−1} + (T_{j,k−1} − T_{j−1,k−1}) / ((n_j/n_{j−k})² − 1)`,
+/// `n_j = 2(j+1)`), from the midpoint estimate `t1` (`scratch`: one row).
+fn extrapolate(table: &mut [f64], t1: &[f64], scratch: &mut [f64], j: usize) {
+    let n = t1.len();
+    let nj = 2 * (j + 1);
+    scratch.copy_from_slice(t1); // scratch: T_{j,k−1}
+    for k in 1..=j {
+        let inv = 1.0 / ((nj as f64 / (2 * (j - k + 1)) as f64).powi(2) - 1.0);
+        let row = &mut table[(k - 1) * n..k * n];
+        for (r, z) in row.iter_mut().zip(scratch.iter_mut()) {
+            let next = *z + (*z - *r) * inv;
+            *r = *z;
+            *z = next;
+        }
+    }
+    table[j * n..(j + 1) * n].copy_from_slice(scratch);
+}
+
+/// The scaled RMS difference of the last two diagonal entries `T_{j,j}` and `T_{j−1,j−1}`.
+fn error_norm(table: &[f64], y: &[f64], j: usize, tol: &Tolerances) -> f64 {
+    let n = y.len();
+    let mut err = 0.0f64;
+    for i in 0..n {
+        let (best, prev) = (table[j * n + i], table[(j - 1) * n + i]);
+        let sc = tol.atol + tol.rtol * y[i].abs().max(best.abs());
+        err += ((best - prev) / sc).powi(2);
+    }
+    (err / n.max(1) as f64).sqrt()
+}
+
+/// The next step after one of size `h` accepted in column `j` with error `err`, biased to
+/// columns 4–6: grow while converging early, shrink when late.
+fn next_step(h: f64, err: f64, j: usize) -> f64 {
+    let grow = if err == 0.0 {
+        4.0
+    } else {
+        (0.94 * (0.65 / err).powf(1.0 / (2 * j + 1) as f64)).clamp(0.2, 4.0)
+    };
+    let bias = if j < 4 {
+        1.5
+    } else if j > 6 {
+        0.7
+    } else {
+        1.0
+    };
+    h * grow * bias
 }
 
 #[cfg(test)]

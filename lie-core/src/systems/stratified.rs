@@ -34,7 +34,7 @@
 
 use crate::expr::{Id, Pool};
 use crate::field::{bracket, lie_derivative, pull_back, VectorField};
-use crate::system::{NamedField, System};
+use crate::system::{NamedField, Stratum, System};
 use crate::LieError;
 
 /// Name of the lift-height parameter appended to the extended system's parameters.
@@ -140,47 +140,28 @@ impl StratifiedExtension {
                 sys.name()
             )));
         }
-        let strata = sys.strata();
-        let bottom = match bottom_contacts {
-            Some(c) => {
-                let mut want = c.to_vec();
-                want.sort_unstable();
-                strata
-                    .iter()
-                    .position(|s| {
-                        let mut have = s.contacts.clone();
-                        have.sort_unstable();
-                        have == want
-                    })
-                    .ok_or_else(|| {
-                        LieError::Dimension(format!(
-                            "no stratum has exactly the contacts {:?}",
-                            want.iter()
-                                .map(|&j| sys.constraints()[j].name.as_str())
-                                .collect::<Vec<_>>()
-                        ))
-                    })?
-            }
-            None => (0..strata.len())
-                .max_by_key(|&k| (strata[k].contacts.len(), std::cmp::Reverse(k)))
-                .unwrap_or(0),
-        };
-        let mut sys = sys.clone();
-        let n = sys.states().len();
-        let np = sys.params().len();
+        let bottom = bottom_stratum(sys, bottom_contacts)?;
         if sys.params().iter().any(|p| p.0 == LIFT_PARAM) {
             return Err(LieError::Dimension(format!(
                 "the parameter name `{LIFT_PARAM}` is reserved for the lift height"
             )));
         }
+        let mut sys = sys.clone();
         let strata = sys.strata().to_vec();
-        let phis: Vec<Id> = sys.constraints().iter().map(|c| c.phi).collect();
-        let names: Vec<String> = sys.constraints().iter().map(|c| c.name.clone()).collect();
-        let bottom_c = strata[bottom].contacts.clone();
+        let phis = sys.constraints().iter().map(|c| c.phi).collect();
+        let names = sys.constraints().iter().map(|c| c.name.clone()).collect();
+        let (n, np) = (sys.states().len(), sys.params().len());
         let pool = sys.pool_mut();
-        let eps = pool.param(np as u32);
-        let mut generators = Vec::new();
-        let mut fields = Vec::new();
+        let mut ctx = Extending {
+            phis,
+            names,
+            bottom,
+            bottom_c: strata[bottom].contacts.clone(),
+            n,
+            eps: pool.param(np as u32),
+            generators: Vec::new(),
+            fields: Vec::new(),
+        };
         let mut lifts = vec![Vec::new(); strata.len()];
         let mut excluded = Vec::new();
         let mut field_offsets = Vec::new();
@@ -188,107 +169,27 @@ impl StratifiedExtension {
         for (k, s) in strata.iter().enumerate() {
             field_offsets.push(offset);
             offset += s.fields.len();
-            let label = format!("stratum {} ({})", k + 1, contacts_text(&names, &s.contacts));
-            if k != bottom && !s.contacts.iter().all(|c| bottom_c.contains(c)) {
+            let label = format!(
+                "stratum {} ({})",
+                k + 1,
+                contacts_text(&ctx.names, &s.contacts)
+            );
+            if k != bottom && !s.contacts.iter().all(|c| ctx.bottom_c.contains(c)) {
                 excluded.push(Excluded {
                     name: label,
                     reason: "not a higher stratum of the bottom stratum (it holds a constraint the bottom does not)".into(),
                 });
                 continue;
             }
-            let released: Vec<usize> = bottom_c
-                .iter()
-                .copied()
-                .filter(|c| !s.contacts.contains(c))
-                .collect();
-            let mut lift_ids = Vec::new();
-            for (fi, f) in s.fields.iter().enumerate() {
-                let lifts_off = released.iter().any(|&j| {
-                    let d = lie_derivative(pool, phis[j], &f.field);
-                    !is_zero(pool, d)
-                });
-                if lifts_off {
-                    lift_ids.push(fi);
-                }
-            }
-            for &j in &released {
-                if !lift_ids.iter().any(|&fi| {
-                    let d = lie_derivative(pool, phis[j], &s.fields[fi].field);
-                    !is_zero(pool, d)
-                }) {
-                    return Err(LieError::Dimension(format!(
-                        "{label}: no field leaves the constraint `{}`, so the stratum cannot be reached from the bottom stratum",
-                        names[j]
-                    )));
-                }
-            }
-            // the lift diffeomorphism φ (lift fields flown for ε in declared order)
-            let mut phi: Option<Vec<Id>> = None;
-            for (fi, f) in s.fields.iter().enumerate() {
-                if lift_ids.contains(&fi) {
-                    continue;
-                }
-                let decoupled = lift_ids.iter().all(|&li| {
-                    let b = bracket(pool, &s.fields[li].field, &f.field);
-                    b.0.iter().all(|&c| is_zero(pool, c))
-                });
-                let (field, transfer) = if k == bottom {
-                    (f.field.clone(), Transfer::Bottom)
-                } else if decoupled {
-                    (f.field.clone(), Transfer::Direct)
-                } else {
-                    if phi.is_none() {
-                        phi = Some(lift_map(pool, &s.fields, &lift_ids, eps, n, &label)?);
-                    }
-                    let map = phi.as_ref().expect("just built");
-                    let pulled = pull_back(pool, &f.field, map)?;
-                    if pool.exhausted() {
-                        return Err(LieError::Budget {
-                            what: format!("the pull-back of `{}` along the lift", f.name),
-                            budget: pool.budget(),
-                        });
-                    }
-                    (pulled, Transfer::PullBack)
-                };
-                let mut tangency: Vec<(usize, Id)> = Vec::new();
-                for &j in &bottom_c {
-                    let d = lie_derivative(pool, phis[j], &field);
-                    if !is_zero(pool, d) {
-                        tangency.push((j, d));
-                    }
-                }
-                generators.push(Generator {
-                    name: f.name.clone(),
-                    stratum: k,
-                    field: fi,
-                    transfer,
-                    tangency,
-                });
-                fields.push(NamedField {
-                    name: f.name.clone(),
-                    field,
-                });
-            }
-            lifts[k] = lift_ids;
+            lifts[k] = ctx.extend_by(pool, k, s, &label)?;
         }
-        if fields.is_empty() {
-            return Err(LieError::Dimension(
-                "no field of any stratum can be used on the bottom stratum".into(),
-            ));
-        }
-        let mut params = sys.params().to_vec();
-        params.push((LIFT_PARAM.into(), DEFAULT_LIFT));
-        let states = sys.states().to_vec();
-        let name = format!("{}_extended", sys.name());
-        let pool = sys.pool().clone();
-        if pool.exhausted() {
-            return Err(LieError::Budget {
-                what: "the stratified extended system".into(),
-                budget: pool.budget(),
-            });
-        }
-        let system = System::from_fields(&name, states, params, pool, fields)
-            .map_err(|e| LieError::Dimension(e.to_string()))?;
+        let Extending {
+            generators,
+            fields,
+            bottom_c,
+            ..
+        } = ctx;
+        let system = extended_system(&sys, fields)?;
         Ok(StratifiedExtension {
             bottom,
             generators,
@@ -304,6 +205,171 @@ impl StratifiedExtension {
     pub fn codimension(&self) -> usize {
         self.bottom_contacts.len()
     }
+}
+
+/// The bottom stratum: the one with exactly the given contacts, or the one with the most.
+fn bottom_stratum(sys: &System, contacts: Option<&[usize]>) -> Result<usize, LieError> {
+    let strata = sys.strata();
+    let Some(c) = contacts else {
+        return Ok((0..strata.len())
+            .max_by_key(|&k| (strata[k].contacts.len(), std::cmp::Reverse(k)))
+            .unwrap_or(0));
+    };
+    let mut want = c.to_vec();
+    want.sort_unstable();
+    strata
+        .iter()
+        .position(|s| {
+            let mut have = s.contacts.clone();
+            have.sort_unstable();
+            have == want
+        })
+        .ok_or_else(|| {
+            LieError::Dimension(format!(
+                "no stratum has exactly the contacts {:?}",
+                want.iter()
+                    .map(|&j| sys.constraints()[j].name.as_str())
+                    .collect::<Vec<_>>()
+            ))
+        })
+}
+
+/// The generators as a smooth system, with [`LIFT_PARAM`] appended to the parameters.
+fn extended_system(sys: &System, fields: Vec<NamedField>) -> Result<System, LieError> {
+    if fields.is_empty() {
+        return Err(LieError::Dimension(
+            "no field of any stratum can be used on the bottom stratum".into(),
+        ));
+    }
+    let mut params = sys.params().to_vec();
+    params.push((LIFT_PARAM.into(), DEFAULT_LIFT));
+    let states = sys.states().to_vec();
+    let name = format!("{}_extended", sys.name());
+    let pool = sys.pool().clone();
+    if pool.exhausted() {
+        return Err(LieError::Budget {
+            what: "the stratified extended system".into(),
+            budget: pool.budget(),
+        });
+    }
+    System::from_fields(&name, states, params, pool, fields)
+        .map_err(|e| LieError::Dimension(e.to_string()))
+}
+
+/// What the extension keeps while it walks the strata.
+struct Extending {
+    phis: Vec<Id>,
+    names: Vec<String>,
+    bottom: usize,
+    bottom_c: Vec<usize>,
+    n: usize,
+    eps: Id,
+    generators: Vec<Generator>,
+    fields: Vec<NamedField>,
+}
+
+impl Extending {
+    /// Bring stratum `k`'s non-lift fields down to the bottom stratum; returns its lift fields.
+    fn extend_by(
+        &mut self,
+        pool: &mut Pool,
+        k: usize,
+        s: &Stratum,
+        label: &str,
+    ) -> Result<Vec<usize>, LieError> {
+        let released: Vec<usize> = (self.bottom_c.iter().copied())
+            .filter(|c| !s.contacts.contains(c))
+            .collect();
+        let lift_ids = self.lift_fields(pool, s, &released, label)?;
+        // the lift diffeomorphism φ (lift fields flown for ε in declared order), built once
+        let mut phi: Option<Vec<Id>> = None;
+        for (fi, f) in s.fields.iter().enumerate() {
+            if lift_ids.contains(&fi) {
+                continue;
+            }
+            let decoupled = lift_ids.iter().all(|&li| {
+                let b = bracket(pool, &s.fields[li].field, &f.field);
+                b.0.iter().all(|&c| is_zero(pool, c))
+            });
+            let (field, transfer) = if k == self.bottom {
+                (f.field.clone(), Transfer::Bottom)
+            } else if decoupled {
+                (f.field.clone(), Transfer::Direct)
+            } else {
+                if phi.is_none() {
+                    phi = Some(lift_map(
+                        pool, &s.fields, &lift_ids, self.eps, self.n, label,
+                    )?);
+                }
+                (
+                    pulled_back(pool, f, phi.as_deref().expect("just built"))?,
+                    Transfer::PullBack,
+                )
+            };
+            let tangency = self.tangency(pool, &field);
+            let name = f.name.clone();
+            self.generators.push(Generator {
+                name: name.clone(),
+                stratum: k,
+                field: fi,
+                transfer,
+                tangency,
+            });
+            self.fields.push(NamedField { name, field });
+        }
+        Ok(lift_ids)
+    }
+
+    /// The lift fields of a stratum: those with `L_ℓ Φ_j ≢ 0` for a released constraint `j`;
+    /// an error when some released constraint has none.
+    fn lift_fields(
+        &self,
+        pool: &mut Pool,
+        s: &Stratum,
+        released: &[usize],
+        label: &str,
+    ) -> Result<Vec<usize>, LieError> {
+        let leaves = |pool: &mut Pool, j: usize, f: &NamedField| {
+            let d = lie_derivative(pool, self.phis[j], &f.field);
+            !is_zero(pool, d)
+        };
+        let lift_ids: Vec<usize> = (0..s.fields.len())
+            .filter(|&fi| released.iter().any(|&j| leaves(pool, j, &s.fields[fi])))
+            .collect();
+        for &j in released {
+            if !lift_ids.iter().any(|&fi| leaves(pool, j, &s.fields[fi])) {
+                return Err(LieError::Dimension(format!(
+                    "{label}: no field leaves the constraint `{}`, so the stratum cannot be reached from the bottom stratum",
+                    self.names[j]
+                )));
+            }
+        }
+        Ok(lift_ids)
+    }
+
+    /// `⟨dΦ_j, b⟩` for the bottom's constraints where not identically zero (seed eq. 14).
+    fn tangency(&self, pool: &mut Pool, field: &VectorField) -> Vec<(usize, Id)> {
+        let mut out = Vec::new();
+        for &j in &self.bottom_c {
+            let d = lie_derivative(pool, self.phis[j], field);
+            if !is_zero(pool, d) {
+                out.push((j, d));
+            }
+        }
+        out
+    }
+}
+
+/// `φ^* g = (Dφ)^{-1} g∘φ` (seed §3), refused when the pool's budget ran out.
+fn pulled_back(pool: &mut Pool, f: &NamedField, phi: &[Id]) -> Result<VectorField, LieError> {
+    let pulled = pull_back(pool, &f.field, phi)?;
+    if pool.exhausted() {
+        return Err(LieError::Budget {
+            what: format!("the pull-back of `{}` along the lift", f.name),
+            budget: pool.budget(),
+        });
+    }
+    Ok(pulled)
 }
 
 fn contacts_text(names: &[String], c: &[usize]) -> String {

@@ -449,6 +449,39 @@ impl SystemBuilder {
 
     /// Check everything and build.
     pub fn build(self) -> Result<System, SpecError> {
+        let params = self.check_header()?;
+        let mut pool = Pool::new();
+        let fnames: Vec<&str> = self.fields.iter().map(|f| f.0.as_str()).collect();
+        self.check_names("fields", &fnames, false)?;
+        let mut fields = Vec::new();
+        for (name, comps) in &self.fields {
+            fields.push(self.parse_field(&mut pool, name, comps, &params)?);
+        }
+        let constraints = self.parse_constraints(&mut pool, &params)?;
+        if !self.strata.is_empty() && self.strata.iter().all(|s| s.1.is_empty()) {
+            return Err(self.error("", "no stratum has a [[stratum.field]]: nothing can move"));
+        }
+        if !self.strata.is_empty() && constraints.is_empty() {
+            return Err(self.error("", "a stratified system needs [[constraint]] entries"));
+        }
+        let mut strata = Vec::new();
+        for (k, (contacts, sfields)) in self.strata.iter().enumerate() {
+            strata.push(self.parse_stratum(&mut pool, k, contacts, sfields, &params)?);
+        }
+        Ok(System {
+            name: self.name,
+            states: self.states,
+            params: self.params,
+            pool,
+            fields,
+            constraints,
+            strata,
+        })
+    }
+
+    /// Check the states, parameters and the kind of system (smooth or stratified); returns
+    /// the parameters' names.
+    fn check_header(&self) -> Result<Vec<String>, SpecError> {
         if self.states.is_empty() {
             return Err(self.error("states", "a system needs at least one state"));
         }
@@ -470,87 +503,75 @@ impl SystemBuilder {
             }
         }
         match (self.fields.is_empty(), self.strata.is_empty()) {
-            (true, true) => return Err(self.error("", "no fields: give [[field]] entries (smooth) or [[stratum]] entries (stratified)")),
-            (false, false) => {
-                return Err(self.error("", "give either top-level [[field]] entries (smooth system) or [[stratum]] entries (stratified), not both"))
-            }
-            _ => {}
+            (true, true) => Err(self.error("", "no fields: give [[field]] entries (smooth) or [[stratum]] entries (stratified)")),
+            (false, false) => Err(self.error("", "give either top-level [[field]] entries (smooth system) or [[stratum]] entries (stratified), not both")),
+            _ => Ok(params),
         }
-        let mut pool = Pool::new();
-        let fnames: Vec<&str> = self.fields.iter().map(|f| f.0.as_str()).collect();
-        self.check_names("fields", &fnames, false)?;
-        let mut fields = Vec::new();
-        for (name, comps) in &self.fields {
-            fields.push(self.parse_field(&mut pool, name, comps, &params)?);
-        }
+    }
+
+    /// The constraints `φ_j`, each of which must name a state.
+    fn parse_constraints(
+        &self,
+        pool: &mut Pool,
+        params: &[String],
+    ) -> Result<Vec<Constraint>, SpecError> {
         let cnames: Vec<&str> = self.constraints.iter().map(|c| c.0.as_str()).collect();
         self.check_names("constraints", &cnames, false)?;
         let mut constraints = Vec::new();
         for (name, phi) in &self.constraints {
-            let id = parse_expr(&mut pool, phi, &self.states, &params).map_err(|e| {
-                self.error(
-                    format!("constraint `{name}` ({})", crate::parse::quote(phi)),
-                    e.to_string(),
-                )
-            })?;
+            let loc = || format!("constraint `{name}` ({})", crate::parse::quote(phi));
+            let id = parse_expr(pool, phi, &self.states, params)
+                .map_err(|e| self.error(loc(), e.to_string()))?;
             if !(0..self.states.len() as u32).any(|i| pool.depends_on(id, i)) {
-                return Err(self.error(
-                    format!("constraint `{name}` ({})", crate::parse::quote(phi)),
-                    "names no state: φ must depend on the configuration",
-                ));
+                return Err(self.error(loc(), "names no state: φ must depend on the configuration"));
             }
             constraints.push(Constraint {
                 name: name.clone(),
                 phi: id,
             });
         }
-        if !self.strata.is_empty() && self.strata.iter().all(|s| s.1.is_empty()) {
-            return Err(self.error("", "no stratum has a [[stratum.field]]: nothing can move"));
-        }
-        if !self.strata.is_empty() && constraints.is_empty() {
-            return Err(self.error("", "a stratified system needs [[constraint]] entries"));
-        }
-        let mut strata = Vec::new();
-        for (k, (contacts, sfields)) in self.strata.iter().enumerate() {
-            let loc = format!("stratum {} (contacts {contacts:?})", k + 1);
-            let mut idx = Vec::new();
-            for c in contacts {
-                let i = cnames.iter().position(|n| n == c).ok_or_else(|| {
-                    self.error(
-                        &loc,
-                        format!("unknown constraint `{c}`; known: {}", cnames.join(", ")),
-                    )
-                })?;
-                if idx.contains(&i) {
-                    return Err(self.error(&loc, format!("constraint `{c}` listed twice")));
-                }
-                idx.push(i);
+        Ok(constraints)
+    }
+
+    /// Stratum `k`: its contacts (constraint names) and its fields.
+    fn parse_stratum(
+        &self,
+        pool: &mut Pool,
+        k: usize,
+        contacts: &[String],
+        sfields: &[(String, Vec<String>)],
+        params: &[String],
+    ) -> Result<Stratum, SpecError> {
+        let cnames: Vec<&str> = self.constraints.iter().map(|c| c.0.as_str()).collect();
+        let loc = format!("stratum {} (contacts {contacts:?})", k + 1);
+        let mut idx = Vec::new();
+        for c in contacts {
+            let i = cnames.iter().position(|n| n == c).ok_or_else(|| {
+                self.error(
+                    &loc,
+                    format!("unknown constraint `{c}`; known: {}", cnames.join(", ")),
+                )
+            })?;
+            if idx.contains(&i) {
+                return Err(self.error(&loc, format!("constraint `{c}` listed twice")));
             }
-            let names: Vec<&str> = sfields.iter().map(|f| f.0.as_str()).collect();
-            self.check_names(&format!("{loc} fields"), &names, false)?;
-            let mut fs = Vec::new();
-            for (name, comps) in sfields {
-                fs.push(
-                    self.parse_field(&mut pool, name, comps, &params)
-                        .map_err(|mut e| {
-                            e.location = format!("{loc}, {}", e.location);
-                            e
-                        })?,
-                );
-            }
-            strata.push(Stratum {
-                contacts: idx,
-                fields: fs,
-            });
+            idx.push(i);
         }
-        Ok(System {
-            name: self.name,
-            states: self.states,
-            params: self.params,
-            pool,
-            fields,
-            constraints,
-            strata,
+        let names: Vec<&str> = sfields.iter().map(|f| f.0.as_str()).collect();
+        self.check_names(&format!("{loc} fields"), &names, false)?;
+        let mut fs = Vec::new();
+        for (name, comps) in sfields {
+            fs.push(
+                self.parse_field(pool, name, comps, params)
+                    .map_err(|mut e| {
+                        e.location = format!("{loc}, {}", e.location);
+                        e
+                    })?,
+            );
+        }
+        Ok(Stratum {
+            contacts: idx,
+            fields: fs,
         })
     }
 }

@@ -60,24 +60,7 @@ pub fn plan_output(sys: &lie_core::system::System, a: &PlanArgs) -> Result<Strin
     };
     let (interp, params) = (front.system(), front.params());
     let planner = front.planner().map_err(|e| e.to_string())?;
-    let bar = (std::io::IsTerminal::is_terminal(&std::io::stderr())).then(|| {
-        let pb = indicatif::ProgressBar::new_spinner();
-        pb.set_style(
-            indicatif::ProgressStyle::with_template("{spinner} {msg} {elapsed}")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
-        );
-        pb
-    });
-    for (i, v) in a.via.iter().enumerate() {
-        if v.len() != n {
-            return Err(format!(
-                "--via point {} has {} numbers but {} has {n} states",
-                i + 1,
-                v.len(),
-                sys.name()
-            ));
-        }
-    }
+    let bar = spinner();
     let plan = planner
         .plan_via(a.from, a.via, a.to, &mut |p| {
             if let Some(pb) = &bar {
@@ -101,59 +84,13 @@ pub fn plan_output(sys: &lie_core::system::System, a: &PlanArgs) -> Result<Strin
         write_output(Some(&dir.join("plan.json")), &doc)?;
         let samples = sample_trajectory(interp, params, a.from, &plan.segments, 16)
             .map_err(|e| e.to_string())?;
-        let mut csv = format!(
-            "t,{},{}\n",
-            sys.states().join(","),
-            sys.fields()
-                .iter()
-                .map(|f| format!("u_{}", f.name))
-                .collect::<Vec<_>>()
-                .join(",")
-        );
-        for smp in &samples {
-            let row: Vec<String> = std::iter::once(smp.t)
-                .chain(smp.x.iter().copied())
-                .chain(smp.u.iter().copied())
-                .map(|v| v.to_string())
-                .collect();
-            csv.push_str(&row.join(","));
-            csv.push('\n');
-        }
-        write_output(Some(&dir.join("trajectory.csv")), &csv).map_err(|e| e.to_string())?;
-        let states: Vec<planner::svg::Curve> = (0..n)
-            .map(|i| planner::svg::Curve {
-                label: sys.states()[i].clone(),
-                points: samples.iter().map(|s| (s.t, s.x[i])).collect(),
-            })
-            .collect();
-        let inputs: Vec<planner::svg::Curve> = (0..interp.inputs())
-            .map(|j| planner::svg::Curve {
-                label: sys.fields()[j].name.clone(),
-                points: samples.iter().map(|s| (s.t, s.u[j])).collect(),
-            })
-            .collect();
-        use planner::svg::Panel;
-        let mut panels = vec![
-            Panel::new(
-                &format!("{}: states", sys.name()),
-                "time t",
-                "state (spec units)",
-                states,
-            ),
-            Panel::new("inputs", "time t", "u (per unit time)", inputs),
-        ];
-        if n >= 2 && sys.states()[0] == "x" && sys.states()[1] == "y" {
-            let path = vec![planner::svg::Curve {
-                label: "path".into(),
-                points: samples.iter().map(|s| (s.x[0], s.x[1])).collect(),
-            }];
-            panels.push(Panel::new("path in the plane (x, y)", "x", "y", path).equal_axes());
-        }
         write_output(
-            Some(&dir.join("plot.svg")),
-            &planner::svg::document(&panels),
+            Some(&dir.join("trajectory.csv")),
+            &trajectory_csv(sys, &samples),
         )
         .map_err(|e| e.to_string())?;
+        write_output(Some(&dir.join("plot.svg")), &trajectory_svg(sys, &samples))
+            .map_err(|e| e.to_string())?;
     }
     Ok(match a.format {
         Format::Json => doc,
@@ -168,6 +105,77 @@ pub fn plan_output(sys: &lie_core::system::System, a: &PlanArgs) -> Result<Strin
             plan.final_state.iter().map(|v| format!("{v:.10}")).collect::<Vec<_>>().join(", ")
         ),
     })
+}
+
+/// A spinner on stderr while planning, when stderr is a terminal.
+fn spinner() -> Option<indicatif::ProgressBar> {
+    (std::io::IsTerminal::is_terminal(&std::io::stderr())).then(|| {
+        let pb = indicatif::ProgressBar::new_spinner();
+        pb.set_style(
+            indicatif::ProgressStyle::with_template("{spinner} {msg} {elapsed}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
+        );
+        pb
+    })
+}
+
+/// `trajectory.csv`: time, the states and the inputs `u_<field>` at every sample.
+fn trajectory_csv(sys: &lie_core::system::System, samples: &[planner::plan::Sample]) -> String {
+    let mut csv = format!(
+        "t,{},{}\n",
+        sys.states().join(","),
+        sys.fields()
+            .iter()
+            .map(|f| format!("u_{}", f.name))
+            .collect::<Vec<_>>()
+            .join(",")
+    );
+    for smp in samples {
+        let row: Vec<String> = std::iter::once(smp.t)
+            .chain(smp.x.iter().copied())
+            .chain(smp.u.iter().copied())
+            .map(|v| v.to_string())
+            .collect();
+        csv.push_str(&row.join(","));
+        csv.push('\n');
+    }
+    csv
+}
+
+/// `plot.svg`: the states and inputs over time, and the path in the plane when the first two
+/// states are `x` and `y`.
+fn trajectory_svg(sys: &lie_core::system::System, samples: &[planner::plan::Sample]) -> String {
+    use planner::svg::{Curve, Panel};
+    let n = sys.states().len();
+    let states: Vec<Curve> = (0..n)
+        .map(|i| Curve {
+            label: sys.states()[i].clone(),
+            points: samples.iter().map(|s| (s.t, s.x[i])).collect(),
+        })
+        .collect();
+    let inputs: Vec<Curve> = (0..sys.fields().len())
+        .map(|j| Curve {
+            label: sys.fields()[j].name.clone(),
+            points: samples.iter().map(|s| (s.t, s.u[j])).collect(),
+        })
+        .collect();
+    let mut panels = vec![
+        Panel::new(
+            &format!("{}: states", sys.name()),
+            "time t",
+            "state (spec units)",
+            states,
+        ),
+        Panel::new("inputs", "time t", "u (per unit time)", inputs),
+    ];
+    if n >= 2 && sys.states()[0] == "x" && sys.states()[1] == "y" {
+        let path = vec![Curve {
+            label: "path".into(),
+            points: samples.iter().map(|s| (s.x[0], s.x[1])).collect(),
+        }];
+        panels.push(Panel::new("path in the plane (x, y)", "x", "y", path).equal_axes());
+    }
+    planner::svg::document(&panels)
 }
 
 /// `strata plan` for a stratified spec: the stratified extended system on the bottom stratum

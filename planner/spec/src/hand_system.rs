@@ -118,94 +118,11 @@ impl Hand {
     /// Add the rolling of every fingertip to the rotation fields of the bottom stratum (module
     /// docs).
     fn add_rolling(&self, sys: &mut System) -> Result<(), SpecError> {
-        let n = sys.states().len();
         let params: Vec<String> = sys.params().iter().map(|p| p.0.clone()).collect();
-        let p = sys.param_values();
-        let r = self.radius;
         for i in 0..self.fingers.len() {
             let su = Self::finger_state(i);
-            // the surface over this finger's (u_i, v_i)
-            let mut local = vec![String::new(); n];
-            local[su] = "u".into();
-            local[su + 1] = "v".into();
-            let pool = sys.pool_mut();
-            let mut c = Vec::with_capacity(3);
-            for (k, text) in self.surface.iter().enumerate() {
-                c.push(
-                    lie_core::parse::parse_expr(pool, text, &local, &params).map_err(|e| {
-                        self.rolling_error(format!("object surface, component {}: {e}", k + 1))
-                    })?,
-                );
-            }
-            let (ds_u, ds_v) = (su as u32, su as u32 + 1);
-            let cu: Vec<Id> = c.iter().map(|&e| pool.diff(e, ds_u)).collect();
-            let cv: Vec<Id> = c.iter().map(|&e| pool.diff(e, ds_v)).collect();
-            let raw = cross(pool, &cu, &cv);
-            // outward: against the centroid of surface samples, as the numeric model decides
-            let sign = outward(pool, &c, &raw, su, &self.u_range, &p, n);
-            let len2 = dot(pool, &raw, &raw);
-            let half = lie_core::Rational::new(-1, 2);
-            let inv = pool.pow_rational(len2, &half).ok_or_else(|| {
-                self.rolling_error("the normal's length has no power −1/2".into())
-            })?;
-            let k = pool.int(sign as i64);
-            let scale = pool.mul(inv, k);
-            let nrm: Vec<Id> = raw.iter().map(|&e| pool.mul(e, scale)).collect();
-            let rr = lie_core::Rational::from_f64_exact(r)
-                .ok_or_else(|| self.rolling_error(format!("radius {r} is not finite")))?;
-            let rr = pool.num(rr);
-            let a: Vec<Id> = (0..3)
-                .map(|k| {
-                    let d = pool.diff(nrm[k], ds_u);
-                    let t = pool.mul(rr, d);
-                    pool.add(cu[k], t)
-                })
-                .collect();
-            let b: Vec<Id> = (0..3)
-                .map(|k| {
-                    let d = pool.diff(nrm[k], ds_v);
-                    let t = pool.mul(rr, d);
-                    pool.add(cv[k], t)
-                })
-                .collect();
-            let (aa, ab, bb) = (dot(pool, &a, &a), dot(pool, &a, &b), dot(pool, &b, &b));
-            let det = {
-                let x = pool.mul(aa, bb);
-                let y = pool.mul(ab, ab);
-                pool.sub(x, y)
-            };
-            let mut rolled = Vec::with_capacity(3);
-            for w in 0..3 {
-                // −r e_w × n
-                let mut e = [pool.int(0), pool.int(0), pool.int(0)];
-                e[w] = pool.int(1);
-                let en = cross(pool, &e, &nrm);
-                let rhs: Vec<Id> = en
-                    .iter()
-                    .map(|&x| {
-                        let t = pool.mul(rr, x);
-                        pool.neg(t)
-                    })
-                    .collect();
-                let (ar, br) = (dot(pool, &a, &rhs), dot(pool, &b, &rhs));
-                let num_u = {
-                    let x = pool.mul(bb, ar);
-                    let y = pool.mul(ab, br);
-                    pool.sub(x, y)
-                };
-                let num_v = {
-                    let x = pool.mul(aa, br);
-                    let y = pool.mul(ab, ar);
-                    pool.sub(x, y)
-                };
-                let udot = pool.div(num_u, det);
-                let vdot = pool.div(num_v, det);
-                let (Some(udot), Some(vdot)) = (udot, vdot) else {
-                    return Err(self.rolling_error("the rolling equations are singular".into()));
-                };
-                rolled.push((w, udot, vdot));
-            }
-            for (w, udot, vdot) in rolled {
+            let rolled = self.finger_rolling(sys, i, &params)?;
+            for (w, (udot, vdot)) in rolled.into_iter().enumerate() {
                 let field = &mut sys.strata_mut()[0].fields[3 + w].field.0;
                 field[su] = udot;
                 field[su + 1] = vdot;
@@ -217,6 +134,105 @@ impl Hand {
             ));
         }
         Ok(())
+    }
+
+    /// Finger `i`'s contact rates `(u̇, v̇)` under each object rotation input `w`: with `a =
+    /// c_u + r n_u`, `b = c_v + r n_v` the tip's tangents, the least-squares solution of
+    /// `a u̇ + b v̇ = −r e_w × n` (the normal equations' 2 × 2 system by Cramer's rule).
+    fn finger_rolling(
+        &self,
+        sys: &mut System,
+        i: usize,
+        params: &[String],
+    ) -> Result<Vec<(Id, Id)>, SpecError> {
+        let n = sys.states().len();
+        let p = sys.param_values();
+        let r = self.radius;
+        let su = Self::finger_state(i);
+        // the surface over this finger's (u_i, v_i)
+        let mut local = vec![String::new(); n];
+        local[su] = "u".into();
+        local[su + 1] = "v".into();
+        let pool = sys.pool_mut();
+        let mut c = Vec::with_capacity(3);
+        for (k, text) in self.surface.iter().enumerate() {
+            c.push(
+                lie_core::parse::parse_expr(pool, text, &local, params).map_err(|e| {
+                    self.rolling_error(format!("object surface, component {}: {e}", k + 1))
+                })?,
+            );
+        }
+        let (ds_u, ds_v) = (su as u32, su as u32 + 1);
+        let cu: Vec<Id> = c.iter().map(|&e| pool.diff(e, ds_u)).collect();
+        let cv: Vec<Id> = c.iter().map(|&e| pool.diff(e, ds_v)).collect();
+        let raw = cross(pool, &cu, &cv);
+        // outward: against the centroid of surface samples, as the numeric model decides
+        let sign = outward(pool, &c, &raw, su, &self.u_range, &p, n);
+        let nrm = self.unit_normal(pool, &raw, sign)?;
+        let rr = lie_core::Rational::from_f64_exact(r)
+            .ok_or_else(|| self.rolling_error(format!("radius {r} is not finite")))?;
+        let rr = pool.num(rr);
+        let tangent = |pool: &mut Pool, cd: &[Id], ds: u32| -> Vec<Id> {
+            (0..3)
+                .map(|k| {
+                    let d = pool.diff(nrm[k], ds);
+                    let t = pool.mul(rr, d);
+                    pool.add(cd[k], t)
+                })
+                .collect()
+        };
+        let a = tangent(pool, &cu, ds_u);
+        let b = tangent(pool, &cv, ds_v);
+        let (aa, ab, bb) = (dot(pool, &a, &a), dot(pool, &a, &b), dot(pool, &b, &b));
+        let det = {
+            let x = pool.mul(aa, bb);
+            let y = pool.mul(ab, ab);
+            pool.sub(x, y)
+        };
+        let mut rolled = Vec::with_capacity(3);
+        for w in 0..3 {
+            // −r e_w × n
+            let mut e = [pool.int(0), pool.int(0), pool.int(0)];
+            e[w] = pool.int(1);
+            let en = cross(pool, &e, &nrm);
+            let rhs: Vec<Id> = en
+                .iter()
+                .map(|&x| {
+                    let t = pool.mul(rr, x);
+                    pool.neg(t)
+                })
+                .collect();
+            let (ar, br) = (dot(pool, &a, &rhs), dot(pool, &b, &rhs));
+            let num_u = {
+                let x = pool.mul(bb, ar);
+                let y = pool.mul(ab, br);
+                pool.sub(x, y)
+            };
+            let num_v = {
+                let x = pool.mul(aa, br);
+                let y = pool.mul(ab, ar);
+                pool.sub(x, y)
+            };
+            let udot = pool.div(num_u, det);
+            let vdot = pool.div(num_v, det);
+            let (Some(udot), Some(vdot)) = (udot, vdot) else {
+                return Err(self.rolling_error("the rolling equations are singular".into()));
+            };
+            rolled.push((udot, vdot));
+        }
+        Ok(rolled)
+    }
+
+    /// The outward unit normal `sign · raw / |raw|`.
+    fn unit_normal(&self, pool: &mut Pool, raw: &[Id], sign: f64) -> Result<Vec<Id>, SpecError> {
+        let len2 = dot(pool, raw, raw);
+        let half = lie_core::Rational::new(-1, 2);
+        let inv = pool
+            .pow_rational(len2, &half)
+            .ok_or_else(|| self.rolling_error("the normal's length has no power −1/2".into()))?;
+        let k = pool.int(sign as i64);
+        let scale = pool.mul(inv, k);
+        Ok(raw.iter().map(|&e| pool.mul(e, scale)).collect())
     }
 }
 

@@ -181,16 +181,57 @@ pub fn model_xml(model: &HandModel, traj: &Trajectory) -> Result<String, HandErr
     let tip_radius = tip_radius(model);
     let (vs, faces) = check_convex(model)?;
     let h = &model.hand;
+    let kv = 2.0 * (h.stiffness * TIP_MASS).sqrt();
+    let mut x = String::new();
+    let w = &mut x;
+    header_xml(model, &vs, &faces, w);
+    let _ = writeln!(w, "  <worldbody>");
+    let _ = writeln!(
+        w,
+        "    <light pos=\"0 0 6\" dir=\"0 0 -1\"/>\n    <body name=\"object\">\n      <freejoint name=\"object\"/>\n      <geom name=\"object\" type=\"mesh\" mesh=\"object\" mass=\"{}\" rgba=\"0.9 0.8 0.6 1\"/>\n    </body>",
+        num(OBJECT_MASS)
+    );
+    let chained = chains::chains(model).is_some();
+    if chained {
+        let _ = writeln!(w, "    {}", chains::ORIGIN);
+    }
+    for i in 0..h.fingers.len() {
+        if chained {
+            chains::finger_xml(model, i, tip_radius, w);
+        } else {
+            tip_body_xml(model, traj, i, tip_radius, w);
+        }
+    }
+    let _ = writeln!(w, "  </worldbody>");
+    if chained {
+        chains::mimic_xml(model, w);
+    }
+    let _ = writeln!(w, "  <actuator>");
+    for i in 0..h.fingers.len() {
+        if chained {
+            chains::actuators_xml(model, i, h.stiffness, kv, w);
+        } else {
+            tip_actuators_xml(model, i, kv, w);
+        }
+    }
+    let _ = writeln!(w, "  </actuator>");
+    if chained {
+        chains::keyframe_xml(traj, w);
+    }
+    let _ = writeln!(w, "</mujoco>");
+    Ok(x)
+}
+
+/// The banner, compiler, options (the spec's load as gravity on the object's mass), contact
+/// defaults (the spec's μ, a soft finger's torsion) and the object's mesh.
+fn header_xml(model: &HandModel, vs: &[[f64; 3]], faces: &[[usize; 3]], w: &mut String) {
+    let h = &model.hand;
     let mu = h.mu;
-    let soft = is_soft(model);
     let (condim, torsion) = match h.model {
         super::ContactModel::Point => (3, 0.0),
         super::ContactModel::Soft { torsion } => (4, torsion * mu),
     };
     let friction = format!("{} {} 0.0001", num(mu), num(torsion.max(1e-4)));
-    let kv = 2.0 * (h.stiffness * TIP_MASS).sqrt();
-    let mut x = String::new();
-    let w = &mut x;
     let _ = writeln!(
         w,
         "<!-- strata: MuJoCo model of hand `{}` (object mesh from c(u, v), fingertip spheres on position servos); generated, do not edit -->",
@@ -221,89 +262,67 @@ pub fn model_xml(model: &HandModel, traj: &Trajectory) -> Result<String, HandErr
         verts.join(" "),
         tris.join(" ")
     );
-    let _ = writeln!(w, "  <worldbody>");
+}
+
+/// Finger `i` as a fingertip sphere on three slides (and a soft finger's spin hinges), placed
+/// where the trajectory starts.
+fn tip_body_xml(model: &HandModel, traj: &Trajectory, i: usize, tip_radius: f64, w: &mut String) {
+    let h = &model.hand;
+    let name = crate::xml::escape(&h.fingers[i].name);
     let _ = writeln!(
         w,
-        "    <light pos=\"0 0 6\" dir=\"0 0 -1\"/>\n    <body name=\"object\">\n      <freejoint name=\"object\"/>\n      <geom name=\"object\" type=\"mesh\" mesh=\"object\" mass=\"{}\" rgba=\"0.9 0.8 0.6 1\"/>\n    </body>",
-        num(OBJECT_MASS)
+        "    <body name=\"{name}\" pos=\"{}\">",
+        vec3(rest(traj, i, tip_radius - h.radius))
     );
-    let chained = chains::chains(model).is_some();
-    if chained {
-        let _ = writeln!(w, "    {}", chains::ORIGIN);
-    }
-    for (i, f) in h.fingers.iter().enumerate() {
-        if chained {
-            chains::finger_xml(model, i, tip_radius, w);
-            continue;
-        }
-        let name = crate::xml::escape(&f.name);
+    for (k, axis) in ["1 0 0", "0 1 0", "0 0 1"].iter().enumerate() {
         let _ = writeln!(
             w,
-            "    <body name=\"{name}\" pos=\"{}\">",
-            vec3(rest(traj, i, tip_radius - h.radius))
+            "      <joint name=\"{name}_{}\" type=\"slide\" axis=\"{axis}\"/>",
+            ["x", "y", "z"][k]
         );
-        for (k, axis) in ["1 0 0", "0 1 0", "0 0 1"].iter().enumerate() {
-            let _ = writeln!(
-                w,
-                "      <joint name=\"{name}_{}\" type=\"slide\" axis=\"{axis}\"/>",
-                ["x", "y", "z"][k]
-            );
-        }
-        // a soft fingertip's spin about the contact normal (Sample::spins), as x-y-z hinges
-        for (k, axis) in ["1 0 0", "0 1 0", "0 0 1"]
-            .iter()
-            .enumerate()
-            .filter(|_| soft)
-        {
-            let _ = writeln!(
-                w,
-                "      <joint name=\"{name}_r{}\" type=\"hinge\" axis=\"{axis}\" armature=\"{}\"/>",
-                ["x", "y", "z"][k],
-                num(SPIN_ARMATURE)
-            );
-        }
+    }
+    // a soft fingertip's spin about the contact normal (Sample::spins), as x-y-z hinges
+    for (k, axis) in ["1 0 0", "0 1 0", "0 0 1"]
+        .iter()
+        .enumerate()
+        .filter(|_| is_soft(model))
+    {
         let _ = writeln!(
             w,
-            "      <geom name=\"{name}\" type=\"sphere\" size=\"{}\" mass=\"{}\" rgba=\"0.3 0.4 0.8 1\"/>\n    </body>",
-            num(tip_radius.max(1e-4)),
-            num(TIP_MASS)
+            "      <joint name=\"{name}_r{}\" type=\"hinge\" axis=\"{axis}\" armature=\"{}\"/>",
+            ["x", "y", "z"][k],
+            num(SPIN_ARMATURE)
         );
     }
-    let _ = writeln!(w, "  </worldbody>");
-    if chained {
-        chains::mimic_xml(model, w);
-    }
-    let _ = writeln!(w, "  <actuator>");
+    let _ = writeln!(
+        w,
+        "      <geom name=\"{name}\" type=\"sphere\" size=\"{}\" mass=\"{}\" rgba=\"0.3 0.4 0.8 1\"/>\n    </body>",
+        num(tip_radius.max(1e-4)),
+        num(TIP_MASS)
+    );
+}
+
+/// Finger `i`'s fingertip servos: position actuators on its slides (and spin hinges).
+fn tip_actuators_xml(model: &HandModel, i: usize, kv: f64, w: &mut String) {
+    let h = &model.hand;
+    let name = crate::xml::escape(&h.fingers[i].name);
     let kv_spin = 2.0 * (SPIN_STIFFNESS * SPIN_ARMATURE).sqrt();
-    for (i, f) in h.fingers.iter().enumerate() {
-        if chained {
-            chains::actuators_xml(model, i, h.stiffness, kv, w);
-            continue;
-        }
-        let name = crate::xml::escape(&f.name);
-        for a in ["x", "y", "z"] {
-            let _ = writeln!(
-                w,
-                "    <position name=\"{name}_{a}\" joint=\"{name}_{a}\" kp=\"{}\" kv=\"{}\"/>",
-                num(h.stiffness),
-                num(kv)
-            );
-        }
-        for a in ["rx", "ry", "rz"].iter().filter(|_| soft) {
-            let _ = writeln!(
-                w,
-                "    <position name=\"{name}_{a}\" joint=\"{name}_{a}\" kp=\"{}\" kv=\"{}\"/>",
-                num(SPIN_STIFFNESS),
-                num(kv_spin)
-            );
-        }
+    for a in ["x", "y", "z"] {
+        let _ = writeln!(
+            w,
+            "    <position name=\"{name}_{a}\" joint=\"{name}_{a}\" kp=\"{}\" kv=\"{}\"/>",
+            num(h.stiffness),
+            num(kv)
+        );
     }
-    let _ = writeln!(w, "  </actuator>");
-    if chained {
-        chains::keyframe_xml(traj, w);
+    for a in ["rx", "ry", "rz"].iter().filter(|_| is_soft(model)) {
+        let _ = writeln!(
+            w,
+            "    <position name=\"{name}_{a}\" joint=\"{name}_{a}\" kp=\"{}\" kv=\"{}\"/>",
+            num(SPIN_STIFFNESS),
+            num(kv_spin)
+        );
     }
-    let _ = writeln!(w, "</mujoco>");
-    Ok(x)
 }
 
 /// Soft fingers transmit torsion: their fingertips get spin hinges that follow the object's

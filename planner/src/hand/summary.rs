@@ -29,8 +29,9 @@ impl fmt::Display for PlanSummary<'_> {
 }
 
 impl PlanSummary<'_> {
-    fn text(&self) -> String {
-        let (model, task, plan, traj) = (self.model, self.task, self.plan, self.trajectory);
+    /// The task, the segments, the orientation error and force closure.
+    fn plan_lines(&self) -> String {
+        let (model, task, plan) = (self.model, self.task, self.plan);
         let mu = plan.settings.mu;
         let lifts: usize = plan.pieces.iter().map(|p| p.lifts).sum();
         let passes: Vec<String> = plan
@@ -38,12 +39,6 @@ impl PlanSummary<'_> {
             .iter()
             .map(|p| p.iterations.to_string())
             .collect();
-        let halvings: usize = plan.pieces.iter().map(|p| p.halvings).sum();
-        let cons = plan
-            .pieces
-            .iter()
-            .map(|p| p.conservative_step)
-            .fold(f64::INFINITY, f64::min);
         let mut s = format!(
             "# {}: rotate by {:.4} rad about ({:.4}, {:.4}, {:.4}) in {} subsegments, {} fingers\n",
             model.hand.name,
@@ -79,6 +74,13 @@ impl PlanSummary<'_> {
             "force closure: max mu* = {:.4} along the motion (every stratum visited), mu = {}, {margin} (safety factor {})\n",
             plan.mu_max, mu, plan.settings.safety
         );
+        s
+    }
+
+    /// Clearance, posture, commanded forces and the time law.
+    fn trajectory_lines(&self) -> String {
+        let (model, traj) = (self.model, self.trajectory);
+        let mut s = String::new();
         let per: Vec<String> = model
             .hand
             .fingers
@@ -108,8 +110,20 @@ impl PlanSummary<'_> {
         model.hand.motion.joint_acceleration,
         model.hand.motion.dwell
     );
+        s
+    }
+
+    /// Step control: halvings and the conservative step of seed eq. 15.
+    fn step_line(&self) -> String {
+        let plan = self.plan;
+        let halvings: usize = plan.pieces.iter().map(|p| p.halvings).sum();
+        let cons = plan
+            .pieces
+            .iter()
+            .map(|p| p.conservative_step)
+            .fold(f64::INFINITY, f64::min);
         let largest = plan.pieces.iter().map(|p| p.step).fold(0.0, f64::max);
-        s += &if cons.is_finite() {
+        if cons.is_finite() {
             format!(
             "step control: {halvings} halvings; conservative step of seed eq. 15: {cons:.3e} (steps taken up to {largest:.3})\n"
         )
@@ -119,7 +133,12 @@ impl PlanSummary<'_> {
             format!(
             "step control: {halvings} halvings; seed eq. 15 sets no bound here (Ψ does not change along the motion; steps taken up to {largest:.3})\n"
         )
-        };
+        }
+    }
+
+    fn text(&self) -> String {
+        let plan = self.plan;
+        let mut s = self.plan_lines() + &self.trajectory_lines() + &self.step_line();
         if let Some(elapsed) = self.elapsed {
             s += &format!(
                 "time: {:.1} ms (kinematics {:.1} ms, planning {:.1} ms, force closure {:.1} ms)\n",

@@ -160,7 +160,6 @@ impl Sampler<'_> {
             None => "its fingertip at the start".into(),
         };
         let contact = model.in_contact(y);
-        let (squeeze, stiffness) = (model.hand.squeeze, model.hand.stiffness);
         let tips: Vec<[f64; 3]> = (0..nf).map(|i| model.tip_world(y, r0, i)).collect();
         // the outward normal under every finger, object frame
         let local: Vec<[f64; 3]> = (0..nf)
@@ -170,26 +169,12 @@ impl Sampler<'_> {
             })
             .collect();
         let normals: Vec<[f64; 3]> = local.iter().map(|n| apply(&r, *n)).collect();
-        // each finger carries the load in proportion to its share of the squeeze
-        let weights: Vec<f64> = (0..nf)
-            .map(|i| {
-                if contact[i] {
-                    -(crate::rotation::dot(f[i], local[i]).clamp(-1.0, 0.0))
-                } else {
-                    0.0
-                }
-            })
-            .collect();
-        // the forces act at the contacts, a fingertip radius below the tips
-        let at: Vec<[f64; 3]> = (0..nf)
-            .map(|i| [0, 1, 2].map(|k| tips[i][k] - model.hand.radius * normals[i][k]))
-            .collect();
-        let carry = balance_load(&at, &weights, p, model.hand.load);
+        let carry = self.load_shares(&contact, f, &local, &tips, &normals, p);
         let mut forces = Vec::with_capacity(nf);
         let mut targets = Vec::with_capacity(nf);
         for (i, fi) in f.iter().enumerate().take(nf) {
             let (tip, n) = (tips[i], normals[i]);
-            let internal = apply(&r, *fi).map(|c| c * squeeze);
+            let internal = apply(&r, *fi).map(|c| c * model.hand.squeeze);
             let fw = [0, 1, 2].map(|c| internal[c] + carry[i][c]);
             if contact[i] {
                 let need =
@@ -198,24 +183,10 @@ impl Sampler<'_> {
                     self.need = (need, i, segment);
                 }
             }
-            self.joints[i] = model.inverse(i, tip, Some(&self.joints[i]), &what(segment))?;
-            let (d, link) = model.clearance(i, &self.joints[i], &r, p);
-            if d <= 0.0 {
-                return Err(HandError::Collision {
-                    finger: model.hand.fingers[i].name.clone(),
-                    link,
-                    depth: -d,
-                    what: what(segment),
-                });
-            }
-            self.out.clearance[i] = self.out.clearance[i].min(d);
-            targets.push([0, 1, 2].map(|k| tip[k] + fw[k] / stiffness));
-            let fn_ = -crate::rotation::dot(fw, n);
-            let ft = [0, 1, 2].map(|c| fw[c] + fn_ * n[c]);
-            let ft = crate::rotation::dot(ft, ft).sqrt();
-            if contact[i] && (fn_ > 1e-9 * squeeze || ft > 1e-9 * squeeze) {
-                let used = ft / (model.hand.mu * fn_.max(0.0));
-                self.out.cone_use = self.out.cone_use.max(used);
+            self.place_finger(i, tip, &r, p, &what(segment))?;
+            targets.push([0, 1, 2].map(|k| tip[k] + fw[k] / model.hand.stiffness));
+            if contact[i] {
+                self.note_cone_use(fw, n);
             }
             forces.push(fw);
         }
@@ -242,6 +213,173 @@ impl Sampler<'_> {
                 .collect(),
         });
         Ok(())
+    }
+
+    /// Sample segment `k` of `plan` from `time` (the time law's dwell before a lift, the move,
+    /// the dwell after a placement); returns the time at its end.
+    fn sample_segment(
+        &mut self,
+        sys: HandSystems<'_>,
+        plan: &HandPlan,
+        k: usize,
+        mut time: f64,
+    ) -> Result<f64, HandError> {
+        let (motion, rate) = (self.model.hand.motion, self.out.rate);
+        let nf = self.model.hand.fingers.len();
+        let seg = &plan.segments[k];
+        let (a, b) = (&plan.frames[k], &plan.frames[k + 1]);
+        let (x0, r0) = (frame_state(a), a.r);
+        let (fa, fb) = (frame_forces(a, nf), frame_forces(b, nf));
+        let mix = |w: f64| -> Vec<[f64; 3]> {
+            fa.iter()
+                .zip(&fb)
+                .map(|(p, q)| [0, 1, 2].map(|c| p[c] + w * (q[c] - p[c])))
+                .collect()
+        };
+        let delta = joint_delta(a, b);
+        let total = motion.move_time(delta);
+        let steps = |d: f64| ((d * rate).ceil() as usize).max(1);
+        let (dwell_before, dwell_after) = match seg.role {
+            Role::Lift => (motion.dwell, 0.0),
+            Role::Place => (0.0, motion.dwell),
+            Role::Flow => (0.0, 0.0),
+        };
+        // unload the finger about to lift: the squeeze goes over to the three-finger grasp
+        if dwell_before > 0.0 {
+            let n = steps(dwell_before);
+            for j in 1..=n {
+                let w = j as f64 / n as f64;
+                self.push(time + w * dwell_before, a.t, Some(k), &x0, &r0, &mix(w))?;
+            }
+            time += dwell_before;
+        }
+        let n = steps(total);
+        for j in 1..=n {
+            let tj = total * j as f64 / n as f64;
+            let frac = profile(
+                tj,
+                total,
+                delta,
+                motion.joint_speed,
+                motion.joint_acceleration,
+            );
+            let y = self.flow_part(sys, seg, frac, &x0, k)?;
+            let w = match seg.role {
+                Role::Flow => frac,
+                Role::Lift => 1.0,
+                Role::Place => 0.0,
+            };
+            self.push(
+                time + tj,
+                a.t + seg.duration * frac,
+                Some(k),
+                &y,
+                &r0,
+                &mix(w),
+            )?;
+        }
+        time += total;
+        // load the placed finger again
+        if dwell_after > 0.0 {
+            let y = frame_state(b);
+            let n = steps(dwell_after);
+            for j in 1..=n {
+                let w = j as f64 / n as f64;
+                self.push(time + w * dwell_after, b.t, Some(k), &y, &b.r, &mix(w))?;
+            }
+            time += dwell_after;
+        }
+        Ok(time)
+    }
+
+    /// The state after the fraction `frac` of segment `seg` (number `k`) from `x0`.
+    fn flow_part(
+        &self,
+        sys: HandSystems<'_>,
+        seg: &StratSegment,
+        frac: f64,
+        x0: &[f64],
+        k: usize,
+    ) -> Result<Vec<f64>, HandError> {
+        let part = StratSegment {
+            duration: seg.duration * frac,
+            ..seg.clone()
+        };
+        let (y, _) = simulate_strata(
+            sys.strata,
+            sys.layout,
+            self.model.surface.params(),
+            x0,
+            std::slice::from_ref(&part),
+            None,
+            0,
+        )
+        .map_err(|e| HandError::Trajectory(format!("segment {}: {e}", k + 1)))?;
+        Ok(y)
+    }
+
+    /// Each finger's share of the load, in proportion to its share of the squeeze (the forces
+    /// act at the contacts, a fingertip radius below the tips).
+    fn load_shares(
+        &self,
+        contact: &[bool],
+        f: &[[f64; 3]],
+        local: &[[f64; 3]],
+        tips: &[[f64; 3]],
+        normals: &[[f64; 3]],
+        p: [f64; 3],
+    ) -> Vec<[f64; 3]> {
+        let hand = &self.model.hand;
+        let weights: Vec<f64> = (0..tips.len())
+            .map(|i| {
+                if contact[i] {
+                    -(crate::rotation::dot(f[i], local[i]).clamp(-1.0, 0.0))
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let at: Vec<[f64; 3]> = (0..tips.len())
+            .map(|i| [0, 1, 2].map(|k| tips[i][k] - hand.radius * normals[i][k]))
+            .collect();
+        balance_load(&at, &weights, p, hand.load)
+    }
+
+    /// Solve finger `i`'s joints for its tip (from its last ones) and check its links clear
+    /// the object.
+    fn place_finger(
+        &mut self,
+        i: usize,
+        tip: [f64; 3],
+        r: &Mat3,
+        p: [f64; 3],
+        what: &str,
+    ) -> Result<(), HandError> {
+        let model = self.model;
+        self.joints[i] = model.inverse(i, tip, Some(&self.joints[i]), what)?;
+        let (d, link) = model.clearance(i, &self.joints[i], r, p);
+        if d <= 0.0 {
+            return Err(HandError::Collision {
+                finger: model.hand.fingers[i].name.clone(),
+                link,
+                depth: -d,
+                what: what.to_string(),
+            });
+        }
+        self.out.clearance[i] = self.out.clearance[i].min(d);
+        Ok(())
+    }
+
+    /// Record how much of its friction cone a held finger's force `fw` uses (normal `n`).
+    fn note_cone_use(&mut self, fw: [f64; 3], n: [f64; 3]) {
+        let hand = &self.model.hand;
+        let fn_ = -crate::rotation::dot(fw, n);
+        let ft = [0, 1, 2].map(|c| fw[c] + fn_ * n[c]);
+        let ft = crate::rotation::dot(ft, ft).sqrt();
+        if fn_ > 1e-9 * hand.squeeze || ft > 1e-9 * hand.squeeze {
+            let used = ft / (hand.mu * fn_.max(0.0));
+            self.out.cone_use = self.out.cone_use.max(used);
+        }
     }
 }
 
@@ -350,7 +488,6 @@ pub fn trajectory(
             motion.joint_speed, motion.dwell
         )));
     }
-    let (layout, strata) = (sys.layout, sys.strata);
     let nf = model.hand.fingers.len();
     let mut s = Sampler {
         model,
@@ -375,99 +512,31 @@ pub fn trajectory(
         &frame_forces(f0, nf),
     )?;
     let mut time = 0.0;
-    for (k, seg) in plan.segments.iter().enumerate() {
-        let (a, b) = (&plan.frames[k], &plan.frames[k + 1]);
-        let (x0, r0) = (frame_state(a), a.r);
-        let (fa, fb) = (frame_forces(a, nf), frame_forces(b, nf));
-        let mix = |w: f64| -> Vec<[f64; 3]> {
-            fa.iter()
-                .zip(&fb)
-                .map(|(p, q)| [0, 1, 2].map(|c| p[c] + w * (q[c] - p[c])))
-                .collect()
-        };
-        let delta = joint_delta(a, b);
-        let total = motion.move_time(delta);
-        let steps = |d: f64| ((d * rate).ceil() as usize).max(1);
-        let (dwell_before, dwell_after) = match seg.role {
-            Role::Lift => (motion.dwell, 0.0),
-            Role::Place => (0.0, motion.dwell),
-            Role::Flow => (0.0, 0.0),
-        };
-        // unload the finger about to lift: the squeeze goes over to the three-finger grasp
-        if dwell_before > 0.0 {
-            let n = steps(dwell_before);
-            for j in 1..=n {
-                let w = j as f64 / n as f64;
-                s.push(time + w * dwell_before, a.t, Some(k), &x0, &r0, &mix(w))?;
-            }
-            time += dwell_before;
-        }
-        let n = steps(total);
-        for j in 1..=n {
-            let tj = total * j as f64 / n as f64;
-            let frac = profile(
-                tj,
-                total,
-                delta,
-                motion.joint_speed,
-                motion.joint_acceleration,
-            );
-            let part = StratSegment {
-                duration: seg.duration * frac,
-                ..seg.clone()
-            };
-            let (y, _) = simulate_strata(
-                strata,
-                layout,
-                model.surface.params(),
-                &x0,
-                std::slice::from_ref(&part),
-                None,
-                0,
-            )
-            .map_err(|e| HandError::Trajectory(format!("segment {}: {e}", k + 1)))?;
-            let w = match seg.role {
-                Role::Flow => frac,
-                Role::Lift => 1.0,
-                Role::Place => 0.0,
-            };
-            s.push(
-                time + tj,
-                a.t + seg.duration * frac,
-                Some(k),
-                &y,
-                &r0,
-                &mix(w),
-            )?;
-        }
-        time += total;
-        // load the placed finger again
-        if dwell_after > 0.0 {
-            let y = frame_state(b);
-            let n = steps(dwell_after);
-            for j in 1..=n {
-                let w = j as f64 / n as f64;
-                s.push(time + w * dwell_after, b.t, Some(k), &y, &b.r, &mix(w))?;
-            }
-            time += dwell_after;
-        }
+    for k in 0..plan.segments.len() {
+        time = s.sample_segment(sys, plan, k, time)?;
     }
     let (need, finger, segment) = s.need;
     if need > 1.0 + 1e-9 {
-        return Err(HandError::Load {
-            load: model.hand.load,
-            finger: model.hand.fingers[finger].name.clone(),
-            when: segment.map_or("at the start".into(), |k| {
-                format!("during segment {}", k + 1)
-            }),
-            safety: model.hand.safety,
-            least: need.is_finite().then_some(need * model.hand.squeeze),
-        });
+        return Err(load_error(model, need, finger, segment));
     }
     let mut out = s.out;
     spin(&mut out.samples);
     super::joint_space::check_torques(model, &out)?;
     Ok(out)
+}
+
+/// The load the squeeze cannot carry within the friction margin (`need`: the factor on the
+/// squeeze that would, `∞` when none would), named with its finger and segment.
+fn load_error(model: &HandModel, need: f64, finger: usize, segment: Option<usize>) -> HandError {
+    HandError::Load {
+        load: model.hand.load,
+        finger: model.hand.fingers[finger].name.clone(),
+        when: segment.map_or("at the start".into(), |k| {
+            format!("during segment {}", k + 1)
+        }),
+        safety: model.hand.safety,
+        least: need.is_finite().then_some(need * model.hand.squeeze),
+    }
 }
 
 /// The least factor `α ≥ 1` on a finger's internal force `a` for which `α a + b` (`b` its share

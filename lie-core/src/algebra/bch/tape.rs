@@ -209,26 +209,7 @@ impl Tape {
             .iter()
             .map(|&(len, off, u)| (len, off, keys.of_word(&words[u])))
             .collect();
-        // a root no other node uses is left off the tape (about a third of the nodes)
-        let mut used = vec![false; b.ops.len()];
-        for op in &b.ops {
-            if let Op::Node { a11, a22, a12, a21 } = *op {
-                for c in [a11, a22, a12, a21] {
-                    used[c as usize] = true;
-                }
-            }
-        }
-        let is_root = {
-            let mut r = vec![false; b.ops.len()];
-            root_orig.iter().for_each(|&p| r[p as usize] = true);
-            r
-        };
-        let mut order: Vec<u32> = (0..b.ops.len() as u32)
-            .filter(|&p| {
-                let leaf = matches!(b.ops[p as usize], Op::Leaf { .. });
-                used[p as usize] || !is_root[p as usize] || leaf
-            })
-            .collect();
+        let mut order = kept_nodes(&b.ops, &root_orig);
         order.sort_by_key(|&p| (sig[p as usize], p));
         let mut new_of = vec![NONE; b.ops.len()];
         for (new, &old) in order.iter().enumerate() {
@@ -247,28 +228,7 @@ impl Tape {
             .iter()
             .map(|&old| renumber(b.ops[old as usize]))
             .collect();
-        let (mut groups, mut pairs, mut lookup) = (Vec::new(), Vec::<Pair>::new(), Vec::new());
-        for (new, &old) in order.iter().enumerate() {
-            let (len, offset, key) = sig[old as usize];
-            let prev = new.checked_sub(1).map(|p| sig[order[p] as usize]);
-            if prev.map(|(l, o, _)| (l, o)) != Some((len, offset)) {
-                pairs.push(Pair {
-                    len,
-                    offset,
-                    base: lookup.len() as u32,
-                });
-                lookup.resize(lookup.len() + keys.size[len as usize] as usize, NONE);
-            }
-            if prev != Some((len, offset, key)) {
-                let pair = pairs.last().expect("a pair was pushed");
-                lookup[(pair.base + key) as usize] = groups.len() as u32;
-                groups.push(Group {
-                    start: new as u32,
-                    end: new as u32,
-                });
-            }
-            groups.last_mut().expect("a group was pushed").end = new as u32 + 1;
-        }
+        let (groups, pairs, lookup) = group_by_pair(&order, &sig, &keys);
         // two slots past the tape's values: all ones and all zeros
         let (one, zero) = (order.len() as u32, order.len() as u32 + 1);
         let roots = root_orig
@@ -453,6 +413,60 @@ fn value<V: Lane, const L: usize>(vals: &[[V; L]], words: &[&[Letter]; L], op: O
             std::array::from_fn(|l| x11[l] * x22[l] - x12[l] * x21[l])
         }
     }
+}
+
+/// The nodes that go on the tape: every leaf, every node that is not a root, and every root
+/// that another node uses (a root no other node uses, about a third of the nodes, is left off:
+/// its four children are read directly).
+fn kept_nodes(ops: &[Op], roots: &[u32]) -> Vec<u32> {
+    let mut used = vec![false; ops.len()];
+    for op in ops {
+        if let Op::Node { a11, a22, a12, a21 } = *op {
+            for c in [a11, a22, a12, a21] {
+                used[c as usize] = true;
+            }
+        }
+    }
+    let mut is_root = vec![false; ops.len()];
+    roots.iter().for_each(|&p| is_root[p as usize] = true);
+    (0..ops.len() as u32)
+        .filter(|&p| {
+            let leaf = matches!(ops[p as usize], Op::Leaf { .. });
+            used[p as usize] || !is_root[p as usize] || leaf
+        })
+        .collect()
+}
+
+/// The tape's nodes, sorted by signature, in groups of one `(len, offset, key)` each, and per
+/// `(len, offset)` pair a lookup table from key to group.
+fn group_by_pair(
+    order: &[u32],
+    sig: &[(u8, u8, u32)],
+    keys: &Keys,
+) -> (Vec<Group>, Vec<Pair>, Vec<u32>) {
+    let (mut groups, mut pairs, mut lookup) = (Vec::new(), Vec::<Pair>::new(), Vec::new());
+    for (new, &old) in order.iter().enumerate() {
+        let (len, offset, key) = sig[old as usize];
+        let prev = new.checked_sub(1).map(|p| sig[order[p] as usize]);
+        if prev.map(|(l, o, _)| (l, o)) != Some((len, offset)) {
+            pairs.push(Pair {
+                len,
+                offset,
+                base: lookup.len() as u32,
+            });
+            lookup.resize(lookup.len() + keys.size[len as usize] as usize, NONE);
+        }
+        if prev != Some((len, offset, key)) {
+            let pair = pairs.last().expect("a pair was pushed");
+            lookup[(pair.base + key) as usize] = groups.len() as u32;
+            groups.push(Group {
+                start: new as u32,
+                end: new as u32,
+            });
+        }
+        groups.last_mut().expect("a group was pushed").end = new as u32 + 1;
+    }
+    (groups, pairs, lookup)
 }
 
 #[cfg(test)]

@@ -50,32 +50,7 @@ pub fn urdf_chain(text: &str, base: &str, tip: &str) -> Result<UrdfChain, String
         .filter(|n| n.has_tag_name("joint"))
         .collect();
     check_tree(&joints)?;
-    let child_of = |link: &str| {
-        joints.iter().find(|j| {
-            j.children()
-                .find(|c| c.has_tag_name("child"))
-                .and_then(|c| c.attribute("link"))
-                == Some(link)
-        })
-    };
-    let mut path = Vec::new();
-    let mut link = tip.to_string();
-    while link != base {
-        let j = child_of(&link).ok_or_else(|| {
-            format!("no joint has link `{link}` as its child: `{tip}` does not hang from `{base}`")
-        })?;
-        if path.len() > joints.len() {
-            return Err("the joints form a cycle".into());
-        }
-        path.push(*j);
-        link = j
-            .children()
-            .find(|c| c.has_tag_name("parent"))
-            .and_then(|c| c.attribute("link"))
-            .ok_or_else(|| "a joint has no <parent link>".to_string())?
-            .to_string();
-    }
-    path.reverse();
+    let path = joint_path(&joints, base, tip)?;
     let mut out = UrdfChain {
         joints: Vec::new(),
         names: Vec::new(),
@@ -95,19 +70,7 @@ pub fn urdf_chain(text: &str, base: &str, tip: &str) -> Result<UrdfChain, String
             }
         };
         let child = |tag: &str| j.children().find(|c| c.has_tag_name(tag));
-        let origin = child("origin");
-        let xyz = match origin.and_then(|o| o.attribute("xyz")) {
-            Some(s) => numbers(s, &format!("{what} origin xyz"))?,
-            None => [0.0; 3],
-        };
-        let rpy = match origin.and_then(|o| o.attribute("rpy")) {
-            Some(s) => numbers(s, &format!("{what} origin rpy"))?,
-            None => [0.0; 3],
-        };
-        let axis = match child("axis").and_then(|a| a.attribute("xyz")) {
-            Some(s) => numbers(s, &format!("{what} axis"))?,
-            None => [1.0, 0.0, 0.0],
-        };
+        let (xyz, rpy, axis) = joint_frame(j, &what)?;
         if kind != JointKind::Fixed && axis.iter().all(|v| *v == 0.0) {
             return Err(format!("{what}: the axis is zero"));
         }
@@ -132,6 +95,62 @@ pub fn urdf_chain(text: &str, base: &str, tip: &str) -> Result<UrdfChain, String
         });
     }
     Ok(out)
+}
+
+/// The joints from `base` down to `tip`, in order from the base.
+fn joint_path<'a, 'i>(
+    joints: &[roxmltree::Node<'a, 'i>],
+    base: &str,
+    tip: &str,
+) -> Result<Vec<roxmltree::Node<'a, 'i>>, String> {
+    let link_of = |j: &roxmltree::Node, tag: &str| {
+        j.children()
+            .find(|c| c.has_tag_name(tag))
+            .and_then(|c| c.attribute("link"))
+            .map(str::to_string)
+    };
+    let mut path = Vec::new();
+    let mut link = tip.to_string();
+    while link != base {
+        let j = joints
+            .iter()
+            .find(|j| link_of(j, "child").as_deref() == Some(link.as_str()))
+            .ok_or_else(|| {
+                format!(
+                    "no joint has link `{link}` as its child: `{tip}` does not hang from `{base}`"
+                )
+            })?;
+        if path.len() > joints.len() {
+            return Err("the joints form a cycle".into());
+        }
+        path.push(*j);
+        link = link_of(j, "parent").ok_or_else(|| "a joint has no <parent link>".to_string())?;
+    }
+    path.reverse();
+    Ok(path)
+}
+
+/// A joint's `<origin xyz>`, `<origin rpy>` (zero when left out) and `<axis xyz>` (x when
+/// left out).
+type JointFrame = ([f64; 3], [f64; 3], [f64; 3]);
+
+/// Reads a joint's [`JointFrame`].
+fn joint_frame(j: roxmltree::Node, what: &str) -> Result<JointFrame, String> {
+    let child = |tag: &str| j.children().find(|c| c.has_tag_name(tag));
+    let origin = child("origin");
+    let xyz = match origin.and_then(|o| o.attribute("xyz")) {
+        Some(s) => numbers(s, &format!("{what} origin xyz"))?,
+        None => [0.0; 3],
+    };
+    let rpy = match origin.and_then(|o| o.attribute("rpy")) {
+        Some(s) => numbers(s, &format!("{what} origin rpy"))?,
+        None => [0.0; 3],
+    };
+    let axis = match child("axis").and_then(|a| a.attribute("xyz")) {
+        Some(s) => numbers(s, &format!("{what} axis"))?,
+        None => [1.0, 0.0, 0.0],
+    };
+    Ok((xyz, rpy, axis))
 }
 
 /// `<mimic joint multiplier offset>`: the leader must be an independent joint earlier on the

@@ -234,21 +234,6 @@ pub(super) fn resolve(
     params: &[(String, f64)],
 ) -> Result<Resolved, SpecError> {
     let loc = format!("kinematics `{}`", k.name);
-    let offset = |tip: &Option<Vec<String>>| -> Result<[String; 3], SpecError> {
-        match tip {
-            None => Ok(["0".into(), "0".into(), "0".into()]),
-            Some(t) => <[String; 3]>::try_from(t.clone()).map_err(|t| {
-                err(
-                    file,
-                    format!("{loc} tip"),
-                    format!(
-                        "needs 3 components (the fingertip in the last link's frame), got {}",
-                        t.len()
-                    ),
-                )
-            }),
-        }
-    };
     match (&k.chain, &k.urdf) {
         (None, None) => Ok(Resolved {
             joints: k.joints.clone(),
@@ -265,73 +250,109 @@ pub(super) fn resolve(
             exprs: None,
         }),
         (Some(_), Some(_)) => Err(err(file, &loc, "give either `chain` or `urdf`, not both")),
-        (Some(chain), None) => {
-            let joints: Vec<Joint> = chain
-                .iter()
-                .enumerate()
-                .map(|(i, j)| joint(j, &format!("{loc} chain, joint {}", i + 1), file, &k.joints))
-                .collect::<Result<_, _>>()?;
-            let moving = joints
-                .iter()
-                .filter(|j| j.kind != JointKind::Fixed && j.mimic.is_none())
-                .count();
-            if moving != k.joints.len() {
-                return Err(err(
-                    file,
-                    &loc,
-                    format!(
-                        "`joints` names {} joints, the chain has {moving} that move and mimic none",
-                        k.joints.len()
-                    ),
-                ));
-            }
-            let off = offset(&k.tip)?;
-            Ok(Resolved {
-                joints: k.joints.clone(),
-                tip: Vec::new(),
-                links: Vec::new(),
-                limits: k.limits.clone(),
-                exprs: Some(nodes(&joints, &off, params, &loc, file)?),
-                chain: Some(numeric(&joints, &off, params, &loc, file)?),
-            })
-        }
-        (None, Some(u)) => {
-            // a relative path is relative to the spec's folder
-            let path = std::path::Path::new(file)
-                .parent()
-                .map_or_else(|| u.file.clone().into(), |d| d.join(&u.file));
-            let text = read_bounded(&path).map_err(|e| {
-                err(
-                    file,
-                    format!("{loc} urdf"),
-                    format!("cannot read {}: {e}", path.display()),
-                )
-            })?;
-            let c = urdf_chain(&text, &u.base, &u.tip)
-                .map_err(|e| err(file, format!("{loc} urdf {}", u.file), e))?;
-            if !k.joints.is_empty() && k.joints != c.names {
-                return Err(err(
-                    file,
-                    &loc,
-                    format!("`joints` {:?} differ from the URDF chain's {:?} (leave `joints` out to take the URDF's)", k.joints, c.names),
-                ));
-            }
-            let off = offset(&k.tip)?;
-            let exprs = Some(nodes(&c.joints, &off, params, &loc, file)?);
-            let chain = Some(numeric(&c.joints, &off, params, &loc, file)?);
-            let limits = match (&k.limits, c.limits.iter().all(Option::is_some)) {
-                (Some(l), _) => Some(l.clone()),
-                (None, true) => Some(c.limits.iter().flatten().copied().collect()),
-                (None, false) => None,
-            };
-            Ok(Resolved {
-                joints: c.names,
-                tip: Vec::new(),
-                links: Vec::new(),
-                limits,
-                chain,
-                exprs,
-            })
-        }
+        (Some(chain), None) => resolve_chain(k, chain, file, params, &loc),
+        (None, Some(u)) => resolve_urdf(k, u, file, params, &loc),
     }
+}
+
+/// The fingertip in the last link's frame (`tip` of a chain or URDF kinematics; the origin
+/// when left out).
+fn tip_offset(k: &RawKinematics, file: &str, loc: &str) -> Result<[String; 3], SpecError> {
+    match &k.tip {
+        None => Ok(["0".into(), "0".into(), "0".into()]),
+        Some(t) => <[String; 3]>::try_from(t.clone()).map_err(|t| {
+            err(
+                file,
+                format!("{loc} tip"),
+                format!(
+                    "needs 3 components (the fingertip in the last link's frame), got {}",
+                    t.len()
+                ),
+            )
+        }),
+    }
+}
+
+/// A `chain = [...]` kinematics: its joints, whose moving, non-mimic ones must be `joints`.
+fn resolve_chain(
+    k: &RawKinematics,
+    chain: &[RawJoint],
+    file: &str,
+    params: &[(String, f64)],
+    loc: &str,
+) -> Result<Resolved, SpecError> {
+    let joints: Vec<Joint> = chain
+        .iter()
+        .enumerate()
+        .map(|(i, j)| joint(j, &format!("{loc} chain, joint {}", i + 1), file, &k.joints))
+        .collect::<Result<_, _>>()?;
+    let moving = joints
+        .iter()
+        .filter(|j| j.kind != JointKind::Fixed && j.mimic.is_none())
+        .count();
+    if moving != k.joints.len() {
+        return Err(err(
+            file,
+            loc,
+            format!(
+                "`joints` names {} joints, the chain has {moving} that move and mimic none",
+                k.joints.len()
+            ),
+        ));
+    }
+    let off = tip_offset(k, file, loc)?;
+    Ok(Resolved {
+        joints: k.joints.clone(),
+        tip: Vec::new(),
+        links: Vec::new(),
+        limits: k.limits.clone(),
+        exprs: Some(nodes(&joints, &off, params, loc, file)?),
+        chain: Some(numeric(&joints, &off, params, loc, file)?),
+    })
+}
+
+/// A `urdf = { file, base, tip }` kinematics: the chain from `base` to `tip` in the URDF (a
+/// relative path is relative to the spec's folder); its limits unless the spec gives them.
+fn resolve_urdf(
+    k: &RawKinematics,
+    u: &RawUrdf,
+    file: &str,
+    params: &[(String, f64)],
+    loc: &str,
+) -> Result<Resolved, SpecError> {
+    let path = std::path::Path::new(file)
+        .parent()
+        .map_or_else(|| u.file.clone().into(), |d| d.join(&u.file));
+    let text = read_bounded(&path).map_err(|e| {
+        err(
+            file,
+            format!("{loc} urdf"),
+            format!("cannot read {}: {e}", path.display()),
+        )
+    })?;
+    let c = urdf_chain(&text, &u.base, &u.tip)
+        .map_err(|e| err(file, format!("{loc} urdf {}", u.file), e))?;
+    if !k.joints.is_empty() && k.joints != c.names {
+        return Err(err(
+            file,
+            loc,
+            format!("`joints` {:?} differ from the URDF chain's {:?} (leave `joints` out to take the URDF's)", k.joints, c.names),
+        ));
+    }
+    let off = tip_offset(k, file, loc)?;
+    let exprs = Some(nodes(&c.joints, &off, params, loc, file)?);
+    let chain = Some(numeric(&c.joints, &off, params, loc, file)?);
+    let limits = match (&k.limits, c.limits.iter().all(Option::is_some)) {
+        (Some(l), _) => Some(l.clone()),
+        (None, true) => Some(c.limits.iter().flatten().copied().collect()),
+        (None, false) => None,
+    };
+    Ok(Resolved {
+        joints: c.names,
+        tip: Vec::new(),
+        links: Vec::new(),
+        limits,
+        chain,
+        exprs,
+    })
 }

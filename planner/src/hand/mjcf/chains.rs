@@ -141,22 +141,7 @@ pub(super) fn finger_xml(model: &HandModel, i: usize, tip_radius: f64, w: &mut S
                     limits.next(),
                 ),
             };
-            let kind = if joint.kind == JointKind::Prismatic {
-                "slide"
-            } else {
-                "hinge"
-            };
-            let range = limit
-                .map(|l| format!(" range=\"{} {}\"", num(l[0]), num(l[1])))
-                .unwrap_or_default();
-            let _ = writeln!(
-                w,
-                "{pad}<joint name=\"{name}.{}\" type=\"{kind}\" axis=\"{}\" armature=\"{}\" damping=\"{}\"{range}/>",
-                crate::xml::escape(&jn),
-                vec3(joint.axis),
-                num(ARMATURE),
-                num(DAMPING)
-            );
+            let _ = writeln!(w, "{pad}{}", joint_xml(&name, &jn, joint, limit));
         }
         // the link to the next joint (or to the fingertip)
         let next = joints.get(j + 1).map_or(*tip, |n| numbers(&n.origin));
@@ -180,6 +165,25 @@ pub(super) fn finger_xml(model: &HandModel, i: usize, tip_radius: f64, w: &mut S
     for d in (0..=depth).rev() {
         let _ = writeln!(w, "{}</body>", "  ".repeat(d + 2));
     }
+}
+
+/// A moving joint's `<joint>`: a hinge or a slide named `finger.joint`, with its range.
+fn joint_xml(finger: &str, joint_name: &str, joint: &Joint, limit: Option<&[f64; 2]>) -> String {
+    let kind = if joint.kind == JointKind::Prismatic {
+        "slide"
+    } else {
+        "hinge"
+    };
+    let range = limit
+        .map(|l| format!(" range=\"{} {}\"", num(l[0]), num(l[1])))
+        .unwrap_or_default();
+    format!(
+        "<joint name=\"{finger}.{}\" type=\"{kind}\" axis=\"{}\" armature=\"{}\" damping=\"{}\"{range}/>",
+        crate::xml::escape(joint_name),
+        vec3(joint.axis),
+        num(ARMATURE),
+        num(DAMPING)
+    )
 }
 
 /// The keyframe `start`: the object at rest at the origin, every finger's joints where the
