@@ -275,7 +275,7 @@ impl PlanDocument {
             safety: plan.settings.safety,
             mu_max: plan.mu_max,
             min_psi: plan.min_psi,
-            final_rotation: last.r,
+            final_rotation: crate::rotation::rows(&last.r),
             mu_star: plan
                 .frames
                 .iter()

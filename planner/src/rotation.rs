@@ -1,7 +1,7 @@
-//! Rotations in 3D on nalgebra (products, axis–angle rotations, cross products), plus what
-//! nalgebra lacks: the Cayley (Gibbs) chart used for the object orientation of a hand
-//! (`R = R_0 cay(q)`). Matrices travel as row-major arrays ([`Mat3`]), the form the plan
-//! document writes.
+//! Rotations in 3D as nalgebra's [`Rotation3`] (products, axis–angle rotations, cross
+//! products), plus what nalgebra lacks: the Cayley (Gibbs) chart used for the object
+//! orientation of a hand (`R = R_0 cay(q)`). The plan document writes a rotation row-major
+//! ([`rows`]).
 //!
 //! ```
 //! use planner::rotation::{cayley, cayley_inv, rodrigues};
@@ -9,44 +9,45 @@
 //! let q = cayley_inv(&r).unwrap();
 //! assert!((q[2] - (0.25f64).tan()).abs() < 1e-15); // q = tan(θ/2) · axis
 //! let back = cayley(q);
-//! assert!((back[0][1] - r[0][1]).abs() < 1e-15);
+//! assert!((back[(0, 1)] - r[(0, 1)]).abs() < 1e-15);
 //! ```
 
-use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+pub use nalgebra::Rotation3;
+use nalgebra::{Matrix3, Unit, Vector3};
 
-/// A 3 × 3 matrix, row-major: the plain-data form the plan document and the frames carry
-/// (`final_rotation` in `plan.json`); the arithmetic is nalgebra's.
-pub type Mat3 = [[f64; 3]; 3];
+/// A rotation of 3-space (an orthogonal matrix of determinant 1).
+pub type Rotation = Rotation3<f64>;
 
-/// The identity.
-pub const IDENTITY: Mat3 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
-
-fn na(a: &Mat3) -> Matrix3<f64> {
-    Matrix3::from_fn(|i, j| a[i][j])
+/// A rotation's matrix, row-major: the plain-data form the plan document writes
+/// (`final_rotation` in `plan.json`).
+pub fn rows(r: &Rotation) -> [[f64; 3]; 3] {
+    [0, 1, 2].map(|i| [0, 1, 2].map(|j| r[(i, j)]))
 }
 
-fn rows(m: &Matrix3<f64>) -> Mat3 {
-    [0, 1, 2].map(|i| [0, 1, 2].map(|j| m[(i, j)]))
+/// The rotation with the given row-major matrix (trusted to be orthogonal, as a URDF's `rpy`
+/// gives it).
+pub fn from_rows(m: [[f64; 3]; 3]) -> Rotation {
+    Rotation3::from_matrix_unchecked(Matrix3::from_fn(|i, j| m[i][j]))
 }
 
 /// `â` with `â b = a × b`.
-pub fn hat(a: [f64; 3]) -> Mat3 {
-    rows(&Vector3::from(a).cross_matrix())
+pub fn hat(a: [f64; 3]) -> Matrix3<f64> {
+    Vector3::from(a).cross_matrix()
 }
 
 /// `a b`.
-pub fn mul(a: &Mat3, b: &Mat3) -> Mat3 {
-    rows(&(na(a) * na(b)))
+pub fn mul(a: &Rotation, b: &Rotation) -> Rotation {
+    a * b
 }
 
-/// `aᵀ`.
-pub fn transpose(a: &Mat3) -> Mat3 {
-    rows(&na(a).transpose())
+/// `aᵀ` (the inverse).
+pub fn transpose(a: &Rotation) -> Rotation {
+    a.transpose()
 }
 
 /// `a x`.
-pub fn apply(a: &Mat3, x: [f64; 3]) -> [f64; 3] {
-    (na(a) * Vector3::from(x)).into()
+pub fn apply(a: &Rotation, x: [f64; 3]) -> [f64; 3] {
+    (a * Vector3::from(x)).into()
 }
 
 /// `a × b`.
@@ -60,34 +61,34 @@ pub fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 
 /// Largest entry of `|a − b|`.
-pub fn distance(a: &Mat3, b: &Mat3) -> f64 {
-    (na(a) - na(b)).amax()
+pub fn distance(a: &Rotation, b: &Rotation) -> f64 {
+    (a.matrix() - b.matrix()).amax()
 }
 
 /// The rotation by `angle` about the unit `axis`: `e^{θ ω̂}` (Rodrigues), by nalgebra.
-pub fn rodrigues(axis: [f64; 3], angle: f64) -> Mat3 {
+pub fn rodrigues(axis: [f64; 3], angle: f64) -> Rotation {
     let axis = Unit::new_unchecked(Vector3::from(axis));
-    rows(Rotation3::from_axis_angle(&axis, angle).matrix())
+    Rotation3::from_axis_angle(&axis, angle)
 }
 
 /// The Cayley map `cay(q) = I + 2 (q̂ + q̂²) / (1 + q·q)`: the rotation by `2 atan‖q‖` about
 /// `q/‖q‖` (nalgebra has no Cayley chart).
-pub fn cayley(q: [f64; 3]) -> Mat3 {
+pub fn cayley(q: [f64; 3]) -> Rotation {
     let v = Vector3::from(q);
     let w = v.cross_matrix();
-    rows(&(Matrix3::identity() + (w + w * w) * (2.0 / (1.0 + v.dot(&v)))))
+    Rotation3::from_matrix_unchecked(Matrix3::identity() + (w + w * w) * (2.0 / (1.0 + v.dot(&v))))
 }
 
 /// The inverse Cayley map `q = vee(R − Rᵀ) / (1 + tr R)`; `None` for a half turn.
-pub fn cayley_inv(r: &Mat3) -> Option<[f64; 3]> {
-    let d = 1.0 + r[0][0] + r[1][1] + r[2][2];
+pub fn cayley_inv(r: &Rotation) -> Option<[f64; 3]> {
+    let d = 1.0 + r[(0, 0)] + r[(1, 1)] + r[(2, 2)];
     if d.abs() < 1e-9 {
         return None;
     }
     Some([
-        (r[2][1] - r[1][2]) / d,
-        (r[0][2] - r[2][0]) / d,
-        (r[1][0] - r[0][1]) / d,
+        (r[(2, 1)] - r[(1, 2)]) / d,
+        (r[(0, 2)] - r[(2, 0)]) / d,
+        (r[(1, 0)] - r[(0, 1)]) / d,
     ])
 }
 

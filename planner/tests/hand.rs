@@ -8,16 +8,17 @@
 mod common;
 
 use common::{egg_text, plan, point_egg, spec, with};
+use nalgebra::Matrix3;
 use planner::hand::{Hand, HandModel, HandPlan, HandSpec};
-use planner::rotation::{distance, hat, mul, rodrigues, Mat3, IDENTITY};
+use planner::rotation::{distance, hat, rodrigues, Rotation};
 use planner::stratified::Layout;
 
 /// Re-simulate the plan's segments on the physical model: the object as a rotation matrix and
 /// position, each finger's `(u, v, h)`; check contacts and sliding; return the final pose, the
 /// largest μ* and the rotation path (the angle each segment turns the object by, summed).
-fn verify(model: &HandModel, layout: &Layout, p: &HandPlan) -> (Mat3, f64, f64) {
+fn verify(model: &HandModel, layout: &Layout, p: &HandPlan) -> (Rotation, f64, f64) {
     let nf = model.hand.fingers.len();
-    let mut r = IDENTITY;
+    let mut r = Matrix3::<f64>::identity();
     let mut pos = [0.0; 3];
     let mut f: Vec<[f64; 3]> = p.frames[0].fingers.clone();
     let mut worst_mu = 0.0f64;
@@ -57,13 +58,9 @@ fn verify(model: &HandModel, layout: &Layout, p: &HandPlan) -> (Mat3, f64, f64) 
             let steps = 64;
             let h = seg.duration / steps as f64;
             let wh = hat(w);
-            let d = |r: &Mat3| mul(r, &wh);
+            let d = |r: &Matrix3<f64>| r * wh;
             for _ in 0..steps {
-                let add = |a: &Mat3, b: &Mat3, s: f64| {
-                    let mut c = *a;
-                    (0..9).for_each(|q| c[q / 3][q % 3] += s * b[q / 3][q % 3]);
-                    c
-                };
+                let add = |a: &Matrix3<f64>, b: &Matrix3<f64>, s: f64| a + b * s;
                 let k1 = d(&r);
                 let k2 = d(&add(&r, &k1, h / 2.0));
                 let k3 = d(&add(&r, &k2, h / 2.0));
@@ -74,8 +71,8 @@ fn verify(model: &HandModel, layout: &Layout, p: &HandPlan) -> (Mat3, f64, f64) 
                 r = add(&s, &k4, h / 6.0);
             }
             // the angle of Rᵀ_0 R (each segment turns by less than π here)
-            let d = mul(&planner::rotation::transpose(&r0), &r);
-            let tr = d[0][0] + d[1][1] + d[2][2];
+            let d = r0.transpose() * r;
+            let tr = d.trace();
             path += (0.5 * (tr - 1.0)).clamp(-1.0, 1.0).acos();
         }
         // the stratum's contacts hold and do not slide
@@ -103,7 +100,7 @@ fn verify(model: &HandModel, layout: &Layout, p: &HandPlan) -> (Mat3, f64, f64) 
         assert!(mu < model.hand.mu, "segment {k}: μ* = {mu}");
         worst_mu = worst_mu.max(mu);
     }
-    (r, worst_mu, path)
+    (Rotation::from_matrix_unchecked(r), worst_mu, path)
 }
 
 #[test]
@@ -118,7 +115,7 @@ fn egg_full_turn_in_ten_subsegments() {
     assert!((path - turn).abs() < 1e-6, "rotation path {path}");
     assert!((p.rotation_path - path).abs() < 1e-6, "{}", p.rotation_path);
     // full turn: the object is back where it started
-    assert!(distance(&r, &IDENTITY) < 1e-6, "{r:?}");
+    assert!(distance(&r, &Rotation::identity()) < 1e-6, "{r:?}");
     assert!(
         distance(
             &r,
@@ -325,7 +322,9 @@ fn bottom_stratum_motions_satisfy_the_grasp_constraint() {
     let nf = model.hand.fingers.len();
     let mut x = vec![0.0; 6 + 3 * nf];
     for i in 0..nf {
-        let uv = model.nominal_contact(i, &IDENTITY, None).unwrap();
+        let uv = model
+            .nominal_contact(i, &Rotation::identity(), None)
+            .unwrap();
         let s = Hand::finger_state(i);
         x[s..s + 2].copy_from_slice(&uv);
     }
@@ -380,7 +379,7 @@ fn bottom_stratum_motions_satisfy_the_grasp_constraint() {
         // the contact frame is orthonormal with the outward normal last
         let (p, f) = model.contact_frame(&x, i);
         assert!((p[0] - contacts[i].p[0]).abs() < 1e-15);
-        assert!((f[0][2] + contacts[i].n[0]).abs() < 1e-12);
+        assert!((f[(0, 2)] + contacts[i].n[0]).abs() < 1e-12);
     }
 }
 

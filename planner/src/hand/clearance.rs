@@ -20,7 +20,8 @@
 //! ```
 
 use super::model::{HandError, HandModel};
-use crate::rotation::{apply, dot, transpose, Mat3};
+use crate::rotation::{apply, dot, transpose, Rotation};
+use nalgebra::Vector3;
 
 /// Points checked per link.
 const PER_LINK: usize = 8;
@@ -39,7 +40,7 @@ impl HandModel {
     /// The clearance of finger `i` at joint angles `theta` from the object at orientation `r`
     /// and position `p`: the least signed distance of its links to the surface (module docs),
     /// and which link (1-based from the base) has it.
-    pub fn clearance(&self, i: usize, theta: &[f64], r: &Mat3, p: [f64; 3]) -> (f64, usize) {
+    pub fn clearance(&self, i: usize, theta: &[f64], r: &Rotation, p: [f64; 3]) -> (f64, usize) {
         let pts = self.forward(i, theta);
         let rt = transpose(r);
         let mut worst = (f64::INFINITY, 0);
@@ -52,7 +53,11 @@ impl HandModel {
                 let t = (s + usize::from(!last)) as f64 / PER_LINK as f64;
                 let q = apply(
                     &rt,
-                    sub([0, 1, 2].map(|j| w[0][j] + t * (w[1][j] - w[0][j])), p),
+                    sub(
+                        (Vector3::from(w[0]) + (Vector3::from(w[1]) - Vector3::from(w[0])) * t)
+                            .into(),
+                        p,
+                    ),
                 );
                 // no nearer than the sphere around the object's surface points allows
                 if dot(q, q).sqrt() - self.surface.bounding_radius() >= worst.0 {
@@ -138,8 +143,8 @@ fn segment_distance(p0: [f64; 3], p1: [f64; 3], q0: [f64; 3], q1: [f64; 3]) -> f
             0.0
         };
     }
-    let pc = [0, 1, 2].map(|k| p0[k] + s * d1[k]);
-    let qc = [0, 1, 2].map(|k| q0[k] + t * d2[k]);
+    let pc = (Vector3::from(p0) + Vector3::from(d1) * s).into();
+    let qc = (Vector3::from(q0) + Vector3::from(d2) * t).into();
     let d = sub(pc, qc);
     dot(d, d).sqrt()
 }

@@ -4,7 +4,7 @@
 
 use super::settings::PlanSettings;
 use crate::grasp::ContactForce;
-use crate::rotation::Mat3;
+use crate::rotation::Rotation;
 use crate::stratified::StratSegment;
 use std::time::Duration;
 
@@ -14,7 +14,7 @@ pub struct Frame {
     /// Time since the start.
     pub t: f64,
     /// Object orientation.
-    pub r: Mat3,
+    pub r: Rotation,
     /// Object position.
     pub p: [f64; 3],
     /// `(u_i, v_i, h_i)` of every finger.
@@ -108,7 +108,7 @@ pub struct Resume {
     /// The next subsegment of the task (0-based).
     pub subsegment: usize,
     /// The measured object orientation (world; the task's start is the identity).
-    pub rotation: Mat3,
+    pub rotation: Rotation,
     /// The measured object position.
     pub position: [f64; 3],
     /// Every finger's measured contact `(u, v)` on the object.

@@ -28,6 +28,7 @@ use super::Task;
 use crate::stratified::Layout;
 use lie_core::eval::{InterpretedSystem, SystemEval};
 use lie_core::stratified::StratifiedExtension;
+use nalgebra::Vector3;
 use std::path::Path;
 
 /// The parts of a generated hand planner, as the generated module passes them (see
@@ -190,7 +191,7 @@ impl HandPlanner {
     pub fn targets_at(
         &self,
         s: &super::trajectory::Sample,
-        rotation: &crate::rotation::Mat3,
+        rotation: &crate::rotation::Rotation,
         position: [f64; 3],
     ) -> Vec<[f64; 3]> {
         use crate::rotation::{apply, transpose};
@@ -202,9 +203,9 @@ impl HandPlanner {
                 let (c, n) = self.model.surface(u, v);
                 let f = apply(&back, s.forces[i]);
                 let h = h + self.model.hand.radius;
-                let local = [0, 1, 2].map(|j| c[j] + h * n[j] + f[j] / k);
-                let w = apply(rotation, local);
-                [0, 1, 2].map(|j| position[j] + w[j])
+                let local = Vector3::from(c) + Vector3::from(n) * h + Vector3::from(f) / k;
+                let w = apply(rotation, local.into());
+                (Vector3::from(position) + Vector3::from(w)).into()
             })
             .collect()
     }

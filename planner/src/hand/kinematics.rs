@@ -3,12 +3,16 @@
 //! warm start, or the branch whose links clear the object most ([`super::clearance`]).
 
 use super::model::{HandError, HandModel};
-use crate::rotation::{apply, dot, transpose, Mat3};
+use crate::rotation::{apply, dot, transpose, Rotation};
+use nalgebra::Vector3;
 
 impl HandModel {
-    pub(crate) fn base_frame(&self, i: usize) -> (Mat3, [f64; 3]) {
+    pub(crate) fn base_frame(&self, i: usize) -> (Rotation, [f64; 3]) {
         let f = &self.hand.fingers[i];
-        (strata_spec::chain::rpy_matrix(f.rpy), f.base)
+        (
+            crate::rotation::from_rows(strata_spec::chain::rpy_matrix(f.rpy)),
+            f.base,
+        )
     }
 
     /// Forward kinematics of finger `i`: the first link's start (the base, or the first
@@ -51,7 +55,7 @@ impl HandModel {
         &self,
         i: usize,
         target: [f64; 3],
-        r: &Mat3,
+        r: &Rotation,
         p: [f64; 3],
         what: &str,
     ) -> Result<Vec<f64>, HandError> {
@@ -160,11 +164,7 @@ impl HandModel {
             finger: f.name.clone(),
             what: what.into(),
             target,
-            distance: dot(
-                [0, 1, 2].map(|k| target[k] - b[k]),
-                [0, 1, 2].map(|k| target[k] - b[k]),
-            )
-            .sqrt(),
+            distance: (Vector3::from(target) - Vector3::from(b)).norm(),
             residual: best.0,
         })
     }
@@ -179,7 +179,7 @@ impl HandModel {
         self.geometry
             .tip_jacobian(k, theta, self.surface.params(), &mut jv);
         let local = nalgebra::DMatrix::from_column_slice(3, nj, &jv);
-        let rm = nalgebra::Matrix3::from_fn(|a, b| r[a][b]);
+        let rm = *r.matrix();
         nalgebra::DMatrix::from_fn(3, nj, |a, c| {
             (0..3).map(|b| rm[(a, b)] * local[(b, c)]).sum()
         })
@@ -187,7 +187,10 @@ impl HandModel {
 
     fn newton_ik(&self, i: usize, target: [f64; 3], mut th: Vec<f64>) -> (f64, Vec<f64>) {
         let (r, b) = self.base_frame(i);
-        let local = apply(&transpose(&r), [0, 1, 2].map(|k| target[k] - b[k]));
+        let local = apply(
+            &transpose(&r),
+            (Vector3::from(target) - Vector3::from(b)).into(),
+        );
         let k = self.hand.fingers[i].kinematics;
         let nj = th.len();
         let centre = self.limit_centre(k, nj);
@@ -198,7 +201,7 @@ impl HandModel {
             self.geometry
                 .chain_points(k, &th, self.surface.params(), &mut o);
             let tip = &o[o.len() - 3..];
-            let e = [0, 1, 2].map(|k| local[k] - tip[k]);
+            let e: [f64; 3] = (Vector3::from(local) - Vector3::from_column_slice(tip)).into();
             res = dot(e, e).sqrt();
             self.geometry
                 .tip_jacobian(k, &th, self.surface.params(), &mut jv);

@@ -33,7 +33,8 @@
 use super::hand_plan::HandPlan;
 use super::model::{HandError, HandModel};
 use super::trajectory::Trajectory;
-use crate::rotation::{cross, dot, Mat3};
+use crate::rotation::{cross, dot, Rotation};
+use nalgebra::Vector3;
 use std::fmt::Write;
 
 mod chains;
@@ -99,7 +100,8 @@ fn mesh(model: &HandModel) -> Mesh {
     }
     // orient every face outward (away from the centroid of the vertices)
     let n = vs.len() as f64;
-    let centroid = [0, 1, 2].map(|k| vs.iter().map(|v| v[k]).sum::<f64>() / n);
+    let centroid: [f64; 3] =
+        (vs.iter().map(|v| Vector3::from(*v)).sum::<Vector3<f64>>() / n).into();
     for f in &mut faces {
         let (a, b, c) = (vs[f[0]], vs[f[1]], vs[f[2]]);
         let nrm = cross(sub(b, a), sub(c, a));
@@ -166,13 +168,13 @@ fn vec3(v: [f64; 3]) -> String {
 /// point fingers).
 fn centre(traj: &Trajectory, s: usize, i: usize, extra: f64) -> [f64; 3] {
     let x = &traj.samples[s];
-    [0, 1, 2].map(|k| x.targets[i][k] + extra * x.normals[i][k])
+    (Vector3::from(x.targets[i]) + Vector3::from(x.normals[i]) * extra).into()
 }
 
 /// Where finger `i`'s sphere starts: touching the object at the first sample's contact.
 fn rest(traj: &Trajectory, i: usize, extra: f64) -> [f64; 3] {
     let x = &traj.samples[0];
-    [0, 1, 2].map(|k| x.tips[i][k] + extra * x.normals[i][k])
+    (Vector3::from(x.tips[i]) + Vector3::from(x.normals[i]) * extra).into()
 }
 
 /// The MJCF model of the hand's object and fingertips (see the module docs), with the
@@ -332,16 +334,16 @@ fn is_soft(model: &HandModel) -> bool {
 }
 
 /// The angles `(a, b, c)` of the hinge chain x, y, z with `R = R_x(a) R_y(b) R_z(c)`.
-fn xyz_angles(r: &Mat3) -> [f64; 3] {
-    let b = r[0][2].clamp(-1.0, 1.0).asin();
-    let a = (-r[1][2]).atan2(r[2][2]);
-    let c = (-r[0][1]).atan2(r[0][0]);
+fn xyz_angles(r: &Rotation) -> [f64; 3] {
+    let b = r[(0, 2)].clamp(-1.0, 1.0).asin();
+    let a = (-r[(1, 2)]).atan2(r[(2, 2)]);
+    let c = (-r[(0, 1)]).atan2(r[(0, 0)]);
     [a, b, c]
 }
 
 /// Unit quaternion `(w, x, y, z)` of a rotation matrix (Shepperd's method, by nalgebra).
-fn quaternion(r: &Mat3) -> [f64; 4] {
-    let m = nalgebra::Matrix3::from_fn(|a, b| r[a][b]);
+fn quaternion(r: &Rotation) -> [f64; 4] {
+    let m = *r.matrix();
     let q = nalgebra::UnitQuaternion::from_matrix(&m);
     [q.w, q.i, q.j, q.k]
 }

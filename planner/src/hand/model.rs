@@ -6,7 +6,8 @@ use super::data::HandData;
 use super::spec::{Hand, HandSpec};
 use super::{HandGeometry, Surface, TapeGeometry};
 use crate::grasp::{least_friction_with, squeeze, Contact, ContactForce, GraspError};
-use crate::rotation::{apply, cayley, mul, transpose, Mat3};
+use crate::rotation::{apply, cayley, mul, transpose, Rotation};
+use nalgebra::Vector3;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -91,20 +92,20 @@ impl HandModel {
         let s = Hand::finger_state(i);
         let (c, n) = self.surface(x[s], x[s + 1]);
         let h = x[s + 2] + self.hand.radius;
-        [0, 1, 2].map(|k| c[k] + h * n[k])
+        (Vector3::from(c) + Vector3::from(n) * h).into()
     }
 
     /// The object orientation `R_0 cay(q)` of state `x` in the chart at `r0` (the rotation
     /// inputs are the body angular velocity, `Ṙ = R ω̂`; see [`super::hand_system`]).
-    pub fn orientation(x: &[f64], r0: &Mat3) -> Mat3 {
+    pub fn orientation(x: &[f64], r0: &Rotation) -> Rotation {
         mul(r0, &cayley([x[3], x[4], x[5]]))
     }
 
     /// Fingertip `i` in the world for state `x` in the chart at `r0`.
-    pub fn tip_world(&self, x: &[f64], r0: &Mat3, i: usize) -> [f64; 3] {
+    pub fn tip_world(&self, x: &[f64], r0: &Rotation, i: usize) -> [f64; 3] {
         let r = Self::orientation(x, r0);
         let t = apply(&r, self.tip_object(x, i));
-        [0, 1, 2].map(|k| x[k] + t[k])
+        (Vector3::new(x[0], x[1], x[2]) + Vector3::from(t)).into()
     }
 
     /// Which fingers touch the object in `x` (`|h_i| ≤` [`Self::contact_tol`]).
@@ -213,11 +214,10 @@ impl HandModel {
 
     /// Contact frame of finger `i` in the object frame: the contact point and the columns
     /// `(c_u/‖c_u‖, n × c_u/‖c_u‖, n)` with `n` the outward normal.
-    pub fn contact_frame(&self, x: &[f64], i: usize) -> ([f64; 3], Mat3) {
+    pub fn contact_frame(&self, x: &[f64], i: usize) -> ([f64; 3], Rotation) {
         let s = Hand::finger_state(i);
         let (c, r) = self.surface.frame(x[s], x[s + 1]);
-        let m = r.matrix();
-        (c.into(), [0, 1, 2].map(|i| [0, 1, 2].map(|j| m[(i, j)])))
+        (c.into(), r)
     }
 
     /// The nominal contact `(u, v)` of finger `i` for the object at orientation `r`: where its
@@ -228,7 +228,7 @@ impl HandModel {
     pub fn nominal_contact(
         &self,
         i: usize,
-        r: &Mat3,
+        r: &Rotation,
         guess: Option<[f64; 2]>,
     ) -> Result<[f64; 2], HandError> {
         let f = &self.hand.fingers[i];

@@ -17,7 +17,7 @@ use super::Task;
 use crate::hand::Hand;
 use crate::hand::{HandError, HandModel};
 use crate::plan::PlanError;
-use crate::rotation::{cayley_inv, mul, rodrigues, transpose, Mat3};
+use crate::rotation::{cayley_inv, mul, rodrigues, transpose, Rotation};
 use crate::stratified::{Layout, StratPlan, StratifiedPlanner};
 use lie_core::eval::SystemEval;
 use std::cell::RefCell;
@@ -100,7 +100,7 @@ struct Run<'a, 'd> {
     /// The first subsegment planned.
     first: usize,
     /// The chart's centre `R_0` and the state in that chart.
-    r0: Mat3,
+    r0: Rotation,
     x: Vec<f64>,
     joints: Vec<Vec<f64>>,
     clearance: Vec<f64>,
@@ -156,7 +156,7 @@ impl<'a, 'd> Run<'a, 'd> {
         let t_kin = Instant::now();
         let nf = model.hand.fingers.len();
         let (r0, x, first) = match resume {
-            None => (crate::rotation::IDENTITY, model.nominal_state()?, 0),
+            None => (Rotation::identity(), model.nominal_state()?, 0),
             Some(m) => (m.rotation, resumed_state(m, nf)?, m.subsegment),
         };
         let p0 = [x[0], x[1], x[2]];

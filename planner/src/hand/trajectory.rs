@@ -28,8 +28,9 @@ use super::hand_plan::{Frame, HandPlan};
 use super::model::{HandError, HandModel};
 use super::plan_rotation::HandSystems;
 use super::Hand;
-use crate::rotation::{apply, Mat3};
+use crate::rotation::{apply, Rotation};
 use crate::stratified::{simulate_strata, Role, StratSegment};
+use nalgebra::Vector3;
 
 /// One sample of a hand trajectory (world frame).
 #[derive(Clone, Debug)]
@@ -41,7 +42,7 @@ pub struct Sample {
     /// The segment being executed (`None` for the start).
     pub segment: Option<usize>,
     /// Object orientation.
-    pub rotation: Mat3,
+    pub rotation: Rotation,
     /// Object position.
     pub position: [f64; 3],
     /// Every fingertip ([`HandModel::tip_object`] in the world: the contact point lifted by
@@ -62,7 +63,7 @@ pub struct Sample {
     /// Every fingertip's orientation (world frame; the identity at the start): a touching
     /// fingertip spins with the object about the contact normal, at `(ω · n) n`, so a soft
     /// contact transmits torsion without slipping (see [`spin`]); otherwise it only translates.
-    pub spins: Vec<Mat3>,
+    pub spins: Vec<Rotation>,
 }
 
 /// A sampled hand trajectory (see the module docs).
@@ -148,7 +149,7 @@ impl Sampler<'_> {
         t: f64,
         segment: Option<usize>,
         y: &[f64],
-        r0: &Mat3,
+        r0: &Rotation,
         f: &[[f64; 3]],
     ) -> Result<(), HandError> {
         let model: &HandModel = self.model;
@@ -175,7 +176,7 @@ impl Sampler<'_> {
         for (i, fi) in f.iter().enumerate().take(nf) {
             let (tip, n) = (tips[i], normals[i]);
             let internal = apply(&r, *fi).map(|c| c * model.hand.squeeze);
-            let fw = [0, 1, 2].map(|c| internal[c] + carry[i][c]);
+            let fw: [f64; 3] = (Vector3::from(internal) + Vector3::from(carry[i])).into();
             if contact[i] {
                 let need =
                     least_scale(internal, carry[i], n, self.planning_mu).unwrap_or(f64::INFINITY);
@@ -184,7 +185,7 @@ impl Sampler<'_> {
                 }
             }
             self.place_finger(i, tip, &r, p, &what(segment))?;
-            targets.push([0, 1, 2].map(|k| tip[k] + fw[k] / model.hand.stiffness));
+            targets.push((Vector3::from(tip) + Vector3::from(fw) / model.hand.stiffness).into());
             if contact[i] {
                 self.note_cone_use(fw, n);
             }
@@ -233,7 +234,9 @@ impl Sampler<'_> {
         let mix = |w: f64| -> Vec<[f64; 3]> {
             fa.iter()
                 .zip(&fb)
-                .map(|(p, q)| [0, 1, 2].map(|c| p[c] + w * (q[c] - p[c])))
+                .map(|(p, q)| {
+                    (Vector3::from(*p) + (Vector3::from(*q) - Vector3::from(*p)) * w).into()
+                })
                 .collect()
         };
         let delta = joint_delta(a, b);
@@ -340,7 +343,7 @@ impl Sampler<'_> {
             })
             .collect();
         let at: Vec<[f64; 3]> = (0..tips.len())
-            .map(|i| [0, 1, 2].map(|k| tips[i][k] - hand.radius * normals[i][k]))
+            .map(|i| (Vector3::from(tips[i]) - Vector3::from(normals[i]) * hand.radius).into())
             .collect();
         balance_load(&at, &weights, p, hand.load)
     }
@@ -351,7 +354,7 @@ impl Sampler<'_> {
         &mut self,
         i: usize,
         tip: [f64; 3],
-        r: &Mat3,
+        r: &Rotation,
         p: [f64; 3],
         what: &str,
     ) -> Result<(), HandError> {
@@ -374,8 +377,7 @@ impl Sampler<'_> {
     fn note_cone_use(&mut self, fw: [f64; 3], n: [f64; 3]) {
         let hand = &self.model.hand;
         let fn_ = -crate::rotation::dot(fw, n);
-        let ft = [0, 1, 2].map(|c| fw[c] + fn_ * n[c]);
-        let ft = crate::rotation::dot(ft, ft).sqrt();
+        let ft = (Vector3::from(fw) + Vector3::from(n) * fn_).norm();
         if fn_ > 1e-9 * hand.squeeze || ft > 1e-9 * hand.squeeze {
             let used = ft / (hand.mu * fn_.max(0.0));
             self.out.cone_use = self.out.cone_use.max(used);
@@ -406,7 +408,7 @@ pub fn balance_load(
             f64::from(u8::from(row == c))
         } else {
             // (x − p) × e_c, component row − 3
-            let a = [0, 1, 2].map(|j| tips[k][j] - p[j]);
+            let a = (Vector3::from(tips[k]) - Vector3::from(p)).into();
             let mut e = [0.0; 3];
             e[c] = 1.0;
             crate::rotation::cross(a, e)[row - 3]
@@ -546,10 +548,9 @@ fn load_error(model: &HandModel, need: f64, finger: usize, segment: Option<usize
 pub fn least_scale(a: [f64; 3], b: [f64; 3], n: [f64; 3], mu: f64) -> Option<f64> {
     let margin = |f: [f64; 3]| {
         let fn_ = -crate::rotation::dot(f, n);
-        let ft = [0, 1, 2].map(|c| f[c] + fn_ * n[c]);
-        mu * fn_ - crate::rotation::dot(ft, ft).sqrt()
+        mu * fn_ - (Vector3::from(f) + Vector3::from(n) * fn_).norm()
     };
-    let g = |al: f64| margin([0, 1, 2].map(|c| al * a[c] + b[c]));
+    let g = |al: f64| margin((Vector3::from(a) * al + Vector3::from(b)).into());
     if g(1.0) >= 0.0 {
         return Some(1.0);
     }
@@ -580,13 +581,12 @@ pub fn least_scale(a: [f64; 3], b: [f64; 3], n: [f64; 3], mu: f64) -> Option<f64
 /// through the contact leaves the material velocity at the contact unchanged, so the rolling
 /// of [`super::hand_system`] still holds.
 pub fn spin(samples: &mut [Sample]) {
-    use nalgebra::{Matrix3, Rotation3, Vector3};
+    use nalgebra::{Rotation3, Vector3};
     let nf = samples.first().map_or(0, |s| s.tips.len());
     let mut tips = vec![Rotation3::<f64>::identity(); nf];
-    let mat = |r: &Mat3| Rotation3::from_matrix_unchecked(Matrix3::from_fn(|a, b| r[a][b]));
     for k in 0..samples.len() {
         if k > 0 {
-            let step = mat(&samples[k].rotation) * mat(&samples[k - 1].rotation).inverse();
+            let step = samples[k].rotation * samples[k - 1].rotation.inverse();
             // through the quaternion: robust where the step is (nearly) the identity
             let theta = nalgebra::UnitQuaternion::from_rotation_matrix(&step).scaled_axis();
             for (i, tip) in tips.iter_mut().enumerate() {
@@ -596,9 +596,6 @@ pub fn spin(samples: &mut [Sample]) {
                 }
             }
         }
-        samples[k].spins = tips
-            .iter()
-            .map(|t| [0, 1, 2].map(|a| [0, 1, 2].map(|b| t[(a, b)])))
-            .collect();
+        samples[k].spins = tips.clone();
     }
 }
