@@ -178,6 +178,14 @@ fn hand_fn(h: &Hand) -> TokenStream {
             quote!(Some(::planner::hand::Servo { kp: #kp, kd: #kd, torque_limit: #tl }))
         }
     };
+    let weight = match &h.weight {
+        None => quote!(None),
+        Some(w) => {
+            let m = f(w.mass);
+            let g = w.gravity.map(f);
+            quote!(Some(::planner::hand::Weight { mass: #m, gravity: [#(#g),*] }))
+        }
+    };
     let (vs, va, dw) = (
         f(h.motion.joint_speed),
         f(h.motion.joint_acceleration),
@@ -205,6 +213,7 @@ fn hand_fn(h: &Hand) -> TokenStream {
                 task: #t,
                 motion: ::planner::hand::Motion { joint_speed: #vs, joint_acceleration: #va, dwell: #dw },
                 servo: #servo,
+                weight: #weight,
             }
         }
     }

@@ -26,7 +26,8 @@
 //! | `name`, `parameters` | hand name; named constants usable in every expression |
 //! | `[object] surface` | `c(u, v)`: three expressions over `u`, `v` and the parameters (object frame) |
 //! | `[object] u` | `[low, high]`: the open range of `u` inside which the chart is regular (default ±1.5) |
-//! | `[object] load` | optional constant external force on the object, world frame (e.g. its weight `[0, 0, -m g]`): the commanded finger forces balance it on top of the squeeze (default none) |
+//! | `[object] load` | optional constant external force on the object, world frame: the commanded finger forces balance it on top of the squeeze (default none) |
+//! | `[object] mass`, `gravity` | optional, the object's weight ([`Weight`]): `mass` (> 0) and `gravity` (the acceleration in the hand's frame, default `[0, 0, -9.80665]`: palm up); the fingers carry `load + m (g − a)` at every sample, `a` the object's acceleration under the time law; the MuJoCo export gives the object this mass and gravity |
 //! | `[[kinematics]]` | `name`, `joints` (at least three for a fingertip to reach points in space), `tip` (fingertip in the base frame), optional `links` (intermediate points, drawn and checked against the object), optional `limits` (`[low, high]` per joint, radians or lengths: every planned configuration keeps them). Or as joints, URDF-style ([`crate::chain`]): `chain = [{ type = "revolute" \| "continuous" \| "prismatic" \| "fixed", origin = [x, y, z] (numbers or parameters), rpy = [r, p, y], axis = [x, y, z] }, …]` with `joints` naming those that move and `tip` the fingertip in the last link's frame; or `urdf = { file, base, tip }`: the chain between two links of a URDF file (relative to the spec), its joint names and limits with it |
 //! | `[hand]` | optional, a whole hand from one URDF: `urdf` (file, relative to the spec), `palm` (the link every finger hangs from), `pose = { xyz, rpy }` (the palm link's frame relative to the object at rest); its fingers give `tip_link` instead of `kinematics` and `base` |
 //! | `[[finger]]` | `name`, `kinematics`, `base` (world position), `yaw` (base rotation about z, radians) or `rpy` (roll, pitch, yaw: `R_z R_y R_x`); with `[hand]` (see `whole_hand`): `tip_link` (the finger's last link; its collision sphere gives the contact point and the fingertip radius) and optional `contact` (the contact point in that link); `ray` (world direction from the object centre on which its nominal contact lies), optional `guess` (joint angles, radians, where inverse kinematics starts first). Of the branches (e.g. elbow up or down) the planner takes the one whose links clear the object most at the start and follows it continuously; a link inside the object anywhere refuses the plan; joint `limits` pin a branch |
@@ -110,6 +111,10 @@ struct RawObject {
     u: [f64; 2],
     #[serde(default)]
     load: Option<[f64; 3]>,
+    #[serde(default)]
+    mass: Option<f64>,
+    #[serde(default)]
+    gravity: Option<[f64; 3]>,
 }
 
 fn default_u() -> [f64; 2] {
@@ -135,6 +140,8 @@ struct RawKinematics {
 }
 
 mod chain_spec;
+mod weight;
+pub use weight::{Weight, STANDARD_GRAVITY};
 mod checks;
 mod contact;
 mod whole_hand;
@@ -270,9 +277,12 @@ pub struct Hand {
     pub surface: [String; 3],
     /// Range of `u` (open) inside which the chart is used.
     pub u_range: [f64; 2],
-    /// A constant external force on the object (world frame, e.g. its weight; default zero):
-    /// the fingers' commanded forces balance it on top of the squeeze.
+    /// A constant external force on the object (world frame; default zero): the fingers'
+    /// commanded forces balance it on top of the squeeze.
     pub load: [f64; 3],
+    /// The object's mass and gravity (`[object] mass`, `gravity`), if given: its weight and
+    /// inertia are carried on top of `load`.
+    pub weight: Option<Weight>,
     /// Kinematic chains.
     pub kinematics: Vec<Kinematics>,
     /// Fingers.
@@ -528,6 +538,7 @@ impl HandSpec {
         if load.iter().any(|v| !v.is_finite()) {
             return Err(err(file, "object load", "must be three finite numbers"));
         }
+        let weight = weight::weight(&raw.object, file)?;
         let task = raw
             .task
             .map(|t| Task::new(t.axis, t.angle, t.subsegments))
@@ -551,6 +562,7 @@ impl HandSpec {
             surface: [0, 1, 2].map(|k| raw.object.surface[k].clone()),
             u_range: raw.object.u,
             load,
+            weight,
             kinematics,
             fingers,
             model,

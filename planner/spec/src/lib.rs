@@ -42,7 +42,7 @@ mod uv_grid;
 
 pub use degree::{hand_degree, least_degree, DegreeError, RankFailure, MAX_DEGREE};
 pub use geometry::{HandGeometry, TapeGeometry};
-pub use hand_spec::{ChainExprs, ContactModel, Finger, Hand, HandSpec, Kinematics};
+pub use hand_spec::{ChainExprs, ContactModel, Finger, Hand, HandSpec, Kinematics, Weight};
 pub use layout::{Layout, StratumLayout};
 pub use load::{load, parse, Spec};
 pub use motion::Motion;

@@ -191,7 +191,7 @@ pub fn model_xml(model: &HandModel, traj: &Trajectory) -> Result<String, HandErr
     let _ = writeln!(
         w,
         "    <light pos=\"0 0 6\" dir=\"0 0 -1\"/>\n    <body name=\"object\">\n      <freejoint name=\"object\"/>\n      <geom name=\"object\" type=\"mesh\" mesh=\"object\" mass=\"{}\" rgba=\"0.9 0.8 0.6 1\"/>\n    </body>",
-        num(OBJECT_MASS)
+        num(object_mass(model))
     );
     let chained = chains::chains(model).is_some();
     if chained {
@@ -241,9 +241,13 @@ fn header_xml(model: &HandModel, vs: &[[f64; 3]], faces: &[[usize; 3]], w: &mut 
     );
     let _ = writeln!(w, "<mujoco model=\"{}\">", crate::xml::escape(&h.name));
     let _ = writeln!(w, "  <compiler angle=\"radian\"/>");
-    // the spec's load on the object as gravity on its mass (the fingertips' servos hold their
-    // own small weight)
-    let g = h.load.map(|c| c / OBJECT_MASS);
+    // the spec's weight and load on the object as gravity on its mass, `g + load / m` (the
+    // fingertips' servos hold their own small weight)
+    let m = object_mass(model);
+    let g = match h.weight {
+        None => h.load.map(|c| c / m),
+        Some(wt) => [0, 1, 2].map(|k| wt.gravity[k] + h.load[k] / m),
+    };
     let _ = writeln!(
         w,
         "  <option timestep=\"0.0005\" gravity=\"{}\" cone=\"elliptic\" impratio=\"10\" integrator=\"implicitfast\"/>",
@@ -325,6 +329,11 @@ fn tip_actuators_xml(model: &HandModel, i: usize, kv: f64, w: &mut String) {
             num(kv_spin)
         );
     }
+}
+
+/// The object's mass in the model: the spec's `[object] mass`, else [`OBJECT_MASS`].
+fn object_mass(model: &HandModel) -> f64 {
+    model.hand.weight.map_or(OBJECT_MASS, |w| w.mass)
 }
 
 /// Soft fingers transmit torsion: their fingertips get spin hinges that follow the object's

@@ -51,9 +51,9 @@ pub use strata_spec::hand_spec as spec;
 pub use strata_spec::{chain, hand_system, Surface};
 pub use strata_spec::{ChainExprs, ContactModel, Finger, Hand, HandSpec, Kinematics};
 pub use strata_spec::{HandGeometry, TapeGeometry};
-pub use strata_spec::{Motion, Servo, Task, TaskError, MAX_SUBSEGMENTS};
+pub use strata_spec::{Motion, Servo, Task, TaskError, Weight, MAX_SUBSEGMENTS};
 pub use summary::PlanSummary;
 pub use trajectory::{
-    balance_load, check_rate, least_scale, profile, spin, trajectory, Sample, Trajectory, MAX_RATE,
-    MAX_SAMPLES,
+    acceleration, balance_load, check_rate, least_scale, profile, spin, trajectory, Sample,
+    Trajectory, MAX_RATE, MAX_SAMPLES,
 };

@@ -98,7 +98,7 @@ impl PlanSummary<'_> {
         s += &format!(
         "commanded forces: squeeze {} against a load of {:?}, using at most {:.1} % of a friction cone (|f_t| / mu f_n)\n",
         model.hand.squeeze,
-        model.hand.load,
+        model.hand.static_load(),
         100.0 * traj.cone_use
     );
         s += &format!(

@@ -170,7 +170,8 @@ impl Sampler<'_> {
             })
             .collect();
         let normals: Vec<[f64; 3]> = local.iter().map(|n| apply(&r, *n)).collect();
-        let carry = self.load_shares(&contact, f, &local, &tips, &normals, p);
+        let load = self.load_at(time, p);
+        let carry = self.load_shares(&contact, f, &local, &tips, &normals, p, load);
         let mut forces = Vec::with_capacity(nf);
         let mut targets = Vec::with_capacity(nf);
         for (i, fi) in f.iter().enumerate().take(nf) {
@@ -321,8 +322,30 @@ impl Sampler<'_> {
         Ok(y)
     }
 
+    /// The load on the object at `time` with its centre at `p`: `[object] load` plus, with a
+    /// mass, `m (g − a)` ([`strata_spec::Weight::load_at`]), `a` the backward second
+    /// difference of the centre over this and the last two samples (zero before there are
+    /// two).
+    fn load_at(&self, time: f64, p: [f64; 3]) -> [f64; 3] {
+        let hand = &self.model.hand;
+        let Some(w) = hand.weight else {
+            return hand.load;
+        };
+        let n = self.out.samples.len();
+        let a = match (n.checked_sub(2), n.checked_sub(1)) {
+            (Some(i), Some(j)) => {
+                let (s0, s1) = (&self.out.samples[i], &self.out.samples[j]);
+                acceleration([s0.time, s1.time, time], [s0.position, s1.position, p])
+            }
+            _ => [0.0; 3],
+        };
+        let wl = w.load_at(a);
+        (Vector3::from(hand.load) + Vector3::from(wl)).into()
+    }
+
     /// Each finger's share of the load, in proportion to its share of the squeeze (the forces
     /// act at the contacts, a fingertip radius below the tips).
+    #[allow(clippy::too_many_arguments)]
     fn load_shares(
         &self,
         contact: &[bool],
@@ -331,6 +354,7 @@ impl Sampler<'_> {
         tips: &[[f64; 3]],
         normals: &[[f64; 3]],
         p: [f64; 3],
+        load: [f64; 3],
     ) -> Vec<[f64; 3]> {
         let hand = &self.model.hand;
         let weights: Vec<f64> = (0..tips.len())
@@ -345,7 +369,7 @@ impl Sampler<'_> {
         let at: Vec<[f64; 3]> = (0..tips.len())
             .map(|i| (Vector3::from(tips[i]) - Vector3::from(normals[i]) * hand.radius).into())
             .collect();
-        balance_load(&at, &weights, p, hand.load)
+        balance_load(&at, &weights, p, load)
     }
 
     /// Solve finger `i`'s joints for its tip (from its last ones) and check its links clear
@@ -527,11 +551,27 @@ pub fn trajectory(
     Ok(out)
 }
 
+/// The acceleration at `t[2]` from positions at three increasing times: the backward second
+/// difference `2 ((x₂ − x₁)/(t₂ − t₁) − (x₁ − x₀)/(t₁ − t₀)) / (t₂ − t₀)` (zero where two
+/// times coincide).
+pub fn acceleration(t: [f64; 3], x: [[f64; 3]; 3]) -> [f64; 3] {
+    let (h1, h2) = (t[1] - t[0], t[2] - t[1]);
+    if !(h1 > 0.0 && h2 > 0.0) {
+        return [0.0; 3];
+    }
+    let (x0, x1, x2) = (
+        Vector3::from(x[0]),
+        Vector3::from(x[1]),
+        Vector3::from(x[2]),
+    );
+    (((x2 - x1) / h2 - (x1 - x0) / h1) * (2.0 / (h1 + h2))).into()
+}
+
 /// The load the squeeze cannot carry within the friction margin (`need`: the factor on the
 /// squeeze that would, `∞` when none would), named with its finger and segment.
 fn load_error(model: &HandModel, need: f64, finger: usize, segment: Option<usize>) -> HandError {
     HandError::Load {
-        load: model.hand.load,
+        load: model.hand.static_load(),
         finger: model.hand.fingers[finger].name.clone(),
         when: segment.map_or("at the start".into(), |k| {
             format!("during segment {}", k + 1)
