@@ -5,7 +5,7 @@
 //! position target `q* = q + τ / kp` (the squeeze reaches the object through the servos' own
 //! stiffness, so the stiffness the joints give the tip, anisotropic as it is, is the one used).
 
-use super::{HandError, HandModel, Trajectory};
+use super::{HandModel, Trajectory};
 
 /// Joint-space values of one sample, per finger and joint.
 #[derive(Clone, Debug, PartialEq)]
@@ -14,17 +14,6 @@ pub struct JointSample {
     pub velocity: Vec<Vec<f64>>,
     /// Feed-forward torque `τ = Jᵀ f`.
     pub torque: Vec<Vec<f64>>,
-}
-
-impl HandModel {
-    /// The torques with which finger `i` at `theta` presses `force` (world) on the object:
-    /// `τ = J(θ)ᵀ f`.
-    pub fn joint_torques(&self, i: usize, theta: &[f64], force: [f64; 3]) -> Vec<f64> {
-        let j = self.hand_jacobian(i, theta);
-        (0..j.ncols())
-            .map(|c| (0..3).map(|r| j[(r, c)] * force[r]).sum())
-            .collect()
-    }
 }
 
 /// Every sample's joint velocities and torques.
@@ -49,27 +38,4 @@ pub fn joint_space(model: &HandModel, traj: &Trajectory) -> Vec<JointSample> {
             JointSample { velocity, torque }
         })
         .collect()
-}
-
-/// Refuse a trajectory whose feed-forward torques pass the spec's servo torque limit, naming
-/// the finger, the joint, the time and the torque.
-pub fn check_torques(model: &HandModel, traj: &Trajectory) -> Result<(), HandError> {
-    let Some(limit) = model.hand.servo.and_then(|s| s.torque_limit) else {
-        return Ok(());
-    };
-    for (x, js) in traj.samples.iter().zip(joint_space(model, traj)) {
-        for (i, taus) in js.torque.iter().enumerate() {
-            let f = &model.hand.fingers[i];
-            if let Some((j, t)) = taus.iter().enumerate().find(|(_, t)| t.abs() > limit) {
-                return Err(HandError::TorqueLimit {
-                    finger: f.name.clone(),
-                    joint: model.hand.kinematics[f.kinematics].joints[j].clone(),
-                    time: x.time,
-                    torque: *t,
-                    limit,
-                });
-            }
-        }
-    }
-    Ok(())
 }

@@ -273,3 +273,14 @@ fn null_step(j: &nalgebra::DMatrix<f64>, th: &[f64], centre: &[f64]) -> nalgebra
 
 /// The gain of [`null_step`] (per Newton iteration, on radians or lengths).
 const NULL_GAIN: f64 = 0.5;
+
+impl HandModel {
+    /// The torques with which finger `i` at `theta` presses `force` (world) on the object:
+    /// `τ = J(θ)ᵀ f`.
+    pub fn joint_torques(&self, i: usize, theta: &[f64], force: [f64; 3]) -> Vec<f64> {
+        let j = self.hand_jacobian(i, theta);
+        (0..j.ncols())
+            .map(|c| (0..3).map(|r| j[(r, c)] * force[r]).sum())
+            .collect()
+    }
+}

@@ -43,7 +43,7 @@ pub use data::HandData;
 pub use error::HandError;
 pub use hand_plan::{Frame, HandPlan, PieceReport, Resume, StageTimes};
 pub use hand_planner::{GeneratedHand, HandPlanner};
-pub use joint_space::{check_torques, joint_space, JointSample};
+pub use joint_space::{joint_space, JointSample};
 pub use model::{HandModel, MIN_LIFT};
 pub use plan_rotation::{least_friction_for_task, plan_rotation, with_least_friction, HandSystems};
 pub use settings::PlanSettings;
@@ -54,6 +54,6 @@ pub use strata_spec::{HandGeometry, TapeGeometry};
 pub use strata_spec::{Motion, Servo, Task, TaskError, Weight, MAX_SUBSEGMENTS};
 pub use summary::PlanSummary;
 pub use trajectory::{
-    acceleration, balance_load, check_rate, least_scale, profile, spin, trajectory, Sample,
-    Trajectory, MAX_RATE, MAX_SAMPLES,
+    acceleration, balance_load, check_rate, check_torques, least_scale, profile, spin, trajectory,
+    Sample, Trajectory, MAX_RATE, MAX_SAMPLES,
 };

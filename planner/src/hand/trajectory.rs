@@ -547,7 +547,7 @@ pub fn trajectory(
     }
     let mut out = s.out;
     spin(&mut out.samples);
-    super::joint_space::check_torques(model, &out)?;
+    check_torques(model, &out)?;
     Ok(out)
 }
 
@@ -579,6 +579,29 @@ fn load_error(model: &HandModel, need: f64, finger: usize, segment: Option<usize
         safety: model.hand.safety,
         least: need.is_finite().then_some(need * model.hand.squeeze),
     }
+}
+
+/// Refuse a trajectory whose feed-forward torques pass the spec's servo torque limit, naming
+/// the finger, the joint, the time and the torque.
+pub fn check_torques(model: &HandModel, traj: &Trajectory) -> Result<(), HandError> {
+    let Some(limit) = model.hand.servo.and_then(|s| s.torque_limit) else {
+        return Ok(());
+    };
+    for x in &traj.samples {
+        for (i, f) in model.hand.fingers.iter().enumerate() {
+            let taus = model.joint_torques(i, &x.joints[i], x.forces[i]);
+            if let Some((j, t)) = taus.iter().enumerate().find(|(_, t)| t.abs() > limit) {
+                return Err(HandError::TorqueLimit {
+                    finger: f.name.clone(),
+                    joint: model.hand.kinematics[f.kinematics].joints[j].clone(),
+                    time: x.time,
+                    torque: *t,
+                    limit,
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The least factor `α ≥ 1` on a finger's internal force `a` for which `α a + b` (`b` its share
