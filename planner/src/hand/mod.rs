@@ -29,6 +29,7 @@ mod hand_plan;
 mod hand_planner;
 mod joint_space;
 mod kinematics;
+mod load;
 pub mod mjcf;
 mod model;
 mod plan_rotation;
@@ -44,6 +45,7 @@ pub use error::HandError;
 pub use hand_plan::{Frame, HandPlan, PieceReport, Resume, StageTimes};
 pub use hand_planner::{GeneratedHand, HandPlanner};
 pub use joint_space::{joint_space, JointSample};
+pub use load::{acceleration, balance_load, least_scale};
 pub use model::{HandModel, MIN_LIFT};
 pub use plan_rotation::{least_friction_for_task, plan_rotation, with_least_friction, HandSystems};
 pub use settings::PlanSettings;
@@ -54,6 +56,5 @@ pub use strata_spec::{HandGeometry, TapeGeometry};
 pub use strata_spec::{Motion, Servo, Task, TaskError, Weight, MAX_SUBSEGMENTS};
 pub use summary::PlanSummary;
 pub use trajectory::{
-    acceleration, balance_load, check_rate, check_torques, least_scale, profile, spin, trajectory,
-    Sample, Trajectory, MAX_RATE, MAX_SAMPLES,
+    check_rate, check_torques, profile, spin, trajectory, Sample, Trajectory, MAX_RATE, MAX_SAMPLES,
 };
