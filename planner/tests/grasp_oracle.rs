@@ -328,116 +328,211 @@ fn grasp(rng: &mut SampleRng, family: usize, k: usize, egg: &[Vec<Contact>]) -> 
     c
 }
 
-#[test]
-fn least_friction_agrees_with_the_conic_oracle() {
+/// One drawn grasp: its trial number, family, contacts and contact model.
+struct Trial {
+    trial: usize,
+    family: usize,
+    contacts: Vec<Contact>,
+    model: ContactModel,
+}
+
+/// What one trial found (each has passed its own assertions).
+enum Outcome {
+    /// μ* (near) 0, within the oracle's resolution.
+    NearZero,
+    /// Compared with the oracle: the agreement level (0: the bisection to 1e-7; 1/2/3:
+    /// confirmed directly at ±1e-7/1e-5/1e-3; `None`: a μ* of 10³ or more, equal to 1e-7),
+    /// the relative difference where level 0, and whether it was coarser than 1e-7 where the
+    /// cone programs' bracket does not hold the oracle's μ*.
+    Compared {
+        level: Option<usize>,
+        rel: Option<f64>,
+        coarse: Option<f64>,
+    },
+    /// No closure, as the oracle finds too.
+    NoClosure,
+}
+
+/// The 6 000 grasps, drawn in order from one seed (the draw is sequential; the checks are not).
+fn trials() -> Vec<Trial> {
     let egg = egg_grasps();
     let mut rng = SampleRng::seeded(2026);
+    (0..6000)
+        .map(|trial| {
+            let family = trial % 5;
+            let k = 3 + (trial / 5) % 3;
+            let soft = (trial / 15) % 2 == 1;
+            let contacts = grasp(&mut rng, family, k, &egg);
+            let torsion = soft.then(|| 0.05 + 0.3 * rng.next());
+            let model = torsion.map_or(ContactModel::Point, |t| ContactModel::Soft {
+                torsion: t * (contacts.iter().map(|c| c.p[0].abs()).fold(0.0, f64::max) + 1e-3),
+            });
+            Trial {
+                trial,
+                family,
+                contacts,
+                model,
+            }
+        })
+        .collect()
+}
+
+/// The least bracket ±tol about μ* that the solver confirms (closure above, none below);
+/// above, where the solver's margin is under its tolerance, planner::grasp's squeeze force
+/// checked by this test's own arithmetic counts too; below, a closure the solver claims
+/// counts only if its forces pass the same check (a margin below the solver's own residual
+/// is not evidence).
+fn confirmed_bracket(t: &Trial, torsion: Option<f64>, mu: f64, tol: f64) -> bool {
+    let contacts = &t.contacts;
+    let at = mu * (1.0 + tol);
+    let above = margin(contacts, torsion, at).is_some_and(|s| s > 1e-13)
+        || certified(contacts, t.model, torsion, at);
+    let at = mu * (1.0 - tol);
+    let below = solve(contacts, torsion, at)
+        .is_some_and(|(s, f)| s <= 1e-12 || !certifies(contacts, torsion, at, &f));
+    above && below
+}
+
+/// Check one trial against the oracle.
+fn check(t: &Trial) -> Outcome {
+    let (trial, family, contacts, model) = (t.trial, t.family, &t.contacts, t.model);
+    let k = contacts.len();
+    let torsion = match model {
+        ContactModel::Soft { torsion } => Some(torsion),
+        ContactModel::Point => None,
+    };
+    let fast = least_friction_with(contacts, model);
+    let truth = oracle(contacts, torsion);
+    match (fast, truth) {
+        (Ok((mu, method)), Some(t)) if t < 1e-3 => {
+            // μ* (near) 0, e.g. an exact antipodal pair: the margin grows like μ², so the
+            // oracle resolves μ* only to ~1e-4; its answer is still an upper bound. The
+            // exact searches are at least as good; the cone programs certify their upper
+            // bound with a projected force, so they too resolve it only to ~1e-4 there
+            let resolution = if method == Method::Conic { 1e-4 } else { 0.0 };
+            assert!(
+                mu <= t.max(resolution),
+                "trial {trial}: μ* {mu} ({method:?}) above the oracle's bound {t}"
+            );
+            Outcome::NearZero
+        }
+        (Ok((mu, _)), Some(tr)) if mu < 1e3 => {
+            let rel = (mu - tr) / tr;
+            // where the margin grows slowly past μ* the bisection resolves μ* only to the
+            // solver's tolerance over that slope; then the solver is asked directly whether
+            // 1e-7 above μ* is force closure and 1e-7 below is not
+            let confirmed = if rel.abs() <= 1e-7 {
+                Some(0)
+            } else {
+                (0..3)
+                    .find(|&e| confirmed_bracket(t, torsion, mu, [1e-7, 1e-5, 1e-3][e]))
+                    .map(|e| e + 1)
+            };
+            assert!(
+                confirmed.is_some(),
+                "trial {trial} (family {family}, {k} contacts, {model:?}): μ* {mu} vs oracle {tr}\n{contacts:?}"
+            );
+            // the cone programs certify a bracket on both sides (a force above, a twist
+            // below); where it holds the oracle's μ* (to the 1e-7 this test asks of the oracle
+            // everywhere) and is narrow, the two agree to that bracket, which is what the
+            // report states
+            let bracketed = || {
+                planner::grasp::least_friction_bounds(contacts, model).is_ok_and(|b| {
+                    b.method == Method::Conic
+                        && b.lower <= tr * (1.0 + 1e-7)
+                        && tr <= b.upper * (1.0 + 1e-7)
+                        && b.upper - b.lower <= 1e-6 * b.upper
+                })
+            };
+            let coarse = (confirmed > Some(1) && !bracketed()).then_some(mu);
+            Outcome::Compared {
+                level: confirmed,
+                rel: (confirmed == Some(0)).then_some(rel),
+                coarse,
+            }
+        }
+        (Ok((mu, _)), None) => {
+            assert!(
+                mu > 1e3,
+                "trial {trial}: μ* {mu} but the oracle finds no closure at 10⁴: {:?} {:?} {contacts:?}",
+                planner::grasp::rank(contacts, model),
+                margin(contacts, torsion, 1.0)
+            );
+            Outcome::NoClosure
+        }
+        (Err(GraspError::NoSqueeze | GraspError::RankDeficient(_)), None) => Outcome::NoClosure,
+        (Ok((mu, _)), Some(t)) => {
+            assert!((mu - t).abs() <= 1e-7 * t, "trial {trial}: {mu} vs {t}");
+            Outcome::Compared {
+                level: None,
+                rel: None,
+                coarse: None,
+            }
+        }
+        (f, t) => panic!("trial {trial}: fast {f:?}, oracle {t:?}\n{model:?} {contacts:?}"),
+    }
+}
+
+/// Every trial checked, on as many threads as the machine has (the trials are independent;
+/// a failing trial's panic fails the test).
+fn check_all(trials: &[Trial]) -> Vec<Outcome> {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut out: Vec<Option<Outcome>> = (0..trials.len()).map(|_| None).collect();
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..threads)
+            .map(|w| {
+                scope.spawn(move || {
+                    (w..trials.len())
+                        .step_by(threads)
+                        .map(|i| (i, check(&trials[i])))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        for h in handles {
+            let done = h.join().unwrap_or_else(|e| std::panic::resume_unwind(e));
+            for (i, o) in done {
+                out[i] = Some(o);
+            }
+        }
+    });
+    out.into_iter()
+        .map(|o| o.expect("every trial checked"))
+        .collect()
+}
+
+#[test]
+fn least_friction_agrees_with_the_conic_oracle() {
+    let trials = trials();
+    let outcomes = check_all(&trials);
     let (mut compared, mut no_closure, mut near_zero) = (0, 0, 0);
     // agreement: 0 with the bisection to 1e-7, 1/2/3 confirmed directly at ±1e-7/1e-5/1e-3
     let mut by_level = [0usize; 4];
     let mut coarse = Vec::new();
     let (mut worst_low, mut worst_high) = (0.0f64, 0.0f64);
     let mut by_family = [0usize; 5];
-    for trial in 0..6000 {
-        let family = trial % 5;
-        let k = 3 + (trial / 5) % 3;
-        let soft = (trial / 15) % 2 == 1;
-        let contacts = grasp(&mut rng, family, k, &egg);
-        let k = contacts.len();
-        let torsion = soft.then(|| 0.05 + 0.3 * rng.next());
-        let model = torsion.map_or(ContactModel::Point, |t| ContactModel::Soft {
-            torsion: t * (contacts.iter().map(|c| c.p[0].abs()).fold(0.0, f64::max) + 1e-3),
-        });
-        let torsion = match model {
-            ContactModel::Soft { torsion } => Some(torsion),
-            ContactModel::Point => None,
-        };
-        let fast = least_friction_with(&contacts, model);
-        let truth = oracle(&contacts, torsion);
-        match (fast, truth) {
-            (Ok((mu, method)), Some(t)) if t < 1e-3 => {
-                // μ* (near) 0, e.g. an exact antipodal pair: the margin grows like μ², so the
-                // oracle resolves μ* only to ~1e-4; its answer is still an upper bound. The
-                // exact searches are at least as good; the cone programs certify their upper
-                // bound with a projected force, so they too resolve it only to ~1e-4 there
-                let resolution = if method == Method::Conic { 1e-4 } else { 0.0 };
-                assert!(
-                    mu <= t.max(resolution),
-                    "trial {trial}: μ* {mu} ({method:?}) above the oracle's bound {t}"
-                );
-                near_zero += 1;
-            }
-            (Ok((mu, _)), Some(t)) if mu < 1e3 => {
-                let rel = (mu - t) / t;
-                // where the margin grows slowly past μ* the bisection resolves μ* only to the
-                // solver's tolerance over that slope; then the solver is asked directly whether
-                // 1e-7 above μ* is force closure and 1e-7 below is not
-                // the least bracket ±tol about μ* that the solver confirms (closure above, none
-                // below); above, where the solver's margin is under its tolerance, planner::grasp's
-                // squeeze force checked by this test's own arithmetic counts too; below, a
-                // closure the solver claims counts only if its forces pass the same check
-                let bracket = |tol: f64| {
-                    let at = mu * (1.0 + tol);
-                    let above = margin(&contacts, torsion, at).is_some_and(|s| s > 1e-13)
-                        || certified(&contacts, model, torsion, at);
-                    // below: the solver finds no closure — its margin is under 1e-12, or the
-                    // forces it returns do not certify closure by this test's arithmetic
-                    // (a margin below the solver's own residual is not evidence)
-                    let at = mu * (1.0 - tol);
-                    let below = solve(&contacts, torsion, at)
-                        .is_some_and(|(s, f)| s <= 1e-12 || !certifies(&contacts, torsion, at, &f));
-                    above && below
-                };
-                let confirmed = if rel.abs() <= 1e-7 {
-                    Some(0)
-                } else {
-                    (0..3)
-                        .find(|&e| bracket([1e-7, 1e-5, 1e-3][e]))
-                        .map(|e| e + 1)
-                };
-                if let Some(level) = confirmed {
+    for (t, o) in trials.iter().zip(&outcomes) {
+        match *o {
+            Outcome::NearZero => near_zero += 1,
+            Outcome::NoClosure => no_closure += 1,
+            Outcome::Compared {
+                level,
+                rel,
+                coarse: c,
+            } => {
+                compared += 1;
+                if let Some(level) = level {
                     by_level[level] += 1;
-                    // the cone programs certify a bracket on both sides (a force above, a
-                    // twist below); where it holds the oracle's μ* (to the 1e-7 this test asks
-                    // of the oracle everywhere) and is narrow, the two agree to that bracket,
-                    // which is what the report states
-                    let bracketed = planner::grasp::least_friction_bounds(&contacts, model)
-                        .is_ok_and(|b| {
-                            b.method == Method::Conic
-                                && b.lower <= t * (1.0 + 1e-7)
-                                && t <= b.upper * (1.0 + 1e-7)
-                                && b.upper - b.lower <= 1e-6 * b.upper
-                        });
-                    if level > 1 && !bracketed {
-                        coarse.push((trial, family, k, mu));
-                    }
+                    by_family[t.family] += 1;
                 }
-                assert!(
-                    confirmed.is_some(),
-                    "trial {trial} (family {family}, {k} contacts, {model:?}): μ* {mu} vs oracle {t}\n{contacts:?}"
-                );
-                if confirmed == Some(0) {
+                if let Some(rel) = rel {
                     worst_low = worst_low.max(-rel);
                     worst_high = worst_high.max(rel);
                 }
-                compared += 1;
-                by_family[family] += 1;
+                if let Some(mu) = c {
+                    coarse.push((t.trial, t.family, t.contacts.len(), mu));
+                }
             }
-            (Ok((mu, _)), None) => {
-                assert!(
-                    mu > 1e3,
-                    "trial {trial}: μ* {mu} but the oracle finds no closure at 10⁴: {:?} {:?} {contacts:?}",
-                    planner::grasp::rank(&contacts, model),
-                    margin(&contacts, torsion, 1.0)
-                );
-                no_closure += 1;
-            }
-            (Err(GraspError::NoSqueeze | GraspError::RankDeficient(_)), None) => no_closure += 1,
-            (Ok((mu, _)), Some(t)) => {
-                assert!((mu - t).abs() <= 1e-7 * t, "trial {trial}: {mu} vs {t}");
-                compared += 1;
-            }
-            (f, t) => panic!("trial {trial}: fast {f:?}, oracle {t:?}\n{model:?} {contacts:?}"),
         }
     }
     eprintln!(
