@@ -18,6 +18,8 @@
 //! | the finger-gaiting algorithm, the least μ that plans | [`plan_rotation`], [`least_friction_for_task`] (`plan_rotation.rs`) |
 //! | a plan, its frames and pieces; its summary | [`HandPlan`], [`PlanSummary`] |
 //! | joint trajectory at a rate, time law, commanded squeeze | [`trajectory()`], [`Trajectory`] (`trajectory.rs`) |
+//! | the load the fingers carry: its distribution, the object's acceleration, the least squeeze | [`balance_load`], [`acceleration`], [`least_scale`] (`load.rs`); the object's [`Weight`] |
+//! | joint space: velocities, feed-forward torques `Jᵀ f`, servo targets | [`joint_space()`], [`JointSample`] (`joint_space.rs`) |
 //! | what went wrong | [`HandError`] |
 //! | MuJoCo model and actuator targets | [`mjcf`] |
 //! | plan JSON, joints CSV and figures | [`report`] |
