@@ -109,3 +109,35 @@ fn the_egg_on_its_urdf_finger_chains_is_held_in_mujoco() {
     let v = replay(&py, &planner, "egg_urdf");
     assert_held(&v, 10);
 }
+
+#[test]
+fn the_egg_on_joint_position_servos_is_held_in_mujoco() {
+    // the egg on its URDF finger chains with `[servo] kp = 150, kd = 3`: the MJCF drives every
+    // joint with a position servo of those gains, sent q + τ / kp (targets.csv, as joints.csv).
+    // Measured: held, 0.54° after the first subsegment growing to 2.39° at the end, no
+    // contact missing (BENCHMARKS.md); kp 1000, or kp 300 with kd 1, drop it. The claim
+    // tested is the hold: every subsegment end reached, the egg never dropped.
+    let Some(py) = mujoco_python() else {
+        return;
+    };
+    let specs = concat!(env!("CARGO_MANIFEST_DIR"), "/specs");
+    let text = std::fs::read_to_string(format!("{specs}/egg_hand.toml"))
+        .unwrap()
+        .replace("[task]", "[servo]\nkp = 150\nkd = 3\n\n[task]");
+    let (a, b) = (
+        text.find("[[kinematics]]").unwrap(),
+        text.find("[[finger]]").unwrap(),
+    );
+    let spec = format!(
+        "{}[[kinematics]]\nname = \"seed3\"\nurdf = {{ file = \"seed3_finger.urdf\", base = \"base\", tip = \"tip\" }}\n\n{}",
+        &text[..a],
+        &text[b..]
+    );
+    let hand =
+        planner::hand::HandSpec::from_toml(&spec, &format!("{specs}/egg_servo.toml")).unwrap();
+    let planner = planner::hand::HandPlanner::from_spec(&hand).unwrap();
+    let v = replay(&py, &planner, "egg_servo");
+    let ends = v["subsegment_errors_deg"].as_array().unwrap();
+    assert_eq!(ends.len(), 10, "{v}");
+    assert_eq!(v["dropped"], false, "{v}");
+}

@@ -84,3 +84,69 @@ fn a_torque_past_the_servo_limit_is_refused_naming_the_joint() {
         .to_string();
     assert!(e.contains("servo kp") && e.contains("-5"), "{e}");
 }
+
+/// The egg on its URDF finger chains (`examples/specs/seed3_finger.urdf`) with joint servos.
+fn egg_on_urdf_chains_with_servo(servo: &str) -> HandSpec {
+    let text = egg_text().replace("[task]", &format!("{servo}\n\n[task]"));
+    let a = text.find("[[kinematics]]").unwrap();
+    let b = text.find("[[finger]]").unwrap();
+    let spec = format!(
+        "{}[[kinematics]]\nname = \"seed3\"\nurdf = {{ file = \"seed3_finger.urdf\", base = \"base\", tip = \"tip\" }}\n\n{}",
+        &text[..a],
+        &text[b..]
+    );
+    let label = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/specs/egg_urdf.toml"
+    );
+    HandSpec::from_toml(&spec, label).unwrap()
+}
+
+#[test]
+fn with_servos_the_mujoco_chains_are_driven_at_their_joints_by_the_servo_targets() {
+    let spec = egg_on_urdf_chains_with_servo("[servo]\nkp = 300\nkd = 5\ntorque_limit = 80");
+    let (planner, p) = plan(spec).unwrap();
+    let traj = planner.trajectory(&p, 20.0).unwrap();
+    let model = planner.model();
+    let xml = planner::hand::mjcf::model_xml(model, &traj).unwrap();
+    // one position servo per joint with the spec's gains and torque limit, none on the tips
+    let servos: Vec<&str> = xml.lines().filter(|l| l.contains("<position ")).collect();
+    assert_eq!(servos.len(), 12, "{servos:?}");
+    assert!(
+        servos[0]
+            .contains("name=\"f1.t1\" joint=\"f1.t1\" kp=\"300.000000000\" kv=\"5.000000000\"")
+            && servos[0].contains("forcerange=\"-80.000000000 80.000000000\""),
+        "{}",
+        servos[0]
+    );
+    assert!(
+        !xml.contains("site=\"f1_tip\" refsite"),
+        "a Cartesian tip servo is left"
+    );
+    // targets.csv drives each joint servo with q + τ / kp, the column joints.csv writes too
+    let csv = planner::hand::mjcf::targets_csv(model, &p, &traj);
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let js = joint_space(model, &traj);
+    let servo = model.hand.servo.unwrap();
+    for (k, line) in lines.enumerate() {
+        let row: Vec<f64> = line.split(',').map(|v| v.parse().unwrap()).collect();
+        for (i, f) in model.hand.fingers.iter().enumerate() {
+            for (j, name) in model.hand.kinematics[f.kinematics]
+                .joints
+                .iter()
+                .enumerate()
+            {
+                let (q, tau) = (traj.samples[k].joints[i][j], js[k].torque[i][j]);
+                let want = q + tau / 300.0;
+                assert_eq!(servo.target(q, tau), want);
+                let got = row[col(&format!("{}.{name}", f.name))];
+                assert!(
+                    (got - want).abs() <= 1e-12 * want.abs().max(1.0),
+                    "{got} {want}"
+                );
+            }
+        }
+    }
+}

@@ -34,7 +34,7 @@
 //! | `[contact]` | `model = "point"` (point contact with friction) or `"soft"` with `torsion = γ` (a length); `mu` (> 0); `safety` (friction safety factor s ≥ 1, default 1.1: every grasp the plan visits holds with μ/s); `lift` (height ε of a finger lift, a length); `radius` (fingertip sphere radius, default 0: point fingers; a sphere rolls on the object as it turns); `squeeze` (total normal force the fingers press with, default 1) and `stiffness` (of a fingertip's position or impedance control, force per length, default 1000: the commanded tip penetration is force / stiffness) |
 //! | `[task]` | optional: rotate by `angle` (radians) about `axis` in `subsegments` pieces (1 to 10 000) |
 //! | `[motion]` | optional time law of the joint trajectory: `joint_speed` (rad/s, default 1), `joint_acceleration` (rad/s², default 4), `dwell` at every make and break of contact (s, default 0.1) |
-//! | `[servo]` | optional, the joints' position servos ([`Servo`]): `kp` (torque per radian), `kd` (default 0), `torque_limit` (default none); `joints.csv` then carries each joint's servo target `q + τ / kp` |
+//! | `[servo]` | optional, the joints' position servos ([`Servo`]): `kp` (torque per radian), `kd` (default 0), `torque_limit` (default none); `joints.csv` then carries each joint's servo target `q + τ / kp`, and the MuJoCo export drives fingers given as joints by a position servo per joint |
 //!
 //! Lengths are in the units of the surface expression. Each expression is at most
 //! [`lie_core::parse::MAX_EXPR_LEN`] bytes and [`lie_core::parse::MAX_DEPTH`] levels deep.

@@ -378,6 +378,16 @@ pub fn targets_csv(model: &HandModel, plan: &HandPlan, traj: &Trajectory) -> Str
             header.push(format!("{}_{a}", f.name));
         }
     }
+    // with the spec's servos, chained fingers are driven at their joints: q + τ / kp
+    let servo = model.hand.servo.filter(|_| chained);
+    if servo.is_some() {
+        for f in &model.hand.fingers {
+            for j in &model.hand.kinematics[f.kinematics].joints {
+                header.push(format!("{}.{j}", f.name));
+            }
+        }
+    }
+    let joint_targets = servo.map(|_| super::joint_space::joint_space(model, traj));
     header.extend(["px", "py", "pz", "qw", "qx", "qy", "qz"].map(String::from));
     let mut out = crate::csv::line(&header) + "\n";
     let extra = tip_radius - model.hand.radius;
@@ -395,6 +405,15 @@ pub fn targets_csv(model: &HandModel, plan: &HandPlan, traj: &Trajectory) -> Str
             row.push(u8::from(x.contact[i]).to_string());
             if soft {
                 row.extend(xyz_angles(&x.spins[i]).iter().map(|v| format!("{v}")));
+            }
+        }
+        if let (Some(servo), Some(js)) = (servo, &joint_targets) {
+            for (q, tau) in x.joints.iter().zip(&js[s].torque) {
+                row.extend(
+                    q.iter()
+                        .zip(tau)
+                        .map(|(q, t)| format!("{}", servo.target(*q, *t))),
+                );
             }
         }
         row.extend(x.position.iter().map(|v| format!("{v}")));

@@ -207,6 +207,9 @@ pub(super) const ORIGIN: &str = "<site name=\"origin\" pos=\"0 0 0\"/>";
 
 /// The fingertip servos of finger `i` (module docs): stiffness `k`, damping `kv`.
 pub(super) fn actuators_xml(model: &HandModel, i: usize, k: f64, kv: f64, w: &mut String) {
+    if let Some(servo) = model.hand.servo {
+        return joint_actuators_xml(model, i, servo, w);
+    }
     let name = crate::xml::escape(&model.hand.fingers[i].name);
     for (a, gear) in ["x", "y", "z"]
         .iter()
@@ -217,6 +220,33 @@ pub(super) fn actuators_xml(model: &HandModel, i: usize, k: f64, kv: f64, w: &mu
             "    <position name=\"{name}_{a}\" site=\"{name}_tip\" refsite=\"origin\" gear=\"{gear}\" kp=\"{}\" kv=\"{}\"/>",
             num(k),
             num(kv)
+        );
+    }
+}
+
+/// With the spec's `[servo]`: a position servo on every independent joint of finger `i`
+/// (`kp`, `kv` = `kd`, the torque limit as the force range), named `finger.joint` like the
+/// joint and the column of `targets.csv` that drives it (mimic joints follow their equality).
+fn joint_actuators_xml(model: &HandModel, i: usize, servo: crate::hand::Servo, w: &mut String) {
+    let f = &model.hand.fingers[i];
+    let finger = crate::xml::escape(&f.name);
+    let limit = servo
+        .torque_limit
+        .map(|l| {
+            format!(
+                " forcelimited=\"true\" forcerange=\"{} {}\"",
+                num(-l),
+                num(l)
+            )
+        })
+        .unwrap_or_default();
+    for j in &model.hand.kinematics[f.kinematics].joints {
+        let j = crate::xml::escape(j);
+        let _ = writeln!(
+            w,
+            "    <position name=\"{finger}.{j}\" joint=\"{finger}.{j}\" kp=\"{}\" kv=\"{}\"{limit}/>",
+            num(servo.kp),
+            num(servo.kd)
         );
     }
 }
