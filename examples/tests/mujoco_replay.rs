@@ -51,6 +51,25 @@ fn replay(
     serde_json::from_str(&report).unwrap()
 }
 
+/// The egg with its fingers read from `examples/specs/seed3_finger.urdf`, `extra` (spec
+/// sections) inserted before its `[task]`.
+fn egg_on_urdf_chains(extra: &str) -> planner::hand::HandSpec {
+    let specs = concat!(env!("CARGO_MANIFEST_DIR"), "/specs");
+    let text = std::fs::read_to_string(format!("{specs}/egg_hand.toml"))
+        .unwrap()
+        .replace("[task]", &format!("{extra}[task]"));
+    let (a, b) = (
+        text.find("[[kinematics]]").unwrap(),
+        text.find("[[finger]]").unwrap(),
+    );
+    let spec = format!(
+        "{}[[kinematics]]\nname = \"seed3\"\nurdf = {{ file = \"seed3_finger.urdf\", base = \"base\", tip = \"tip\" }}\n\n{}",
+        &text[..a],
+        &text[b..]
+    );
+    planner::hand::HandSpec::from_toml(&spec, &format!("{specs}/egg_urdf.toml")).unwrap()
+}
+
 fn assert_held(v: &serde_json::Value, subsegments: usize) {
     let ends = v["subsegment_errors_deg"].as_array().unwrap();
     assert_eq!(ends.len(), subsegments, "{v}");
@@ -92,20 +111,7 @@ fn the_egg_on_its_urdf_finger_chains_is_held_in_mujoco() {
     let Some(py) = mujoco_python() else {
         return;
     };
-    let specs = concat!(env!("CARGO_MANIFEST_DIR"), "/specs");
-    let text = std::fs::read_to_string(format!("{specs}/egg_hand.toml")).unwrap();
-    let (a, b) = (
-        text.find("[[kinematics]]").unwrap(),
-        text.find("[[finger]]").unwrap(),
-    );
-    let spec = format!(
-        "{}[[kinematics]]\nname = \"seed3\"\nurdf = {{ file = \"seed3_finger.urdf\", base = \"base\", tip = \"tip\" }}\n\n{}",
-        &text[..a],
-        &text[b..]
-    );
-    let hand =
-        planner::hand::HandSpec::from_toml(&spec, &format!("{specs}/egg_urdf.toml")).unwrap();
-    let planner = planner::hand::HandPlanner::from_spec(&hand).unwrap();
+    let planner = planner::hand::HandPlanner::from_spec(&egg_on_urdf_chains("")).unwrap();
     let v = replay(&py, &planner, "egg_urdf");
     assert_held(&v, 10);
 }
@@ -120,21 +126,7 @@ fn the_egg_on_joint_position_servos_is_held_in_mujoco() {
     let Some(py) = mujoco_python() else {
         return;
     };
-    let specs = concat!(env!("CARGO_MANIFEST_DIR"), "/specs");
-    let text = std::fs::read_to_string(format!("{specs}/egg_hand.toml"))
-        .unwrap()
-        .replace("[task]", "[servo]\nkp = 150\nkd = 3\n\n[task]");
-    let (a, b) = (
-        text.find("[[kinematics]]").unwrap(),
-        text.find("[[finger]]").unwrap(),
-    );
-    let spec = format!(
-        "{}[[kinematics]]\nname = \"seed3\"\nurdf = {{ file = \"seed3_finger.urdf\", base = \"base\", tip = \"tip\" }}\n\n{}",
-        &text[..a],
-        &text[b..]
-    );
-    let hand =
-        planner::hand::HandSpec::from_toml(&spec, &format!("{specs}/egg_servo.toml")).unwrap();
+    let hand = egg_on_urdf_chains("[servo]\nkp = 150\nkd = 3\n\n");
     let planner = planner::hand::HandPlanner::from_spec(&hand).unwrap();
     let v = replay(&py, &planner, "egg_servo");
     let ends = v["subsegment_errors_deg"].as_array().unwrap();
