@@ -123,6 +123,11 @@ fn with_servos_the_mujoco_chains_are_driven_at_their_joints_by_the_servo_targets
         !xml.contains("site=\"f1_tip\" refsite"),
         "a Cartesian tip servo is left"
     );
+    assert!(
+        xml.contains("finger chains on joint position servos"),
+        "{}",
+        &xml[..300]
+    );
     // targets.csv drives each joint servo with q + τ / kp, the column joints.csv writes too
     let csv = planner::hand::mjcf::targets_csv(model, &p, &traj);
     let mut lines = csv.lines();

@@ -234,9 +234,14 @@ fn header_xml(model: &HandModel, vs: &[[f64; 3]], faces: &[[usize; 3]], w: &mut 
         super::ContactModel::Soft { torsion } => (4, torsion * mu),
     };
     let friction = format!("{} {} 0.0001", num(mu), num(torsion.max(1e-4)));
+    let drive = if h.servo.is_some() && chains::chains(model).is_some() {
+        "finger chains on joint position servos"
+    } else {
+        "fingertip spheres on position servos"
+    };
     let _ = writeln!(
         w,
-        "<!-- strata: MuJoCo model of hand `{}` (object mesh from c(u, v), fingertip spheres on position servos); generated, do not edit -->",
+        "<!-- strata: MuJoCo model of hand `{}` (object mesh from c(u, v), {drive}); generated, do not edit -->",
         h.name
     );
     let _ = writeln!(w, "<mujoco model=\"{}\">", crate::xml::escape(&h.name));
