@@ -88,18 +88,10 @@ fn a_torque_past_the_servo_limit_is_refused_naming_the_joint() {
 /// The egg on its URDF finger chains (`examples/specs/seed3_finger.urdf`) with joint servos.
 fn egg_on_urdf_chains_with_servo(servo: &str) -> HandSpec {
     let text = egg_text().replace("[task]", &format!("{servo}\n\n[task]"));
-    let a = text.find("[[kinematics]]").unwrap();
-    let b = text.find("[[finger]]").unwrap();
-    let spec = format!(
-        "{}[[kinematics]]\nname = \"seed3\"\nurdf = {{ file = \"seed3_finger.urdf\", base = \"base\", tip = \"tip\" }}\n\n{}",
-        &text[..a],
-        &text[b..]
-    );
-    let label = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../examples/specs/egg_urdf.toml"
-    );
-    HandSpec::from_toml(&spec, label).unwrap()
+    common::with_kinematics(
+        &text,
+        "[[kinematics]]\nname = \"seed3\"\nurdf = { file = \"seed3_finger.urdf\", base = \"base\", tip = \"tip\" }",
+    )
 }
 
 #[test]

@@ -389,15 +389,7 @@ fn closed_loop_replans_from_the_measured_object_and_reanchors_the_fingertips() {
 /// The egg with its fingers given otherwise: `chain` (URDF-style joints in the spec) or
 /// `urdf` (the same finger read from examples/specs/seed3_finger.urdf).
 fn egg_with_kinematics(kinematics: &str) -> HandSpec {
-    let text = egg_text();
-    let a = text.find("[[kinematics]]").unwrap();
-    let b = text.find("[[finger]]").unwrap();
-    let spec = format!("{}{kinematics}\n\n{}", &text[..a], &text[b..]);
-    let label = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../examples/specs/egg_variant.toml"
-    );
-    HandSpec::from_toml(&spec, label).unwrap()
+    common::with_kinematics(&egg_text(), kinematics)
 }
 
 #[test]

@@ -43,3 +43,16 @@ pub fn with(text: &str, old: &str, new: &str) -> HandSpec {
     assert!(text.contains(old), "{old}");
     HandSpec::from_toml(&text.replace(old, new), "variant.toml").unwrap()
 }
+
+/// `text` (a copy of the egg's spec) with its kinematics replaced by `kinematics`, read as if
+/// it sat beside the example specs (so `urdf` files there resolve).
+pub fn with_kinematics(text: &str, kinematics: &str) -> HandSpec {
+    let a = text.find("[[kinematics]]").unwrap();
+    let b = text.find("[[finger]]").unwrap();
+    let spec = format!("{}{kinematics}\n\n{}", &text[..a], &text[b..]);
+    let label = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/specs/egg_variant.toml"
+    );
+    HandSpec::from_toml(&spec, label).unwrap()
+}
