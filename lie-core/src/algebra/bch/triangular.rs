@@ -4,6 +4,7 @@
 use super::*;
 
 use super::tape::{Lane, Run, Tape};
+use crate::word::Words;
 
 /// Number of target words evaluated together on a tape (one 256-bit vector of `i32`).
 const LANES: usize = 8;
@@ -161,31 +162,27 @@ fn peel_leading(basis: &Basis, mut u: Elem) -> (usize, Elem) {
     (k, u)
 }
 
-#[inline(always)]
-fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
-    basis: &Basis,
-    class: &[Elem],
-    h: &Mutex<Vec<T>>,
-) -> Option<()> {
-    let words = basis.lyndon_words();
-    // A Lyndon word w of length ≥ 2 ends with a letter other than its first letter a, so of
-    // ad_a^k Q = Σ_i ±C(k,i) a^i Q a^{k-i} only a^k Q meets w:
-    // ⟨P_u, w⟩ = [w starts with a^k] · ⟨P_{u'}, w[k..]⟩ for u = a^k u'.
-    let peeled: Vec<(usize, Elem)> = class.iter().map(|&u| peel_leading(basis, u)).collect();
-    let tape = Tape::new(basis, &words[class[0]], &peeled);
-    let leading: Vec<usize> = class
+/// The leading run of each word of the class: how many times its first letter repeats.
+fn leading_runs(words: &Words, class: &[Elem]) -> Vec<usize> {
+    class
         .iter()
         .map(|&w| {
             let w = &words[w];
             w.iter().take_while(|&&l| l == w[0]).count()
         })
-        .collect();
-    // Lower degrees ride along (the chain of Hofstätter's method): for u = g1^k u', the words
-    // u_i = g1^{k-i} u' (i ≤ k) are Lyndon, and for a pair u < w in this class
-    // ⟨P_{u_i}, w_i⟩ = ⟨P_u, w⟩ for i ≤ min(k_u, k_w). Every Lyndon word of lower degree
-    // except g1 is such a u_i for exactly one word of top degree, so only top-degree classes
-    // are solved. Chains peel the letter g1 only (classes without g1 have no lower words).
-    let chains: Vec<Vec<Elem>> = class
+        .collect()
+}
+
+/// The lower-degree words that ride along with each word of the class.
+///
+/// Lower degrees ride along (the chain of Hofstätter's method): for u = g1^k u', the words
+/// u_i = g1^{k-i} u' (i ≤ k) are Lyndon, and for a pair u < w in this class
+/// ⟨P_{u_i}, w_i⟩ = ⟨P_u, w⟩ for i ≤ min(k_u, k_w). Every Lyndon word of lower degree
+/// except g1 is such a u_i for exactly one word of top degree, so only top-degree classes
+/// are solved. Chains peel the letter g1 only (classes without g1 have no lower words).
+fn lower_chains(basis: &Basis, class: &[Elem]) -> Vec<Vec<Elem>> {
+    let words = basis.lyndon_words();
+    class
         .iter()
         .map(|&u| {
             let mut chain = vec![u];
@@ -201,123 +198,225 @@ fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
             }
             chain
         })
-        .collect();
-    let mut run = Run::<V, L>::new(&tape);
-    // the solved chains, one after another (where: `solved`): contiguous, so the
-    // substitution reads them in order
-    let mut c: Vec<T> = Vec::with_capacity(chains.iter().map(Vec::len).sum());
-    // the chains' word numerators, read under one lock (chain x is start[chain_at[x]..chain_at[x + 1]])
-    let start: Vec<T> = {
-        let h = lock(h);
-        chains.iter().flatten().map(|&e| h[e].clone()).collect()
-    };
-    let chain_at: Vec<usize> = std::iter::once(0)
-        .chain(chains.iter().scan(0, |n, ch| {
-            *n += ch.len();
-            Some(*n)
-        }))
-        .collect();
-    let mut solved: Vec<Solved> = Vec::with_capacity(class.len());
-    // the solved elements whose chain is not all zero (about half of them at even degree)
-    let mut active: Vec<Active> = Vec::with_capacity(class.len());
-    // lanes[k] = how many of the batch's targets start with a^k: a prefix of the lanes, as
+        .collect()
+}
+
+/// The chains' word numerators, read under one lock: chain `x` is `of(x)`.
+struct Starts<T> {
+    h: Vec<T>,
+    at: Vec<usize>,
+}
+
+impl<T: ExactInt> Starts<T> {
+    fn read(h: &Mutex<Vec<T>>, chains: &[Vec<Elem>]) -> Self {
+        let h = {
+            let h = lock(h);
+            chains.iter().flatten().map(|&e| h[e].clone()).collect()
+        };
+        let at = std::iter::once(0)
+            .chain(chains.iter().scan(0, |n, ch| {
+                *n += ch.len();
+                Some(*n)
+            }))
+            .collect();
+        Starts { h, at }
+    }
+
+    fn of(&self, x: usize) -> &[T] {
+        &self.h[self.at[x]..self.at[x + 1]]
+    }
+}
+
+/// The class solved so far: the solved chains one after another (where: `solved`),
+/// contiguous so that the substitution reads them in order, and the solved elements whose
+/// chain is not all zero (about half of them at even degree).
+struct Solution<T> {
+    c: Vec<T>,
+    solved: Vec<Solved>,
+    active: Vec<Active>,
+}
+
+impl<T: ExactInt> Solution<T> {
+    fn new(class: usize, values: usize) -> Self {
+        Solution {
+            c: Vec::with_capacity(values),
+            solved: Vec::with_capacity(class),
+            active: Vec::with_capacity(class),
+        }
+    }
+
+    /// Keep the chain of the next element, with its peeled run `ky` and tape root.
+    fn push(&mut self, chain: &[T], ky: usize, root: [u32; 4]) {
+        let b = T::bits_of(chain).unwrap_or(u32::MAX);
+        // `c` holds at most one entry per basis element (whose indices are u32, see
+        // `Basis::push_bracket`), and a chain has at most one per degree (u16)
+        let s = Solved {
+            at: self.c.len() as u32,
+            len: chain.len() as u16,
+            bits: b.min(u32::from(u16::MAX)) as u16,
+        };
+        if b != 0 {
+            self.active.push(Active {
+                ky: ky as u32,
+                root,
+                s,
+            });
+        }
+        self.solved.push(s);
+        self.c.extend_from_slice(chain);
+    }
+}
+
+/// What one class's solve reads throughout: the tape, the words, their leading runs and
+/// peeled runs.
+struct Class<'a> {
+    words: &'a Words,
+    class: &'a [Elem],
+    tape: Tape,
+    leading: Vec<usize>,
+    peeled: Vec<(usize, Elem)>,
+    top: usize,
+}
+
+impl Class<'_> {
+    /// `k_y`, capped past the longest leading run.
+    fn ky(&self, y: usize) -> usize {
+        self.peeled[y].0.min(self.top + 1)
+    }
+}
+
+#[inline(always)]
+fn solve_class_with<T: ExactInt, V: Lane, const L: usize>(
+    basis: &Basis,
+    class: &[Elem],
+    h: &Mutex<Vec<T>>,
+) -> Option<()> {
+    let words = basis.lyndon_words();
+    // A Lyndon word w of length ≥ 2 ends with a letter other than its first letter a, so of
+    // ad_a^k Q = Σ_i ±C(k,i) a^i Q a^{k-i} only a^k Q meets w:
+    // ⟨P_u, w⟩ = [w starts with a^k] · ⟨P_{u'}, w[k..]⟩ for u = a^k u'.
+    let peeled: Vec<(usize, Elem)> = class.iter().map(|&u| peel_leading(basis, u)).collect();
+    let leading = leading_runs(words, class);
     // the leading runs never grow along a class (a^k b… < a^j b… for k > j)
     debug_assert!(leading.windows(2).all(|p| p[0] >= p[1]));
-    let top = leading.first().copied().unwrap_or(0);
-    let mut lanes = vec![0usize; top + 2];
-    let ky = |y: usize| peeled[y].0.min(top + 1);
-    // the batch's chains, one per lane, accumulated while the pairings are scanned
-    let mut cx: [Chain<T>; L] = std::array::from_fn(|_| Chain::new());
-    let zero = [V::default(); L];
+    let k = Class {
+        words,
+        class,
+        tape: Tape::new(basis, &words[class[0]], &peeled),
+        top: leading.first().copied().unwrap_or(0),
+        leading,
+        peeled,
+    };
+    let chains = lower_chains(basis, class);
+    let start = Starts::read(h, &chains);
+    let mut run = Run::<V, L>::new(&k.tape);
+    let mut sol = Solution::new(class.len(), start.h.len());
     for x0 in (0..class.len()).step_by(L) {
-        let batch = L.min(class.len() - x0);
-        for (l, ch) in cx.iter_mut().enumerate().take(batch) {
-            ch.start(&start[chain_at[x0 + l]..chain_at[x0 + l + 1]]);
-        }
-        let need = x0 + batch - 1; // entries y < need are read
-        let before = active.len();
-        // pairings with this batch's own earlier targets, applied once those are solved
-        let mut inner = [zero; L];
-        if need >= 1 {
-            let stop = tape.stop(need);
-            let targets: [&[Letter]; L] =
-                std::array::from_fn(|l| &words[class[x0 + l.min(batch - 1)]][..]);
-            run.batch(&tape, &targets, stop);
-            for (k, n) in lanes.iter_mut().enumerate() {
-                *n = leading[x0..x0 + batch].partition_point(|&r| r >= k);
-            }
-            for a in &active {
-                // ⟨P_{u_y}, w⟩ needs w to start with a^{k_y} (a tenth of the pairs do not)
-                let end = lanes[a.ky as usize];
-                if end == 0 {
-                    continue;
-                }
-                let v = run.pairing(a.root);
-                // most pairing integers vanish: skip all eight lanes at once
-                if v == zero {
-                    continue;
-                }
-                let cy = a.s.of(&c);
-                for (ch, &d) in cx.iter_mut().zip(&v).take(end) {
-                    let d: i64 = d.into();
-                    if d != 0 {
-                        ch.sub(cy, a.s, d);
-                    }
-                }
-            }
-            for y in x0..need {
-                inner[y - x0] = run.pairing(tape.root(y));
-            }
-        }
-        for l in 0..batch {
-            let x = x0 + l;
-            let d_inner = |y: usize| -> i64 {
-                match ky(y) <= leading[x] {
-                    true => inner[y - x0][l].into(),
-                    false => 0,
-                }
-            };
-            for (y, &s) in solved.iter().enumerate().skip(x0) {
-                let d = d_inner(y);
-                if d != 0 {
-                    cx[l].sub(s.of(&c), s, d);
-                }
-            }
-            if !cx[l].exact() {
-                let outer = active[..before]
-                    .iter()
-                    .filter(|a| a.ky as usize <= leading[x])
-                    .map(|a| (a.s, run.pairing(a.root)[l].into()));
-                let inner = (x0..x).map(|y| (solved[y], d_inner(y)));
-                let h = &start[chain_at[x]..chain_at[x + 1]];
-                cx[l].c = resolve_checked(h, outer.chain(inner), &c)?;
-            }
-            let chain = &cx[l].c;
-            let b = T::bits_of(chain).unwrap_or(u32::MAX);
-            // `c` holds at most one entry per basis element (whose indices are u32, see
-            // `Basis::push_bracket`), and a chain has at most one per degree (u16)
-            let s = Solved {
-                at: c.len() as u32,
-                len: chain.len() as u16,
-                bits: b.min(u32::from(u16::MAX)) as u16,
-            };
-            if b != 0 {
-                active.push(Active {
-                    ky: ky(x) as u32,
-                    root: tape.root(x),
-                    s,
-                });
-            }
-            solved.push(s);
-            c.extend_from_slice(chain);
-        }
+        solve_batch(&k, &start, &mut run, &mut sol, x0)?;
     }
     // this class's words (and their chains) belong to no other class: write back in place
     let mut h = lock(h);
-    for (e, v) in chains.into_iter().flatten().zip(c) {
+    for (e, v) in chains.into_iter().flatten().zip(sol.c) {
         h[e] = v;
     }
     Some(())
+}
+
+/// Solve the batch of up to `L` targets from `x0`: their pairings with every solved element
+/// before the batch, then, target by target, with the batch's own earlier targets.
+#[inline(always)]
+fn solve_batch<T: ExactInt, V: Lane, const L: usize>(
+    k: &Class,
+    start: &Starts<T>,
+    run: &mut Run<V, L>,
+    sol: &mut Solution<T>,
+    x0: usize,
+) -> Option<()> {
+    let batch = L.min(k.class.len() - x0);
+    // the batch's chains, one per lane, accumulated while the pairings are scanned
+    let mut cx: [Chain<T>; L] = std::array::from_fn(|_| Chain::new());
+    for (l, ch) in cx.iter_mut().enumerate().take(batch) {
+        ch.start(start.of(x0 + l));
+    }
+    let before = sol.active.len();
+    // pairings with this batch's own earlier targets, applied once those are solved
+    let inner = pair_before_batch(k, run, sol, &mut cx, x0, batch);
+    for l in 0..batch {
+        let x = x0 + l;
+        let d_inner = |y: usize| -> i64 {
+            match k.ky(y) <= k.leading[x] {
+                true => inner[y - x0][l].into(),
+                false => 0,
+            }
+        };
+        for (y, &s) in sol.solved.iter().enumerate().skip(x0) {
+            let d = d_inner(y);
+            if d != 0 {
+                cx[l].sub(s.of(&sol.c), s, d);
+            }
+        }
+        if !cx[l].exact() {
+            let outer = sol.active[..before]
+                .iter()
+                .filter(|a| a.ky as usize <= k.leading[x])
+                .map(|a| (a.s, run.pairing(a.root)[l].into()));
+            let inner = (x0..x).map(|y| (sol.solved[y], d_inner(y)));
+            cx[l].c = resolve_checked(start.of(x), outer.chain(inner), &sol.c)?;
+        }
+        sol.push(&cx[l].c, k.ky(x), k.tape.root(x));
+    }
+    Some(())
+}
+
+/// Run the tape on the batch, subtract the pairings with every active element solved
+/// before it from the batch's chains `cx`, and return the pairings among the batch's own
+/// targets (`inner[y − x0][l]`).
+#[inline(always)]
+fn pair_before_batch<T: ExactInt, V: Lane, const L: usize>(
+    k: &Class,
+    run: &mut Run<V, L>,
+    sol: &Solution<T>,
+    cx: &mut [Chain<T>; L],
+    x0: usize,
+    batch: usize,
+) -> [[V; L]; L] {
+    let zero = [V::default(); L];
+    let mut inner = [zero; L];
+    let need = x0 + batch - 1; // entries y < need are read
+    if need == 0 {
+        return inner;
+    }
+    let stop = k.tape.stop(need);
+    let targets: [&[Letter]; L] =
+        std::array::from_fn(|l| &k.words[k.class[x0 + l.min(batch - 1)]][..]);
+    run.batch(&k.tape, &targets, stop);
+    // lanes[j] = how many of the batch's targets start with a^j: a prefix of the lanes
+    let lanes: Vec<usize> = (0..k.top + 2)
+        .map(|j| k.leading[x0..x0 + batch].partition_point(|&r| r >= j))
+        .collect();
+    for a in &sol.active {
+        // ⟨P_{u_y}, w⟩ needs w to start with a^{k_y} (a tenth of the pairs do not)
+        let end = lanes[a.ky as usize];
+        if end == 0 {
+            continue;
+        }
+        let v = run.pairing(a.root);
+        // most pairing integers vanish: skip all eight lanes at once
+        if v == zero {
+            continue;
+        }
+        let cy = a.s.of(&sol.c);
+        for (ch, &d) in cx.iter_mut().zip(&v).take(end) {
+            let d: i64 = d.into();
+            if d != 0 {
+                ch.sub(cy, a.s, d);
+            }
+        }
+    }
+    for y in x0..need {
+        inner[y - x0] = run.pairing(k.tape.root(y));
+    }
+    inner
 }
 
 #[cfg(test)]
