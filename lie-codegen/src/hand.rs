@@ -7,6 +7,7 @@ use lie_core::expr::Id;
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 use strata_spec::chain::JointKind;
+use strata_spec::collision::{Geometry, Shape};
 use strata_spec::Layout;
 use strata_spec::{ContactModel, Finger, Hand, HandSpec, Kinematics, Task};
 
@@ -116,7 +117,42 @@ fn kinematics(k: &Kinematics) -> TokenStream {
         }
         None => quote!(None),
     };
-    quote!(::planner::hand::Kinematics { name: #n.to_string(), joints: #j, links: #l, limits: #limits, chain: #chain })
+    let shapes = k.shapes.iter().map(|s| {
+        let (j, link, shape) = (u(s.joint), &s.link, shape(&s.shape));
+        quote!(::planner::hand::collision::LinkShape { joint: #j, link: #link.to_string(), shape: #shape })
+    });
+    quote!(::planner::hand::Kinematics { name: #n.to_string(), joints: #j, links: #l, limits: #limits, chain: #chain, shapes: vec![#(#shapes),*] })
+}
+
+/// A collision shape's literal.
+fn shape(s: &Shape) -> TokenStream {
+    let rows = s.rotation.map(f3);
+    let xyz = f3(s.xyz);
+    let g = match &s.geometry {
+        Geometry::Box { size } => {
+            let size = f3(*size);
+            quote!(Box { size: #size })
+        }
+        Geometry::Cylinder { radius, length } => {
+            let (r, l) = (f(*radius), f(*length));
+            quote!(Cylinder { radius: #r, length: #l })
+        }
+        Geometry::Sphere { radius } => {
+            let r = f(*radius);
+            quote!(Sphere { radius: #r })
+        }
+        Geometry::Capsule { radius, length } => {
+            let (r, l) = (f(*radius), f(*length));
+            quote!(Capsule { radius: #r, length: #l })
+        }
+        Geometry::Hull { points } => {
+            let p = points.iter().map(|p| f3(*p));
+            quote!(Hull {
+                points: vec![#(#p),*]
+            })
+        }
+    };
+    quote!(::planner::hand::collision::Shape { rotation: [#(#rows),*], xyz: #xyz, geometry: ::planner::hand::collision::Geometry::#g })
 }
 
 fn finger(x: &Finger) -> TokenStream {
@@ -186,6 +222,7 @@ fn hand_fn(h: &Hand) -> TokenStream {
             quote!(Some(::planner::hand::Weight { mass: #m, gravity: [#(#g),*] }))
         }
     };
+    let palm = h.palm.iter().map(shape);
     let (vs, va, dw) = (
         f(h.motion.joint_speed),
         f(h.motion.joint_acceleration),
@@ -214,6 +251,7 @@ fn hand_fn(h: &Hand) -> TokenStream {
                 motion: ::planner::hand::Motion { joint_speed: #vs, joint_acceleration: #va, dwell: #dw },
                 servo: #servo,
                 weight: #weight,
+                palm: vec![#(#palm),*],
             }
         }
     }

@@ -104,6 +104,30 @@ pub fn read_text(path: &Path, limit: u64) -> std::io::Result<String> {
     Ok(text)
 }
 
+/// Read the regular file at `path` as bytes, at most `limit` of them (see the module docs),
+/// and remember it as one of this process's inputs: [`read_text`] for binary files (a binary
+/// STL mesh).
+pub fn read_bytes(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
+    if let Some(kind) = kind_of(&std::fs::metadata(path)?) {
+        return Err(not_regular(kind));
+    }
+    let file = File::open(path)?;
+    let meta = file.metadata()?;
+    if let Some(kind) = kind_of(&meta) {
+        return Err(not_regular(kind));
+    }
+    if meta.len() > limit {
+        return Err(too_large(meta.len(), limit));
+    }
+    remember(&meta);
+    let mut bytes = Vec::new();
+    file.take(limit + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > limit {
+        return Err(too_large(bytes.len() as u64, limit));
+    }
+    Ok(bytes)
+}
+
 fn too_large(len: u64, limit: u64) -> Error {
     Error::new(
         ErrorKind::InvalidData,

@@ -147,8 +147,11 @@ pub struct TrajectoryDoc {
     pub forces: Vec<Vec<[f64; 3]>>,
     /// Per finger, the least clearance of its links from the object.
     pub clearance: Vec<f64>,
-    /// The least distance between two fingers' links.
+    /// The least signed distance between two fingers' solids, or a finger's and the palm's.
     pub finger_distance: f64,
+    /// The palm's least clearance from the object (absent without a palm shape).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub palm_clearance: Option<f64>,
 }
 
 /// μ* at a time.
@@ -349,6 +352,7 @@ impl TrajectoryDoc {
                 .collect(),
             clearance: traj.clearance.clone(),
             finger_distance: traj.finger_distance,
+            palm_clearance: Some(traj.palm_clearance).filter(|c| c.is_finite()),
         }
     }
 }

@@ -27,7 +27,7 @@ fn the_whole_hand_comes_from_one_urdf() {
     assert_eq!(h.kinematics[0].limits.as_ref().unwrap()[1], [-0.196, 1.61]);
     assert_eq!(h.radius, 0.012);
     for f in &h.fingers {
-        assert_eq!(f.base, [0.05, 0.0, -0.05]);
+        assert_eq!(f.base, [0.05, 0.0, -0.065]);
         assert_eq!(f.rpy, [0.0, -std::f64::consts::FRAC_PI_2, 0.0]);
     }
 }
@@ -41,9 +41,11 @@ fn the_allegro_turns_a_sphere_by_two_pi() {
     let hand = &planner.model().hand;
     assert!(plan.rotation_error < 1e-9, "{}", plan.rotation_error);
     assert!(plan.mu_max * hand.safety <= hand.mu);
-    // every link clears the sphere, the fingers (on one palm) clear each other
+    // every link's collision box clears the sphere (by under a millimetre: the fingertips
+    // touch it, and the distal boxes end at the tip spheres' centres), the fingers (on one
+    // palm) clear each other
     let least = plan.clearance.iter().copied().fold(f64::INFINITY, f64::min);
-    assert!(least > 0.005, "clearance {least}");
+    assert!(least > 0.0005, "clearance {least}");
     for f in &plan.frames {
         assert!(planner
             .model()
@@ -64,6 +66,35 @@ fn the_allegro_turns_a_sphere_by_two_pi() {
                 "{}: manipulability {manipulability}",
                 k.name
             );
+        }
+    }
+}
+
+#[test]
+fn link_shapes_ride_the_chain() {
+    let planner = HandPlanner::from_spec(&allegro("sphere.toml")).unwrap();
+    let model = planner.model();
+    let mut rng = strata_tests::rng::SampleRng::seeded(25);
+    for i in 0..4 {
+        let k = &model.hand.kinematics[model.hand.fingers[i].kinematics];
+        // every link of the URDF chain carries its collision shape (a box per link, the tip
+        // link its sphere)
+        assert_eq!(k.shapes.len(), 5, "{}", k.name);
+        for _ in 0..20 {
+            let th: Vec<f64> = k
+                .limits
+                .as_ref()
+                .unwrap()
+                .iter()
+                .map(|[lo, hi]| lo + (hi - lo) * rng.next())
+                .collect();
+            // the tip link's sphere sits where the chain's expressions put the fingertip
+            let poses = model.solid_poses(i, &th);
+            let (link, tip) = poses.last().unwrap();
+            assert!(link.ends_with("_tip"), "{link}");
+            let want = model.forward(i, &th).pop().unwrap();
+            let d = (tip.translation.vector - nalgebra::Vector3::from(want)).norm();
+            assert!(d < 1e-12, "{}: {d}", k.name);
         }
     }
 }

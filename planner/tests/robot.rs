@@ -83,7 +83,7 @@ fn fingers_that_touch_each_other_are_refused() {
     };
     let e = e.to_string();
     assert!(
-        e.contains("fingers `f1` and `f2` come within") && e.contains("at the start"),
+        e.contains("finger `f1` (tip) and finger `f2` (tip) touch at the start"),
         "{e}"
     );
 }

@@ -285,4 +285,4 @@ use lie_core::expr::{Func, Id, Pool};
 use lie_core::Rational;
 
 mod urdf;
-pub use urdf::{urdf_chain, urdf_link_spheres, UrdfChain};
+pub use urdf::{urdf_chain, urdf_link_collisions, UrdfChain, UrdfCollision};

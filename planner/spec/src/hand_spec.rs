@@ -199,6 +199,9 @@ pub struct Kinematics {
     /// with the spec's parameters, and the fingertip in the last link's frame — what the
     /// MuJoCo export builds the finger from (`planner::hand::mjcf`).
     pub chain: Option<(Vec<crate::chain::Joint>, [f64; 3])>,
+    /// The links' collision shapes (a URDF chain's `<collision>` elements; none otherwise):
+    /// what the planner checks against the object and the other fingers.
+    pub shapes: Vec<crate::collision::LinkShape>,
 }
 
 /// A kinematic chain's expressions: fingertip and link points over the joints and the hand's
@@ -310,6 +313,9 @@ pub struct Hand {
     pub motion: Motion,
     /// The joints' position servos (`[servo]`), when the spec gives them.
     pub servo: Option<Servo>,
+    /// The palm's collision shapes in the world frame (relative to the object at rest): a
+    /// whole-hand URDF's palm link's (`[hand] palm`), none otherwise.
+    pub palm: Vec<crate::collision::Shape>,
 }
 
 /// The most fingers a hand spec may have (a human hand has five; see the refusal's message
@@ -439,6 +445,7 @@ fn kinematics_of(
             links: exprs.links.len(),
             limits: k.limits,
             chain: k.chain,
+            shapes: k.shapes,
         });
         chains.push(exprs);
     }
@@ -516,7 +523,8 @@ impl HandSpec {
             let why = lie_core::system::toml_error(text, &e);
             err(file, "", format!("not a valid hand spec: {why}"))
         })?;
-        if let Some(r) = whole_hand::expand(&mut raw, file)? {
+        let whole = whole_hand::expand(&mut raw, file)?;
+        if let Some(r) = whole.radius {
             raw.contact.default_radius(r);
         }
         let params: Vec<(String, f64)> = std::mem::take(&mut raw.parameters).into_iter().collect();
@@ -555,6 +563,7 @@ impl HandSpec {
             .transpose()
             .map_err(|(key, msg)| err(file, key, msg))?;
         let hand = Hand {
+            palm: whole.palm,
             servo,
             motion,
             name: raw.name,

@@ -10,6 +10,7 @@
 //! | the one loader of every spec (system or hand), DESIGN.md §4 | [`load`](crate::load()) |
 //! | hand specs: object surface, fingers, contact model, friction, motion, task | [`hand_spec`] |
 //! | finger chains as joints (URDF-style, or from a URDF file) | [`chain`] |
+//! | the links' and palm's collision shapes (URDF primitives, meshes as vertices) | [`collision`] |
 //! | the stratified system of a hand (seed §5) | [`hand_system`] |
 //! | the rotation task | [`Task`] |
 //! | the time law of the joints | [`Motion`] |
@@ -27,6 +28,7 @@
 //! ```
 
 pub mod chain;
+pub mod collision;
 mod contact_model;
 pub mod degree;
 mod geometry;

@@ -1,8 +1,9 @@
 //! Collision checks of a hand: every link against the object, and the fingers against each
-//! other.
+//! other and the palm.
 //!
-//! A finger is the polyline `base → link points → tip` of its chain ([`HandModel::forward`]).
-//! Its **clearance** is the least signed distance to the object surface of points along every
+//! A finger whose chain carries collision shapes (a URDF's) is checked by them
+//! ([`super::solids`]). Without shapes, a finger is the polyline `base → link points → tip`
+//! of its chain ([`HandModel::forward`]), and its **clearance** is the least signed distance to the object surface of points along every
 //! link (8 per link), the tip itself excepted — the tip touches the object on purpose. The
 //! signed distance of a point `P` (object frame) is `±‖P − c(u*, v*)‖` at the nearest surface
 //! point, found from the nearest point of a grid over the chart (24 × 48 in `(u, v)`) by
@@ -38,9 +39,19 @@ impl HandModel {
     }
 
     /// The clearance of finger `i` at joint angles `theta` from the object at orientation `r`
-    /// and position `p`: the least signed distance of its links to the surface (module docs),
-    /// and which link (1-based from the base) has it.
-    pub fn clearance(&self, i: usize, theta: &[f64], r: &Rotation, p: [f64; 3]) -> (f64, usize) {
+    /// and position `p`: the least signed distance of its links to the surface, and which link
+    /// has it — by its links' collision shapes where its chain has them
+    /// ([`super::solids`]), else by points along its links (module docs).
+    pub fn clearance(&self, i: usize, theta: &[f64], r: &Rotation, p: [f64; 3]) -> (f64, String) {
+        if self.has_shapes(i) {
+            return self.solid_clearance(i, theta, r, p);
+        }
+        let (d, k) = self.point_clearance(i, theta, r, p);
+        (d, format!("link {k}"))
+    }
+
+    /// [`HandModel::clearance`] by points along the links, the link 1-based from the base.
+    fn point_clearance(&self, i: usize, theta: &[f64], r: &Rotation, p: [f64; 3]) -> (f64, usize) {
         let pts = self.forward(i, theta);
         let rt = transpose(r);
         let mut worst = (f64::INFINITY, 0);
@@ -72,99 +83,24 @@ impl HandModel {
         worst
     }
 
-    /// The least distance between the links of two different fingers at joint angles
-    /// `joints` (every finger), and which pair of fingers has it.
-    pub fn finger_distance(&self, joints: &[Vec<f64>]) -> (f64, usize, usize) {
-        let chains: Vec<Vec<[f64; 3]>> = joints
-            .iter()
-            .enumerate()
-            .map(|(i, th)| self.forward(i, th))
-            .collect();
-        let mut worst = (f64::INFINITY, 0, 0);
-        for a in 0..chains.len() {
-            for b in a + 1..chains.len() {
-                for s in chains[a].windows(2) {
-                    for t in chains[b].windows(2) {
-                        let d = segment_distance(s[0], s[1], t[0], t[1]);
-                        if d < worst.0 {
-                            worst = (d, a, b);
-                        }
-                    }
-                }
-            }
-        }
-        worst
-    }
-
-    /// [`HandModel::finger_distance`], refused ([`HandError::FingerCollision`]) where two
-    /// fingers come within twice the fingertip radius (the MuJoCo model's link capsules are
-    /// half as thick as the tips, so this covers them too); `when` says where on the plan.
+    /// The least signed distance between two different fingers' solids, or a finger's and
+    /// the palm's, at joint angles `joints` (every finger): [`HandModel::hand_distance`],
+    /// refused ([`HandError::FingerCollision`]) where it is within the contact tolerance;
+    /// `when` says where on the plan.
     pub fn fingers_apart(&self, joints: &[Vec<f64>], when: &str) -> Result<f64, HandError> {
-        let (d, a, b) = self.finger_distance(joints);
-        let radius = self.hand.radius;
-        if d <= 2.0 * radius || d <= self.contact_tol() {
+        let (d, a, b) = self.hand_distance(joints);
+        if d <= self.contact_tol() {
+            let name = |p: &super::Part| match p.finger {
+                Some(i) => format!("finger `{}` ({})", self.hand.fingers[i].name, p.link),
+                None => "the palm".to_string(),
+            };
             return Err(HandError::FingerCollision {
-                a: self.hand.fingers[a].name.clone(),
-                b: self.hand.fingers[b].name.clone(),
+                a: name(&a),
+                b: name(&b),
                 distance: d,
-                radius,
                 when: when.to_string(),
             });
         }
         Ok(d)
-    }
-}
-
-/// The distance between the segments `p0 p1` and `q0 q1` (closest points by the clamped
-/// normal equations).
-fn segment_distance(p0: [f64; 3], p1: [f64; 3], q0: [f64; 3], q1: [f64; 3]) -> f64 {
-    let (d1, d2, r) = (sub(p1, p0), sub(q1, q0), sub(p0, q0));
-    let (a, e, f) = (dot(d1, d1), dot(d2, d2), dot(d2, r));
-    let (c, b) = (dot(d1, r), dot(d1, d2));
-    let denom = a * e - b * b;
-    let mut s = if denom > 1e-300 * a.max(1.0) * e.max(1.0) {
-        ((b * f - c * e) / denom).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let mut t = if e > 0.0 { (b * s + f) / e } else { 0.0 };
-    if t < 0.0 {
-        t = 0.0;
-        s = if a > 0.0 {
-            (-c / a).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-    } else if t > 1.0 {
-        t = 1.0;
-        s = if a > 0.0 {
-            ((b - c) / a).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-    }
-    let pc = (Vector3::from(p0) + Vector3::from(d1) * s).into();
-    let qc = (Vector3::from(q0) + Vector3::from(d2) * t).into();
-    let d = sub(pc, qc);
-    dot(d, d).sqrt()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::segment_distance;
-
-    #[test]
-    fn segment_distances() {
-        // crossing at a right angle, 1 apart
-        let d = segment_distance(
-            [-1.0, 0.0, 0.0],
-            [1.0, 0.0, 0.0],
-            [0.0, -1.0, 1.0],
-            [0.0, 1.0, 1.0],
-        );
-        assert!((d - 1.0).abs() < 1e-15);
-        // parallel, offset along the line: end to end
-        let d = segment_distance([0.0; 3], [1.0, 0.0, 0.0], [3.0, 1.0, 0.0], [4.0, 1.0, 0.0]);
-        assert!((d - 5f64.sqrt()).abs() < 1e-15);
     }
 }

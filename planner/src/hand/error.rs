@@ -87,12 +87,12 @@ pub enum HandError {
     #[error("{0}")]
     Lie(#[from] lie_core::LieError),
     /// Every inverse-kinematics solution for a target puts a link inside the object.
-    #[error("finger `{finger}` reaches {what} only with its link {link} inside the object (by {depth:.4}): move the base, change the kinematics or the task")]
+    #[error("finger `{finger}` reaches {what} only with its {link} inside the object (by {depth:.4}): move the base, change the kinematics or the task")]
     Collision {
         /// Finger name.
         finger: String,
-        /// Link (1-based from the base).
-        link: usize,
+        /// The link: `link k` (1-based from the base) or its URDF name.
+        link: String,
         /// How far inside (the least over the solutions tried).
         depth: f64,
         /// What was to be reached.
@@ -112,18 +112,23 @@ pub enum HandError {
         /// The limit.
         limit: f64,
     },
-    /// Two fingers come within twice the fingertip radius of each other (their links or tips
-    /// touch).
-    #[error("fingers `{a}` and `{b}` come within {distance:.4} of each other {when} (fingertip radius {radius}): move the bases, change the kinematics or the task")]
+    /// The palm's collision shape enters the object.
+    #[error("the palm enters the object {when} (by {depth:.4}): move the hand's pose, change the object or the task")]
+    PalmCollision {
+        /// How far inside.
+        depth: f64,
+        /// Where on the plan.
+        when: String,
+    },
+    /// Two fingers' solids, or a finger's and the palm's, touch or overlap.
+    #[error("{a} and {b} touch {when} (signed distance {distance:.4}; negative: overlapping): move the bases, change the kinematics or the task")]
     FingerCollision {
-        /// One finger's name.
+        /// One part: `finger `name` (link)`.
         a: String,
-        /// The other finger's name.
+        /// The other part, or `the palm`.
         b: String,
-        /// The least distance between their links.
+        /// The signed distance between their solids.
         distance: f64,
-        /// The fingertip radius.
-        radius: f64,
         /// Where on the plan.
         when: String,
     },

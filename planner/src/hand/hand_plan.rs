@@ -75,8 +75,12 @@ pub struct HandPlan {
     /// ([`HandModel::clearance`](super::HandModel::clearance); the subsegment ends when not traced). Positive: a plan whose
     /// links enter the object is refused.
     pub clearance: Vec<f64>,
-    /// The least distance between the links of two fingers over the same frames.
+    /// The least signed distance between two fingers' solids, or a finger's and the palm's,
+    /// over the same frames.
     pub finger_distance: f64,
+    /// The palm's least clearance from the object over the same frames (infinite without a
+    /// palm shape).
+    pub palm_clearance: f64,
     /// Time split.
     pub times: StageTimes,
     /// The settings it was planned with.

@@ -60,7 +60,7 @@ impl HandModel {
         what: &str,
     ) -> Result<Vec<f64>, HandError> {
         let found = self.ik_search(i, target, None, true, what)?;
-        let scored: Vec<(f64, usize, Vec<f64>)> = found
+        let scored: Vec<(f64, String, Vec<f64>)> = found
             .into_iter()
             .map(|th| {
                 let (d, link) = self.clearance(i, &th, r, p);

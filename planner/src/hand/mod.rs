@@ -38,10 +38,12 @@ mod plan_rotation;
 #[cfg(feature = "outputs")]
 pub mod report;
 mod settings;
+mod solids;
 mod summary;
 mod trajectory;
 
 pub use data::HandData;
+pub use solids::Part;
 // The spec layer (`strata-spec`), under the paths the hand's users and generated code name.
 pub use error::HandError;
 pub use hand_plan::{Frame, HandPlan, PieceReport, Resume, StageTimes};
@@ -52,7 +54,7 @@ pub use model::{HandModel, MIN_LIFT};
 pub use plan_rotation::{least_friction_for_task, plan_rotation, with_least_friction, HandSystems};
 pub use settings::PlanSettings;
 pub use strata_spec::hand_spec as spec;
-pub use strata_spec::{chain, hand_system, Surface};
+pub use strata_spec::{chain, collision, hand_system, Surface};
 pub use strata_spec::{ChainExprs, ContactModel, Finger, Hand, HandSpec, Kinematics};
 pub use strata_spec::{HandGeometry, TapeGeometry};
 pub use strata_spec::{Motion, Servo, Task, TaskError, Weight, MAX_SUBSEGMENTS};

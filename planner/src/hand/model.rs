@@ -23,6 +23,8 @@ pub struct HandModel {
     /// Per kinematics, where its first link starts in its base frame: the first joint's
     /// origin for a chain given as joints (a knuckle on a shared palm), else the base itself.
     pub(crate) roots: Vec<[f64; 3]>,
+    /// The links' and palm's collision solids ([`super::solids`]).
+    pub(crate) solids: super::solids::Solids,
 }
 
 impl std::fmt::Debug for HandModel {
@@ -62,6 +64,7 @@ impl HandModel {
         let roots = hand.kinematics.iter().map(root).collect();
         HandModel {
             roots,
+            solids: super::solids::Solids::new(&hand),
             hand,
             geometry,
             surface,

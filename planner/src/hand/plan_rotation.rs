@@ -105,6 +105,7 @@ struct Run<'a, 'd> {
     joints: Vec<Vec<f64>>,
     clearance: Vec<f64>,
     finger_distance: f64,
+    palm_clearance: f64,
     min_psi: f64,
     t: f64,
     frames: Vec<Frame>,
@@ -177,6 +178,7 @@ impl<'a, 'd> Run<'a, 'd> {
             joints,
             clearance: vec![f64::INFINITY; nf],
             finger_distance: f64::INFINITY,
+            palm_clearance: f64::INFINITY,
             min_psi: f64::INFINITY,
             t: 0.0,
             frames: Vec::new(),
@@ -244,6 +246,7 @@ impl<'a, 'd> Run<'a, 'd> {
         self.finger_distance = self
             .finger_distance
             .min(self.model.fingers_apart(&self.joints, when)?);
+        self.palm_clearance = self.palm_clearance.min(self.model.palm_apart(&r, p, when)?);
         Ok(())
     }
 
@@ -415,6 +418,7 @@ impl<'a, 'd> Run<'a, 'd> {
         Ok(HandPlan {
             clearance: self.clearance,
             finger_distance: self.finger_distance,
+            palm_clearance: self.palm_clearance,
             rotation_path,
             segments: self.segments,
             charts: self.charts,

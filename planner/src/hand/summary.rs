@@ -88,8 +88,12 @@ impl PlanSummary<'_> {
             .zip(&traj.clearance)
             .map(|(f, c)| format!("{} {c:.3}", f.name))
             .collect();
+        let palm = match traj.palm_clearance {
+            c if c.is_finite() => format!("; the palm outside it by at least {c:.3}"),
+            _ => String::new(),
+        };
         s += &format!(
-        "clearance: every link outside the object by at least {:.3} ({}); fingers at least {:.3} apart\n",
+        "clearance: every link outside the object by at least {:.3} ({}){palm}; fingers at least {:.3} apart\n",
         traj.clearance.iter().copied().fold(f64::INFINITY, f64::min),
         per.join(", "),
         traj.finger_distance

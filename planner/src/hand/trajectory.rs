@@ -76,8 +76,12 @@ pub struct Trajectory {
     pub samples: Vec<Sample>,
     /// Per finger, the least clearance of its links from the object over the samples.
     pub clearance: Vec<f64>,
-    /// The least distance between the links of two fingers over the samples.
+    /// The least signed distance between two fingers' solids, or a finger's and the palm's,
+    /// over the samples ([`HandModel::hand_distance`]).
     pub finger_distance: f64,
+    /// The palm's least clearance from the object over the samples (infinite without a palm
+    /// shape).
+    pub palm_clearance: f64,
     /// The largest share of its friction cone a commanded force uses, `‖f_t‖ / (μ f_n)`, over
     /// the samples and the fingers pressing (above 1: some commanded force leaves its cone —
     /// raise the squeeze against the load). A finger unloaded to nothing before a lift uses none.
@@ -195,6 +199,8 @@ impl Sampler<'_> {
         }
         let fd = model.fingers_apart(&self.joints, &what(segment))?;
         self.out.finger_distance = self.out.finger_distance.min(fd);
+        let pc = model.palm_apart(&r, p, &what(segment))?;
+        self.out.palm_clearance = self.out.palm_clearance.min(pc);
         self.out.samples.push(Sample {
             time,
             t,
@@ -485,6 +491,7 @@ pub fn trajectory(
             samples: Vec::new(),
             clearance: vec![f64::INFINITY; nf],
             finger_distance: f64::INFINITY,
+            palm_clearance: f64::INFINITY,
             cone_use: 0.0,
         },
         need: (1.0, 0, None),

@@ -1,6 +1,7 @@
 //! A finger chain read from a URDF file: the joints from a base link to a tip link.
 
 use super::{Joint, JointKind, Mimic};
+use crate::collision::UrdfGeometry;
 
 /// The chain between two links of a URDF robot.
 #[derive(Clone, Debug, PartialEq)]
@@ -11,6 +12,21 @@ pub struct UrdfChain {
     pub names: Vec<String>,
     /// Their `<limit lower upper>`, where given (revolute and prismatic joints).
     pub limits: Vec<Option<[f64; 2]>>,
+    /// The collision shapes of the links on the chain: `(k, link, shape)` for a shape of the
+    /// child link `link` of joint `k` (0-based in `joints`), in document order.
+    pub collisions: Vec<(usize, String, UrdfCollision)>,
+}
+
+/// One `<collision>` of a link: its origin in the link's frame and its geometry (a mesh not
+/// yet read: see [`crate::collision`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct UrdfCollision {
+    /// `<origin xyz>`.
+    pub xyz: [f64; 3],
+    /// `<origin rpy>`.
+    pub rpy: [f64; 3],
+    /// `<geometry>`.
+    pub geometry: UrdfGeometry,
 }
 
 /// The deepest element nesting read (a URDF is four or five levels deep; a hostile file
@@ -55,8 +71,18 @@ pub fn urdf_chain(text: &str, base: &str, tip: &str) -> Result<UrdfChain, String
         joints: Vec::new(),
         names: Vec::new(),
         limits: Vec::new(),
+        collisions: Vec::new(),
     };
-    for j in path {
+    let root = doc.root_element();
+    for (k, j) in path.into_iter().enumerate() {
+        let link = j
+            .children()
+            .find(|c| c.has_tag_name("child"))
+            .and_then(|c| c.attribute("link"))
+            .unwrap_or("?");
+        for c in link_collisions(root, link)? {
+            out.collisions.push((k, link.to_string(), c));
+        }
         let name = j.attribute("name").unwrap_or("?").to_string();
         let what = format!("joint `{name}`");
         let kind = match j.attribute("type") {
@@ -173,10 +199,11 @@ fn mimic(m: roxmltree::Node, what: &str, independent: &[String]) -> Result<Mimic
     })
 }
 
-/// The collision spheres of link `link` (`<collision><origin xyz/><geometry><sphere radius/>`):
-/// centre in the link's frame and radius, in document order; an error where the link is
-/// missing or a sphere's numbers are not finite and positive.
-pub fn urdf_link_spheres(text: &str, link: &str) -> Result<Vec<([f64; 3], f64)>, String> {
+/// The collision shapes of link `link` (`<collision>`: `<origin xyz rpy>` and one of
+/// `<geometry>`'s `box size`, `cylinder radius length`, `sphere radius`, `capsule radius
+/// length` or `mesh filename scale`), in document order; an error where the link is missing,
+/// a number is not finite and positive, or the geometry is none of these.
+pub fn urdf_link_collisions(text: &str, link: &str) -> Result<Vec<UrdfCollision>, String> {
     let depth = xml_depth(text);
     if depth > MAX_XML_DEPTH {
         return Err(format!(
@@ -184,39 +211,99 @@ pub fn urdf_link_spheres(text: &str, link: &str) -> Result<Vec<([f64; 3], f64)>,
         ));
     }
     let doc = roxmltree::Document::parse(text).map_err(|e| format!("not a URDF document: {e}"))?;
-    let node = doc
-        .root_element()
+    let root = doc.root_element();
+    if !root
+        .children()
+        .any(|n| n.has_tag_name("link") && n.attribute("name") == Some(link))
+    {
+        return Err(format!("no link is named `{link}`"));
+    }
+    link_collisions(root, link)
+}
+
+/// [`urdf_link_collisions`] in a parsed document (no shapes where the link is not there).
+fn link_collisions(root: roxmltree::Node, link: &str) -> Result<Vec<UrdfCollision>, String> {
+    let Some(node) = root
         .children()
         .find(|n| n.has_tag_name("link") && n.attribute("name") == Some(link))
-        .ok_or_else(|| format!("no link is named `{link}`"))?;
-    let mut out = Vec::new();
-    for c in node.children().filter(|c| c.has_tag_name("collision")) {
-        let what = format!("link `{link}` collision");
-        let origin = match c
-            .children()
-            .find(|o| o.has_tag_name("origin"))
-            .and_then(|o| o.attribute("xyz"))
-        {
-            Some(s) => numbers(s, &format!("{what} origin xyz"))?,
-            None => [0.0; 3],
-        };
-        let sphere = c
-            .children()
-            .filter(|g| g.has_tag_name("geometry"))
-            .flat_map(|g| g.children())
-            .find(|g| g.has_tag_name("sphere"));
-        if let Some(sp) = sphere {
-            let r = number(
-                sp.attribute("radius").unwrap_or(""),
-                &format!("{what} sphere radius"),
-            )?;
-            if r <= 0.0 {
-                return Err(format!("{what}: sphere radius {r} is not positive"));
-            }
-            out.push((origin, r));
+    else {
+        return Ok(Vec::new());
+    };
+    let what = format!("link `{link}` collision");
+    node.children()
+        .filter(|c| c.has_tag_name("collision"))
+        .map(|c| collision(c, &what))
+        .collect()
+}
+
+/// One `<collision>` element.
+fn collision(c: roxmltree::Node, what: &str) -> Result<UrdfCollision, String> {
+    let origin = c.children().find(|o| o.has_tag_name("origin"));
+    let triple = |key: &str| match origin.and_then(|o| o.attribute(key)) {
+        Some(s) => numbers(s, &format!("{what} origin {key}")),
+        None => Ok([0.0; 3]),
+    };
+    let (xyz, rpy) = (triple("xyz")?, triple("rpy")?);
+    let shape = c
+        .children()
+        .filter(|g| g.has_tag_name("geometry"))
+        .flat_map(|g| g.children())
+        .find(|g| g.is_element())
+        .ok_or_else(|| format!("{what}: no <geometry> shape"))?;
+    let positive = |key: &str| -> Result<f64, String> {
+        let at = format!("{what} {} {key}", shape.tag_name().name());
+        let v = number(shape.attribute(key).unwrap_or(""), &at)?;
+        if v > 0.0 {
+            Ok(v)
+        } else {
+            Err(format!("{at}: {v} is not positive"))
         }
-    }
-    Ok(out)
+    };
+    let geometry = match shape.tag_name().name() {
+        "box" => {
+            let size = numbers(
+                shape.attribute("size").unwrap_or(""),
+                &format!("{what} box size"),
+            )?;
+            if size.iter().any(|v| *v <= 0.0) {
+                return Err(format!("{what} box size: {size:?} is not positive"));
+            }
+            UrdfGeometry::Box { size }
+        }
+        "sphere" => UrdfGeometry::Sphere {
+            radius: positive("radius")?,
+        },
+        "cylinder" => UrdfGeometry::Cylinder {
+            radius: positive("radius")?,
+            length: positive("length")?,
+        },
+        "capsule" => UrdfGeometry::Capsule {
+            radius: positive("radius")?,
+            length: positive("length")?,
+        },
+        "mesh" => {
+            let filename = shape
+                .attribute("filename")
+                .ok_or_else(|| format!("{what} mesh: no `filename`"))?;
+            let scale = match shape.attribute("scale") {
+                Some(s) => numbers(s, &format!("{what} mesh scale"))?,
+                None => [1.0; 3],
+            };
+            if scale.contains(&0.0) {
+                return Err(format!("{what} mesh scale: {scale:?} has a zero"));
+            }
+            UrdfGeometry::Mesh {
+                filename: filename.to_string(),
+                scale,
+            }
+        }
+        other => {
+            return Err(format!(
+                "{what}: <{other}> is not box, cylinder, sphere, capsule or mesh"
+            ))
+        }
+    };
+    Ok(UrdfCollision { xyz, rpy, geometry })
 }
 
 /// `<limit lower upper>` of a joint: `None` where either is missing; an error where one is

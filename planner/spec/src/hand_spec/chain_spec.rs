@@ -4,6 +4,7 @@
 
 use super::{err, RawKinematics};
 use crate::chain::{chain_nodes, urdf_chain, Joint, JointKind, Mimic};
+use crate::collision::{LinkShape, Shape};
 use crate::hand_spec::ChainExprs;
 use lie_core::expr::Pool;
 use lie_core::system::SpecError;
@@ -107,6 +108,8 @@ pub(super) struct Resolved {
     /// The tip and link nodes, built directly for a chain (`None`: `tip` and `links` are
     /// expressions over the joints, parsed).
     pub exprs: Option<ChainExprs>,
+    /// The links' collision shapes (a URDF chain's).
+    pub shapes: Vec<LinkShape>,
 }
 
 /// The joints with their origins, and the tip offset, evaluated with the spec's parameters.
@@ -248,6 +251,7 @@ pub(super) fn resolve(
             limits: k.limits.clone(),
             chain: None,
             exprs: None,
+            shapes: Vec::new(),
         }),
         (Some(_), Some(_)) => Err(err(file, &loc, "give either `chain` or `urdf`, not both")),
         (Some(chain), None) => resolve_chain(k, chain, file, params, &loc),
@@ -308,6 +312,7 @@ fn resolve_chain(
         limits: k.limits.clone(),
         exprs: Some(nodes(&joints, &off, params, loc, file)?),
         chain: Some(numeric(&joints, &off, params, loc, file)?),
+        shapes: Vec::new(),
     })
 }
 
@@ -323,6 +328,10 @@ fn resolve_urdf(
     let path = std::path::Path::new(file)
         .parent()
         .map_or_else(|| u.file.clone().into(), |d| d.join(&u.file));
+    let urdf_dir = path
+        .parent()
+        .unwrap_or(std::path::Path::new("."))
+        .to_path_buf();
     let text = read_bounded(&path).map_err(|e| {
         err(
             file,
@@ -347,6 +356,18 @@ fn resolve_urdf(
         (None, true) => Some(c.limits.iter().flatten().copied().collect()),
         (None, false) => None,
     };
+    let shapes = c
+        .collisions
+        .iter()
+        .map(|(joint, link, shape)| {
+            Ok(LinkShape {
+                joint: *joint,
+                link: link.clone(),
+                shape: Shape::from_urdf(shape, &urdf_dir)
+                    .map_err(|e| err(file, format!("{loc} urdf {} link `{link}`", u.file), e))?,
+            })
+        })
+        .collect::<Result<_, SpecError>>()?;
     Ok(Resolved {
         joints: c.names,
         tip: Vec::new(),
@@ -354,5 +375,6 @@ fn resolve_urdf(
         limits,
         chain,
         exprs,
+        shapes,
     })
 }

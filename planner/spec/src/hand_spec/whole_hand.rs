@@ -11,7 +11,8 @@
 
 use super::chain_spec::RawUrdf;
 use super::{err, RawFinger, RawHand, RawKinematics};
-use crate::chain::urdf_link_spheres;
+use crate::chain::{rpy_matrix, urdf_link_collisions};
+use crate::collision::Shape;
 use lie_core::system::SpecError;
 use serde::Deserialize;
 
@@ -35,9 +36,18 @@ pub(super) struct RawWholeHand {
     pose: Option<RawPose>,
 }
 
+/// What a whole-hand URDF gives besides the fingers' chains.
+#[derive(Default)]
+pub(super) struct Expanded {
+    /// The tip radius the tip links' spheres give (for `[contact] radius` when absent).
+    pub radius: Option<f64>,
+    /// The palm link's collision shapes, placed at the hand's pose (world frame).
+    pub palm: Vec<Shape>,
+}
+
 /// Expand the fingers that name a `tip_link` into chains of `[hand]`'s URDF; the tip radius
-/// the spheres give when `[contact] radius` is absent. Errors name the finger and the key.
-pub(super) fn expand(raw: &mut RawHand, file: &str) -> Result<Option<f64>, SpecError> {
+/// the spheres give, and the palm's shapes. Errors name the finger and the key.
+pub(super) fn expand(raw: &mut RawHand, file: &str) -> Result<Expanded, SpecError> {
     let Some(hand) = raw.hand.take() else {
         if let Some(f) = raw.finger.iter().find(|f| f.tip_link.is_some()) {
             return Err(err(
@@ -46,7 +56,7 @@ pub(super) fn expand(raw: &mut RawHand, file: &str) -> Result<Option<f64>, SpecE
                 "needs a `[hand]` table (urdf, palm, pose) to read the link from",
             ));
         }
-        return Ok(None);
+        return Ok(Expanded::default());
     };
     let path = std::path::Path::new(file)
         .parent()
@@ -76,8 +86,14 @@ pub(super) fn expand(raw: &mut RawHand, file: &str) -> Result<Option<f64>, SpecE
                 "with `tip_link`, the chain and its base come from `[hand]`: leave out `kinematics`, `base`, `yaw` and `rpy`",
             ));
         }
-        let spheres = urdf_link_spheres(&text, &tip_link)
-            .map_err(|e| err(file, format!("{loc} tip_link"), e))?;
+        let spheres: Vec<([f64; 3], f64)> = urdf_link_collisions(&text, &tip_link)
+            .map_err(|e| err(file, format!("{loc} tip_link"), e))?
+            .into_iter()
+            .filter_map(|c| match c.geometry {
+                crate::collision::UrdfGeometry::Sphere { radius } => Some((c.xyz, radius)),
+                _ => None,
+            })
+            .collect();
         let contact = match (f.contact, spheres.first()) {
             (Some(c), _) => c,
             (None, Some((c, _))) => *c,
@@ -104,7 +120,31 @@ pub(super) fn expand(raw: &mut RawHand, file: &str) -> Result<Option<f64>, SpecE
         }
         (f.kinematics, f.base, f.rpy) = (Some(f.name.clone()), Some(pose.xyz), Some(pose.rpy));
     }
-    tip_radius(&radii, file)
+    Ok(Expanded {
+        radius: tip_radius(&radii, file)?,
+        palm: palm_shapes(&text, &hand, &path, file)?,
+    })
+}
+
+/// The palm link's collision shapes at the hand's pose.
+fn palm_shapes(
+    text: &str,
+    hand: &RawWholeHand,
+    urdf: &std::path::Path,
+    file: &str,
+) -> Result<Vec<Shape>, SpecError> {
+    let loc = format!("hand palm `{}`", hand.palm);
+    let dir = urdf.parent().unwrap_or(std::path::Path::new("."));
+    let pose = hand.pose.clone().unwrap_or_default();
+    let (r, t) = (rpy_matrix(pose.rpy), pose.xyz);
+    urdf_link_collisions(text, &hand.palm)
+        .map_err(|e| err(file, &loc, e))?
+        .iter()
+        .map(|c| {
+            let s = Shape::from_urdf(c, dir).map_err(|e| err(file, &loc, e))?;
+            Ok(s.placed(&r, t))
+        })
+        .collect()
 }
 
 /// The one fingertip radius of the tip links' spheres (the planner's fingertips share one).

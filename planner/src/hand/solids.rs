@@ -1,0 +1,642 @@
+//! The hand's solids: every link's and the palm's collision shapes (a URDF's `<collision>`
+//! elements, [`strata_spec::collision`]) as convex solids, placed by the chain's forward
+//! kinematics, and their signed distances to the object and to each other.
+//!
+//! - **Solids.** Boxes, cylinders, spheres and capsules as given; a mesh as the convex hull of
+//!   its vertices (or, where the hull is degenerate, the box around them). A finger whose
+//!   chain carries no shapes (`[[kinematics]]` given as expressions, or a chain without
+//!   `<collision>`) is, for the finger–finger test, capsules of half the fingertip radius along
+//!   its links and a sphere of the fingertip radius at its tip — the MuJoCo export's model of it.
+//! - **Against the object**, a solid's clearance is the least signed distance *to the solid*
+//!   of the object's surface points: the 24 × 48 chart samples, the best refined by a pattern
+//!   search in `(u, v)`. Apart, that is the distance between solid and object; overlapping, it
+//!   is minus the depth of the deepest surface point inside the solid; a solid wholly inside
+//!   the object is caught by the signed distance of its centre. The fingertip link's own
+//!   shapes are not checked against the object: the tip touches it on purpose.
+//! - **Between solids** (fingers against each other, the palm against the fingers): the
+//!   signed distance by GJK/EPA (parry3d): the gap, or minus the penetration depth. A link
+//!   is not checked against the palm it hangs from directly.
+
+use super::model::{HandError, HandModel};
+use crate::rotation::Rotation;
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use parry3d_f64::query;
+use parry3d_f64::shape::SharedShape;
+use strata_spec::chain::{rpy_matrix, Joint, JointKind};
+use strata_spec::collision::{Geometry, Shape};
+
+/// One convex solid on a link (or the palm): the shape, its pose in the link's frame (the
+/// world's for the palm), the radius of a ball about that pose holding it.
+#[derive(Clone)]
+pub(crate) struct Solid {
+    shape: SharedShape,
+    local: Isometry3<f64>,
+    radius: f64,
+    /// The chain joint whose child link carries it.
+    joint: usize,
+    /// The link's name.
+    pub(crate) link: String,
+}
+
+/// One joint as numbers: its origin's transform, unit axis, kind and the joint it mimics.
+type JointFrame = (
+    Isometry3<f64>,
+    Vector3<f64>,
+    JointKind,
+    Option<strata_spec::chain::Mimic>,
+);
+
+/// A chain's joints as numbers, for the link frames.
+#[derive(Clone)]
+struct ChainFrames {
+    joints: Vec<JointFrame>,
+}
+
+/// The solids of a hand: per kinematics its links' solids and its chain, and the palm's.
+#[derive(Clone, Default)]
+pub(crate) struct Solids {
+    links: Vec<Vec<Solid>>,
+    chains: Vec<Option<ChainFrames>>,
+    palm: Vec<Solid>,
+}
+
+/// A place on the hand a distance was found at: a finger's link, or the palm.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Part {
+    /// The finger (index into the hand's fingers), `None` for the palm.
+    pub finger: Option<usize>,
+    /// The link's name (`link k` for a finger without shapes, `tip` for its tip sphere).
+    pub link: String,
+}
+
+fn isometry(rotation: &[[f64; 3]; 3], xyz: [f64; 3]) -> Isometry3<f64> {
+    let r = crate::rotation::from_rows(*rotation);
+    Isometry3::from_parts(
+        Translation3::from(Vector3::from(xyz)),
+        UnitQuaternion::from_rotation_matrix(&r),
+    )
+}
+
+/// The solid of `s`: its shape and its pose (a cylinder's axis is parry's y, the URDF's z).
+fn solid(s: &Shape, joint: usize, link: &str) -> Solid {
+    let mut local = isometry(&s.rotation, s.xyz);
+    let shape = match &s.geometry {
+        Geometry::Box { size } => SharedShape::cuboid(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0),
+        Geometry::Sphere { radius } => SharedShape::ball(*radius),
+        Geometry::Cylinder { radius, length } => {
+            local *=
+                UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2);
+            SharedShape::cylinder(length / 2.0, *radius)
+        }
+        Geometry::Capsule { radius, length } => SharedShape::capsule_z(length / 2.0, *radius),
+        Geometry::Hull { points } => hull(points),
+    };
+    Solid {
+        shape,
+        local,
+        radius: s.bounding_radius(),
+        joint,
+        link: link.to_string(),
+    }
+}
+
+/// The convex hull of `points`, or the box around them where the hull is degenerate (flat).
+fn hull(points: &[[f64; 3]]) -> SharedShape {
+    let pts: Vec<Point3<f64>> = points.iter().map(|p| Point3::from(*p)).collect();
+    SharedShape::convex_hull(&pts).unwrap_or_else(|| {
+        let (lo, hi) = pts.iter().fold(
+            (
+                Vector3::repeat(f64::INFINITY),
+                Vector3::repeat(f64::NEG_INFINITY),
+            ),
+            |(lo, hi), p| (lo.inf(&p.coords), hi.sup(&p.coords)),
+        );
+        let half = ((hi - lo) / 2.0).map(|v| v.max(1e-9));
+        let c = (hi + lo) / 2.0;
+        let cube = SharedShape::cuboid(half.x, half.y, half.z);
+        SharedShape::compound(vec![(Isometry3::translation(c.x, c.y, c.z), cube)])
+    })
+}
+
+impl ChainFrames {
+    fn new(joints: &[Joint]) -> ChainFrames {
+        let joints = joints
+            .iter()
+            .map(|j| {
+                let o = j.origin.clone().map(|s| s.parse().unwrap_or(0.0));
+                let n = j.axis.iter().map(|v| v * v).sum::<f64>().sqrt().max(1e-300);
+                (
+                    isometry(&rpy_matrix(j.rpy), o),
+                    Vector3::from(j.axis) / n,
+                    j.kind,
+                    j.mimic,
+                )
+            })
+            .collect();
+        ChainFrames { joints }
+    }
+
+    /// The child link frame of every joint at joint values `theta`, in the chain's base frame.
+    fn frames(&self, theta: &[f64]) -> Vec<Isometry3<f64>> {
+        let mut at = Isometry3::identity();
+        let mut independent = 0;
+        self.joints
+            .iter()
+            .map(|(origin, axis, kind, mimic)| {
+                at *= origin;
+                let q = match (kind, mimic) {
+                    (JointKind::Fixed, _) => 0.0,
+                    (_, Some(m)) => m.multiplier * theta[m.leader] + m.offset,
+                    (_, None) => {
+                        independent += 1;
+                        theta[independent - 1]
+                    }
+                };
+                match kind {
+                    JointKind::Fixed => {}
+                    JointKind::Revolute => {
+                        at *= UnitQuaternion::from_axis_angle(
+                            &nalgebra::Unit::new_unchecked(*axis),
+                            q,
+                        )
+                    }
+                    JointKind::Prismatic => at *= Translation3::from(axis * q),
+                }
+                at
+            })
+            .collect()
+    }
+}
+
+impl Solids {
+    /// The solids of `hand`'s links and palm.
+    pub(crate) fn new(hand: &strata_spec::Hand) -> Solids {
+        let links = hand
+            .kinematics
+            .iter()
+            .map(|k| {
+                k.shapes
+                    .iter()
+                    .map(|s| solid(&s.shape, s.joint, &s.link))
+                    .collect()
+            })
+            .collect();
+        let chains = hand
+            .kinematics
+            .iter()
+            .map(|k| k.chain.as_ref().map(|(j, _)| ChainFrames::new(j)))
+            .collect();
+        let palm = hand
+            .palm
+            .iter()
+            .map(|s| solid(s, usize::MAX, "palm"))
+            .collect();
+        Solids {
+            links,
+            chains,
+            palm,
+        }
+    }
+}
+
+/// A solid at its world pose.
+struct Placed<'a> {
+    solid: &'a Solid,
+    pose: Isometry3<f64>,
+}
+
+/// The least signed distance between two sets of placed solids below `best`, and the pair
+/// that has it (`None` when no pair comes below `best`).
+fn pair_distance<'a>(
+    a: &'a [(Solid, Isometry3<f64>)],
+    b: &'a [(Solid, Isometry3<f64>)],
+    best: f64,
+) -> Option<(f64, &'a Solid, &'a Solid)> {
+    let mut out = None;
+    let mut bound = best;
+    for (sa, pa) in a {
+        for (sb, pb) in b {
+            let d = solid_distance(
+                &Placed {
+                    solid: sa,
+                    pose: *pa,
+                },
+                &Placed {
+                    solid: sb,
+                    pose: *pb,
+                },
+                bound,
+            );
+            if d < bound {
+                bound = d;
+                out = Some((d, sa, sb));
+            }
+        }
+    }
+    out
+}
+
+/// The least signed distance between two placed solids (negative: the penetration depth).
+fn solid_distance(a: &Placed, b: &Placed, best: f64) -> f64 {
+    let gap = (a.pose.translation.vector - b.pose.translation.vector).norm()
+        - a.solid.radius
+        - b.solid.radius;
+    if gap >= best {
+        return gap;
+    }
+    let (sa, sb) = (&*a.solid.shape, &*b.solid.shape);
+    match query::distance(&a.pose, sa, &b.pose, sb) {
+        Ok(d) if d > 0.0 => d,
+        _ => query::contact(&a.pose, sa, &b.pose, sb, 0.0)
+            .ok()
+            .flatten()
+            .map_or(0.0, |c| c.dist.min(0.0)),
+    }
+}
+
+impl HandModel {
+    /// Whether finger `i`'s chain carries collision shapes.
+    pub fn has_shapes(&self, i: usize) -> bool {
+        !self.solids.links[self.hand.fingers[i].kinematics].is_empty()
+    }
+
+    /// The world poses of finger `i`'s solids at joint values `theta` (the object at rest's
+    /// frame), each with its link's name: its links' shapes, or the stand-ins of a finger
+    /// without shapes (module docs).
+    pub fn solid_poses(&self, i: usize, theta: &[f64]) -> Vec<(String, Isometry3<f64>)> {
+        self.placed_solids(i, theta)
+            .into_iter()
+            .map(|(s, pose)| (s.link, pose))
+            .collect()
+    }
+
+    /// Finger `i`'s solids at joint values `theta`, in the world (the object at rest's frame):
+    /// its links' shapes, or (without shapes) capsules along its links and a tip sphere.
+    fn placed_solids(&self, i: usize, theta: &[f64]) -> Vec<(Solid, Isometry3<f64>)> {
+        let k = self.hand.fingers[i].kinematics;
+        let (r, b) = self.base_frame(i);
+        let base = Isometry3::from_parts(
+            Translation3::from(Vector3::from(b)),
+            UnitQuaternion::from_rotation_matrix(&r),
+        );
+        match (&self.solids.chains[k], self.has_shapes(i)) {
+            (Some(chain), true) => {
+                let frames = chain.frames(theta);
+                self.solids.links[k]
+                    .iter()
+                    .map(|s| (s.clone(), base * frames[s.joint] * s.local))
+                    .collect()
+            }
+            _ => self.stand_in_solids(i, theta),
+        }
+    }
+
+    /// A finger without shapes: capsules of half the tip radius along its links (joint `k` is
+    /// the link's number), the tip a sphere of the tip radius.
+    fn stand_in_solids(&self, i: usize, theta: &[f64]) -> Vec<(Solid, Isometry3<f64>)> {
+        let pts = self.forward(i, theta);
+        let r = self.hand.radius;
+        let mut out: Vec<(Solid, Isometry3<f64>)> = pts
+            .windows(2)
+            .enumerate()
+            .map(|(k, w)| {
+                let (a, b) = (Point3::from(w[0]), Point3::from(w[1]));
+                let c = nalgebra::center(&a, &b);
+                let solid = Solid {
+                    shape: SharedShape::capsule(a - c.coords, b - c.coords, r / 2.0),
+                    local: Isometry3::identity(),
+                    radius: (b - a).norm() / 2.0 + r / 2.0,
+                    joint: k + 1,
+                    link: format!("link {}", k + 1),
+                };
+                (solid, Isometry3::translation(c.x, c.y, c.z))
+            })
+            .collect();
+        let tip = pts[pts.len() - 1];
+        out.push((
+            Solid {
+                shape: SharedShape::ball(r.max(0.0)),
+                local: Isometry3::identity(),
+                radius: r,
+                joint: usize::MAX,
+                link: "tip".into(),
+            },
+            Isometry3::translation(tip[0], tip[1], tip[2]),
+        ));
+        out
+    }
+
+    /// The least signed distance between the solids of two different fingers, and between
+    /// the palm and the fingers, at joint values `joints` (every finger): the distance and
+    /// the two parts that have it.
+    pub fn hand_distance(&self, joints: &[Vec<f64>]) -> (f64, Part, Part) {
+        let placed: Vec<Vec<(Solid, Isometry3<f64>)>> = joints
+            .iter()
+            .enumerate()
+            .map(|(i, th)| self.placed_solids(i, th))
+            .collect();
+        let none = Part {
+            finger: None,
+            link: String::new(),
+        };
+        let mut worst = (f64::INFINITY, none.clone(), none);
+        let part = |i: Option<usize>, s: &Solid| Part {
+            finger: i,
+            link: s.link.clone(),
+        };
+        for a in 0..placed.len() {
+            for b in a + 1..placed.len() {
+                if let Some((d, sa, sb)) = pair_distance(&placed[a], &placed[b], worst.0) {
+                    worst = (d, part(Some(a), sa), part(Some(b), sb));
+                }
+            }
+        }
+        for (i, solids) in placed.iter().enumerate() {
+            let first = self.first_moving_joint(i);
+            for (s, pose) in solids.iter().filter(|(s, _)| s.joint > first) {
+                for p in &self.solids.palm {
+                    let a = Placed {
+                        solid: p,
+                        pose: p.local,
+                    };
+                    let b = Placed {
+                        solid: s,
+                        pose: *pose,
+                    };
+                    let d = solid_distance(&a, &b, worst.0);
+                    if d < worst.0 {
+                        worst = (d, part(None, p), part(Some(i), s));
+                    }
+                }
+            }
+        }
+        worst
+    }
+
+    /// The least signed distance between the solids of fingers `a` and `b` at joint values
+    /// `ja` and `jb`, and the two links that have it.
+    pub fn finger_pair_distance(
+        &self,
+        a: usize,
+        ja: &[f64],
+        b: usize,
+        jb: &[f64],
+    ) -> (f64, String, String) {
+        let (pa, pb) = (self.placed_solids(a, ja), self.placed_solids(b, jb));
+        match pair_distance(&pa, &pb, f64::INFINITY) {
+            Some((d, sa, sb)) => (d, sa.link.clone(), sb.link.clone()),
+            None => (f64::INFINITY, String::new(), String::new()),
+        }
+    }
+
+    /// The index of finger `i`'s first moving joint in its chain (0 without a chain): links
+    /// up to its child hang from the palm directly.
+    fn first_moving_joint(&self, i: usize) -> usize {
+        let k = self.hand.fingers[i].kinematics;
+        match (&self.hand.kinematics[k].chain, self.has_shapes(i)) {
+            (Some((joints, _)), true) => joints
+                .iter()
+                .position(|j| j.kind != JointKind::Fixed)
+                .unwrap_or(0),
+            _ => 1,
+        }
+    }
+
+    /// Finger `i`'s least clearance from the object at orientation `r`, position `p` by its
+    /// links' solids (module docs), the tip link's excepted, and which link has it.
+    pub(crate) fn solid_clearance(
+        &self,
+        i: usize,
+        theta: &[f64],
+        r: &Rotation,
+        p: [f64; 3],
+    ) -> (f64, String) {
+        let k = self.hand.fingers[i].kinematics;
+        let tip_joint = self.hand.kinematics[k]
+            .chain
+            .as_ref()
+            .map_or(usize::MAX, |(j, _)| j.len() - 1);
+        let placed = self.placed_solids(i, theta);
+        let mut worst = (f64::INFINITY, String::new());
+        for (s, pose) in placed.iter().filter(|(s, _)| s.joint != tip_joint) {
+            let d = self.object_distance(s, pose, r, p, worst.0);
+            if d < worst.0 {
+                worst = (d, s.link.clone());
+            }
+        }
+        worst
+    }
+
+    /// The palm's least clearance from the object at orientation `r`, position `p`
+    /// (infinite for a hand without a palm shape).
+    pub fn palm_clearance(&self, r: &Rotation, p: [f64; 3]) -> f64 {
+        let mut worst = f64::INFINITY;
+        for s in &self.solids.palm {
+            worst = worst.min(self.object_distance(s, &s.local, r, p, worst));
+        }
+        worst
+    }
+
+    /// [`HandModel::palm_clearance`], refused ([`HandError::PalmCollision`]) where the palm
+    /// touches the object; `when` says where on the plan.
+    pub fn palm_apart(&self, r: &Rotation, p: [f64; 3], when: &str) -> Result<f64, HandError> {
+        let d = self.palm_clearance(r, p);
+        if d <= 0.0 {
+            return Err(HandError::PalmCollision {
+                depth: -d,
+                when: when.to_string(),
+            });
+        }
+        Ok(d)
+    }
+
+    /// The signed distance between a solid at world pose `pose` and the object at `(r, p)`
+    /// (module docs); `best` a distance already found, so farther solids and points are
+    /// skipped (the result is then only known to be at least `best`).
+    fn object_distance(
+        &self,
+        s: &Solid,
+        pose: &Isometry3<f64>,
+        r: &Rotation,
+        p: [f64; 3],
+        best: f64,
+    ) -> f64 {
+        let p = Vector3::from(p);
+        let centre = pose.translation.vector;
+        let gap = (centre - p).norm() - self.surface.bounding_radius() - s.radius;
+        if gap >= best {
+            return gap;
+        }
+        // the surface point c(u, v) in the solid's frame
+        let to_solid = pose.inverse()
+            * Isometry3::from_parts(
+                Translation3::from(p),
+                UnitQuaternion::from_rotation_matrix(r),
+            );
+        let sd = |c: &Point3<f64>| {
+            let q = to_solid * c;
+            let proj = s.shape.project_local_point(&q, false);
+            let d = (q - proj.point).norm();
+            if proj.is_inside {
+                -d
+            } else {
+                d
+            }
+        };
+        let (mut least, mut uv) = (f64::INFINITY, (0.0, 0.0));
+        let local_centre = to_solid.inverse() * Point3::origin();
+        for &(u, v, c) in self.surface.samples() {
+            if (c - local_centre).norm() - s.radius >= least.min(best) {
+                continue;
+            }
+            let d = sd(&c);
+            if d < least {
+                (least, uv) = (d, (u, v));
+            }
+        }
+        if least.is_finite() {
+            least = self.refine(&sd, uv, least);
+        }
+        let middle = s.shape.compute_local_aabb().center();
+        let inside = self.surface.signed_distance(&(to_solid.inverse() * middle));
+        if inside < 0.0 {
+            least = least.min(inside);
+        }
+        least
+    }
+
+    /// A pattern search in `(u, v)` from the grid's best point: the least of `sd ∘ c` found.
+    fn refine(
+        &self,
+        sd: &dyn Fn(&Point3<f64>) -> f64,
+        (mut u, mut v): (f64, f64),
+        mut least: f64,
+    ) -> f64 {
+        let [u0, u1] = self.hand.u_range;
+        let (mut du, mut dv) = ((u1 - u0) / 24.0, std::f64::consts::TAU / 48.0);
+        for _ in 0..40 {
+            let mut moved = false;
+            for (a, b) in [
+                (1.0, 0.0),
+                (-1.0, 0.0),
+                (0.0, 1.0),
+                (0.0, -1.0),
+                (1.0, 1.0),
+                (-1.0, -1.0),
+                (1.0, -1.0),
+                (-1.0, 1.0),
+            ] {
+                let (nu, nv) = ((u + a * du).clamp(u0, u1), v + b * dv);
+                let d = sd(&self.surface.point_normal(nu, nv).0);
+                if d < least {
+                    (least, u, v, moved) = (d, nu, nv, true);
+                    break;
+                }
+            }
+            if !moved {
+                du *= 0.5;
+                dv *= 0.5;
+                if du < 1e-7 * (u1 - u0) {
+                    break;
+                }
+            }
+        }
+        least
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn placed(shape: Shape, at: [f64; 3]) -> (Solid, Isometry3<f64>) {
+        let s = solid(&shape, 0, "x");
+        let pose = Isometry3::translation(at[0], at[1], at[2]) * s.local;
+        (s, pose)
+    }
+
+    fn shape(geometry: Geometry) -> Shape {
+        Shape {
+            rotation: rpy_matrix([0.0; 3]),
+            xyz: [0.0; 3],
+            geometry,
+        }
+    }
+
+    #[test]
+    fn distances_between_solids_are_signed() {
+        let (a, pa) = placed(
+            shape(Geometry::Box {
+                size: [2.0, 2.0, 2.0],
+            }),
+            [0.0; 3],
+        );
+        // a cylinder along z (the URDF's axis), its end 0.5 above the box
+        let (b, pb) = placed(
+            shape(Geometry::Cylinder {
+                radius: 0.3,
+                length: 1.0,
+            }),
+            [0.0, 0.0, 2.0],
+        );
+        let d = solid_distance(
+            &Placed {
+                solid: &a,
+                pose: pa,
+            },
+            &Placed {
+                solid: &b,
+                pose: pb,
+            },
+            f64::INFINITY,
+        );
+        assert!((d - 0.5).abs() < 1e-9, "{d}");
+        // overlapping by 0.25
+        let (c, pc) = placed(shape(Geometry::Sphere { radius: 0.5 }), [1.25, 0.0, 0.0]);
+        let d = solid_distance(
+            &Placed {
+                solid: &a,
+                pose: pa,
+            },
+            &Placed {
+                solid: &c,
+                pose: pc,
+            },
+            f64::INFINITY,
+        );
+        assert!((d + 0.25).abs() < 1e-9, "{d}");
+        // a mesh's hull: the unit cube's corners, as the box
+        let corners: Vec<[f64; 3]> = (0..8)
+            .map(|k| [0, 1, 2].map(|i| if k >> i & 1 == 1 { 1.0 } else { -1.0 }))
+            .collect();
+        let (h, ph) = placed(shape(Geometry::Hull { points: corners }), [0.0; 3]);
+        let d = solid_distance(
+            &Placed {
+                solid: &h,
+                pose: ph,
+            },
+            &Placed {
+                solid: &b,
+                pose: pb,
+            },
+            f64::INFINITY,
+        );
+        assert!((d - 0.5).abs() < 1e-9, "{d}");
+    }
+
+    #[test]
+    fn chain_frames_follow_the_joints() {
+        let j = |z: f64| Joint {
+            kind: JointKind::Revolute,
+            origin: ["0".into(), "0".into(), format!("{z:?}")],
+            rpy: [0.0; 3],
+            axis: [0.0, 1.0, 0.0],
+            mimic: None,
+        };
+        let f = ChainFrames::new(&[j(0.0), j(1.0)]).frames(&[0.3, 0.2]);
+        // the second link's frame sits at (sin 0.3, 0, cos 0.3), turned by 0.5 about y
+        let t = f[1].translation.vector;
+        assert!((t - Vector3::new(0.3f64.sin(), 0.0, 0.3f64.cos())).norm() < 1e-15);
+        assert!((f[1].rotation.angle() - 0.5).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,184 @@
+//! Collision geometry from the URDF (issue 25, item 4): the links' and the palm's shapes are
+//! what the plan is checked with — against the object and against each other — and a mesh is
+//! its convex hull.
+
+use planner::hand::{HandError, HandPlanner, HandSpec};
+use std::path::{Path, PathBuf};
+
+fn allegro_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/hands/allegro")
+}
+
+/// The Allegro sphere spec with `edit` applied to its text, written beside a copy of the URDF
+/// with `urdf_edit` applied (in a fresh folder under the target directory).
+fn variant(
+    name: &str,
+    edit: &dyn Fn(String) -> String,
+    urdf_edit: &dyn Fn(String) -> String,
+) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("collision_{name}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let spec = std::fs::read_to_string(allegro_dir().join("sphere.toml")).unwrap();
+    let urdf = std::fs::read_to_string(allegro_dir().join("allegro_hand_right.urdf")).unwrap();
+    std::fs::write(dir.join("allegro_hand_right.urdf"), urdf_edit(urdf)).unwrap();
+    let path = dir.join("sphere.toml");
+    std::fs::write(&path, edit(spec)).unwrap();
+    path
+}
+
+fn planner(path: &Path) -> Result<HandPlanner, HandError> {
+    HandPlanner::from_spec(&HandSpec::from_file(path).unwrap())
+}
+
+/// A binary STL of the box `size` centred at `centre` (12 triangles).
+fn box_stl(size: [f32; 3], centre: [f32; 3]) -> Vec<u8> {
+    let corner = |k: usize| -> [f32; 3] {
+        std::array::from_fn(|i| {
+            centre[i] + size[i] / 2.0 * if k >> i & 1 == 1 { 1.0 } else { -1.0 }
+        })
+    };
+    // two triangles per face (orientation does not matter for a hull)
+    let faces = [
+        [0, 1, 3, 2],
+        [4, 5, 7, 6],
+        [0, 1, 5, 4],
+        [2, 3, 7, 6],
+        [0, 2, 6, 4],
+        [1, 3, 7, 5],
+    ];
+    let mut b = vec![0u8; 80];
+    b.extend(12u32.to_le_bytes());
+    for f in faces {
+        for t in [[f[0], f[1], f[2]], [f[0], f[2], f[3]]] {
+            b.extend([0u8; 12]);
+            for v in t {
+                for x in corner(v) {
+                    b.extend(x.to_le_bytes());
+                }
+            }
+            b.extend([0u8; 2]);
+        }
+    }
+    b
+}
+
+#[test]
+fn the_plan_is_checked_with_the_links_and_palm_shapes() {
+    let p = planner(&allegro_dir().join("sphere.toml")).unwrap();
+    let plan = p.plan(&p.task().unwrap()).unwrap();
+    // every link's box clears the sphere, and so does the palm's box
+    let least = plan.clearance.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(least > 0.0 && least < 0.01, "clearance {least}");
+    assert!(
+        plan.palm_clearance > 0.03 && plan.palm_clearance < 0.05,
+        "{}",
+        plan.palm_clearance
+    );
+    assert!(plan.finger_distance > 0.0, "{}", plan.finger_distance);
+    for f in &plan.frames {
+        let (d, _, _) = p.model().hand_distance(&f.joints);
+        assert!(d >= plan.finger_distance - 1e-12);
+    }
+}
+
+#[test]
+fn a_side_contact_is_refused_for_the_distal_box() {
+    // at the sphere's side (the layout of the sphere example before link shapes were checked),
+    // the index fingertip touches with the side of its distal link, whose box is wider than
+    // the tip sphere: refused, naming that link (lines through the joints missed it)
+    let path = variant(
+        "side",
+        &|s| s.replace("ray = [-0.7, 1.0, -0.3]", "ray = [0.0, 1.0, 0.0]"),
+        &|u| u,
+    );
+    let err = planner(&path)
+        .unwrap()
+        .plan(&planner(&path).unwrap().task().unwrap())
+        .unwrap_err();
+    let msg = err.to_string();
+    assert!(matches!(err, HandError::Collision { .. }), "{msg}");
+    assert!(
+        msg.contains("finger `index`") && msg.contains("link_3.0 inside the object"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn fingers_are_apart_by_their_boxes() {
+    let p = planner(&allegro_dir().join("sphere.toml")).unwrap();
+    let model = p.model();
+    // index and middle straight, side by side: their boxes (27.5 mm wide, knuckles 43.5 mm
+    // apart, the index splayed 5°) leave about 16 mm
+    let zero = vec![0.0; 4];
+    let (d, a, b) = model.finger_pair_distance(0, &zero, 1, &zero);
+    assert!(d > 0.012 && d < 0.017, "{d} between {a} and {b}");
+    let zero: Vec<Vec<f64>> = (0..4).map(|_| vec![0.0; 4]).collect();
+    // the index turned about its long axis toward the middle finger, and the middle one
+    // toward it, both bent: their boxes overlap
+    let mut bent = zero.clone();
+    bent[0] = vec![-0.47, 1.6, 1.7, 1.6];
+    bent[1] = vec![0.47, 1.6, 1.7, 1.6];
+    let (d, a, b) = model.finger_pair_distance(0, &bent[0], 1, &bent[1]);
+    assert!(d < 0.0, "{d} between {a} and {b}");
+    // (so curled, the fingers enter the palm too: the check names what overlaps most)
+    let err = model.fingers_apart(&bent, "in the test").unwrap_err();
+    assert!(err.to_string().contains("touch in the test"), "{err}");
+}
+
+#[test]
+fn a_mesh_is_its_convex_hull() {
+    // the index finger's distal box as an STL mesh in a description package beside the URDF,
+    // named `package://…` as published URDFs do: the same clearance as the box
+    let path = variant("mesh", &|s| s, &|u| {
+        let link = u.find("<link name=\"link_3.0\">").unwrap();
+        let box_at = link
+            + u[link..]
+                .find("<box size=\"0.0196 0.0275 0.0267\"/>")
+                .unwrap();
+        let origin = link
+            + u[link..]
+                .find("<origin xyz=\"0 0 0.01335\" rpy=\"0 0 0\"/><geometry>")
+                .unwrap();
+        let mut u = u;
+        u.replace_range(box_at..box_at + "<box size=\"0.0196 0.0275 0.0267\"/>".len(), "<mesh filename=\"package://allegro_meshes/meshes/link_3.0.stl\" scale=\"0.001 0.001 0.001\"/>");
+        u.replace_range(
+            origin..origin + "<origin xyz=\"0 0 0.01335\" rpy=\"0 0 0\"/>".len(),
+            "<origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>",
+        );
+        u
+    });
+    let meshes = path.parent().unwrap().join("allegro_meshes/meshes");
+    std::fs::create_dir_all(&meshes).unwrap();
+    // in millimetres, scaled by the URDF's `scale`
+    std::fs::write(
+        meshes.join("link_3.0.stl"),
+        box_stl([19.6, 27.5, 26.7], [0.0, 0.0, 13.35]),
+    )
+    .unwrap();
+    let mesh = planner(&path).unwrap();
+    let boxed = planner(&allegro_dir().join("sphere.toml")).unwrap();
+    let k = &mesh.model().hand.kinematics[0];
+    let hull = k.shapes.iter().find(|s| s.link == "link_3.0").unwrap();
+    assert!(
+        matches!(hull.shape.geometry, strata_spec::collision::Geometry::Hull { ref points } if points.len() == 8)
+    );
+    let (a, b) = (
+        mesh.plan(&mesh.task().unwrap()).unwrap(),
+        boxed.plan(&boxed.task().unwrap()).unwrap(),
+    );
+    for (x, y) in a.clearance.iter().zip(&b.clearance) {
+        // f32 vertices: the same to their precision
+        assert!((x - y).abs() < 1e-6, "{x} against {y}");
+    }
+    // a missing mesh is named with where it was looked for
+    let path = variant("missing", &|s| s, &|u| {
+        u.replacen(
+            "<box size=\"0.0196 0.0275 0.0267\"/>",
+            "<mesh filename=\"package://nowhere/m.stl\"/>",
+            1,
+        )
+    });
+    let err = HandSpec::from_file(&path).unwrap_err().to_string();
+    assert!(err.contains("no folder `nowhere`"), "{err}");
+}
