@@ -58,6 +58,7 @@ pub(crate) struct Solids {
     links: Vec<Vec<Solid>>,
     chains: Vec<Option<ChainFrames>>,
     palm: Vec<Solid>,
+    step: std::sync::OnceLock<f64>,
 }
 
 /// A place on the hand a distance was found at: a finger's link, or the palm.
@@ -195,7 +196,22 @@ impl Solids {
             links,
             chains,
             palm,
+            step: std::sync::OnceLock::new(),
         }
+    }
+
+    /// The largest distance between neighbouring points of the surface's sample grid (rows of
+    /// 48 in `v`, 24 rows in `u`): no surface point is farther than this from a sample.
+    fn grid_step(&self, surface: &strata_spec::Surface) -> f64 {
+        *self.step.get_or_init(|| {
+            let g = surface.samples();
+            let next = |k: usize| [k - k % 48 + (k + 1) % 48, k + 48];
+            (0..g.len())
+                .flat_map(|k| next(k).map(move |j| (k, j)))
+                .filter(|&(_, j)| j < g.len())
+                .map(|(k, j)| (g[k].2 - g[j].2).norm())
+                .fold(0.0, f64::max)
+        })
     }
 }
 
@@ -494,13 +510,15 @@ impl HandModel {
                 (least, uv) = (d, (u, v));
             }
         }
-        if least.is_finite() {
+        // the grid's least is within one grid step of the surface's: refine only where that
+        // can come below `best`
+        if least.is_finite() && least - self.solids.grid_step(&self.surface) < best {
             least = self.refine(&sd, uv, least);
         }
-        let middle = s.shape.compute_local_aabb().center();
-        let inside = self.surface.signed_distance(&(to_solid.inverse() * middle));
-        if inside < 0.0 {
-            least = least.min(inside);
+        // a solid wholly inside the object has no surface point inside it: its middle tells
+        let middle = to_solid.inverse() * s.shape.compute_local_aabb().center();
+        if least > 0.0 && middle.coords.norm() < self.surface.bounding_radius() {
+            least = least.min(self.surface.signed_distance(&middle));
         }
         least
     }
