@@ -63,6 +63,9 @@ pub enum Func {
     Ln,
     /// absolute value
     Abs,
+    /// sign, as Rust's `f64::signum`: −1 below zero, +1 from zero up (superquadrics:
+    /// `signum(cos(u)) * abs(cos(u)).powf(e)`); its derivative is zero (almost everywhere)
+    Signum,
 }
 
 impl Func {
@@ -78,6 +81,7 @@ impl Func {
             Func::Exp => "exp",
             Func::Ln => "ln",
             Func::Abs => "abs",
+            Func::Signum => "signum",
         }
     }
     /// From a Rust method name.
@@ -92,6 +96,7 @@ impl Func {
             "exp" => Func::Exp,
             "ln" => Func::Ln,
             "abs" => Func::Abs,
+            "signum" => Func::Signum,
             _ => return None,
         })
     }
@@ -107,6 +112,7 @@ impl Func {
             Func::Exp => x.exp(),
             Func::Ln => x.ln(),
             Func::Abs => x.abs(),
+            Func::Signum => x.signum(),
         }
     }
 }
@@ -504,6 +510,9 @@ impl Pool {
             if f == Func::Abs {
                 let v = c.abs();
                 return self.num(v);
+            }
+            if f == Func::Signum {
+                return self.int(if c.signum() < 0 { -1 } else { 1 });
             }
         }
         if f == Func::Exp && matches!(self.node(a), Node::Func(Func::Ln, _)) {

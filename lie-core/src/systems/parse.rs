@@ -2,7 +2,7 @@
 //!
 //! The text is parsed with `syn` and then checked against a whitelist: `+ - * /`, unary minus,
 //! integer and decimal literals (kept exact: `0.1` is 1/10), `powi(x, n)` / `x.powi(n)`, `powf`,
-//! `sqrt`, `exp`, `ln`, `sin`, `cos`, `tan`, `asin`, `acos`, `atan`, `atan2(y, x)`, `abs`, and the
+//! `sqrt`, `exp`, `ln`, `sin`, `cos`, `tan`, `asin`, `acos`, `atan`, `atan2(y, x)`, `abs`, `signum`, and the
 //! constants `PI` and `E`. Everything else is an error with its column and, where a common
 //! mistake is recognised, the fix (`x^2` → `x.powi(2)`).
 //!
@@ -464,7 +464,8 @@ impl Lower<'_> {
                 column,
                 format!("unknown function `{name}`"),
                 Some(
-                    "supported: powi powf sqrt exp ln sin cos tan asin acos atan atan2 abs".into(),
+                    "supported: powi powf sqrt exp ln sin cos tan asin acos atan atan2 abs signum"
+                        .into(),
                 ),
             )),
         }

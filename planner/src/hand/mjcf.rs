@@ -116,22 +116,21 @@ fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
-/// Whether the mesh is convex: every vertex behind every face's plane (to 1e-3 of the size);
-/// else the worst vertex's height above a face, and the face's first vertex.
-fn convexity(vs: &[[f64; 3]], faces: &[[usize; 3]]) -> Result<(), (f64, [f64; 3])> {
+/// Whether the surface is convex: every mesh vertex lies behind the tangent plane of every
+/// chart point of the mesh grid, `(v − c) · n ≤ 1e-3 · size` with `n` the chart's outward normal
+/// at `c` — the exact test of a convex surface, sampled. (A test against each grid triangle's
+/// plane refuses convex objects with flat parts, such as a rounded cube: a grid's quads there
+/// are not planar.) Else the largest height above a tangent plane, and the chart point.
+fn convexity(model: &HandModel, vs: &[[f64; 3]]) -> Result<(), (f64, [f64; 3])> {
     let size = vs.iter().map(|v| dot(*v, *v).sqrt()).fold(0.0, f64::max);
+    let (nu, nv) = MESH;
     let mut worst = (0.0, [0.0; 3]);
-    for f in faces {
-        let (a, b, c) = (vs[f[0]], vs[f[1]], vs[f[2]]);
-        let nrm = cross(sub(b, a), sub(c, a));
-        let l = dot(nrm, nrm).sqrt();
-        if l < 1e-14 * size * size {
-            continue;
-        }
-        for v in vs {
-            let h = dot(sub(*v, a), nrm) / l;
+    for (u, v) in model.surface.grid(nu, nv, strata_spec::Rows::Ends) {
+        let (c, n) = model.surface(u, v);
+        for p in vs {
+            let h = dot(sub(*p, c), n);
             if h > worst.0 {
-                worst = (h, a);
+                worst = (h, c);
             }
         }
     }
@@ -146,7 +145,7 @@ fn convexity(vs: &[[f64; 3]], faces: &[[usize; 3]]) -> Result<(), (f64, [f64; 3]
 /// object would be replayed as another one.
 pub fn check_convex(model: &HandModel) -> Result<Mesh, HandError> {
     let (vs, faces) = mesh(model);
-    match convexity(&vs, &faces) {
+    match convexity(model, &vs) {
         Ok(()) => Ok((vs, faces)),
         Err((h, at)) => Err(HandError::NotConvex {
             height: h,

@@ -191,6 +191,7 @@ impl Pool {
             }
             Func::Exp => self.func(Func::Exp, a),
             Func::Ln => self.pow_rational(a, &Rational::int(-1)).unwrap_or(one),
+            Func::Signum => self.int(0),
             Func::Abs => {
                 // d|a|/da = a / |a| (undefined at 0)
                 let abs = self.func(Func::Abs, a);
@@ -198,5 +199,27 @@ impl Pool {
                 self.mul(a, inv)
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::expr::Pool;
+    use crate::parse::parse_expr;
+
+    #[test]
+    fn superquadric_powers_differentiate_through_signum_and_abs() {
+        // f = signum(x) |x|^1.5 (a superquadric's coordinate): f' = 1.5 |x|^0.5 on both sides
+        let mut p = Pool::new();
+        let f = parse_expr(&mut p, "signum(x) * abs(x).powf(1.5)", &["x".into()], &[]).unwrap();
+        let df = p.diff(f, 0);
+        for x in [-0.7, -0.2, 0.3, 0.9] {
+            let want = 1.5 * f64::abs(x).sqrt();
+            assert!((p.eval(df, &[x], &[]) - want).abs() < 1e-14, "{x}");
+            assert!((p.eval(f, &[x], &[]) - x.signum() * f64::abs(x).powf(1.5)).abs() < 1e-15);
+        }
+        // a constant's sign folds exactly
+        let c = parse_expr(&mut p, "signum(-2.5)", &[], &[]).unwrap();
+        assert_eq!(p.eval(c, &[], &[]), -1.0);
     }
 }
