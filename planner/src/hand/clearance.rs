@@ -41,7 +41,7 @@ impl HandModel {
     /// The clearance of finger `i` at joint angles `theta` from the object at orientation `r`
     /// and position `p`: the least signed distance of its links to the surface, and which link
     /// has it — by its links' collision shapes where its chain has them
-    /// ([`super::solids`]), else by points along its links (module docs).
+    /// (`hand/solids.rs`), else by points along its links (module docs).
     pub fn clearance(&self, i: usize, theta: &[f64], r: &Rotation, p: [f64; 3]) -> (f64, String) {
         if self.has_shapes(i) {
             return self.solid_clearance(i, theta, r, p);
