@@ -164,7 +164,8 @@ fn finger(x: &Finger) -> TokenStream {
         }
         None => quote!(None),
     };
-    quote!(::planner::hand::Finger { name: #n.to_string(), kinematics: #k, base: #b, rpy: #y, ray: #r, guess: #g })
+    let radius = f(x.radius);
+    quote!(::planner::hand::Finger { name: #n.to_string(), kinematics: #k, base: #b, rpy: #y, ray: #r, guess: #g, radius: #radius })
 }
 
 fn task(t: &Task) -> TokenStream {

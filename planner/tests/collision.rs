@@ -182,3 +182,60 @@ fn a_mesh_is_its_convex_hull() {
     let err = HandSpec::from_file(&path).unwrap_err().to_string();
     assert!(err.contains("no folder `nowhere`"), "{err}");
 }
+
+#[test]
+fn each_fingertip_has_its_own_radius() {
+    // the thumb's tip sphere made larger in the URDF (13 mm), the ring finger's radius given
+    // in the spec (12.5 mm): each finger plans with its own — its fingertip's centre is its
+    // radius off the surface along the normal
+    let path = variant(
+        "radii",
+        &|s| {
+            s.replace(
+                "tip_link = \"link_11.0_tip\"",
+                "tip_link = \"link_11.0_tip\"\nradius = 0.0125",
+            )
+        },
+        &|u| {
+            let at = u.find("<link name=\"link_15.0_tip\">").unwrap();
+            let mut u = u;
+            let sphere = at + u[at..].find("<sphere radius=\"0.012\"/>").unwrap();
+            u.replace_range(
+                sphere..sphere + "<sphere radius=\"0.012\"/>".len(),
+                "<sphere radius=\"0.013\"/>",
+            );
+            u
+        },
+    );
+    let spec = HandSpec::from_file(&path).unwrap();
+    let radii: Vec<f64> = spec.hand.fingers.iter().map(|f| f.radius).collect();
+    assert_eq!(radii, vec![0.012, 0.012, 0.0125, 0.013]);
+    let p = HandPlanner::from_spec(&spec).unwrap();
+    let model = p.model();
+    let x = model.nominal_state().unwrap();
+    for (i, r) in radii.iter().enumerate() {
+        let s = planner::hand::Hand::finger_state(i);
+        let (c, _) = model.surface(x[s], x[s + 1]);
+        let tip = model.tip_object(&x, i);
+        let d = (nalgebra::Vector3::from(tip) - nalgebra::Vector3::from(c)).norm();
+        assert!((d - r).abs() < 1e-12, "finger {i}: {d} against {r}");
+    }
+    let plan = p.plan(&p.task().unwrap()).unwrap();
+    assert!(plan.rotation_error < 1e-9);
+    // a negative radius is refused by name
+    let bad = variant(
+        "bad_radius",
+        &|s| {
+            s.replace(
+                "tip_link = \"link_11.0_tip\"",
+                "tip_link = \"link_11.0_tip\"\nradius = -0.01",
+            )
+        },
+        &|u| u,
+    );
+    let err = HandSpec::from_file(&bad).unwrap_err().to_string();
+    assert!(
+        err.contains("finger `ring` radius") && err.contains("zero or positive"),
+        "{err}"
+    );
+}

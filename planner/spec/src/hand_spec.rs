@@ -144,6 +144,7 @@ mod weight;
 pub use weight::{Weight, STANDARD_GRAVITY};
 mod checks;
 mod contact;
+mod fingers;
 mod whole_hand;
 pub use contact::{DEFAULT_SAFETY, FORCE_RANGE, MAX_SAFETY, MU_RANGE};
 
@@ -164,6 +165,9 @@ struct RawFinger {
     tip_link: Option<String>,
     #[serde(default)]
     contact: Option<[f64; 3]>,
+    /// The fingertip radius (default: the tip link's sphere, else `[contact] radius`).
+    #[serde(default)]
+    radius: Option<f64>,
     ray: [f64; 3],
     #[serde(default)]
     guess: Option<Vec<f64>>,
@@ -252,6 +256,8 @@ pub struct Finger {
     pub ray: [f64; 3],
     /// Initial joint guess for inverse kinematics.
     pub guess: Option<Vec<f64>>,
+    /// Fingertip radius `r ≥ 0` ([`Hand::radius`] unless the finger or its tip link gives one).
+    pub radius: f64,
 }
 
 /// A parsed, checked hand spec: the numeric [`Hand`] and the expressions of its surface and
@@ -302,8 +308,9 @@ pub struct Hand {
     /// Stiffness of a fingertip's position or impedance control (force per length; default
     /// 1000): a finger commanded `f / stiffness` into the object presses with `f`.
     pub stiffness: f64,
-    /// Fingertip radius `r ≥ 0`: fingertips are spheres whose centre is `c + r n`, rolling on
-    /// the object ([`crate::hand_system`]); 0 is a point finger.
+    /// The default fingertip radius `r ≥ 0` (`[contact] radius`) of the fingers that give none
+    /// ([`Finger::radius`]): fingertips are spheres whose centre is `c + r n`, rolling on the
+    /// object ([`crate::hand_system`]); 0 is a point finger.
     pub radius: f64,
     /// Lift height.
     pub lift: f64,
@@ -452,68 +459,6 @@ fn kinematics_of(
     Ok((kinematics, chains))
 }
 
-/// Every `[[finger]]`, its kinematics found by name, its ray normalised.
-fn fingers_of(
-    raw: &[RawFinger],
-    kinematics: &[Kinematics],
-    file: &str,
-) -> Result<Vec<Finger>, SpecError> {
-    if raw.len() < 2 {
-        return Err(err(file, "finger", "a hand needs at least two fingers"));
-    }
-    if raw.len() > MAX_FINGERS {
-        return Err(err(
-            file,
-            "finger",
-            format!(
-                "{} fingers is over the limit of {MAX_FINGERS}: every lifted finger is a stratum whose grasp is checked along the motion, so the plan's cost grows with the fingers (the egg: 4 fingers 0.05 s, 6 fingers 2 s); plan with the fingers that gait",
-                raw.len()
-            ),
-        ));
-    }
-    let mut fingers: Vec<Finger> = Vec::new();
-    for f in raw {
-        let loc = format!("finger `{}`", f.name);
-        if fingers.iter().any(|g| g.name == f.name) {
-            return Err(err(file, &loc, "duplicate finger name"));
-        }
-        let kin_name = f.kinematics_name(file)?;
-        let index = kinematics
-            .iter()
-            .position(|k| k.name == kin_name)
-            .ok_or_else(|| {
-                let known: Vec<&str> = kinematics.iter().map(|k| k.name.as_str()).collect();
-                let known = known.join(", ");
-                err(
-                    file,
-                    &loc,
-                    format!("unknown kinematics `{kin_name}`; known: {known}"),
-                )
-            })?;
-        let rn = checks::finger_numbers(f, file, &loc)?;
-        let joints = kinematics[index].joints.len();
-        if let Some(g) = f.guess.as_ref().filter(|g| g.len() != joints) {
-            return Err(err(
-                file,
-                &loc,
-                format!(
-                    "guess has {} joint values, kinematics `{kin_name}` has {joints} joints",
-                    g.len()
-                ),
-            ));
-        }
-        fingers.push(Finger {
-            name: f.name.clone(),
-            kinematics: index,
-            base: f.base.unwrap_or([0.0; 3]),
-            rpy: f.base_rpy(),
-            ray: f.ray.map(|v| v / rn),
-            guess: f.guess.clone(),
-        });
-    }
-    Ok(fingers)
-}
-
 impl HandSpec {
     /// Read a hand from TOML text; `file` labels errors: the whole-hand URDF expanded
     /// (`whole_hand.rs`), then the parameters, the surface, the chains, the fingers and the
@@ -524,15 +469,11 @@ impl HandSpec {
             err(file, "", format!("not a valid hand spec: {why}"))
         })?;
         let whole = whole_hand::expand(&mut raw, file)?;
-        if let Some(r) = whole.radius {
-            raw.contact.default_radius(r);
-        }
         let params: Vec<(String, f64)> = std::mem::take(&mut raw.parameters).into_iter().collect();
         let pnames: Vec<String> = params.iter().map(|p| p.0.clone()).collect();
         checks::parameters(&params, file)?;
         let (surface_pool, surface) = object_surface(&raw.object, &pnames, file)?;
         let (kinematics, chains) = kinematics_of(&raw.kinematics, &params, file)?;
-        let fingers = fingers_of(&raw.finger, &kinematics, file)?;
         let contact::Contact {
             model,
             mu,
@@ -542,6 +483,7 @@ impl HandSpec {
             radius,
             lift,
         } = contact::contact(&raw.contact, file)?;
+        let fingers = fingers::fingers_of(&raw.finger, &kinematics, radius, file)?;
         let load = raw.object.load.unwrap_or([0.0; 3]);
         if load.iter().any(|v| !v.is_finite()) {
             return Err(err(file, "object load", "must be three finite numbers"));

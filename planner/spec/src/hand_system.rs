@@ -109,7 +109,7 @@ impl Hand {
             );
         }
         let mut sys = b.build()?;
-        if self.radius > 0.0 {
+        if self.fingers.iter().any(|f| f.radius > 0.0) {
             self.add_rolling(&mut sys)?;
         }
         Ok(sys)
@@ -119,7 +119,8 @@ impl Hand {
     /// docs).
     fn add_rolling(&self, sys: &mut System) -> Result<(), SpecError> {
         let params: Vec<String> = sys.params().iter().map(|p| p.0.clone()).collect();
-        for i in 0..self.fingers.len() {
+        // a point finger (radius 0) does not roll: its contact rates stay zero
+        for i in (0..self.fingers.len()).filter(|&i| self.fingers[i].radius > 0.0) {
             let su = Self::finger_state(i);
             let rolled = self.finger_rolling(sys, i, &params)?;
             for (w, (udot, vdot)) in rolled.into_iter().enumerate() {
@@ -147,7 +148,7 @@ impl Hand {
     ) -> Result<Vec<(Id, Id)>, SpecError> {
         let n = sys.states().len();
         let p = sys.param_values();
-        let r = self.radius;
+        let r = self.fingers[i].radius;
         let su = Self::finger_state(i);
         // the surface over this finger's (u_i, v_i)
         let mut local = vec![String::new(); n];

@@ -202,7 +202,7 @@ impl HandPlanner {
                 let [u, v, h] = s.fingers[i];
                 let (c, n) = self.model.surface(u, v);
                 let f = apply(&back, s.forces[i]);
-                let h = h + self.model.hand.radius;
+                let h = h + self.model.hand.fingers[i].radius;
                 let local = Vector3::from(c) + Vector3::from(n) * h + Vector3::from(f) / k;
                 let w = apply(rotation, local.into());
                 (Vector3::from(position) + Vector3::from(w)).into()

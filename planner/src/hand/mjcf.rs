@@ -42,11 +42,11 @@ mod chains;
 /// The sphere radius for point fingers (`radius = 0`), as a fraction of the object's size.
 const POINT_TIP: f64 = 0.002;
 
-/// The fingertip sphere radius of the model: the spec's `radius`, or for point fingers a
+/// Finger `i`'s fingertip sphere radius in the model: its `radius`, or for a point finger a
 /// sphere of 0.2 % of the object's size (the plan does not roll it; it slides by `r |ω × n|`).
-pub fn tip_radius(model: &HandModel) -> f64 {
-    if model.hand.radius > 0.0 {
-        return model.hand.radius;
+pub fn tip_radius(model: &HandModel, i: usize) -> f64 {
+    if model.hand.fingers[i].radius > 0.0 {
+        return model.hand.fingers[i].radius;
     }
     let (vs, _) = mesh(model);
     POINT_TIP * vs.iter().map(|v| dot(*v, *v).sqrt()).fold(0.0, f64::max)
@@ -179,7 +179,6 @@ fn rest(traj: &Trajectory, i: usize, extra: f64) -> [f64; 3] {
 /// The MJCF model of the hand's object and fingertips (see the module docs), with the
 /// fingertips where the trajectory starts.
 pub fn model_xml(model: &HandModel, traj: &Trajectory) -> Result<String, HandError> {
-    let tip_radius = tip_radius(model);
     let (vs, faces) = check_convex(model)?;
     let h = &model.hand;
     let kv = 2.0 * (h.stiffness * TIP_MASS).sqrt();
@@ -197,6 +196,7 @@ pub fn model_xml(model: &HandModel, traj: &Trajectory) -> Result<String, HandErr
         let _ = writeln!(w, "    {}", chains::ORIGIN);
     }
     for i in 0..h.fingers.len() {
+        let tip_radius = tip_radius(model, i);
         if chained {
             chains::finger_xml(model, i, tip_radius, w);
         } else {
@@ -282,7 +282,7 @@ fn tip_body_xml(model: &HandModel, traj: &Trajectory, i: usize, tip_radius: f64,
     let _ = writeln!(
         w,
         "    <body name=\"{name}\" pos=\"{}\">",
-        vec3(rest(traj, i, tip_radius - h.radius))
+        vec3(rest(traj, i, tip_radius - h.fingers[i].radius))
     );
     for (k, axis) in ["1 0 0", "0 1 0", "0 0 1"].iter().enumerate() {
         let _ = writeln!(
@@ -368,7 +368,6 @@ fn quaternion(r: &Rotation) -> [f64; 4] {
 /// finger_ry, finger_rz` ([`super::trajectory::Sample::spins`]), then the planned object pose
 /// (`px, py, pz, qw, qx, qy, qz`).
 pub fn targets_csv(model: &HandModel, plan: &HandPlan, traj: &Trajectory) -> String {
-    let tip_radius = tip_radius(model);
     let soft = is_soft(model);
     let nf = model.hand.fingers.len();
     let mut header = vec!["time".to_string(), "subsegment".into()];
@@ -394,8 +393,8 @@ pub fn targets_csv(model: &HandModel, plan: &HandPlan, traj: &Trajectory) -> Str
     let joint_targets = servo.map(|_| super::joint_space::joint_space(model, traj));
     header.extend(["px", "py", "pz", "qw", "qx", "qy", "qz"].map(String::from));
     let mut out = crate::csv::line(&header) + "\n";
-    let extra = tip_radius - model.hand.radius;
-    let start: Vec<[f64; 3]> = (0..nf).map(|i| rest(traj, i, extra)).collect();
+    let extra = |i: usize| tip_radius(model, i) - model.hand.fingers[i].radius;
+    let start: Vec<[f64; 3]> = (0..nf).map(|i| rest(traj, i, extra(i))).collect();
     for (s, x) in traj.samples.iter().enumerate() {
         let sub = x
             .segment
@@ -403,7 +402,7 @@ pub fn targets_csv(model: &HandModel, plan: &HandPlan, traj: &Trajectory) -> Str
         let mut row = vec![format!("{}", x.time), sub.to_string()];
         for (i, c) in start.iter().enumerate() {
             // chain fingertips are servoed from the world origin, Cartesian ones from rest
-            let p = centre(traj, s, i, extra);
+            let p = centre(traj, s, i, extra(i));
             let from = if chained { [0.0; 3] } else { *c };
             row.extend((0..3).map(|k| format!("{}", p[k] - from[k])));
             row.push(u8::from(x.contact[i]).to_string());

@@ -94,7 +94,7 @@ impl HandModel {
     pub fn tip_object(&self, x: &[f64], i: usize) -> [f64; 3] {
         let s = Hand::finger_state(i);
         let (c, n) = self.surface(x[s], x[s + 1]);
-        let h = x[s + 2] + self.hand.radius;
+        let h = x[s + 2] + self.hand.fingers[i].radius;
         (Vector3::from(c) + Vector3::from(n) * h).into()
     }
 

@@ -311,7 +311,7 @@ impl HandModel {
     /// the link's number), the tip a sphere of the tip radius.
     fn stand_in_solids(&self, i: usize, theta: &[f64]) -> Vec<(Solid, Isometry3<f64>)> {
         let pts = self.forward(i, theta);
-        let r = self.hand.radius;
+        let r = self.hand.fingers[i].radius;
         let mut out: Vec<(Solid, Isometry3<f64>)> = pts
             .windows(2)
             .enumerate()

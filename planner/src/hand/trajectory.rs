@@ -374,7 +374,10 @@ impl Sampler<'_> {
             })
             .collect();
         let at: Vec<[f64; 3]> = (0..tips.len())
-            .map(|i| (Vector3::from(tips[i]) - Vector3::from(normals[i]) * hand.radius).into())
+            .map(|i| {
+                let r = hand.fingers[i].radius;
+                (Vector3::from(tips[i]) - Vector3::from(normals[i]) * r).into()
+            })
             .collect();
         balance_load(&at, &weights, p, load)
     }

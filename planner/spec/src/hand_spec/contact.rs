@@ -25,13 +25,6 @@ pub(super) struct RawContact {
     stiffness: Option<f64>,
 }
 
-impl RawContact {
-    /// Take `r` as the fingertip radius where the spec gives none (a URDF's tip spheres).
-    pub(super) fn default_radius(&mut self, r: f64) {
-        self.radius.get_or_insert(r);
-    }
-}
-
 /// The default friction safety factor: the planner keeps `μ* ≤ μ / 1.1` on every stratum.
 pub const DEFAULT_SAFETY: f64 = 1.1;
 

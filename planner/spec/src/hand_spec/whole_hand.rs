@@ -39,14 +39,13 @@ pub(super) struct RawWholeHand {
 /// What a whole-hand URDF gives besides the fingers' chains.
 #[derive(Default)]
 pub(super) struct Expanded {
-    /// The tip radius the tip links' spheres give (for `[contact] radius` when absent).
-    pub radius: Option<f64>,
     /// The palm link's collision shapes, placed at the hand's pose (world frame).
     pub palm: Vec<Shape>,
 }
 
-/// Expand the fingers that name a `tip_link` into chains of `[hand]`'s URDF; the tip radius
-/// the spheres give, and the palm's shapes. Errors name the finger and the key.
+/// Expand the fingers that name a `tip_link` into chains of `[hand]`'s URDF, each fingertip's
+/// radius from its tip link's sphere (unless the finger gives one), and the palm's shapes.
+/// Errors name the finger and the key.
 pub(super) fn expand(raw: &mut RawHand, file: &str) -> Result<Expanded, SpecError> {
     let Some(hand) = raw.hand.take() else {
         if let Some(f) = raw.finger.iter().find(|f| f.tip_link.is_some()) {
@@ -69,7 +68,6 @@ pub(super) fn expand(raw: &mut RawHand, file: &str) -> Result<Expanded, SpecErro
                 format!("cannot read {}: {e}", path.display()),
             )
         })?;
-    let mut radii: Vec<(String, f64)> = Vec::new();
     for f in raw.finger.iter_mut() {
         let Some(tip_link) = f.tip_link.clone() else {
             return Err(err(
@@ -106,7 +104,7 @@ pub(super) fn expand(raw: &mut RawHand, file: &str) -> Result<Expanded, SpecErro
             }
         };
         if let Some((_, r)) = spheres.first() {
-            radii.push((f.name.clone(), *r));
+            f.radius.get_or_insert(*r);
         }
         raw.kinematics.push(RawKinematics::from_urdf(
             f.name.clone(),
@@ -121,7 +119,6 @@ pub(super) fn expand(raw: &mut RawHand, file: &str) -> Result<Expanded, SpecErro
         (f.kinematics, f.base, f.rpy) = (Some(f.name.clone()), Some(pose.xyz), Some(pose.rpy));
     }
     Ok(Expanded {
-        radius: tip_radius(&radii, file)?,
         palm: palm_shapes(&text, &hand, &path, file)?,
     })
 }
@@ -145,24 +142,6 @@ fn palm_shapes(
             Ok(s.placed(&r, t))
         })
         .collect()
-}
-
-/// The one fingertip radius of the tip links' spheres (the planner's fingertips share one).
-fn tip_radius(radii: &[(String, f64)], file: &str) -> Result<Option<f64>, SpecError> {
-    let Some((first, r)) = radii.first() else {
-        return Ok(None);
-    };
-    if let Some((other, s)) = radii
-        .iter()
-        .find(|(_, s)| (s - r).abs() > 1e-12 * r.abs().max(1.0))
-    {
-        return Err(err(
-            file,
-            "contact radius",
-            format!("the tip links' spheres differ (finger `{first}`: {r}, finger `{other}`: {s}) and the planner's fingertips share one radius; give `[contact] radius`"),
-        ));
-    }
-    Ok(Some(*r))
 }
 
 impl RawFinger {

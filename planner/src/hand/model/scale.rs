@@ -29,11 +29,14 @@ impl HandModel {
                 reason: format!("below {MIN_LIFT:e} of the object's size {size:.4e}: a lifted finger could not be told from one in contact (contact tolerance {:.1e}); lift by at least {:.1e}", self.contact_tol(), MIN_LIFT * size),
             });
         }
-        if h.radius > 10.0 * size {
+        if let Some(f) = h.fingers.iter().find(|f| f.radius > 10.0 * size) {
             return Err(HandError::Scale {
                 key: "contact radius",
-                value: h.radius,
-                reason: format!("more than ten times the object's size {size:.4e}"),
+                value: f.radius,
+                reason: format!(
+                    "finger `{}`'s fingertip: more than ten times the object's size {size:.4e}",
+                    f.name
+                ),
             });
         }
         let depth = h.squeeze / h.stiffness;
