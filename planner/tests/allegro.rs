@@ -25,7 +25,7 @@ fn the_whole_hand_comes_from_one_urdf() {
     assert_eq!(joints, want.iter().map(String::as_str).collect::<Vec<_>>());
     // limits, tip radius and contact point from the URDF; every base is the palm's pose
     assert_eq!(h.kinematics[0].limits.as_ref().unwrap()[1], [-0.196, 1.61]);
-    assert_eq!(h.radius, 0.012);
+    assert!(h.fingers.iter().all(|f| f.radius == 0.012));
     for f in &h.fingers {
         assert_eq!(f.base, [0.05, 0.0, -0.065]);
         assert_eq!(f.rpy, [0.0, -std::f64::consts::FRAC_PI_2, 0.0]);

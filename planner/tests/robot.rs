@@ -194,7 +194,7 @@ fn the_trajectory_commands_a_balanced_squeeze_and_its_penetration() {
                 assert_eq!(fi, [0.0; 3]);
             }
             // the force acts at the contact, r below the fingertip sphere's centre
-            let r = h.radius;
+            let r = h.fingers[i].radius;
             let arm = [0, 1, 2].map(|c| s.tips[i][c] - r * s.normals[i][c] - s.position[c]);
             let m = planner::rotation::cross(arm, fi);
             for c in 0..3 {
