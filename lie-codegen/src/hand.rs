@@ -224,6 +224,13 @@ fn hand_fn(h: &Hand) -> TokenStream {
         }
     };
     let palm = h.palm.iter().map(shape);
+    let max_curvature = match h.max_curvature {
+        None => quote!(None),
+        Some(k) => {
+            let k = f(k);
+            quote!(Some(#k))
+        }
+    };
     let (vs, va, dw) = (
         f(h.motion.joint_speed),
         f(h.motion.joint_acceleration),
@@ -253,6 +260,7 @@ fn hand_fn(h: &Hand) -> TokenStream {
                 servo: #servo,
                 weight: #weight,
                 palm: vec![#(#palm),*],
+                max_curvature: #max_curvature,
             }
         }
     }

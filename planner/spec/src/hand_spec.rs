@@ -28,10 +28,11 @@
 //! | `[object] u` | `[low, high]`: the open range of `u` inside which the chart is regular (default ±1.5) |
 //! | `[object] load` | optional constant external force on the object, world frame: the commanded finger forces balance it on top of the squeeze (default none) |
 //! | `[object] mass`, `gravity` | optional, the object's weight ([`Weight`]): `mass` (> 0) and `gravity` (the acceleration in the hand's frame, default `[0, 0, -9.80665]`: palm up); the fingers carry `load + m (g − a)` at every sample, `a` the object's acceleration under the time law; the MuJoCo export gives the object this mass and gravity |
+//! | `[object] max_curvature` | optional, the largest curvature (1 / length) a contact may sit at: an object with edges (a cube) is written as its smoothed surface (e.g. a radial superellipsoid `a d / (Σ d_i^10)^(1/10)`), and the plan is refused where a finger would touch a rounded edge (`examples/specs/cube_hand.toml`) |
 //! | `[[kinematics]]` | `name`, `joints` (at least three for a fingertip to reach points in space), `tip` (fingertip in the base frame), optional `links` (intermediate points, drawn and checked against the object), optional `limits` (`[low, high]` per joint, radians or lengths: every planned configuration keeps them). Or as joints, URDF-style ([`crate::chain`]): `chain = [{ type = "revolute" \| "continuous" \| "prismatic" \| "fixed", origin = [x, y, z] (numbers or parameters), rpy = [r, p, y], axis = [x, y, z] }, …]` with `joints` naming those that move and `tip` the fingertip in the last link's frame; or `urdf = { file, base, tip }`: the chain between two links of a URDF file (relative to the spec), its joint names and limits with it |
 //! | `[hand]` | optional, a whole hand from one URDF: `urdf` (file, relative to the spec), `palm` (the link every finger hangs from), `pose = { xyz, rpy }` (the palm link's frame relative to the object at rest); its fingers give `tip_link` instead of `kinematics` and `base` |
-//! | `[[finger]]` | `name`, `kinematics`, `base` (world position), `yaw` (base rotation about z, radians) or `rpy` (roll, pitch, yaw: `R_z R_y R_x`); with `[hand]` (see `whole_hand`): `tip_link` (the finger's last link; its collision sphere gives the contact point and the fingertip radius) and optional `contact` (the contact point in that link); `ray` (world direction from the object centre on which its nominal contact lies), optional `guess` (joint angles, radians, where inverse kinematics starts first). Of the branches (e.g. elbow up or down) the planner takes the one whose links clear the object most at the start and follows it continuously; a link inside the object anywhere refuses the plan; joint `limits` pin a branch |
-//! | `[contact]` | `model = "point"` (point contact with friction) or `"soft"` with `torsion = γ` (a length); `mu` (> 0); `safety` (friction safety factor s ≥ 1, default 1.1: every grasp the plan visits holds with μ/s); `lift` (height ε of a finger lift, a length); `radius` (fingertip sphere radius, default 0: point fingers; a sphere rolls on the object as it turns); `squeeze` (total normal force the fingers press with, default 1) and `stiffness` (of a fingertip's position or impedance control, force per length, default 1000: the commanded tip penetration is force / stiffness) |
+//! | `[[finger]]` | `name`, `kinematics`, `base` (world position), `yaw` (base rotation about z, radians) or `rpy` (roll, pitch, yaw: `R_z R_y R_x`); with `[hand]` (see `whole_hand`): `tip_link` (the finger's last link; its collision sphere gives the contact point and the fingertip radius) and optional `contact` (the contact point in that link); optional `radius` (this fingertip's radius, over the tip link's sphere and `[contact] radius`); `ray` (world direction from the object centre on which its nominal contact lies), optional `guess` (joint angles, radians, where inverse kinematics starts first). Of the branches (e.g. elbow up or down) the planner takes the one whose links clear the object most at the start and follows it continuously; a link inside the object anywhere refuses the plan; joint `limits` pin a branch |
+//! | `[contact]` | `model = "point"` (point contact with friction) or `"soft"` with `torsion = γ` (a length); `mu` (> 0); `safety` (friction safety factor s ≥ 1, default 1.1: every grasp the plan visits holds with μ/s); `lift` (height ε of a finger lift, a length); `radius` (fingertip sphere radius of the fingers that give none, default 0: point fingers; a sphere rolls on the object as it turns); `squeeze` (total normal force the fingers press with, default 1) and `stiffness` (of a fingertip's position or impedance control, force per length, default 1000: the commanded tip penetration is force / stiffness) |
 //! | `[task]` | optional: rotate by `angle` (radians) about `axis` in `subsegments` pieces (1 to 10 000) |
 //! | `[motion]` | optional time law of the joint trajectory: `joint_speed` (rad/s, default 1), `joint_acceleration` (rad/s², default 4), `dwell` at every make and break of contact (s, default 0.1) |
 //! | `[servo]` | optional, the joints' position servos ([`Servo`]): `kp` (torque per radian), `kd` (default 0), `torque_limit` (default none); `joints.csv` then carries each joint's servo target `q + τ / kp`, and the MuJoCo export drives fingers given as joints by a position servo per joint |
@@ -115,6 +116,8 @@ struct RawObject {
     mass: Option<f64>,
     #[serde(default)]
     gravity: Option<[f64; 3]>,
+    #[serde(default)]
+    max_curvature: Option<f64>,
 }
 
 fn default_u() -> [f64; 2] {
@@ -320,6 +323,9 @@ pub struct Hand {
     pub motion: Motion,
     /// The joints' position servos (`[servo]`), when the spec gives them.
     pub servo: Option<Servo>,
+    /// The largest curvature (1 / length) a contact may sit at (`[object] max_curvature`): an
+    /// object with edges is planned as its smoothed surface, its fingers kept on the faces.
+    pub max_curvature: Option<f64>,
     /// The palm's collision shapes in the world frame (relative to the object at rest): a
     /// whole-hand URDF's palm link's (`[hand] palm`), none otherwise.
     pub palm: Vec<crate::collision::Shape>,
@@ -489,6 +495,14 @@ impl HandSpec {
             return Err(err(file, "object load", "must be three finite numbers"));
         }
         let weight = weight::weight(&raw.object, file)?;
+        let max_curvature = raw.object.max_curvature;
+        if max_curvature.is_some_and(|k| !(k > 0.0 && k.is_finite())) {
+            return Err(err(
+                file,
+                "object max_curvature",
+                "must be a positive number (1 / length)",
+            ));
+        }
         let task = raw
             .task
             .map(|t| Task::new(t.axis, t.angle, t.subsegments))
@@ -505,6 +519,7 @@ impl HandSpec {
             .transpose()
             .map_err(|(key, msg)| err(file, key, msg))?;
         let hand = Hand {
+            max_curvature,
             palm: whole.palm,
             servo,
             motion,

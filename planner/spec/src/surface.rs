@@ -120,6 +120,32 @@ impl Surface {
         )
     }
 
+    /// The largest principal curvature `max |κ|` of the surface at `(u, v)`: the eigenvalues
+    /// of the shape operator `I⁻¹ II`, with the second fundamental form `II = −(n_a · c_b)` from
+    /// central differences of the unit normal (step `1e-5` in `u` and `v`). A sphere of radius
+    /// `a` has `1/a` everywhere; a rounded cube's faces have about 0, its edges much more.
+    pub fn curvature(&self, u: f64, v: f64) -> f64 {
+        let h = 1e-5;
+        let (_, cu, cv) = self.chart(u, v);
+        let dn = |du: f64, dv: f64| {
+            let a = self.point_normal(u + du, v + dv).1.into_inner();
+            let b = self.point_normal(u - du, v - dv).1.into_inner();
+            (a - b) / (2.0 * h)
+        };
+        let (nu, nv) = (dn(h, 0.0), dn(0.0, h));
+        let (e, f, g) = (cu.dot(&cu), cu.dot(&cv), cv.dot(&cv));
+        let (l, m, n) = (
+            -nu.dot(&cu),
+            -0.5 * (nu.dot(&cv) + nv.dot(&cu)),
+            -nv.dot(&cv),
+        );
+        let det = e * g - f * f;
+        let k = (l * n - m * m) / det;
+        let mean = (e * n - 2.0 * f * m + g * l) / (2.0 * det);
+        let d = (mean * mean - k).max(0.0).sqrt();
+        (mean + d).abs().max((mean - d).abs())
+    }
+
     /// `c(u, v)` and the outward unit normal `n = ±(c_u × c_v)/‖c_u × c_v‖`.
     pub fn point_normal(&self, u: f64, v: f64) -> (Point3<f64>, Unit<Vector3<f64>>) {
         let (c, cu, cv) = self.chart(u, v);

@@ -112,6 +112,19 @@ pub enum HandError {
         /// The limit.
         limit: f64,
     },
+    /// A contact sits where the surface curves more than `[object] max_curvature` allows (an
+    /// edge of a smoothed object).
+    #[error("finger `{finger}` touches the object where it curves by {curvature:.4} {when}, more than max_curvature {max}: aim the rays at the faces, use more subsegments, or raise max_curvature")]
+    Curvature {
+        /// The finger.
+        finger: String,
+        /// The surface's largest principal curvature there.
+        curvature: f64,
+        /// The limit.
+        max: f64,
+        /// Where on the plan.
+        when: String,
+    },
     /// The palm's collision shape enters the object.
     #[error("the palm enters the object {when} (by {depth:.4}): move the hand's pose, change the object or the task")]
     PalmCollision {

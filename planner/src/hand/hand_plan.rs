@@ -81,6 +81,9 @@ pub struct HandPlan {
     /// The palm's least clearance from the object over the same frames (infinite without a
     /// palm shape).
     pub palm_clearance: f64,
+    /// The largest curvature a contact sat at over the same frames (checked, and kept, only
+    /// with `[object] max_curvature`; 0 otherwise).
+    pub contact_curvature: f64,
     /// Time split.
     pub times: StageTimes,
     /// The settings it was planned with.

@@ -106,6 +106,7 @@ struct Run<'a, 'd> {
     clearance: Vec<f64>,
     finger_distance: f64,
     palm_clearance: f64,
+    curvature: f64,
     min_psi: f64,
     t: f64,
     frames: Vec<Frame>,
@@ -179,6 +180,7 @@ impl<'a, 'd> Run<'a, 'd> {
             clearance: vec![f64::INFINITY; nf],
             finger_distance: f64::INFINITY,
             palm_clearance: f64::INFINITY,
+            curvature: 0.0,
             min_psi: f64::INFINITY,
             t: 0.0,
             frames: Vec::new(),
@@ -247,6 +249,31 @@ impl<'a, 'd> Run<'a, 'd> {
             .finger_distance
             .min(self.model.fingers_apart(&self.joints, when)?);
         self.palm_clearance = self.palm_clearance.min(self.model.palm_apart(&r, p, when)?);
+        self.check_curvature(y, when)
+    }
+
+    /// Refuse a finger in contact where the surface curves more than the spec's
+    /// `max_curvature` (an edge of a smoothed object); keep the largest contact curvature.
+    fn check_curvature(&mut self, y: &[f64], when: &str) -> Result<(), HandError> {
+        let Some(max) = self.model.hand.max_curvature else {
+            return Ok(());
+        };
+        for (i, f) in self.model.hand.fingers.iter().enumerate() {
+            let s = Hand::finger_state(i);
+            if y[s + 2].abs() > self.model.contact_tol() {
+                continue;
+            }
+            let k = self.model.surface.curvature(y[s], y[s + 1]);
+            if k > max {
+                return Err(HandError::Curvature {
+                    finger: f.name.clone(),
+                    curvature: k,
+                    max,
+                    when: when.to_string(),
+                });
+            }
+            self.curvature = self.curvature.max(k);
+        }
         Ok(())
     }
 
@@ -419,6 +446,7 @@ impl<'a, 'd> Run<'a, 'd> {
             clearance: self.clearance,
             finger_distance: self.finger_distance,
             palm_clearance: self.palm_clearance,
+            contact_curvature: self.curvature,
             rotation_path,
             segments: self.segments,
             charts: self.charts,

@@ -74,6 +74,12 @@ impl PlanSummary<'_> {
             "force closure: max mu* = {:.4} along the motion (every stratum visited), mu = {}, {margin} (safety factor {})\n",
             plan.mu_max, mu, plan.settings.safety
         );
+        if let Some(max) = self.model.hand.max_curvature {
+            s += &format!(
+                "contacts: at a curvature of at most {:.4} (max_curvature {max}: the fingers stay off the edges)\n",
+                plan.contact_curvature
+            );
+        }
         s
     }
 

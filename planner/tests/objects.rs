@@ -1,0 +1,71 @@
+//! Objects beyond smooth round charts (issue 25, item 5): a cube planned as a smoothed
+//! manifold whose contacts are kept below a maximum curvature (examples/specs/cube_hand.toml).
+
+use planner::hand::{HandError, HandPlanner, HandSpec};
+use std::path::Path;
+
+fn cube_text() -> String {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/specs/cube_hand.toml");
+    std::fs::read_to_string(path).unwrap()
+}
+
+fn planner(text: &str) -> Result<HandPlanner, HandError> {
+    HandPlanner::from_spec(&HandSpec::from_toml(text, "cube_hand.toml")?)
+}
+
+#[test]
+fn curvature_is_the_surfaces() {
+    // a sphere curves by 1/a everywhere
+    let allegro =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/hands/allegro/sphere.toml");
+    let sphere = HandPlanner::from_spec(&HandSpec::from_file(&allegro).unwrap()).unwrap();
+    for (u, v) in [(0.0, 0.0), (0.7, -2.0), (-1.2, 3.0)] {
+        let k = sphere.model().surface.curvature(u, v);
+        assert!((k - 1.0 / 0.035).abs() < 1e-4 / 0.035, "{k}");
+    }
+    // the cube: flat at a face centre, sharply curved at an edge (the chart's v = 0, ±π/2, π
+    // are face centres, ±π/4, ±3π/4 the vertical edges; the chart turns them 45° in the world)
+    let cube = planner(&cube_text()).unwrap();
+    let s = &cube.model().surface;
+    // (0 exactly; the central differences of the normal leave ~1e-5)
+    let face = s.curvature(0.0, 0.0);
+    assert!(face < 1e-3, "{face}");
+    assert!(s.curvature(0.0, std::f64::consts::FRAC_PI_4) > 5.0);
+}
+
+#[test]
+fn the_cube_turns_by_two_pi_on_its_faces() {
+    let p = planner(&cube_text()).unwrap();
+    let plan = p.plan(&p.task().unwrap()).unwrap();
+    let hand = &p.model().hand;
+    assert!(plan.rotation_error < 1e-9, "{}", plan.rotation_error);
+    assert!(plan.mu_max * hand.safety <= hand.mu);
+    // every contact on a face: far below the limit of 3 and the edges' 5.7
+    assert!(
+        plan.contact_curvature > 0.0 && plan.contact_curvature < 0.2,
+        "{}",
+        plan.contact_curvature
+    );
+    // and MuJoCo's convex hull is the cube
+    assert!(planner::hand::mjcf::check_convex(p.model()).is_ok());
+}
+
+#[test]
+fn a_finger_on_an_edge_is_refused() {
+    // in 16 pieces of 22.5°, the object turns by 45° after two: a ray meets it on an edge
+    let text = cube_text().replace("subsegments = 12", "subsegments = 16");
+    let p = planner(&text).unwrap();
+    let err = p.plan(&p.task().unwrap()).unwrap_err();
+    let msg = err.to_string();
+    assert!(matches!(err, HandError::Curvature { .. }), "{msg}");
+    assert!(msg.contains("more than max_curvature 3"), "{msg}");
+    // without the limit the same plan runs its fingers over the edges
+    let free = planner(&text.replace("max_curvature = 3.0\n", "")).unwrap();
+    assert!(free.plan(&free.task().unwrap()).is_ok());
+    // a limit that is not a positive number is refused by name
+    let bad = cube_text().replace("max_curvature = 3.0", "max_curvature = -1.0");
+    let err = HandSpec::from_toml(&bad, "cube_hand.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("object max_curvature"), "{err}");
+}
