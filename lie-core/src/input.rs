@@ -83,6 +83,30 @@ fn not_regular(kind: &str) -> Error {
 /// Read the regular file at `path` as UTF-8 text of at most `limit` bytes (see the module
 /// docs), and remember it as one of this process's inputs.
 pub fn read_text(path: &Path, limit: u64) -> std::io::Result<String> {
+    let mut text = String::new();
+    open_input(path, limit)?.read_to_string(&mut text)?;
+    if text.len() as u64 > limit {
+        return Err(too_large(text.len() as u64, limit));
+    }
+    Ok(text)
+}
+
+/// Read the regular file at `path` as bytes, at most `limit` of them (see the module docs),
+/// and remember it as one of this process's inputs: [`read_text`] for binary files (a binary
+/// STL mesh).
+pub fn read_bytes(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
+    let mut bytes = Vec::new();
+    open_input(path, limit)?.read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > limit {
+        return Err(too_large(bytes.len() as u64, limit));
+    }
+    Ok(bytes)
+}
+
+/// Open the regular file at `path` for reading at most `limit + 1` bytes (so a file that grew
+/// past the limit is caught by its reader), after checking it is a regular file no larger than
+/// `limit`, and remember it.
+fn open_input(path: &Path, limit: u64) -> std::io::Result<std::io::Take<File>> {
     // stat first: opening a FIFO for reading blocks until a writer comes
     if let Some(kind) = kind_of(&std::fs::metadata(path)?) {
         return Err(not_regular(kind));
@@ -96,36 +120,7 @@ pub fn read_text(path: &Path, limit: u64) -> std::io::Result<String> {
         return Err(too_large(meta.len(), limit));
     }
     remember(&meta);
-    let mut text = String::new();
-    file.take(limit + 1).read_to_string(&mut text)?;
-    if text.len() as u64 > limit {
-        return Err(too_large(text.len() as u64, limit));
-    }
-    Ok(text)
-}
-
-/// Read the regular file at `path` as bytes, at most `limit` of them (see the module docs),
-/// and remember it as one of this process's inputs: [`read_text`] for binary files (a binary
-/// STL mesh).
-pub fn read_bytes(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
-    if let Some(kind) = kind_of(&std::fs::metadata(path)?) {
-        return Err(not_regular(kind));
-    }
-    let file = File::open(path)?;
-    let meta = file.metadata()?;
-    if let Some(kind) = kind_of(&meta) {
-        return Err(not_regular(kind));
-    }
-    if meta.len() > limit {
-        return Err(too_large(meta.len(), limit));
-    }
-    remember(&meta);
-    let mut bytes = Vec::new();
-    file.take(limit + 1).read_to_end(&mut bytes)?;
-    if bytes.len() as u64 > limit {
-        return Err(too_large(bytes.len() as u64, limit));
-    }
-    Ok(bytes)
+    Ok(file.take(limit + 1))
 }
 
 fn too_large(len: u64, limit: u64) -> Error {
