@@ -173,6 +173,17 @@ fn task(t: &Task) -> TokenStream {
     quote!(::planner::hand::Task { axis: #a, angle: #g, subsegments: #s })
 }
 
+/// `Some(literal)` of a value, or `None`.
+fn option<T>(v: Option<&T>, literal: impl Fn(&T) -> TokenStream) -> TokenStream {
+    match v {
+        None => quote!(None),
+        Some(x) => {
+            let x = literal(x);
+            quote!(Some(#x))
+        }
+    }
+}
+
 fn hand_fn(h: &Hand) -> TokenStream {
     let name = &h.name;
     let params = h.params.iter().map(|(n, v)| {
@@ -194,43 +205,19 @@ fn hand_fn(h: &Hand) -> TokenStream {
     };
     let (mu, safety, lift) = (f(h.mu), f(h.safety), f(h.lift));
     let (squeeze, stiffness) = (f(h.squeeze), f(h.stiffness));
-    let t = match &h.task {
-        Some(t) => {
-            let t = task(t);
-            quote!(Some(#t))
-        }
-        None => quote!(None),
-    };
-    let servo = match &h.servo {
-        None => quote!(None),
-        Some(s) => {
-            let (kp, kd) = (f(s.kp), f(s.kd));
-            let tl = match s.torque_limit {
-                None => quote!(None),
-                Some(t) => {
-                    let t = f(t);
-                    quote!(Some(#t))
-                }
-            };
-            quote!(Some(::planner::hand::Servo { kp: #kp, kd: #kd, torque_limit: #tl }))
-        }
-    };
-    let weight = match &h.weight {
-        None => quote!(None),
-        Some(w) => {
-            let m = f(w.mass);
-            let g = w.gravity.map(f);
-            quote!(Some(::planner::hand::Weight { mass: #m, gravity: [#(#g),*] }))
-        }
-    };
+    let t = option(h.task.as_ref(), task);
+    let servo = option(h.servo.as_ref(), |s| {
+        let (kp, kd) = (f(s.kp), f(s.kd));
+        let tl = option(s.torque_limit.as_ref(), |t| f(*t));
+        quote!(::planner::hand::Servo { kp: #kp, kd: #kd, torque_limit: #tl })
+    });
+    let weight = option(h.weight.as_ref(), |w| {
+        let m = f(w.mass);
+        let g = w.gravity.map(f);
+        quote!(::planner::hand::Weight { mass: #m, gravity: [#(#g),*] })
+    });
     let palm = h.palm.iter().map(shape);
-    let max_curvature = match h.max_curvature {
-        None => quote!(None),
-        Some(k) => {
-            let k = f(k);
-            quote!(Some(#k))
-        }
-    };
+    let max_curvature = option(h.max_curvature.as_ref(), |k| f(*k));
     let (vs, va, dw) = (
         f(h.motion.joint_speed),
         f(h.motion.joint_acceleration),

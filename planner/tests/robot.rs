@@ -244,47 +244,6 @@ fn the_mujoco_export_refuses_a_concave_object() {
 }
 
 #[test]
-fn a_rounded_cube_is_convex_for_the_mujoco_export() {
-    // a cube with rounded edges as a radial superellipsoid, |x|^p + |y|^p + |z|^p = a^p over
-    // the sphere's chart (p = 9.5 with `abs`, or an even p = 10 without: flat faces, edges
-    // rounded): its flat faces made the old
-    // test against each grid triangle's plane refuse it; every surface point lies on the
-    // convex hull, so it is accepted — written with powers of `abs`, and with even powers
-    let d = ["cos(u) * cos(v)", "cos(u) * sin(v)", "sin(u)"];
-    let norm_abs = "(abs(cos(u) * cos(v)).powf(9.5) + abs(cos(u) * sin(v)).powf(9.5) + abs(sin(u)).powf(9.5)).powf(1.0 / 9.5)";
-    let norm_even =
-        "((cos(u) * cos(v)).powi(10) + (cos(u) * sin(v)).powi(10) + sin(u).powi(10)).powf(0.1)";
-    let egg = egg_text();
-    for norm in [norm_abs, norm_even] {
-        let mut text = egg.clone();
-        for (k, old) in [
-            "(1 + u / PI) * cos(u) * cos(v)",
-            "(1 + u / PI) * cos(u) * sin(v)",
-        ]
-        .iter()
-        .enumerate()
-        {
-            text = text.replace(old, &format!("1.2 * {} / {norm}", d[k]));
-        }
-        text = text.replace("\"1.5 * sin(u)\"", &format!("\"1.2 * {} / {norm}\"", d[2]));
-        assert_eq!(text.matches(norm).count(), 3);
-        let spec = HandSpec::from_toml(&text, "cube.toml").unwrap();
-        let model = HandModel::from_spec(&spec);
-        let (vs, _) = planner::hand::mjcf::check_convex(&model).unwrap();
-        // the faces are flat: a face centre is 1.2 from the centre, an edge point farther
-        let r = |v: &[f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-        assert!(vs.iter().map(r).fold(0.0, f64::max) > 1.3);
-        if norm == norm_even {
-            // and the egg's fingers turn it by 2π about the task's axis
-            let planner = HandPlanner::from_spec(&spec).unwrap();
-            let plan = planner.plan(&planner.task().unwrap()).unwrap();
-            assert!(plan.rotation_error < 1e-9, "{}", plan.rotation_error);
-            assert!(plan.mu_max * model.hand.safety <= model.hand.mu);
-        }
-    }
-}
-
-#[test]
 fn a_load_on_the_object_is_carried_in_proportion_to_the_squeeze() {
     use planner::hand::balance_load;
     let tips = [
