@@ -10,13 +10,11 @@
 //! layout of a ROS description package, with no ROS needed.
 //!
 //! ```
-//! use strata_spec::collision::{read_mesh_points, Geometry};
+//! use strata_spec::collision::read_mesh_points;
 //! // an ASCII STL of one triangle
 //! let stl = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
 //! let points = read_mesh_points(stl.as_bytes(), "t.stl", [2.0, 2.0, 2.0]).unwrap();
 //! assert_eq!(points, vec![[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]]);
-//! let hull = Geometry::Hull { points };
-//! assert!(matches!(hull, Geometry::Hull { .. }));
 //! ```
 
 use crate::chain::{rpy_matrix, UrdfCollision};

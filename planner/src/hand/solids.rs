@@ -21,6 +21,7 @@ use super::model::HandModel;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use parry3d_f64::query;
 use parry3d_f64::shape::SharedShape;
+use std::borrow::Cow;
 use strata_spec::chain::{rpy_matrix, Joint, JointKind};
 use strata_spec::collision::{Geometry, Shape};
 
@@ -216,37 +217,27 @@ impl Solids {
     }
 }
 
-/// A solid at its world pose.
+/// A solid at its world pose: a link's own (borrowed from the model) or a stand-in (owned).
 struct Placed<'a> {
-    solid: &'a Solid,
+    solid: Cow<'a, Solid>,
     pose: Isometry3<f64>,
 }
 
 /// The least signed distance between two sets of placed solids below `best`, and the pair
 /// that has it (`None` when no pair comes below `best`).
 fn pair_distance<'a>(
-    a: &'a [(Solid, Isometry3<f64>)],
-    b: &'a [(Solid, Isometry3<f64>)],
+    a: &'a [Placed<'a>],
+    b: &'a [Placed<'a>],
     best: f64,
 ) -> Option<(f64, &'a Solid, &'a Solid)> {
     let mut out = None;
     let mut bound = best;
-    for (sa, pa) in a {
-        for (sb, pb) in b {
-            let d = solid_distance(
-                &Placed {
-                    solid: sa,
-                    pose: *pa,
-                },
-                &Placed {
-                    solid: sb,
-                    pose: *pb,
-                },
-                bound,
-            );
+    for pa in a {
+        for pb in b {
+            let d = solid_distance(pa, pb, bound);
             if d < bound {
                 bound = d;
-                out = Some((d, sa, sb));
+                out = Some((d, &*pa.solid, &*pb.solid));
             }
         }
     }
@@ -283,13 +274,13 @@ impl HandModel {
     pub fn solid_poses(&self, i: usize, theta: &[f64]) -> Vec<(String, Isometry3<f64>)> {
         self.placed_solids(i, theta)
             .into_iter()
-            .map(|(s, pose)| (s.link, pose))
+            .map(|p| (p.solid.link.clone(), p.pose))
             .collect()
     }
 
     /// Finger `i`'s solids at joint values `theta`, in the world (the object at rest's frame):
     /// its links' shapes, or (without shapes) capsules along its links and a tip sphere.
-    fn placed_solids(&self, i: usize, theta: &[f64]) -> Vec<(Solid, Isometry3<f64>)> {
+    fn placed_solids(&self, i: usize, theta: &[f64]) -> Vec<Placed<'_>> {
         let k = self.hand.fingers[i].kinematics;
         let (r, b) = self.base_frame(i);
         let base = Isometry3::from_parts(
@@ -301,7 +292,10 @@ impl HandModel {
                 let frames = chain.frames(theta);
                 self.solids.links[k]
                     .iter()
-                    .map(|s| (s.clone(), base * frames[s.joint] * s.local))
+                    .map(|s| Placed {
+                        solid: Cow::Borrowed(s),
+                        pose: base * frames[s.joint] * s.local,
+                    })
                     .collect()
             }
             _ => self.stand_in_solids(i, theta),
@@ -310,10 +304,10 @@ impl HandModel {
 
     /// A finger without shapes: capsules of half the tip radius along its links (joint `k` is
     /// the link's number), the tip a sphere of the tip radius.
-    fn stand_in_solids(&self, i: usize, theta: &[f64]) -> Vec<(Solid, Isometry3<f64>)> {
+    fn stand_in_solids(&self, i: usize, theta: &[f64]) -> Vec<Placed<'_>> {
         let pts = self.forward(i, theta);
         let r = self.hand.fingers[i].radius;
-        let mut out: Vec<(Solid, Isometry3<f64>)> = pts
+        let mut out: Vec<Placed<'_>> = pts
             .windows(2)
             .enumerate()
             .map(|(k, w)| {
@@ -326,20 +320,23 @@ impl HandModel {
                     joint: k + 1,
                     link: format!("link {}", k + 1),
                 };
-                (solid, Isometry3::translation(c.x, c.y, c.z))
+                Placed {
+                    solid: Cow::Owned(solid),
+                    pose: Isometry3::translation(c.x, c.y, c.z),
+                }
             })
             .collect();
         let tip = pts[pts.len() - 1];
-        out.push((
-            Solid {
+        out.push(Placed {
+            solid: Cow::Owned(Solid {
                 shape: SharedShape::ball(r.max(0.0)),
                 local: Isometry3::identity(),
                 radius: r,
                 joint: usize::MAX,
                 link: "tip".into(),
-            },
-            Isometry3::translation(tip[0], tip[1], tip[2]),
-        ));
+            }),
+            pose: Isometry3::translation(tip[0], tip[1], tip[2]),
+        });
         out
     }
 
@@ -347,7 +344,7 @@ impl HandModel {
     /// the palm and the fingers, at joint values `joints` (every finger): the distance and
     /// the two parts that have it.
     pub fn hand_distance(&self, joints: &[Vec<f64>]) -> (f64, Part, Part) {
-        let placed: Vec<Vec<(Solid, Isometry3<f64>)>> = joints
+        let placed: Vec<Vec<Placed<'_>>> = joints
             .iter()
             .enumerate()
             .map(|(i, th)| self.placed_solids(i, th))
@@ -370,19 +367,15 @@ impl HandModel {
         }
         for (i, solids) in placed.iter().enumerate() {
             let first = self.first_moving_joint(i);
-            for (s, pose) in solids.iter().filter(|(s, _)| s.joint > first) {
+            for b in solids.iter().filter(|b| b.solid.joint > first) {
                 for p in &self.solids.palm {
                     let a = Placed {
-                        solid: p,
+                        solid: Cow::Borrowed(p),
                         pose: p.local,
                     };
-                    let b = Placed {
-                        solid: s,
-                        pose: *pose,
-                    };
-                    let d = solid_distance(&a, &b, worst.0);
+                    let d = solid_distance(&a, b, worst.0);
                     if d < worst.0 {
-                        worst = (d, part(None, p), part(Some(i), s));
+                        worst = (d, part(None, p), part(Some(i), &b.solid));
                     }
                 }
             }
@@ -456,11 +449,11 @@ mod tests {
         );
         let d = solid_distance(
             &Placed {
-                solid: &a,
+                solid: Cow::Borrowed(&a),
                 pose: pa,
             },
             &Placed {
-                solid: &b,
+                solid: Cow::Borrowed(&b),
                 pose: pb,
             },
             f64::INFINITY,
@@ -470,11 +463,11 @@ mod tests {
         let (c, pc) = placed(shape(Geometry::Sphere { radius: 0.5 }), [1.25, 0.0, 0.0]);
         let d = solid_distance(
             &Placed {
-                solid: &a,
+                solid: Cow::Borrowed(&a),
                 pose: pa,
             },
             &Placed {
-                solid: &c,
+                solid: Cow::Borrowed(&c),
                 pose: pc,
             },
             f64::INFINITY,
@@ -487,11 +480,11 @@ mod tests {
         let (h, ph) = placed(shape(Geometry::Hull { points: corners }), [0.0; 3]);
         let d = solid_distance(
             &Placed {
-                solid: &h,
+                solid: Cow::Borrowed(&h),
                 pose: ph,
             },
             &Placed {
-                solid: &b,
+                solid: Cow::Borrowed(&b),
                 pose: pb,
             },
             f64::INFINITY,

@@ -24,10 +24,10 @@ impl HandModel {
             .map_or(usize::MAX, |(j, _)| j.len() - 1);
         let placed = self.placed_solids(i, theta);
         let mut worst = (f64::INFINITY, String::new());
-        for (s, pose) in placed.iter().filter(|(s, _)| s.joint != tip_joint) {
-            let d = self.object_distance(s, pose, r, p, worst.0);
+        for q in placed.iter().filter(|q| q.solid.joint != tip_joint) {
+            let d = self.object_distance(&q.solid, &q.pose, r, p, worst.0);
             if d < worst.0 {
-                worst = (d, s.link.clone());
+                worst = (d, q.solid.link.clone());
             }
         }
         worst
