@@ -244,47 +244,7 @@ fn the_mujoco_export_refuses_a_concave_object() {
 }
 
 #[test]
-fn a_load_on_the_object_is_carried_in_proportion_to_the_squeeze() {
-    use planner::hand::balance_load;
-    let tips = [
-        [1.0, 0.0, 0.0],
-        [-1.0, 0.0, 0.0],
-        [0.0, 1.0, 0.0],
-        [0.0, -1.0, 0.5],
-    ];
-    let p = [0.0, 0.0, 0.1];
-    let load = [0.2, -0.1, -1.0];
-    // the fourth finger is being unloaded (weight 0): it carries nothing
-    let f = balance_load(&tips, &[0.3, 0.3, 0.4, 0.0], p, load);
-    assert_eq!(f[3], [0.0; 3]);
-    let mut net = load;
-    let mut moment = [0.0; 3];
-    for (x, fi) in tips.iter().zip(&f) {
-        let m = planner::rotation::cross([0, 1, 2].map(|c| x[c] - p[c]), *fi);
-        for c in 0..3 {
-            net[c] += fi[c];
-            moment[c] += m[c];
-        }
-    }
-    assert!(
-        net.iter().chain(&moment).all(|v| v.abs() < 1e-12),
-        "{net:?} {moment:?}"
-    );
-    // no load, no forces
-    assert!(balance_load(&tips, &[0.25; 4], p, [0.0; 3])
-        .iter()
-        .all(|f| *f == [0.0; 3]));
-}
-
-#[test]
 fn a_load_beyond_the_friction_margin_is_refused_with_the_squeeze_it_needs() {
-    use planner::hand::least_scale;
-    // pressing along the normal with 1, carrying 0.5 sideways, μ = 0.25: twice the squeeze
-    let (n, a, b) = ([0.0, 0.0, 1.0], [0.0, 0.0, -1.0], [0.5, 0.0, 0.0]);
-    assert!((least_scale(a, b, n, 0.25).unwrap() - 2.0).abs() < 1e-12);
-    assert_eq!(least_scale(a, [0.1, 0.0, 0.0], n, 0.25), Some(1.0));
-    // an internal force on its cone's edge cannot be scaled into it
-    assert_eq!(least_scale([0.25, 0.0, -1.0], b, n, 0.25), None);
     // the egg under a weight of 7 (23 % of its squeeze of 30): refused, naming the squeeze
     let text = egg_text();
     let heavy = |squeeze: f64| {

@@ -140,6 +140,14 @@ impl Local {
     /// not.
     #[must_use]
     pub fn project(&self, f: &mut [f64]) -> bool {
+        self.project_onto(f, &[0.0; 6])
+    }
+
+    /// [`Self::project`] onto the affine set `G̃ f = rhs` instead (a force that balances the
+    /// wrench `−rhs`): `f − W G̃ᵀ (G̃ W G̃ᵀ)⁻¹ (G̃ f − rhs)`, twice; whether `‖G̃ f − rhs‖` is then
+    /// at rounding level.
+    #[must_use]
+    pub fn project_onto(&self, f: &mut [f64], rhs: &[f64; 6]) -> bool {
         let w = self.w;
         let top = (0..self.k()).map(|i| f[w * i].abs()).fold(0.0, f64::max);
         let weight: Vec<f64> = (0..self.k() * w)
@@ -152,15 +160,15 @@ impl Local {
         let m: Matrix6<f64> = (&gw * self.g.transpose()).fixed_view::<6, 6>(0, 0).into();
         if let Some(chol) = m.cholesky() {
             for _ in 0..2 {
-                let r = &self.g * DVector::from_column_slice(f);
+                let r = &self.g * DVector::from_column_slice(f) - Vector6::from_column_slice(rhs);
                 let y = chol.solve(&Vector6::from_column_slice(r.as_slice()));
                 let corr = gw.transpose() * DVector::from_column_slice(y.as_slice());
                 f.iter_mut().zip(corr.iter()).for_each(|(a, c)| *a -= c);
             }
         }
         let size = f.iter().map(|v| v * v).sum::<f64>().sqrt();
-        let residual = (&self.g * DVector::from_column_slice(f)).norm();
-        size > 0.0 && residual <= 1e-13 * size
+        let residual = (&self.g * DVector::from_column_slice(f) - Vector6::from_column_slice(rhs)).norm();
+        size > 0.0 && residual <= 1e-13 * size.max(Vector6::from_column_slice(rhs).norm())
     }
 
     /// Per contact `(f_n, ‖(a, b, s)‖)`, `s = cone · v`.
@@ -289,6 +297,46 @@ pub(crate) struct Margin {
 
 /// Solve the margin problem at `mu` with weights `d` (`None` where the solver fails).
 pub(crate) fn margin(local: &Local, mu: f64, d: &[f64]) -> Option<Margin> {
+    margin_for(local, mu, d, None)
+}
+
+/// The margin problem with `G̃ f = rhs` in place of `G̃ f = 0` where `rhs` is given (the
+/// loaded problem of `grasp/loaded.rs`: the forces balance the wrench `−rhs`; they are then
+/// not rescaled to `Σ f_n = 1` after the projection, which would unbalance them).
+pub(crate) fn margin_for(
+    local: &Local,
+    mu: f64,
+    d: &[f64],
+    rhs: Option<&[f64; 6]>,
+) -> Option<Margin> {
+    let (a, b, cones) = margin_program(local, mu, d, rhs);
+    let (x, z) = maximise_last(&a, &b, &cones, Some(1e-13))?;
+    let nx = a.n;
+    let mut f = x[..nx - 1].to_vec();
+    if !local.project_onto(&mut f, rhs.unwrap_or(&[0.0; 6])) {
+        return None;
+    }
+    let (w, k) = (local.w, local.k());
+    let total: f64 = (0..k).map(|i| f[w * i]).sum();
+    if total > 0.0 && rhs.is_none() {
+        f.iter_mut().for_each(|v| *v /= total);
+    }
+    let mut twist = [0.0; 6];
+    twist.copy_from_slice(&z[..6]);
+    Some(Margin {
+        t: x[nx - 1],
+        f,
+        twist,
+    })
+}
+
+/// The cone program of [`margin_for`]: `A`, `b` and the cones.
+fn margin_program(
+    local: &Local,
+    mu: f64,
+    d: &[f64],
+    rhs: Option<&[f64; 6]>,
+) -> (CscMatrix<f64>, Vec<f64>, Vec<SupportedConeT<f64>>) {
     let (w, k) = (local.w, local.k());
     let nx = w * k + 1;
     // rows: G̃ f = 0 (6), Σ f_n = 1, f_n,i ≥ 0 (k: bounds the loads, so the interior-point
@@ -330,28 +378,16 @@ pub(crate) fn margin(local: &Local, mu: f64, d: &[f64]) -> Option<Margin> {
     }
     let a = CscMatrix::new(m, nx, colptr, rowval, nzval);
     let mut b = vec![0.0; m];
+    if let Some(r) = rhs {
+        b[..6].copy_from_slice(r);
+    }
     b[6] = 1.0;
     let mut cones = vec![
         SupportedConeT::ZeroConeT(7),
         SupportedConeT::NonnegativeConeT(k),
     ];
     cones.extend((0..k).map(|_| SupportedConeT::SecondOrderConeT(w)));
-    let (x, z) = maximise_last(&a, &b, &cones, Some(1e-13))?;
-    let mut f = x[..nx - 1].to_vec();
-    if !local.project(&mut f) {
-        return None;
-    }
-    let total: f64 = (0..k).map(|i| f[w * i]).sum();
-    if total > 0.0 {
-        f.iter_mut().for_each(|v| *v /= total);
-    }
-    let mut twist = [0.0; 6];
-    twist.copy_from_slice(&z[..6]);
-    Some(Margin {
-        t: x[nx - 1],
-        f,
-        twist,
-    })
+    (a, b, cones)
 }
 
 /// The internal force with the largest least cone margin at `mu` (weights 1).
@@ -421,7 +457,7 @@ fn margin_nonneg(local: &Local) -> Option<Margin> {
 /// Maximise the last variable of `x` subject to `A x + s = b`, `s ∈ cones` (Clarabel, quiet, at
 /// most 100 iterations, tolerances `tol` where given); the primal and dual solutions where the
 /// solver reports success.
-fn maximise_last(
+pub(crate) fn maximise_last(
     a: &CscMatrix<f64>,
     b: &[f64],
     cones: &[SupportedConeT<f64>],

@@ -48,6 +48,7 @@ mod conic;
 pub mod document;
 mod dual;
 mod ellipsoid;
+mod loaded;
 mod map;
 mod primal;
 mod search;
@@ -56,6 +57,7 @@ use dual::{dual, unloaded_limit};
 use ellipsoid::Settings;
 use map::Scaled;
 pub use map::{grasp_map, grasp_map_soft};
+pub use loaded::{least_friction_loaded, least_squeeze, loaded_squeeze, LoadedGrasp, Wrench};
 use primal::{primal, Internal, Primal};
 pub use strata_spec::ContactModel;
 
@@ -109,6 +111,9 @@ pub enum GraspError {
     /// More contacts than the analysis takes.
     #[error("{0} contacts is over the limit of {MAX_CONTACTS} (a whole hand touches at a few dozen points)")]
     TooMany(usize),
+    /// A load or squeeze that cannot be used (not finite, not positive).
+    #[error("{0}")]
+    Load(String),
     /// The contacts' extent is one f64 cannot resolve.
     #[error("the contacts span {span:e} {why}")]
     Scale {

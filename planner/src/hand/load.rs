@@ -1,50 +1,14 @@
-//! The load the fingers carry on top of the squeeze: its distribution over the fingers in
-//! contact ([`balance_load`]), the object's acceleration under the time law
-//! ([`acceleration`], for the inertia `m a` of [`strata_spec::Weight::load_at`]), and the least
-//! squeeze that keeps a loaded finger inside its friction margin ([`least_scale`]).
+//! The forces the fingers press on the object at a sample of the trajectory: the squeeze and
+//! the load (the spec's `[object] load`, the weight and the inertia `m (g − a)` of the time law,
+//! [`acceleration`]) carried together by the loaded grasp of largest friction margin
+//! ([`crate::grasp::loaded_squeeze`]) — and, where the margin is not enough, the least squeeze
+//! that would carry the load ([`crate::grasp::least_squeeze`]).
 
 use super::model::{HandError, HandModel};
+use super::Hand;
+use crate::grasp::{least_squeeze, loaded_squeeze, Contact, Wrench};
+use crate::rotation::dot;
 use nalgebra::Vector3;
-
-/// The finger forces (world frame) that balance a constant `load` on the object at `p` —
-/// `Σ f_i = −load`, `Σ (x_i − p) × f_i = 0` over the fingers in contact — least in
-/// `Σ ‖f_i‖² / w_i`, so each finger carries in proportion to its weight `w_i` (its share of the
-/// squeeze: a finger being unloaded for a lift carries nothing); by the pseudo-inverse of the
-/// weighted grasp map. Zero for the others, or everywhere without a load.
-pub fn balance_load(
-    tips: &[[f64; 3]],
-    weights: &[f64],
-    p: [f64; 3],
-    load: [f64; 3],
-) -> Vec<[f64; 3]> {
-    let mut out = vec![[0.0; 3]; tips.len()];
-    let touching: Vec<usize> = (0..tips.len()).filter(|&i| weights[i] > 1e-9).collect();
-    if load == [0.0; 3] || touching.is_empty() {
-        return out;
-    }
-    let g = nalgebra::DMatrix::from_fn(6, 3 * touching.len(), |row, col| {
-        let (k, c) = (touching[col / 3], col % 3);
-        let s = weights[k].sqrt();
-        s * if row < 3 {
-            f64::from(u8::from(row == c))
-        } else {
-            // (x − p) × e_c, component row − 3
-            let a = (Vector3::from(tips[k]) - Vector3::from(p)).into();
-            let mut e = [0.0; 3];
-            e[c] = 1.0;
-            crate::rotation::cross(a, e)[row - 3]
-        }
-    });
-    let w = nalgebra::DVector::from_vec(vec![-load[0], -load[1], -load[2], 0.0, 0.0, 0.0]);
-    let svd = g.svd(true, true);
-    if let Ok(f) = svd.solve(&w, 1e-12) {
-        for (j, &k) in touching.iter().enumerate() {
-            let s = weights[k].sqrt();
-            out[k] = [s * f[3 * j], s * f[3 * j + 1], s * f[3 * j + 2]];
-        }
-    }
-    out
-}
 
 /// The acceleration at `t[2]` from positions at three increasing times: the backward second
 /// difference `2 ((x₂ − x₁)/(t₂ − t₁) − (x₁ − x₀)/(t₁ − t₀)) / (t₂ − t₀)` (zero where two
@@ -60,6 +24,158 @@ pub fn acceleration(t: [f64; 3], x: [[f64; 3]; 3]) -> [f64; 3] {
         Vector3::from(x[2]),
     );
     (((x2 - x1) / h2 - (x1 - x0) / h1) * (2.0 / (h1 + h2))).into()
+}
+
+/// The squeeze of a sample as the planner certified it: the internal forces of the segment's
+/// two end frames (object frame, normal components summing to one per frame; zero for a
+/// finger that frame lifts) and the time law's blend `w` from the first to the second.
+pub(super) struct Blend<'a> {
+    pub from: &'a [[f64; 3]],
+    pub to: &'a [[f64; 3]],
+    pub w: f64,
+}
+
+impl Blend<'_> {
+    /// The blended internal force of finger `i`.
+    fn internal(&self, i: usize) -> [f64; 3] {
+        let (a, b) = (Vector3::from(self.from[i]), Vector3::from(self.to[i]));
+        (a + (b - a) * self.w).into()
+    }
+}
+
+/// What the fingers press at one sample (object frame), with the least cone margin at the
+/// planning μ, the finger it belongs to, and the factor on the squeeze the sample needs to
+/// keep every finger inside its cone (1: none; `∞`: no squeeze does).
+pub(super) struct Pressing {
+    pub forces: Vec<[f64; 3]>,
+    pub need: f64,
+    pub finger: usize,
+}
+
+/// The forces of a sample in state `x` carrying `load` (object frame) with the squeeze
+/// `blend`, at the planning μ `mu`.
+///
+/// Without a load they are the certified internal forces blended and scaled by the spec's
+/// `squeeze`. With one, each frame's set of pressing fingers (those with a share of the
+/// squeeze there, and touching) carries squeeze and load by its own loaded grasp of largest
+/// margin, and the two are blended by `w`: a finger about to lift hands its share over
+/// continuously, and every blend balances the load (both do) with a margin no less than the
+/// lesser of theirs (the margin is concave in the forces).
+pub(super) fn pressing(
+    model: &HandModel,
+    x: &[f64],
+    contact: &[bool],
+    blend: &Blend<'_>,
+    load: [f64; 3],
+    mu: f64,
+) -> Result<Pressing, HandError> {
+    let nf = contact.len();
+    let s = model.hand.squeeze;
+    let normals: Vec<[f64; 3]> = (0..nf)
+        .map(|i| {
+            let k = Hand::finger_state(i);
+            model.surface(x[k], x[k + 1]).1
+        })
+        .collect();
+    let (forces, mut need) = if load == [0.0; 3] {
+        let f = (0..nf).map(|i| blend.internal(i).map(|c| c * s)).collect();
+        (f, 1.0)
+    } else {
+        loaded(model, x, contact, blend, load, mu)?
+    };
+    // the least margin at the planning μ over the fingers pressing
+    let mut least = (f64::INFINITY, 0);
+    for i in (0..nf).filter(|&i| contact[i]) {
+        let m = margin(forces[i], normals[i], mu);
+        if m < least.0 {
+            least = (m, i);
+        }
+    }
+    if least.0 < -1e-12 * s && need <= 1.0 {
+        need = f64::INFINITY;
+    }
+    Ok(Pressing {
+        forces,
+        need,
+        finger: least.1,
+    })
+}
+
+/// `μ f_n − ‖f_t‖` of a force `f` pressing against the outward normal `n`.
+fn margin(f: [f64; 3], n: [f64; 3], mu: f64) -> f64 {
+    let fn_ = -dot(f, n);
+    mu * fn_ - (Vector3::from(f) + Vector3::from(n) * fn_).norm()
+}
+
+/// The loaded path of [`pressing`]: each frame's pressing set carries squeeze and load, blended.
+fn loaded(
+    model: &HandModel,
+    x: &[f64],
+    contact: &[bool],
+    blend: &Blend<'_>,
+    load: [f64; 3],
+    mu: f64,
+) -> Result<(Vec<[f64; 3]>, f64), HandError> {
+    let nf = contact.len();
+    let pressing_in = |f: &[[f64; 3]]| -> Vec<usize> {
+        (0..nf)
+            .filter(|&i| contact[i] && f[i].iter().any(|v| *v != 0.0))
+            .collect()
+    };
+    let (a, b) = (pressing_in(blend.from), pressing_in(blend.to));
+    let (fa, need_a) = carried(model, x, &a, load, mu)?;
+    let (fb, need_b) = if b == a {
+        (fa.clone(), need_a)
+    } else {
+        carried(model, x, &b, load, mu)?
+    };
+    let forces = (0..nf)
+        .map(|i| (Vector3::from(fa[i]) * (1.0 - blend.w) + Vector3::from(fb[i]) * blend.w).into())
+        .collect();
+    Ok((forces, need_a.max(need_b)))
+}
+
+/// The loaded grasp of fingers `set` in state `x` (their forces, zero for the others) and the
+/// factor on the squeeze it needs (1 when it holds at `mu`).
+fn carried(
+    model: &HandModel,
+    x: &[f64],
+    set: &[usize],
+    load: [f64; 3],
+    mu: f64,
+) -> Result<(Vec<[f64; 3]>, f64), HandError> {
+    let h = &model.hand;
+    let contacts: Vec<Contact> = set
+        .iter()
+        .map(|&i| {
+            let k = Hand::finger_state(i);
+            let (p, n) = model.surface(x[k], x[k + 1]);
+            Contact {
+                p,
+                n: n.map(|v| -v),
+            }
+        })
+        .collect();
+    let wrench = Wrench {
+        force: load,
+        moment: [0.0; 3],
+    };
+    let fail = |e: crate::grasp::GraspError| {
+        HandError::Trajectory(format!("the loaded grasp of {} fingers: {e}", set.len()))
+    };
+    let g = loaded_squeeze(&contacts, h.model, mu, wrench, h.squeeze).map_err(fail)?;
+    let mut forces = vec![[0.0; 3]; h.fingers.len()];
+    for (&i, f) in set.iter().zip(&g.forces) {
+        forces[i] = f.force;
+    }
+    let need = if g.margin >= 0.0 {
+        1.0
+    } else {
+        least_squeeze(&contacts, h.model, mu, wrench)
+            .map_err(fail)?
+            .map_or(f64::INFINITY, |q| q / h.squeeze)
+    };
+    Ok((forces, need))
 }
 
 /// The load the squeeze cannot carry within the friction margin (`need`: the factor on the
@@ -79,38 +195,4 @@ pub(super) fn load_error(
         safety: model.hand.safety,
         least: need.is_finite().then_some(need * model.hand.squeeze),
     }
-}
-
-/// The least factor `α ≥ 1` on a finger's internal force `a` for which `α a + b` (`b` its share
-/// of the load) stays in the friction cone of `μ` about the outward normal `n` (the force
-/// presses along `−n`): `μ f_n − ‖f_t‖` is concave in `α`, so once the internal force is strictly
-/// inside its cone there is one crossing, found by bisection; `None` when it is not.
-pub fn least_scale(a: [f64; 3], b: [f64; 3], n: [f64; 3], mu: f64) -> Option<f64> {
-    let margin = |f: [f64; 3]| {
-        let fn_ = -crate::rotation::dot(f, n);
-        mu * fn_ - (Vector3::from(f) + Vector3::from(n) * fn_).norm()
-    };
-    let g = |al: f64| margin((Vector3::from(a) * al + Vector3::from(b)).into());
-    if g(1.0) >= 0.0 {
-        return Some(1.0);
-    }
-    if margin(a) <= 0.0 {
-        return None;
-    }
-    let (mut lo, mut hi) = (1.0, 2.0);
-    while g(hi) < 0.0 {
-        (lo, hi) = (hi, 2.0 * hi);
-        if hi > 1e12 {
-            return None;
-        }
-    }
-    for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        if g(mid) >= 0.0 {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    Some(hi)
 }

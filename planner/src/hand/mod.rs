@@ -18,7 +18,7 @@
 //! | the finger-gaiting algorithm, the least μ that plans | [`plan_rotation`], [`least_friction_for_task`] (`plan_rotation.rs`) |
 //! | a plan, its frames and pieces; its summary | [`HandPlan`], [`PlanSummary`] |
 //! | joint trajectory at a rate, time law, commanded squeeze | [`trajectory()`], [`Trajectory`] (`trajectory.rs`) |
-//! | the load the fingers carry: its distribution, the object's acceleration, the least squeeze | [`balance_load`], [`acceleration`], [`least_scale`] (`load.rs`); the object's [`Weight`] |
+//! | the forces the fingers press with a load: the loaded grasp of largest margin at every sample, the object's acceleration, the least squeeze | `load.rs` ([`acceleration`]; [`crate::grasp::loaded_squeeze`], [`crate::grasp::least_squeeze`]); the object's [`Weight`] |
 //! | joint space: velocities, feed-forward torques `Jᵀ f`, servo targets | [`joint_space()`], [`JointSample`] (`joint_space.rs`) |
 //! | what went wrong | [`HandError`] |
 //! | MuJoCo model and actuator targets | [`mjcf`] |
@@ -49,7 +49,7 @@ pub use error::HandError;
 pub use hand_plan::{Frame, HandPlan, PieceReport, Resume, StageTimes};
 pub use hand_planner::{GeneratedHand, HandPlanner};
 pub use joint_space::{joint_space, JointSample};
-pub use load::{acceleration, balance_load, least_scale};
+pub use load::acceleration;
 pub use model::{HandModel, MIN_LIFT};
 pub use plan_rotation::{least_friction_for_task, plan_rotation, with_least_friction, HandSystems};
 pub use settings::PlanSettings;

@@ -16,16 +16,19 @@
 //! joint limits) and every link is checked against the object ([`super::clearance`]); a sample
 //! with a link inside it refuses the trajectory.
 //!
-//! **Squeeze.** Per finger in contact, the force it presses on the object (world frame): the
-//! certifying internal force of the grasp ([`HandModel::squeeze`], normal components summing
-//! to one) times the spec's `squeeze` (`[contact]`, the total normal force), interpolated linearly
-//! between the segment's end frames, plus the least-norm forces that balance the object's
-//! `load` (`[object]`, e.g. its weight; [`balance_load`]); and the commanded tip target a position- or
+//! **Squeeze.** Per finger in contact, the force it presses on the object (world frame). Without
+//! a load: the certifying internal force of the grasp ([`HandModel::squeeze`], normal components
+//! summing to one) times the spec's `squeeze` (`[contact]`, the total normal force),
+//! interpolated linearly between the segment's end frames. With the object's `load` or weight
+//! (`[object]`; plus the inertia of the time law), at every sample the loaded grasp of largest
+//! friction margin that carries squeeze and load together ([`crate::grasp::loaded_squeeze`]),
+//! blended between the fingers pressing at the segment's two ends so a lifting finger is
+//! unloaded continuously (`hand/load.rs`); and the commanded tip target a position- or
 //! impedance-controlled fingertip of stiffness `k` (`[contact] stiffness`) needs to press so:
 //! the contact point moved into the object by `f / k`.
 
 use super::hand_plan::{Frame, HandPlan};
-use super::load::{acceleration, balance_load, least_scale, load_error};
+use super::load::{acceleration, load_error, pressing, Blend};
 use super::model::{HandError, HandModel};
 use super::plan_rotation::HandSystems;
 use super::Hand;
@@ -141,12 +144,13 @@ struct Sampler<'a> {
     joints: Vec<Vec<f64>>,
     out: Trajectory,
     /// The largest factor on the squeeze a sample needs to carry the load within the friction
-    /// margin ([`least_scale`]; `∞`: none does), with the finger and the segment.
+    /// margin ([`crate::grasp::least_squeeze`]; `∞`: none does), with the finger and the
+    /// segment.
     need: (f64, usize, Option<usize>),
 }
 
 impl Sampler<'_> {
-    /// Record the state `y` (chart at `r0`) at `time`, with forces `f` (object frame).
+    /// Record the state `y` (chart at `r0`) at `time`, with the squeeze `blend`.
     #[allow(clippy::too_many_arguments)]
     fn push(
         &mut self,
@@ -155,7 +159,7 @@ impl Sampler<'_> {
         segment: Option<usize>,
         y: &[f64],
         r0: &Rotation,
-        f: &[[f64; 3]],
+        blend: &Blend<'_>,
     ) -> Result<(), HandError> {
         let model: &HandModel = self.model;
         let nf = model.hand.fingers.len();
@@ -167,29 +171,24 @@ impl Sampler<'_> {
         };
         let contact = model.in_contact(y);
         let tips: Vec<[f64; 3]> = (0..nf).map(|i| model.tip_world(y, r0, i)).collect();
-        // the outward normal under every finger, object frame
-        let local: Vec<[f64; 3]> = (0..nf)
+        // the outward normal under every finger, world frame
+        let normals: Vec<[f64; 3]> = (0..nf)
             .map(|i| {
                 let s = Hand::finger_state(i);
-                model.surface(y[s], y[s + 1]).1
+                apply(&r, model.surface(y[s], y[s + 1]).1)
             })
             .collect();
-        let normals: Vec<[f64; 3]> = local.iter().map(|n| apply(&r, *n)).collect();
-        let load = self.load_at(time, p);
-        let carry = self.load_shares(&contact, f, &local, &tips, &normals, p, load);
+        // the load in the object frame (Rᵀ load), carried with the squeeze
+        let load = apply(&r.transpose(), self.load_at(time, p));
+        let press = pressing(model, y, &contact, blend, load, self.planning_mu)?;
+        if press.need > self.need.0 {
+            self.need = (press.need, press.finger, segment);
+        }
         let mut forces = Vec::with_capacity(nf);
         let mut targets = Vec::with_capacity(nf);
-        for (i, fi) in f.iter().enumerate().take(nf) {
+        for (i, fi) in press.forces.iter().enumerate() {
             let (tip, n) = (tips[i], normals[i]);
-            let internal = apply(&r, *fi).map(|c| c * model.hand.squeeze);
-            let fw: [f64; 3] = (Vector3::from(internal) + Vector3::from(carry[i])).into();
-            if contact[i] {
-                let need =
-                    least_scale(internal, carry[i], n, self.planning_mu).unwrap_or(f64::INFINITY);
-                if need > self.need.0 {
-                    self.need = (need, i, segment);
-                }
-            }
+            let fw = apply(&r, *fi);
             self.place_finger(i, tip, &r, p, &what(segment))?;
             targets.push((Vector3::from(tip) + Vector3::from(fw) / model.hand.stiffness).into());
             if contact[i] {
@@ -239,13 +238,10 @@ impl Sampler<'_> {
         let (a, b) = (&plan.frames[k], &plan.frames[k + 1]);
         let (x0, r0) = (frame_state(a), a.r);
         let (fa, fb) = (frame_forces(a, nf), frame_forces(b, nf));
-        let mix = |w: f64| -> Vec<[f64; 3]> {
-            fa.iter()
-                .zip(&fb)
-                .map(|(p, q)| {
-                    (Vector3::from(*p) + (Vector3::from(*q) - Vector3::from(*p)) * w).into()
-                })
-                .collect()
+        let mix = |w: f64| Blend {
+            from: &fa,
+            to: &fb,
+            w,
         };
         let delta = joint_delta(a, b);
         let total = motion.move_time(delta);
@@ -348,38 +344,6 @@ impl Sampler<'_> {
         };
         let wl = w.load_at(a);
         (Vector3::from(hand.load) + Vector3::from(wl)).into()
-    }
-
-    /// Each finger's share of the load, in proportion to its share of the squeeze (the forces
-    /// act at the contacts, a fingertip radius below the tips).
-    #[allow(clippy::too_many_arguments)]
-    fn load_shares(
-        &self,
-        contact: &[bool],
-        f: &[[f64; 3]],
-        local: &[[f64; 3]],
-        tips: &[[f64; 3]],
-        normals: &[[f64; 3]],
-        p: [f64; 3],
-        load: [f64; 3],
-    ) -> Vec<[f64; 3]> {
-        let hand = &self.model.hand;
-        let weights: Vec<f64> = (0..tips.len())
-            .map(|i| {
-                if contact[i] {
-                    -(crate::rotation::dot(f[i], local[i]).clamp(-1.0, 0.0))
-                } else {
-                    0.0
-                }
-            })
-            .collect();
-        let at: Vec<[f64; 3]> = (0..tips.len())
-            .map(|i| {
-                let r = hand.fingers[i].radius;
-                (Vector3::from(tips[i]) - Vector3::from(normals[i]) * r).into()
-            })
-            .collect();
-        balance_load(&at, &weights, p, load)
     }
 
     /// Solve finger `i`'s joints for its tip (from its last ones) and check its links clear
@@ -500,14 +464,13 @@ pub fn trajectory(
         need: (1.0, 0, None),
     };
     let f0 = &plan.frames[0];
-    s.push(
-        0.0,
-        0.0,
-        None,
-        &frame_state(f0),
-        &f0.r,
-        &frame_forces(f0, nf),
-    )?;
+    let forces0 = frame_forces(f0, nf);
+    let blend0 = Blend {
+        from: &forces0,
+        to: &forces0,
+        w: 0.0,
+    };
+    s.push(0.0, 0.0, None, &frame_state(f0), &f0.r, &blend0)?;
     let mut time = 0.0;
     for k in 0..plan.segments.len() {
         time = s.sample_segment(sys, plan, k, time)?;

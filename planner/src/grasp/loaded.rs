@@ -1,0 +1,281 @@
+//! Loaded grasps: the contact forces that carry a load on the object with the largest least
+//! friction margin, at a given squeeze.
+//!
+//! With the load's wrench `(F, M)` (force, and moment about the frame's origin) on the object,
+//! the contact forces balance it, `G f = −(F, M)` (seed eq. 17), and the squeeze `S` fixes their
+//! total normal force. Among those, [`loaded_squeeze`] finds the distribution whose least cone
+//! margin is largest — the margin problem of `grasp/conic.rs` with the load on its right-hand
+//! side, solved as one second-order cone program in the scale-free form:
+//!
+//! ```text
+//! t* = max t   subject to   G̃ f̃ = −(F, (M − o × F)/L) / S,   Σ f̃_n,i = 1,   f̃_n,i ≥ 0,
+//!                           ‖(ã_i, b̃_i, s̃_i)‖ ≤ μ f̃_n,i − t
+//! ```
+//!
+//! (`o` the contacts' centroid, `L` their radius, `f = S f̃`). The least margin in force units is
+//! `S t*`. This is not the unloaded squeeze plus a share of the load: the optimum leans every
+//! finger against the load wherever its cone has room, and without a load it is the unloaded
+//! largest-margin squeeze ([`super::squeeze`]).
+//!
+//! **The least squeeze** that carries the load at μ ([`least_squeeze`]): the scaled load `λ (F, M)`
+//! is carried at squeeze 1 for `λ` up to the optimum of `max λ` subject to `G̃ f̃ = −λ w̃`,
+//! `Σ f̃_n = 1` and the closed cones at μ — one more cone program; the least squeeze is `1/λ*`.
+//!
+//! **The least friction** that carries the load at a squeeze ([`least_friction_loaded`]): the
+//! optimal margin `t*(μ)` rises with μ (the cones grow), so its root is found by regula falsi
+//! (Illinois) on cone programs, bracketed by doubling from μ = 1. It is the loaded μ* of the
+//! planner's `Ψ`; unlike the unloaded μ* it depends on the squeeze, since the load does not
+//! scale with it.
+//!
+//! ```
+//! use planner::grasp::{loaded_squeeze, Contact, ContactModel, Wrench};
+//! // three fingers on the unit sphere's equator, 120° apart; the weight 0.3 along −z
+//! let contacts: Vec<Contact> = (0..3).map(|k| {
+//!     let a = k as f64 * 2.0 * std::f64::consts::PI / 3.0;
+//!     Contact { p: [a.cos(), a.sin(), 0.0], n: [-a.cos(), -a.sin(), 0.0] }
+//! }).collect();
+//! let load = Wrench { force: [0.0, 0.0, -0.3], moment: [0.0; 3] };
+//! let g = loaded_squeeze(&contacts, ContactModel::Point, 0.5, load, 3.0).unwrap();
+//! // by symmetry each finger presses 1 and lifts 0.1: margin 0.5 · 1 − 0.1
+//! assert!((g.margin - 0.4).abs() < 1e-7);
+//! assert!(g.forces.iter().all(|f| (f.force[2] - 0.1).abs() < 1e-7));
+//! ```
+
+use super::conic::{margin_for, maximise_last, Local, MAX_MU};
+use super::map::centroid_and_radius;
+use super::{prepare, Contact, ContactForce, ContactModel, GraspError};
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::SupportedConeT;
+
+/// A load on the object: a force and its moment about the origin of the contacts' frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Wrench {
+    /// Force.
+    pub force: [f64; 3],
+    /// Moment about the origin.
+    pub moment: [f64; 3],
+}
+
+/// The contact forces of [`loaded_squeeze`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadedGrasp {
+    /// The friction coefficient they were computed for.
+    pub mu: f64,
+    /// Per contact: its force (normal components summing to the squeeze), torsion and margin
+    /// `μ f_n − ‖(f_t, τ/γ)‖` in force units.
+    pub forces: Vec<ContactForce>,
+    /// The least margin (negative: some contact is outside its cone — the load needs more
+    /// squeeze or friction).
+    pub margin: f64,
+    /// `‖G f + (F, M)‖` relative to the squeeze, in the scale-free frame (rounding level).
+    pub residual: f64,
+}
+
+impl LoadedGrasp {
+    /// Whether every contact is strictly inside its cone.
+    pub fn holds(&self) -> bool {
+        self.forces.iter().all(|f| f.margin > 0.0)
+    }
+}
+
+/// The right-hand side `−(F, (M − o × F)/L) / S` of the scale-free balance.
+fn scaled_load(contacts: &[Contact], load: Wrench, squeeze: f64, length: f64) -> [f64; 6] {
+    let (o, _) = centroid_and_radius(contacts);
+    let of = crate::rotation::cross(o, load.force);
+    let mut rhs = [0.0; 6];
+    for r in 0..3 {
+        rhs[r] = -load.force[r] / squeeze;
+        rhs[3 + r] = -(load.moment[r] - of[r]) / (length * squeeze);
+    }
+    rhs
+}
+
+fn check_load(load: Wrench, squeeze: Option<f64>) -> Result<(), GraspError> {
+    let finite = load.force.iter().chain(&load.moment).all(|v| v.is_finite());
+    if !finite {
+        return Err(GraspError::Load("the load is not finite".into()));
+    }
+    match squeeze {
+        Some(s) if !(s > 0.0 && s.is_finite()) => Err(GraspError::Load(format!(
+            "the squeeze must be positive and finite, got {s}"
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// The contact forces with total normal force `squeeze` that carry `load` with the largest
+/// least cone margin at `mu` (module docs). Contacts and load in one frame; the forces come
+/// back in it.
+pub fn loaded_squeeze(
+    contacts: &[Contact],
+    model: ContactModel,
+    mu: f64,
+    load: Wrench,
+    squeeze: f64,
+) -> Result<LoadedGrasp, GraspError> {
+    check_load(load, Some(squeeze))?;
+    let sc = prepare(contacts, model)?;
+    let (rank, _) = sc.rank();
+    if rank < 6 {
+        return Err(GraspError::RankDeficient(rank));
+    }
+    let local = Local::new(&sc);
+    let rhs = scaled_load(contacts, load, squeeze, sc.length);
+    let m = margin_for(&local, mu, &vec![1.0; local.k()], Some(&rhs))
+        .ok_or(GraspError::Unresolved)?;
+    let g = nalgebra::DVector::from_column_slice(&m.f);
+    let residual = (&local.g * g - nalgebra::DVector::from_column_slice(&rhs)).norm();
+    let forces: Vec<ContactForce> = (0..contacts.len())
+        .map(|i| {
+            let (force, torsion) = local.force(&m.f, i);
+            let (n, q) = local.parts(&m.f, i);
+            ContactForce {
+                force: force.map(|v| v * squeeze),
+                torsion: torsion * squeeze,
+                margin: (mu * n - q) * squeeze,
+            }
+        })
+        .collect();
+    let margin = forces.iter().map(|f| f.margin).fold(f64::INFINITY, f64::min);
+    Ok(LoadedGrasp {
+        mu,
+        forces,
+        margin,
+        residual,
+    })
+}
+
+/// The least squeeze (total normal force) with which the contacts carry `load` inside the
+/// closed cones at `mu` (module docs); `None` when no squeeze does (the load pulls the object
+/// out of the grasp, or the grasp is not force closure at `mu` and the load needs the missing
+/// direction). Zero for no load.
+pub fn least_squeeze(
+    contacts: &[Contact],
+    model: ContactModel,
+    mu: f64,
+    load: Wrench,
+) -> Result<Option<f64>, GraspError> {
+    check_load(load, None)?;
+    if load.force.iter().chain(&load.moment).all(|v| *v == 0.0) {
+        return Ok(Some(0.0));
+    }
+    let sc = prepare(contacts, model)?;
+    let local = Local::new(&sc);
+    let w = scaled_load(contacts, load, 1.0, sc.length);
+    Ok(largest_load(&local, mu, &w).and_then(|l| (l > 0.0).then(|| 1.0 / l)))
+}
+
+/// The largest scale of a load [`least_squeeze`] tries: a load carried at this scale with unit
+/// squeeze is carried by any squeeze above `1e-9` of it.
+pub const LARGEST_LOAD: f64 = 1e9;
+
+/// `max λ` subject to `G̃ f + λ w = 0`, `Σ f_n = 1`, `f_n ≥ 0` and the closed cones at `mu`
+/// (`w` the negated scaled load, as [`scaled_load`] gives it at squeeze 1), and `λ ≤`
+/// [`LARGEST_LOAD`] (a load carried at every scale, such as one pressing the object into the
+/// contacts, stops there); `None` where the solver fails.
+fn largest_load(local: &Local, mu: f64, w: &[f64; 6]) -> Option<f64> {
+    let (wd, k) = (local.w, local.k());
+    let nx = wd * k + 1;
+    let cone_row = |i: usize| 7 + k + wd * i;
+    let mut trip = (Vec::new(), Vec::new(), Vec::new());
+    let mut push = |r: usize, c: usize, v: f64| {
+        if v != 0.0 {
+            trip.0.push(r);
+            trip.1.push(c);
+            trip.2.push(v);
+        }
+    };
+    for i in 0..k {
+        for j in 0..wd {
+            let c = wd * i + j;
+            (0..6).for_each(|r| push(r, c, local.g[(r, c)]));
+            if j == 0 {
+                push(6, c, 1.0);
+                push(7 + i, c, -1.0);
+                push(cone_row(i), c, -mu);
+            } else {
+                let scale = if j == 3 {
+                    local.soft.map_or(1.0, |t| t.cone)
+                } else {
+                    1.0
+                };
+                push(cone_row(i) + j, c, -scale);
+            }
+        }
+    }
+    // λ's column: G̃ f − λ w = 0 with w = rhs at squeeze 1 (the negated load)
+    (0..6).for_each(|r| push(r, nx - 1, -w[r]));
+    // λ ≤ LARGEST_LOAD, the last nonnegative row
+    push(7 + k + wd * k, nx - 1, 1.0);
+    let m = 8 + k + wd * k;
+    let a = CscMatrix::new_from_triplets(m, nx, trip.0, trip.1, trip.2);
+    let mut b = vec![0.0; m];
+    b[6] = 1.0;
+    b[m - 1] = LARGEST_LOAD;
+    let mut cones = vec![
+        SupportedConeT::ZeroConeT(7),
+        SupportedConeT::NonnegativeConeT(k),
+    ];
+    cones.extend((0..k).map(|_| SupportedConeT::SecondOrderConeT(wd)));
+    cones.push(SupportedConeT::NonnegativeConeT(1));
+    let (x, _) = maximise_last(&a, &b, &cones, Some(1e-12))?;
+    Some(x[nx - 1])
+}
+
+/// The least μ (to a relative `1e-9`) at which the contacts carry `load` with total normal
+/// force `squeeze` inside the closed cones (module docs); `∞` when none up to `1e6` does.
+/// Zero where the load is carried without friction.
+pub fn least_friction_loaded(
+    contacts: &[Contact],
+    model: ContactModel,
+    load: Wrench,
+    squeeze: f64,
+) -> Result<f64, GraspError> {
+    check_load(load, Some(squeeze))?;
+    let sc = prepare(contacts, model)?;
+    let local = Local::new(&sc);
+    let rhs = scaled_load(contacts, load, squeeze, sc.length);
+    let ones = vec![1.0; local.k()];
+    let t = |mu: f64| -> Result<f64, GraspError> {
+        margin_for(&local, mu, &ones, Some(&rhs))
+            .map(|m| m.t)
+            .ok_or(GraspError::Unresolved)
+    };
+    let t0 = t(0.0)?;
+    if t0 >= 0.0 {
+        return Ok(0.0);
+    }
+    let (mut lo, mut hi) = ((0.0, t0), (1.0, t(1.0)?));
+    while hi.1 < 0.0 {
+        if hi.0 >= MAX_MU {
+            return Ok(f64::INFINITY);
+        }
+        lo = hi;
+        let mu = 2.0 * hi.0;
+        hi = (mu, t(mu)?);
+    }
+    // Illinois: halve the retained end's value when the same end is kept twice
+    let mut side = 0i8;
+    for _ in 0..100 {
+        if hi.0 - lo.0 <= 1e-9 * hi.0 {
+            break;
+        }
+        let mu = (lo.0 * hi.1 - hi.0 * lo.1) / (hi.1 - lo.1);
+        let mu = if mu > lo.0 && mu < hi.0 { mu } else { 0.5 * (lo.0 + hi.0) };
+        let tm = t(mu)?;
+        if tm >= 0.0 {
+            hi = (mu, tm);
+            if side == 1 {
+                lo.1 *= 0.5;
+            }
+            side = 1;
+        } else {
+            lo = (mu, tm);
+            if side == -1 {
+                hi.1 *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    Ok(hi.0)
+}
