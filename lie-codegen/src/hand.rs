@@ -121,7 +121,13 @@ fn kinematics(k: &Kinematics) -> TokenStream {
         let (j, link, shape) = (u(s.joint), &s.link, shape(&s.shape));
         quote!(::planner::hand::collision::LinkShape { joint: #j, link: #link.to_string(), shape: #shape })
     });
-    quote!(::planner::hand::Kinematics { name: #n.to_string(), joints: #j, links: #l, limits: #limits, chain: #chain, shapes: vec![#(#shapes),*] })
+    let inertials = k.inertials.iter().map(|i| {
+        let (j, link, m) = (u(i.joint), &i.link, f(i.inertial.mass));
+        let (xyz, rpy) = (f3(i.inertial.xyz), f3(i.inertial.rpy));
+        let t = i.inertial.inertia.map(f);
+        quote!(::planner::hand::inertial::LinkInertial { joint: #j, link: #link.to_string(), inertial: ::planner::hand::inertial::Inertial { mass: #m, xyz: #xyz, rpy: #rpy, inertia: [#(#t),*] } })
+    });
+    quote!(::planner::hand::Kinematics { name: #n.to_string(), joints: #j, links: #l, limits: #limits, chain: #chain, shapes: vec![#(#shapes),*], inertials: vec![#(#inertials),*] })
 }
 
 /// A collision shape's literal.

@@ -245,14 +245,29 @@ fn the_mujoco_export_refuses_a_concave_object() {
 
 #[test]
 fn a_load_beyond_the_friction_margin_is_refused_with_the_squeeze_it_needs() {
-    // the egg under a weight of 7 (23 % of its squeeze of 30): refused, naming the squeeze
+    // the egg under a load of 7 (23 % of its squeeze of 30): planned with the loaded margin
+    // (the squeeze plus the least-norm share of the load it replaces needed a squeeze of 37)
     let text = egg_text();
-    let heavy = |squeeze: f64| {
+    let heavy = |squeeze: f64, load: f64| {
         let t = text.replace("squeeze = 30", &format!("squeeze = {squeeze}"));
-        with(&t, "[object]", "[object]\nload = [0.0, 0.0, -7.0]")
+        with(&t, "[object]", &format!("[object]\nload = [0.0, 0.0, -{load}]"))
     };
-    let (hp, p) = plan(heavy(30.0)).unwrap();
-    let e = hp.trajectory(&p, 20.0).unwrap_err();
+    let (hp, p) = plan(heavy(30.0, 7.0)).unwrap();
+    let traj = hp.trajectory(&p, 20.0).unwrap();
+    assert!(traj.cone_use <= 1.0 / 1.1, "{}", traj.cone_use);
+    // a load of 13 no gait carries at μ / 1.1: refused while planning, with the least μ
+    let e = plan(heavy(30.0, 13.0)).unwrap_err().to_string();
+    assert!(
+        e.contains("carrying the load [0.0, 0.0, -13.0] with squeeze 30")
+            && e.contains("the least μ with which this task plans"),
+        "{e}"
+    );
+    // planned with the loaded Ψ at a squeeze of 30, then sampled at 18: the trajectory's
+    // loaded grasps are refused with the squeeze they need
+    let at = |squeeze: f64| HandPlanner::from_spec(&heavy(squeeze, 7.0)).unwrap();
+    let Err(e) = at(18.0).trajectory(&p, 20.0) else {
+        panic!("a squeeze of 18 carried the load of 7");
+    };
     let planner::hand::HandError::Load {
         least: Some(least),
         ref finger,
@@ -265,12 +280,12 @@ fn a_load_beyond_the_friction_margin_is_refused_with_the_squeeze_it_needs() {
         e.to_string()
             .contains("would use more than 90.9 % of its friction cone")
             && e.to_string().contains(&format!("finger `{finger}`"))
-            && least > 30.0,
+            && least > 18.0
+            && least <= 30.0,
         "{e}"
     );
-    // with that squeeze every commanded force keeps the margin
-    let (hp, p) = plan(heavy(least * 1.001)).unwrap();
-    let traj = hp.trajectory(&p, 20.0).unwrap();
+    // with that squeeze every commanded force keeps the margin, just
+    let traj = at(least * 1.001).trajectory(&p, 20.0).unwrap();
     assert!(
         traj.cone_use <= 1.0 / 1.1 && traj.cone_use > 0.85,
         "{}",

@@ -209,6 +209,9 @@ pub struct Kinematics {
     /// The links' collision shapes (a URDF chain's `<collision>` elements; none otherwise):
     /// what the planner checks against the object and the other fingers.
     pub shapes: Vec<crate::collision::LinkShape>,
+    /// The links' masses and inertias (a URDF chain's `<inertial>` elements; none otherwise):
+    /// what the MuJoCo export gives the finger's bodies.
+    pub inertials: Vec<crate::inertial::LinkInertial>,
 }
 
 /// A kinematic chain's expressions: fingertip and link points over the joints and the hand's
@@ -459,6 +462,7 @@ fn kinematics_of(
             limits: k.limits,
             chain: k.chain,
             shapes: k.shapes,
+            inertials: k.inertials,
         });
         chains.push(exprs);
     }

@@ -33,6 +33,7 @@ mod contact_model;
 pub mod degree;
 mod geometry;
 pub mod hand_spec;
+pub mod inertial;
 pub mod hand_system;
 mod layout;
 mod load;

@@ -4,9 +4,13 @@
 //! The [`HandModel`](super::HandModel) is immutable and shared (`Send + Sync`); everything a
 //! plan accumulates lives here: the μ* memo (keyed on the contact coordinates of the fingers
 //! touching; μ* does not depend on the friction coefficient planned with, so one memo serves
-//! plans with different settings) and the time spent in force closure.
+//! plans with different settings), the loaded μ* memo of a hand that carries a load (keyed on
+//! the contacts and the load in the object frame), the orientation of the chart's centre the
+//! plan is at (the load's direction in the object frame follows it), and the time spent in
+//! force closure.
 
 use crate::grasp::GraspError;
+use crate::rotation::Rotation;
 use std::collections::HashMap;
 use std::time::Duration;
 
@@ -14,6 +18,9 @@ use std::time::Duration;
 #[derive(Debug, Default)]
 pub struct HandData {
     pub(crate) mu_star: HashMap<Vec<u64>, Result<f64, GraspError>>,
+    pub(crate) loaded_mu_star: HashMap<Vec<u64>, Result<f64, GraspError>>,
+    /// The chart's centre `R_0` of the subsegment being planned.
+    pub(crate) centre: Rotation,
     pub(crate) closure_time: Duration,
 }
 
@@ -36,6 +43,7 @@ impl HandData {
     /// Forget the memoised μ* and the force-closure time (for timing repeated plans).
     pub fn clear(&mut self) {
         self.mu_star.clear();
+        self.loaded_mu_star.clear();
         self.closure_time = Duration::ZERO;
     }
 }

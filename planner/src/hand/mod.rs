@@ -54,7 +54,7 @@ pub use model::{HandModel, MIN_LIFT};
 pub use plan_rotation::{least_friction_for_task, plan_rotation, with_least_friction, HandSystems};
 pub use settings::PlanSettings;
 pub use strata_spec::hand_spec as spec;
-pub use strata_spec::{chain, collision, hand_system, Surface};
+pub use strata_spec::{chain, collision, hand_system, inertial, Surface};
 pub use strata_spec::{ChainExprs, ContactModel, Finger, Hand, HandSpec, Kinematics};
 pub use strata_spec::{HandGeometry, TapeGeometry};
 pub use strata_spec::{Motion, Servo, Task, TaskError, Weight, MAX_SUBSEGMENTS};

@@ -5,7 +5,9 @@
 use super::data::HandData;
 use super::spec::{Hand, HandSpec};
 use super::{HandGeometry, Surface, TapeGeometry};
-use crate::grasp::{least_friction_with, squeeze, Contact, ContactForce, GraspError};
+use crate::grasp::{
+    least_friction_loaded, least_friction_with, squeeze, Contact, ContactForce, GraspError, Wrench,
+};
 use crate::rotation::{apply, cayley, mul, transpose, Rotation};
 use nalgebra::Vector3;
 use std::sync::Arc;
@@ -187,7 +189,9 @@ impl HandModel {
 
     /// `Ψ(x) = μ_p − μ*(x)` (seed eq. 17 as a stability function): positive only where the
     /// grasp is force closure with `μ_p` ([`PlanSettings::planning_mu`], the hand's μ over its
-    /// safety factor).
+    /// safety factor). A hand carrying a load (`[object] load`, its weight) uses the loaded
+    /// margin: `μ*` is the larger of the closure's and the least μ that carries the static load
+    /// with the spec's squeeze ([`Self::loaded_mu_star`]).
     ///
     /// Adding a contact never needs more friction (its force may be taken arbitrarily small),
     /// so where the same grasp minus one finger is already known to be force closure with
@@ -197,7 +201,8 @@ impl HandModel {
     /// [`PlanSettings::planning_mu`]: super::PlanSettings::planning_mu
     pub fn psi(&self, data: &mut HandData, x: &[f64], planning_mu: f64) -> f64 {
         let mask = self.in_contact(x);
-        if mask.iter().filter(|&&c| c).count() > 1 {
+        let unloaded = self.hand.static_load() == [0.0; 3];
+        if unloaded && mask.iter().filter(|&&c| c).count() > 1 {
             let mut y = x.to_vec();
             for (i, _) in mask.iter().enumerate().filter(|&(_, &c)| c) {
                 let h = Hand::finger_state(i) + 2;
@@ -209,10 +214,40 @@ impl HandModel {
                 }
             }
         }
-        match self.mu_star(data, x) {
-            Ok(m) => planning_mu - m,
+        let closure = match self.mu_star(data, x) {
+            Ok(m) => m,
+            Err(_) => return -1.0,
+        };
+        if unloaded || closure >= planning_mu {
+            return planning_mu - closure;
+        }
+        match self.loaded_mu_star(data, x) {
+            Ok(m) => planning_mu - closure.max(m),
             Err(_) => -1.0,
         }
+    }
+
+    /// The least μ with which the fingers touching in `x` carry the static load
+    /// ([`Hand::static_load`], in the object frame at the chart centre `data.centre`) with the
+    /// spec's squeeze ([`least_friction_loaded`]); memoised in `data` on the contacts and the
+    /// load's direction.
+    pub fn loaded_mu_star(&self, data: &mut HandData, x: &[f64]) -> Result<f64, GraspError> {
+        let r = Self::orientation(x, &data.centre);
+        let load = apply(&transpose(&r), self.hand.static_load());
+        let mut key = self.contact_key(x);
+        key.extend(load.map(f64::to_bits));
+        if let Some(m) = data.loaded_mu_star.get(&key) {
+            return m.clone();
+        }
+        let t0 = Instant::now();
+        let wrench = Wrench {
+            force: load,
+            moment: [0.0; 3],
+        };
+        let m = least_friction_loaded(&self.contacts(x), self.hand.model, wrench, self.hand.squeeze);
+        data.closure_time += t0.elapsed();
+        data.loaded_mu_star.insert(key, m.clone());
+        m
     }
 
     /// Contact frame of finger `i` in the object frame: the contact point and the columns

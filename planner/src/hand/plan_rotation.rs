@@ -168,6 +168,7 @@ impl<'a, 'd> Run<'a, 'd> {
             joints.push(model.inverse_clear(i, target, &r0, p0, "its contact at the start")?);
         }
         let closure0 = data.borrow().closure_time;
+        data.borrow_mut().centre = r0;
         let mut run = Run {
             model,
             sys,
@@ -218,6 +219,13 @@ impl<'a, 'd> Run<'a, 'd> {
     }
 
     fn friction_lost(&self, when: String, seen: f64) -> HandError {
+        let h = &self.model.hand;
+        let load = h.static_load();
+        let when = if load == [0.0; 3] {
+            when
+        } else {
+            format!("{when}, carrying the load {load:?} with squeeze {}", h.squeeze)
+        };
         HandError::Friction {
             when,
             seen,
@@ -364,6 +372,7 @@ impl<'a, 'd> Run<'a, 'd> {
         self.segments.extend(plan.segments);
         // re-centre the chart at the orientation reached
         self.r0 = HandModel::orientation(&plan.final_state, &self.r0);
+        self.data.borrow_mut().centre = self.r0;
         self.x = plan.final_state;
         self.x[3..6].copy_from_slice(&[0.0; 3]);
         Ok(())

@@ -2,6 +2,7 @@
 
 use super::{Joint, JointKind, Mimic};
 use crate::collision::UrdfGeometry;
+use crate::inertial::Inertial;
 
 /// The chain between two links of a URDF robot.
 #[derive(Clone, Debug, PartialEq)]
@@ -15,6 +16,9 @@ pub struct UrdfChain {
     /// The collision shapes of the links on the chain: `(k, link, shape)` for a shape of the
     /// child link `link` of joint `k` (0-based in `joints`), in document order.
     pub collisions: Vec<(usize, String, UrdfCollision)>,
+    /// The `<inertial>` of the links on the chain that have one: `(k, link, inertial)` for the
+    /// child link `link` of joint `k`.
+    pub inertials: Vec<(usize, String, Inertial)>,
 }
 
 /// One `<collision>` of a link: its origin in the link's frame and its geometry (a mesh not
@@ -72,6 +76,7 @@ pub fn urdf_chain(text: &str, base: &str, tip: &str) -> Result<UrdfChain, String
         names: Vec::new(),
         limits: Vec::new(),
         collisions: Vec::new(),
+        inertials: Vec::new(),
     };
     let root = doc.root_element();
     for (k, j) in path.into_iter().enumerate() {
@@ -82,6 +87,9 @@ pub fn urdf_chain(text: &str, base: &str, tip: &str) -> Result<UrdfChain, String
             .unwrap_or("?");
         for c in link_collisions(root, link)? {
             out.collisions.push((k, link.to_string(), c));
+        }
+        if let Some(i) = link_inertial(root, link)? {
+            out.inertials.push((k, link.to_string(), i));
         }
         let name = j.attribute("name").unwrap_or("?").to_string();
         let what = format!("joint `{name}`");
@@ -234,6 +242,51 @@ fn link_collisions(root: roxmltree::Node, link: &str) -> Result<Vec<UrdfCollisio
         .filter(|c| c.has_tag_name("collision"))
         .map(|c| collision(c, &what))
         .collect()
+}
+
+/// The `<inertial>` of `link` in a parsed document (`None` where the link or its inertial is
+/// not there): a positive mass, finite numbers, and a tensor a body can have.
+fn link_inertial(root: roxmltree::Node, link: &str) -> Result<Option<Inertial>, String> {
+    let Some(node) = root
+        .children()
+        .find(|n| n.has_tag_name("link") && n.attribute("name") == Some(link))
+        .and_then(|l| l.children().find(|c| c.has_tag_name("inertial")))
+    else {
+        return Ok(None);
+    };
+    let what = format!("link `{link}` inertial");
+    let child = |tag: &str| node.children().find(|c| c.has_tag_name(tag));
+    let origin = child("origin");
+    let triple = |key: &str| match origin.and_then(|o| o.attribute(key)) {
+        Some(s) => numbers(s, &format!("{what} origin {key}")),
+        None => Ok([0.0; 3]),
+    };
+    let mass = number(
+        child("mass").and_then(|m| m.attribute("value")).unwrap_or(""),
+        &format!("{what} mass value"),
+    )?;
+    if mass <= 0.0 {
+        return Err(format!("{what} mass value: {mass} is not positive"));
+    }
+    let tensor = child("inertia").ok_or_else(|| format!("{what}: no <inertia>"))?;
+    let mut inertia = [0.0; 6];
+    for (k, key) in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"].iter().enumerate() {
+        if let Some(v) = tensor.attribute(*key) {
+            inertia[k] = number(v, &format!("{what} inertia {key}"))?;
+        }
+    }
+    let out = Inertial {
+        mass,
+        xyz: triple("xyz")?,
+        rpy: triple("rpy")?,
+        inertia,
+    };
+    if !out.is_physical() {
+        return Err(format!(
+            "{what} inertia: {inertia:?} (ixx ixy ixz iyy iyz izz) is not the tensor of a body (positive definite, principal moments obeying a + b ≥ c)"
+        ));
+    }
+    Ok(Some(out))
 }
 
 /// One `<collision>` element.

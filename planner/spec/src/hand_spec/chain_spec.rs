@@ -5,6 +5,7 @@
 use super::{err, RawKinematics};
 use crate::chain::{chain_nodes, urdf_chain, Joint, JointKind, Mimic};
 use crate::collision::{LinkShape, Shape};
+use crate::inertial::LinkInertial;
 use crate::hand_spec::ChainExprs;
 use lie_core::expr::Pool;
 use lie_core::system::SpecError;
@@ -110,6 +111,8 @@ pub(super) struct Resolved {
     pub exprs: Option<ChainExprs>,
     /// The links' collision shapes (a URDF chain's).
     pub shapes: Vec<LinkShape>,
+    /// The links' inertials (a URDF chain's).
+    pub inertials: Vec<LinkInertial>,
 }
 
 /// The joints with their origins, and the tip offset, evaluated with the spec's parameters.
@@ -252,6 +255,7 @@ pub(super) fn resolve(
             chain: None,
             exprs: None,
             shapes: Vec::new(),
+            inertials: Vec::new(),
         }),
         (Some(_), Some(_)) => Err(err(file, &loc, "give either `chain` or `urdf`, not both")),
         (Some(chain), None) => resolve_chain(k, chain, file, params, &loc),
@@ -313,6 +317,7 @@ fn resolve_chain(
         exprs: Some(nodes(&joints, &off, params, loc, file)?),
         chain: Some(numeric(&joints, &off, params, loc, file)?),
         shapes: Vec::new(),
+        inertials: Vec::new(),
     })
 }
 
@@ -368,6 +373,15 @@ fn resolve_urdf(
             })
         })
         .collect::<Result<_, SpecError>>()?;
+    let inertials = c
+        .inertials
+        .iter()
+        .map(|(joint, link, inertial)| LinkInertial {
+            joint: *joint,
+            link: link.clone(),
+            inertial: *inertial,
+        })
+        .collect();
     Ok(Resolved {
         joints: c.names,
         tip: Vec::new(),
@@ -376,5 +390,6 @@ fn resolve_urdf(
         chain,
         exprs,
         shapes,
+        inertials,
     })
 }
