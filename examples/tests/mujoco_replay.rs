@@ -133,3 +133,76 @@ fn the_egg_on_joint_position_servos_is_held_in_mujoco() {
     assert_eq!(ends.len(), 10, "{v}");
     assert_eq!(v["dropped"], false, "{v}");
 }
+
+#[test]
+fn the_allegro_model_has_its_urdf_links_masses_shapes_and_palm() {
+    // the real hand's MJCF (issue 26, item 4): every link body carries the URDF's <inertial>,
+    // its <collision> boxes as geoms (the tip link's sphere is the fingertip geom), the palm's
+    // box fixed in the world, joint position servos with gravity compensation through them;
+    // read back by MuJoCo itself
+    let Some(py) = mujoco_python() else {
+        return;
+    };
+    let hands = concat!(env!("CARGO_MANIFEST_DIR"), "/hands/allegro");
+    let text = std::fs::read_to_string(format!("{hands}/sphere.toml"))
+        .unwrap()
+        .replace("angle = 6.283185307179586", "angle = 0.3")
+        .replace("subsegments = 20", "subsegments = 1")
+        .replace("[object]", "[object]\nmass = 0.05")
+        .replace("squeeze = 4", "squeeze = 8")
+        + "\n[servo]\nkp = 0.75\nkd = 0.019\n";
+    let spec =
+        planner::hand::HandSpec::from_toml(&text, &format!("{hands}/sphere_servo.toml")).unwrap();
+    let want: f64 = spec
+        .hand
+        .fingers
+        .iter()
+        .flat_map(|f| &spec.hand.kinematics[f.kinematics].inertials)
+        .map(|i| i.inertial.mass)
+        .sum();
+    let planner = planner::hand::HandPlanner::from_spec(&spec).unwrap();
+    let dir = std::env::temp_dir().join(format!("strata_allegro_mjcf_{}", std::process::id()));
+    let opts = planner::hand::report::ReportOptions {
+        mjcf: Some(&dir),
+        ..Default::default()
+    };
+    planner::hand::report::run_hand(&planner, &opts, &mut |_, _| {}).unwrap();
+    let probe = r#"
+import sys, mujoco, json
+m = mujoco.MjModel.from_xml_path(sys.argv[1])
+obj = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "object")
+links = sum(float(m.body_mass[b]) for b in range(1, m.nbody) if b != obj)
+print(json.dumps({
+  "links": links,
+  "object": float(m.body_mass[obj]),
+  "hand_geoms": int(sum(1 for g in range(m.ngeom) if m.geom_contype[g] == 2)),
+  "palm_geoms": int(sum(1 for g in range(m.ngeom) if m.geom_bodyid[g] == 0 and m.geom_contype[g] == 2)),
+  "gravcomp_joints": int(sum(m.jnt_actgravcomp)),
+  "actuators": int(m.nu),
+  "gravity": [float(v) for v in m.opt.gravity],
+}))
+"#;
+    let out = Command::new(&py)
+        .args(["-c", probe])
+        .arg(dir.join("hand.xml"))
+        .output()
+        .unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let links = v["links"].as_f64().unwrap();
+    assert!((links - want).abs() < 1e-9 && want > 0.1, "{v} vs {want}");
+    assert!((v["object"].as_f64().unwrap() - 0.05).abs() < 1e-12, "{v}");
+    // four links with a box each per finger (the tip link's sphere is the fingertip's geom)
+    // and the palm's box
+    assert_eq!(v["palm_geoms"], 1, "{v}");
+    assert_eq!(v["hand_geoms"], 4 * 4 + 1, "{v}");
+    assert_eq!(v["gravcomp_joints"], 16, "{v}");
+    assert_eq!(v["actuators"], 16, "{v}");
+    assert_eq!(v["gravity"][2].as_f64().unwrap(), -9.80665, "{v}");
+}

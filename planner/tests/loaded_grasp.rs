@@ -33,7 +33,11 @@ fn grasp(rng: &mut SampleRng) -> Vec<Contact> {
             let az = k as f64 * std::f64::consts::FRAC_PI_2 + 0.3 * uniform(rng, -1.0, 1.0);
             let el = 0.4 * uniform(rng, -1.0, 1.0) + if k % 2 == 0 { 0.3 } else { -0.3 };
             let (a, b, c) = (1.0, 1.0, 1.4);
-            let p = [a * el.cos() * az.cos(), b * el.cos() * az.sin(), c * el.sin()];
+            let p = [
+                a * el.cos() * az.cos(),
+                b * el.cos() * az.sin(),
+                c * el.sin(),
+            ];
             let g = [p[0] / (a * a), p[1] / (b * b), p[2] / (c * c)];
             let l = dot(g, g).sqrt();
             Contact {
@@ -88,7 +92,9 @@ fn internal_directions(c: &[Contact]) -> Vec<Vec<f64>> {
     }
     out.iter()
         .map(|e| {
-            let v: Vec<f64> = (0..k).map(|col| (0..basis.len()).map(|m| e[m] * basis[m][col]).sum()).collect();
+            let v: Vec<f64> = (0..k)
+                .map(|col| (0..basis.len()).map(|m| e[m] * basis[m][col]).sum())
+                .collect();
             assert!(normal_sum(&v).abs() < 1e-12);
             v
         })
@@ -98,7 +104,13 @@ fn internal_directions(c: &[Contact]) -> Vec<Vec<f64>> {
 /// The forces the planner used to carry a load with: least in `Σ ‖f_i‖² / w_i` among those
 /// balancing it about the origin, `f = W Gᵀ (G W Gᵀ)⁻¹ (−F, 0)`.
 fn least_norm_load(tips: &[[f64; 3]], weights: &[f64], load: [f64; 3]) -> Vec<[f64; 3]> {
-    let c: Vec<Contact> = tips.iter().map(|p| Contact { p: *p, n: [1.0, 0.0, 0.0] }).collect();
+    let c: Vec<Contact> = tips
+        .iter()
+        .map(|p| Contact {
+            p: *p,
+            n: [1.0, 0.0, 0.0],
+        })
+        .collect();
     let g = planner::grasp::grasp_map(&c);
     let mut gw = g.clone();
     for col in 0..gw.ncols() {
@@ -109,7 +121,9 @@ fn least_norm_load(tips: &[[f64; 3]], weights: &[f64], load: [f64; 3]) -> Vec<[f
     let rhs = nalgebra::DVector::from_vec(vec![-load[0], -load[1], -load[2], 0.0, 0.0, 0.0]);
     let y = m.lu().solve(&rhs).unwrap();
     let f = gw.transpose() * y;
-    (0..tips.len()).map(|i| [f[3 * i], f[3 * i + 1], f[3 * i + 2]]).collect()
+    (0..tips.len())
+        .map(|i| [f[3 * i], f[3 * i + 1], f[3 * i + 2]])
+        .collect()
 }
 
 #[test]
@@ -196,7 +210,10 @@ fn loaded_forces_balance_the_load_and_no_internal_force_improves_them() {
         }
         for r in 0..3 {
             assert!((sum[r] + load.force[r]).abs() < 1e-9 * s, "trial {trial}");
-            assert!((moment[r] + load.moment[r]).abs() < 1e-9 * s, "trial {trial}");
+            assert!(
+                (moment[r] + load.moment[r]).abs() < 1e-9 * s,
+                "trial {trial}"
+            );
         }
         assert!((normal - s).abs() < 1e-9 * s);
         // the squeeze-plus-pseudo-inverse distribution it replaces is never better
@@ -212,7 +229,11 @@ fn loaded_forces_balance_the_load_and_no_internal_force_improves_them() {
                     margin(f, c[i].n, mu)
                 })
                 .fold(f64::INFINITY, f64::min);
-            assert!(g.margin >= old - 1e-7, "trial {trial}: {} < {old}", g.margin);
+            assert!(
+                g.margin >= old - 1e-7,
+                "trial {trial}: {} < {old}",
+                g.margin
+            );
             compared += 1;
         }
         // no step along an internal force that keeps the squeeze raises the least margin
@@ -224,7 +245,11 @@ fn loaded_forces_balance_the_load_and_no_internal_force_improves_them() {
                         margin(f, c[i].n, mu)
                     })
                     .fold(f64::INFINITY, f64::min);
-                assert!(m <= g.margin + 1e-9 * s, "trial {trial}: {m} > {}", g.margin);
+                assert!(
+                    m <= g.margin + 1e-9 * s,
+                    "trial {trial}: {m} > {}",
+                    g.margin
+                );
             }
         }
     }
@@ -239,7 +264,11 @@ fn the_least_squeeze_is_where_the_margin_vanishes() {
     for _ in 0..10 {
         let c = grasp(&mut rng);
         let load = Wrench {
-            force: [uniform(&mut rng, -1.0, 1.0), uniform(&mut rng, -1.0, 1.0), -2.0],
+            force: [
+                uniform(&mut rng, -1.0, 1.0),
+                uniform(&mut rng, -1.0, 1.0),
+                -2.0,
+            ],
             moment: [0.0; 3],
         };
         let Some(least) = least_squeeze(&c, ContactModel::Point, mu, load).unwrap() else {
@@ -269,7 +298,10 @@ fn a_bad_load_or_squeeze_is_named() {
         moment: [0.0; 3],
     };
     let e = loaded_squeeze(&c, ContactModel::Point, 0.5, bad, 1.0).unwrap_err();
-    assert!(matches!(e, GraspError::Load(_)) && e.to_string().contains("not finite"), "{e}");
+    assert!(
+        matches!(e, GraspError::Load(_)) && e.to_string().contains("not finite"),
+        "{e}"
+    );
     for s in [0.0, -1.0, f64::INFINITY] {
         let e = loaded_squeeze(&c, ContactModel::Point, 0.5, Wrench::default(), s).unwrap_err();
         assert!(e.to_string().contains("squeeze must be positive"), "{e}");
@@ -284,7 +316,11 @@ fn the_least_friction_is_where_the_loaded_margin_vanishes() {
     for _ in 0..10 {
         let c = grasp(&mut rng);
         let load = Wrench {
-            force: [uniform(&mut rng, -1.0, 1.0), uniform(&mut rng, -1.0, 1.0), -2.0],
+            force: [
+                uniform(&mut rng, -1.0, 1.0),
+                uniform(&mut rng, -1.0, 1.0),
+                -2.0,
+            ],
             moment: [0.0; 3],
         };
         let mu = least_friction_loaded(&c, ContactModel::Point, load, 8.0).unwrap();

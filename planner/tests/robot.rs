@@ -250,7 +250,11 @@ fn a_load_beyond_the_friction_margin_is_refused_with_the_squeeze_it_needs() {
     let text = egg_text();
     let heavy = |squeeze: f64, load: f64| {
         let t = text.replace("squeeze = 30", &format!("squeeze = {squeeze}"));
-        with(&t, "[object]", &format!("[object]\nload = [0.0, 0.0, -{load}]"))
+        with(
+            &t,
+            "[object]",
+            &format!("[object]\nload = [0.0, 0.0, -{load}]"),
+        )
     };
     let (hp, p) = plan(heavy(30.0, 7.0)).unwrap();
     let traj = hp.trajectory(&p, 20.0).unwrap();

@@ -28,12 +28,6 @@ pub struct LinkInertial {
 }
 
 impl Inertial {
-    /// The inertia as MuJoCo's `fullinertia` (`ixx iyy izz ixy ixz iyz`).
-    pub fn full_inertia(&self) -> [f64; 6] {
-        let [xx, xy, xz, yy, yz, zz] = self.inertia;
-        [xx, yy, zz, xy, xz, yz]
-    }
-
     /// Whether the tensor is one of a real body: positive definite (Sylvester's criterion)
     /// and its principal moments obey the triangle inequality `a + b ≥ c` (to 1e-9 of the
     /// largest), which every mass distribution does.

@@ -167,7 +167,8 @@ impl Local {
             }
         }
         let size = f.iter().map(|v| v * v).sum::<f64>().sqrt();
-        let residual = (&self.g * DVector::from_column_slice(f) - Vector6::from_column_slice(rhs)).norm();
+        let residual =
+            (&self.g * DVector::from_column_slice(f) - Vector6::from_column_slice(rhs)).norm();
         size > 0.0 && residual <= 1e-13 * size.max(Vector6::from_column_slice(rhs).norm())
     }
 

@@ -121,8 +121,8 @@ pub fn loaded_squeeze(
     }
     let local = Local::new(&sc);
     let rhs = scaled_load(contacts, load, squeeze, sc.length);
-    let m = margin_for(&local, mu, &vec![1.0; local.k()], Some(&rhs))
-        .ok_or(GraspError::Unresolved)?;
+    let m =
+        margin_for(&local, mu, &vec![1.0; local.k()], Some(&rhs)).ok_or(GraspError::Unresolved)?;
     let g = nalgebra::DVector::from_column_slice(&m.f);
     let residual = (&local.g * g - nalgebra::DVector::from_column_slice(&rhs)).norm();
     let forces: Vec<ContactForce> = (0..contacts.len())
@@ -136,7 +136,10 @@ pub fn loaded_squeeze(
             }
         })
         .collect();
-    let margin = forces.iter().map(|f| f.margin).fold(f64::INFINITY, f64::min);
+    let margin = forces
+        .iter()
+        .map(|f| f.margin)
+        .fold(f64::INFINITY, f64::min);
     Ok(LoadedGrasp {
         mu,
         forces,
@@ -261,7 +264,11 @@ pub fn least_friction_loaded(
             break;
         }
         let mu = (lo.0 * hi.1 - hi.0 * lo.1) / (hi.1 - lo.1);
-        let mu = if mu > lo.0 && mu < hi.0 { mu } else { 0.5 * (lo.0 + hi.0) };
+        let mu = if mu > lo.0 && mu < hi.0 {
+            mu
+        } else {
+            0.5 * (lo.0 + hi.0)
+        };
         let tm = t(mu)?;
         if tm >= 0.0 {
             hi = (mu, tm);

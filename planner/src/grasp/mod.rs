@@ -55,9 +55,9 @@ mod search;
 
 use dual::{dual, unloaded_limit};
 use ellipsoid::Settings;
+pub use loaded::{least_friction_loaded, least_squeeze, loaded_squeeze, LoadedGrasp, Wrench};
 use map::Scaled;
 pub use map::{grasp_map, grasp_map_soft};
-pub use loaded::{least_friction_loaded, least_squeeze, loaded_squeeze, LoadedGrasp, Wrench};
 use primal::{primal, Internal, Primal};
 pub use strata_spec::ContactModel;
 

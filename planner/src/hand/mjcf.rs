@@ -38,6 +38,7 @@ use nalgebra::Vector3;
 use std::fmt::Write;
 
 mod chains;
+mod shapes;
 
 /// The sphere radius for point fingers (`radius = 0`), as a fraction of the object's size.
 const POINT_TIP: f64 = 0.002;
@@ -195,6 +196,7 @@ pub fn model_xml(model: &HandModel, traj: &Trajectory) -> Result<String, HandErr
     if chained {
         let _ = writeln!(w, "    {}", chains::ORIGIN);
     }
+    shapes::palm_xml(model, w);
     for i in 0..h.fingers.len() {
         let tip_radius = tip_radius(model, i);
         if chained {
@@ -268,10 +270,12 @@ fn header_xml(model: &HandModel, vs: &[[f64; 3]], faces: &[[usize; 3]], w: &mut 
         .collect();
     let _ = writeln!(
         w,
-        "  <asset>\n    <mesh name=\"object\" vertex=\"{}\" face=\"{}\"/>\n  </asset>",
+        "  <asset>\n    <mesh name=\"object\" vertex=\"{}\" face=\"{}\"/>",
         verts.join(" "),
         tris.join(" ")
     );
+    shapes::assets_xml(model, w);
+    let _ = writeln!(w, "  </asset>");
 }
 
 /// Finger `i` as a fingertip sphere on three slides (and a soft finger's spin hinges), placed

@@ -244,7 +244,12 @@ impl HandModel {
             force: load,
             moment: [0.0; 3],
         };
-        let m = least_friction_loaded(&self.contacts(x), self.hand.model, wrench, self.hand.squeeze);
+        let m = least_friction_loaded(
+            &self.contacts(x),
+            self.hand.model,
+            wrench,
+            self.hand.squeeze,
+        );
         data.closure_time += t0.elapsed();
         data.loaded_mu_star.insert(key, m.clone());
         m

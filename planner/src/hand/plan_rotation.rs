@@ -224,7 +224,10 @@ impl<'a, 'd> Run<'a, 'd> {
         let when = if load == [0.0; 3] {
             when
         } else {
-            format!("{when}, carrying the load {load:?} with squeeze {}", h.squeeze)
+            format!(
+                "{when}, carrying the load {load:?} with squeeze {}",
+                h.squeeze
+            )
         };
         HandError::Friction {
             when,

@@ -262,7 +262,9 @@ fn link_inertial(root: roxmltree::Node, link: &str) -> Result<Option<Inertial>, 
         None => Ok([0.0; 3]),
     };
     let mass = number(
-        child("mass").and_then(|m| m.attribute("value")).unwrap_or(""),
+        child("mass")
+            .and_then(|m| m.attribute("value"))
+            .unwrap_or(""),
         &format!("{what} mass value"),
     )?;
     if mass <= 0.0 {
@@ -270,7 +272,10 @@ fn link_inertial(root: roxmltree::Node, link: &str) -> Result<Option<Inertial>, 
     }
     let tensor = child("inertia").ok_or_else(|| format!("{what}: no <inertia>"))?;
     let mut inertia = [0.0; 6];
-    for (k, key) in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"].iter().enumerate() {
+    for (k, key) in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"]
+        .iter()
+        .enumerate()
+    {
         if let Some(v) = tensor.attribute(*key) {
             inertia[k] = number(v, &format!("{what} inertia {key}"))?;
         }
@@ -439,6 +444,65 @@ fn xml_depth(text: &str) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A one-joint robot whose child link has the inertial `inertial`.
+    fn robot(inertial: &str) -> String {
+        format!(
+            r#"<robot name="r"><link name="base"/><link name="l1">{inertial}</link>
+            <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+            <origin xyz="0 0 0.1" rpy="0 0 0"/><axis xyz="0 0 1"/></joint></robot>"#
+        )
+    }
+
+    #[test]
+    fn inertials_are_read_and_checked() {
+        let good = robot(
+            r#"<inertial><origin xyz="0 0 0.02" rpy="0 0 1.5"/><mass value="0.03"/><inertia ixx="2e-6" iyy="3e-6" izz="4e-6" ixy="1e-7"/></inertial>"#,
+        );
+        let c = urdf_chain(&good, "base", "l1").unwrap();
+        let (k, link, i) = &c.inertials[0];
+        assert_eq!((*k, link.as_str()), (0, "l1"));
+        assert_eq!(i.mass, 0.03);
+        assert_eq!(i.xyz, [0.0, 0.0, 0.02]);
+        assert_eq!(i.rpy, [0.0, 0.0, 1.5]);
+        assert_eq!(i.inertia, [2e-6, 1e-7, 0.0, 3e-6, 0.0, 4e-6]);
+        // no inertial, none read
+        assert!(urdf_chain(&robot(""), "base", "l1")
+            .unwrap()
+            .inertials
+            .is_empty());
+        for (bad, says) in [
+            (
+                r#"<mass value="-1"/><inertia ixx="1" iyy="1" izz="1"/>"#,
+                "link `l1` inertial mass value: -1 is not positive",
+            ),
+            (
+                r#"<mass value="nan"/><inertia ixx="1" iyy="1" izz="1"/>"#,
+                "link `l1` inertial mass value",
+            ),
+            (
+                r#"<inertia ixx="1" iyy="1" izz="1"/>"#,
+                "link `l1` inertial mass value",
+            ),
+            (r#"<mass value="1"/>"#, "link `l1` inertial: no <inertia>"),
+            (
+                r#"<mass value="1"/><inertia ixx="1" iyy="1" izz="3"/>"#,
+                "is not the tensor of a body",
+            ),
+            (
+                r#"<mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="2"/>"#,
+                "is not the tensor of a body",
+            ),
+            (
+                r#"<mass value="1"/><inertia ixx="x" iyy="1" izz="1"/>"#,
+                "link `l1` inertial inertia ixx: `x` is not a number",
+            ),
+        ] {
+            let e = urdf_chain(&robot(&format!("<inertial>{bad}</inertial>")), "base", "l1")
+                .unwrap_err();
+            assert!(e.contains(says), "{bad}: {e}");
+        }
+    }
 
     #[test]
     fn depth_counts_nesting_not_siblings() {

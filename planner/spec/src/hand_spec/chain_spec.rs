@@ -5,8 +5,8 @@
 use super::{err, RawKinematics};
 use crate::chain::{chain_nodes, urdf_chain, Joint, JointKind, Mimic};
 use crate::collision::{LinkShape, Shape};
-use crate::inertial::LinkInertial;
 use crate::hand_spec::ChainExprs;
+use crate::inertial::LinkInertial;
 use lie_core::expr::Pool;
 use lie_core::system::SpecError;
 use serde::Deserialize;

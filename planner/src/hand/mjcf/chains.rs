@@ -127,12 +127,20 @@ pub(super) fn finger_xml(model: &HandModel, i: usize, tip_radius: f64, w: &mut S
         );
         depth += 1;
         let pad = "  ".repeat(depth + 3);
-        // every moving body has mass, whether or not a link starts here
-        let _ = writeln!(
-            w,
-            "{pad}<inertial pos=\"0 0 0\" mass=\"{}\" diaginertia=\"1e-4 1e-4 1e-4\"/>",
-            num(LINK_MASS)
-        );
+        // every moving body has mass, whether or not a link starts here: the URDF's, or a
+        // placeholder
+        match kin.inertials.iter().find(|i| i.joint == j) {
+            Some(i) => {
+                let _ = writeln!(w, "{pad}{}", super::shapes::inertial_xml(&i.inertial));
+            }
+            None => {
+                let _ = writeln!(
+                    w,
+                    "{pad}<inertial pos=\"0 0 0\" mass=\"{}\" diaginertia=\"1e-4 1e-4 1e-4\"/>",
+                    num(LINK_MASS)
+                );
+            }
+        }
         if joint.kind != JointKind::Fixed {
             let (jn, limit) = match joint.mimic {
                 Some(m) => (mimic_name(&kin.joints, m.leader, j), None),
@@ -141,9 +149,21 @@ pub(super) fn finger_xml(model: &HandModel, i: usize, tip_radius: f64, w: &mut S
                     limits.next(),
                 ),
             };
-            let _ = writeln!(w, "{pad}{}", joint_xml(&name, &jn, joint, limit));
+            let servo = model.hand.servo.is_some();
+            let _ = writeln!(w, "{pad}{}", joint_xml(&name, &jn, joint, limit, servo));
         }
-        // the link to the next joint (or to the fingertip)
+        // the link's own shapes where the URDF gives them, else a capsule to the next joint
+        // (or to the fingertip)
+        if !kin.shapes.is_empty() {
+            let last = j + 1 == joints.len();
+            for (k, ls) in kin.shapes.iter().enumerate().filter(|(_, s)| s.joint == j) {
+                if !(last && super::shapes::is_tip_sphere(&ls.shape, *tip)) {
+                    let mesh = super::shapes::mesh_name(&f.name, k);
+                    let _ = writeln!(w, "{pad}{}", super::shapes::geom_xml(&ls.shape, &mesh));
+                }
+            }
+            continue;
+        }
         let next = joints.get(j + 1).map_or(*tip, |n| numbers(&n.origin));
         if next.iter().any(|v| *v != 0.0) {
             let _ = writeln!(
@@ -160,15 +180,24 @@ pub(super) fn finger_xml(model: &HandModel, i: usize, tip_radius: f64, w: &mut S
         "{pad}<body pos=\"{}\" gravcomp=\"1\"><site name=\"{name}_tip\"/><geom name=\"{name}\" type=\"sphere\" size=\"{}\" mass=\"{}\" rgba=\"0.3 0.4 0.8 1\"/></body>",
         vec3(*tip),
         num(tip_radius.max(1e-4)),
-        num(TIP_MASS)
+        // the URDF's tip link already has its mass
+        num(if kin.inertials.is_empty() { TIP_MASS } else { 0.0 })
     );
     for d in (0..=depth).rev() {
         let _ = writeln!(w, "{}</body>", "  ".repeat(d + 2));
     }
 }
 
-/// A moving joint's `<joint>`: a hinge or a slide named `finger.joint`, with its range.
-fn joint_xml(finger: &str, joint_name: &str, joint: &Joint, limit: Option<&[f64; 2]>) -> String {
+/// A moving joint's `<joint>`: a hinge or a slide named `finger.joint`, with its range; on a
+/// joint servo (`servo`) the links' gravity compensation goes through the actuator
+/// (`actuatorgravcomp`: a servo's gravity feed-forward, within its torque limit).
+fn joint_xml(
+    finger: &str,
+    joint_name: &str,
+    joint: &Joint,
+    limit: Option<&[f64; 2]>,
+    servo: bool,
+) -> String {
     let kind = if joint.kind == JointKind::Prismatic {
         "slide"
     } else {
@@ -177,8 +206,13 @@ fn joint_xml(finger: &str, joint_name: &str, joint: &Joint, limit: Option<&[f64;
     let range = limit
         .map(|l| format!(" range=\"{} {}\"", num(l[0]), num(l[1])))
         .unwrap_or_default();
+    let through = if servo {
+        " actuatorgravcomp=\"true\""
+    } else {
+        ""
+    };
     format!(
-        "<joint name=\"{finger}.{}\" type=\"{kind}\" axis=\"{}\" armature=\"{}\" damping=\"{}\"{range}/>",
+        "<joint name=\"{finger}.{}\" type=\"{kind}\" axis=\"{}\" armature=\"{}\" damping=\"{}\"{range}{through}/>",
         crate::xml::escape(joint_name),
         vec3(joint.axis),
         num(ARMATURE),
