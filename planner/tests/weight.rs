@@ -115,9 +115,24 @@ fn the_fingers_carry_the_weight_and_the_inertia_at_every_sample() {
 
 #[test]
 fn a_weight_the_squeeze_cannot_carry_is_refused_with_the_squeeze_that_would() {
-    // 0.8 × 9.80665 ≈ 7.8: past what the egg's squeeze of 30 carries within its margin
+    // 0.8 × 9.80665 ≈ 7.8 (26 % of the squeeze of 30): planned with the loaded margin, every
+    // commanded force within it
     let (planner, p) = plan(egg_with_object("mass = 0.8")).unwrap();
-    let e = planner.trajectory(&p, 20.0).unwrap_err();
+    let traj = planner.trajectory(&p, 20.0).unwrap();
+    assert!(traj.cone_use <= 1.0 / 1.1, "{}", traj.cone_use);
+    // the same plan sampled with a squeeze of 18: refused, naming the weight and the squeeze
+    let weak = egg_with_object("mass = 0.8");
+    let text = egg_text().replace("squeeze = 30", "squeeze = 18");
+    let weak18 = HandSpec::from_toml(
+        &text.replace("[object]", "[object]\nmass = 0.8"),
+        "weight.toml",
+    )
+    .unwrap();
+    assert_eq!(weak.hand.weight, weak18.hand.weight);
+    let planner18 = planner::hand::HandPlanner::from_spec(&weak18).unwrap();
+    let Err(e) = planner18.trajectory(&p, 20.0) else {
+        panic!("a squeeze of 18 carried a weight of 7.8");
+    };
     let planner::hand::HandError::Load {
         least: Some(least),
         load,
@@ -127,7 +142,13 @@ fn a_weight_the_squeeze_cannot_carry_is_refused_with_the_squeeze_that_would() {
         panic!("{e}");
     };
     assert_eq!(load, [0.0, 0.0, -0.8 * 9.806_65]);
-    assert!(least > 30.0, "{e}");
+    assert!(least > 18.0 && least <= 30.0, "{e}");
+    // a weight of 2 (65 %) no gait carries: refused while planning, with the least μ
+    let e = plan(egg_with_object("mass = 2.0")).unwrap_err().to_string();
+    assert!(
+        e.contains("carrying the load") && e.contains("the least μ with which this task plans"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -1,0 +1,356 @@
+//! Hands: a spec's hand planned (`Hand.plan`), its plan as data, the joint trajectory sampled at
+//! a rate, the usual outputs and the MuJoCo model written, and the two calls of a control loop —
+//! fingertip targets re-anchored on a measured object pose (`targets_at`) and the rest of the
+//! task re-planned from a measured state (`replan`).
+
+use planner::hand::report::{write_plan, ReportOptions};
+use planner::hand::{HandData, HandPlan, HandPlanner, HandSpec, Resume, Task, Trajectory};
+use pyo3::prelude::*;
+use std::sync::Arc;
+
+use crate::error;
+
+type Mat3 = [[f64; 3]; 3];
+
+fn rows(r: &planner::rotation::Rotation) -> Mat3 {
+    let m = r.matrix();
+    [0, 1, 2].map(|i| [0, 1, 2].map(|j| m[(i, j)]))
+}
+
+fn rotation(r: Mat3) -> PyResult<planner::rotation::Rotation> {
+    let m = nalgebra::Matrix3::from_fn(|i, j| r[i][j]);
+    let ortho = (m.transpose() * m - nalgebra::Matrix3::identity()).norm();
+    if !(ortho < 1e-6 && m.determinant() > 0.0) {
+        return Err(error(format!(
+            "rotation {r:?} is not a rotation matrix (|RᵀR − I| = {ortho:.3e})"
+        )));
+    }
+    Ok(planner::rotation::Rotation::from_matrix_unchecked(m))
+}
+
+/// A hand of a spec, ready to plan (immutable; plans run with the GIL released).
+#[pyclass(frozen, module = "strata._strata")]
+pub struct Hand {
+    planner: Arc<HandPlanner>,
+}
+
+#[pymethods]
+impl Hand {
+    /// The hand of the spec file `path` (TOML; URDF and mesh paths relative to it).
+    #[staticmethod]
+    fn from_spec(path: std::path::PathBuf) -> PyResult<Hand> {
+        let spec = HandSpec::from_file(&path).map_err(error)?;
+        Self::of(&spec)
+    }
+
+    /// The hand of spec text `text`, read as if from the file `name` (relative paths from its
+    /// folder).
+    #[staticmethod]
+    #[pyo3(signature = (text, name = "spec.toml"))]
+    fn from_toml(text: &str, name: &str) -> PyResult<Hand> {
+        let spec = HandSpec::from_toml(text, name).map_err(error)?;
+        Self::of(&spec)
+    }
+
+    /// The hand's name.
+    #[getter]
+    fn name(&self) -> String {
+        self.planner.model().hand.name.clone()
+    }
+
+    /// The fingers' names.
+    #[getter]
+    fn fingers(&self) -> Vec<String> {
+        self.planner.model().hand.fingers.iter().map(|f| f.name.clone()).collect()
+    }
+
+    /// Per finger, its joints' names.
+    #[getter]
+    fn joints(&self) -> Vec<Vec<String>> {
+        let h = &self.planner.model().hand;
+        h.fingers
+            .iter()
+            .map(|f| h.kinematics[f.kinematics].joints.clone())
+            .collect()
+    }
+
+    /// Plan the spec's `[task]` (traced; a lost grasp is explained with the least μ that plans).
+    fn plan(&self, py: Python<'_>) -> PyResult<Plan> {
+        let planner = self.planner.clone();
+        let task = planner.task().ok_or_else(|| error("the spec has no [task]"))?;
+        let (plan, seconds) = py.detach(|| {
+            let (settings, mut data) = (planner.settings(), HandData::new());
+            let t0 = std::time::Instant::now();
+            let p = planner
+                .plan_with(&task, &settings, &mut data, &mut |_, _| {})
+                .map_err(|e| planner.explain(e, &task, &settings, &mut data));
+            (p, t0.elapsed().as_secs_f64())
+        });
+        Ok(Plan {
+            planner,
+            task,
+            plan: plan.map_err(error)?,
+            seconds,
+        })
+    }
+
+    /// Re-plan the rest of the task from a measured state: from `subsegment` (0-based) on, the
+    /// object at `rotation` (3 × 3) and `position`, every finger's contact `(u, v)` on it.
+    fn replan(
+        &self,
+        py: Python<'_>,
+        subsegment: usize,
+        rotation: Mat3,
+        position: [f64; 3],
+        contacts: Vec<[f64; 2]>,
+    ) -> PyResult<Plan> {
+        let planner = self.planner.clone();
+        let task = planner.task().ok_or_else(|| error("the spec has no [task]"))?;
+        let resume = Resume {
+            subsegment,
+            rotation: self::rotation(rotation)?,
+            position,
+            contacts,
+        };
+        let (plan, seconds) = py.detach(|| {
+            let t0 = std::time::Instant::now();
+            let p = planner.replan(&task, &resume, &planner.settings(), &mut HandData::new());
+            (p, t0.elapsed().as_secs_f64())
+        });
+        Ok(Plan {
+            planner,
+            task,
+            plan: plan.map_err(error)?,
+            seconds,
+        })
+    }
+}
+
+impl Hand {
+    fn of(spec: &HandSpec) -> PyResult<Hand> {
+        let planner = HandPlanner::from_spec(spec).map_err(error)?;
+        Ok(Hand {
+            planner: Arc::new(planner),
+        })
+    }
+}
+
+/// A hand plan: its segments and traced frames, and what can be made of it.
+#[pyclass(frozen, module = "strata._strata")]
+pub struct Plan {
+    planner: Arc<HandPlanner>,
+    task: Task,
+    plan: HandPlan,
+    seconds: f64,
+}
+
+/// The segments: durations, strata, roles (`lift`, `flow`, `place`) and inputs.
+type Segments = (Vec<f64>, Vec<usize>, Vec<String>, Vec<Vec<f64>>);
+
+/// The frames: times, rotations, positions, per finger `(u, v, h)`, joints, μ*.
+type Frames = (
+    Vec<f64>,
+    Vec<Mat3>,
+    Vec<[f64; 3]>,
+    Vec<Vec<[f64; 3]>>,
+    Vec<Vec<Vec<f64>>>,
+    Vec<f64>,
+);
+
+#[pymethods]
+impl Plan {
+    /// Wall time of the plan (seconds).
+    #[getter]
+    fn seconds(&self) -> f64 {
+        self.seconds
+    }
+
+    /// The task's subsegments.
+    #[getter]
+    fn subsegments(&self) -> usize {
+        self.task.subsegments
+    }
+
+    /// The largest μ* met along the plan.
+    #[getter]
+    fn mu_max(&self) -> f64 {
+        self.plan.mu_max
+    }
+
+    /// The segments (durations, strata, roles, inputs).
+    fn segments(&self) -> Segments {
+        let s = &self.plan.segments;
+        (
+            s.iter().map(|x| x.duration).collect(),
+            s.iter().map(|x| x.stratum).collect(),
+            s.iter().map(|x| x.role.as_str().to_string()).collect(),
+            s.iter().map(|x| x.u.clone()).collect(),
+        )
+    }
+
+    /// The traced frames at every segment end (times, rotations, positions, fingers, joints, μ*).
+    fn frames(&self) -> Frames {
+        let f = &self.plan.frames;
+        (
+            f.iter().map(|x| x.t).collect(),
+            f.iter().map(|x| rows(&x.r)).collect(),
+            f.iter().map(|x| x.p).collect(),
+            f.iter().map(|x| x.fingers.clone()).collect(),
+            f.iter().map(|x| x.joints.clone()).collect(),
+            f.iter().map(|x| x.mu_star).collect(),
+        )
+    }
+
+    /// The joint trajectory sampled at `rate` per second with the spec's time law.
+    #[pyo3(signature = (rate = 50.0))]
+    fn trajectory(&self, py: Python<'_>, rate: f64) -> PyResult<HandTrajectory> {
+        let traj = py
+            .detach(|| self.planner.trajectory(&self.plan, rate))
+            .map_err(error)?;
+        let sub = traj
+            .samples
+            .iter()
+            .map(|x| {
+                x.segment
+                    .map_or(0, |k| self.plan.charts.iter().filter(|&&c| c <= k).count())
+            })
+            .collect();
+        Ok(HandTrajectory {
+            planner: self.planner.clone(),
+            traj,
+            subsegment: sub,
+        })
+    }
+
+    /// Write the usual outputs into `dir` (`plan.json`, `joints.csv`, the figures) and, with
+    /// `mjcf`, the MuJoCo model and targets there; the text summary.
+    #[pyo3(signature = (dir, rate = 50.0, mjcf = None))]
+    fn write(
+        &self,
+        py: Python<'_>,
+        dir: std::path::PathBuf,
+        rate: f64,
+        mjcf: Option<std::path::PathBuf>,
+    ) -> PyResult<String> {
+        let opts = ReportOptions {
+            out: Some(&dir),
+            rate,
+            mjcf: mjcf.as_deref(),
+            ..Default::default()
+        };
+        let elapsed = Some(std::time::Duration::from_secs_f64(self.seconds));
+        py.detach(|| write_plan(&self.planner, &self.task, &self.plan, elapsed, &opts))
+            .map_err(error)
+    }
+
+    /// Write the MuJoCo model (`hand.xml`) and actuator targets (`targets.csv`) into `dir`.
+    #[pyo3(signature = (dir, rate = 50.0))]
+    fn mjcf(&self, py: Python<'_>, dir: std::path::PathBuf, rate: f64) -> PyResult<String> {
+        let opts = ReportOptions {
+            rate,
+            mjcf: Some(&dir),
+            ..Default::default()
+        };
+        py.detach(|| write_plan(&self.planner, &self.task, &self.plan, None, &opts))
+            .map_err(error)
+    }
+
+    /// The text summary (as `strata hand` prints it).
+    fn summary(&self, py: Python<'_>) -> PyResult<String> {
+        let opts = ReportOptions::default();
+        let elapsed = Some(std::time::Duration::from_secs_f64(self.seconds));
+        py.detach(|| write_plan(&self.planner, &self.task, &self.plan, elapsed, &opts))
+            .map_err(error)
+    }
+}
+
+/// A sampled joint trajectory.
+#[pyclass(frozen, module = "strata._strata")]
+pub struct HandTrajectory {
+    planner: Arc<HandPlanner>,
+    traj: Trajectory,
+    subsegment: Vec<usize>,
+}
+
+/// Per sample: time, subsegment, rotation, position, tips, normals, contact, forces, targets,
+/// joints (per finger).
+type Samples = (
+    Vec<f64>,
+    Vec<usize>,
+    Vec<Mat3>,
+    Vec<[f64; 3]>,
+    Vec<Vec<[f64; 3]>>,
+    Vec<Vec<[f64; 3]>>,
+    Vec<Vec<bool>>,
+    Vec<Vec<[f64; 3]>>,
+    Vec<Vec<[f64; 3]>>,
+    Vec<Vec<Vec<f64>>>,
+);
+
+#[pymethods]
+impl HandTrajectory {
+    fn __len__(&self) -> usize {
+        self.traj.samples.len()
+    }
+
+    /// Samples per second.
+    #[getter]
+    fn rate(&self) -> f64 {
+        self.traj.rate
+    }
+
+    /// Every sample's values (see `Samples`).
+    fn samples(&self) -> Samples {
+        let s = &self.traj.samples;
+        (
+            s.iter().map(|x| x.time).collect(),
+            self.subsegment.clone(),
+            s.iter().map(|x| rows(&x.rotation)).collect(),
+            s.iter().map(|x| x.position).collect(),
+            s.iter().map(|x| x.tips.clone()).collect(),
+            s.iter().map(|x| x.normals.clone()).collect(),
+            s.iter().map(|x| x.contact.clone()).collect(),
+            s.iter().map(|x| x.forces.clone()).collect(),
+            s.iter().map(|x| x.targets.clone()).collect(),
+            s.iter().map(|x| x.joints.clone()).collect(),
+        )
+    }
+
+    /// Every finger's contact `(u, v)` on the object at sample `index`.
+    fn contacts(&self, index: usize) -> PyResult<Vec<[f64; 2]>> {
+        let s = self.sample(index)?;
+        Ok(s.fingers.iter().map(|f| [f[0], f[1]]).collect())
+    }
+
+    /// The fingertip targets of sample `index` re-anchored on the measured object pose
+    /// (`rotation` 3 × 3, `position`): the plan's contacts and squeeze carried rigidly with the
+    /// object (at the planned pose they are the sample's targets).
+    fn targets_at(
+        &self,
+        index: usize,
+        rotation: Mat3,
+        position: [f64; 3],
+    ) -> PyResult<Vec<[f64; 3]>> {
+        let s = self.sample(index)?;
+        let r = self::rotation(rotation)?;
+        Ok(self.planner.targets_at(s, &r, position))
+    }
+}
+
+impl HandTrajectory {
+    fn sample(&self, index: usize) -> PyResult<&planner::hand::Sample> {
+        self.traj.samples.get(index).ok_or_else(|| {
+            error(format!(
+                "sample {index} is past the trajectory's {} samples",
+                self.traj.samples.len()
+            ))
+        })
+    }
+}
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Hand>()?;
+    m.add_class::<Plan>()?;
+    m.add_class::<HandTrajectory>()?;
+    Ok(())
+}

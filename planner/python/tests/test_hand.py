@@ -1,0 +1,96 @@
+"""Hands from Python: the egg planned as the command line plans it, its trajectory as numpy
+arrays, the outputs written, and the control loop's two calls."""
+
+import json
+import subprocess
+import threading
+
+import numpy as np
+import pytest
+
+import strata
+
+
+@pytest.fixture(scope="module")
+def egg():
+    import os
+    import pathlib
+
+    root = pathlib.Path(os.environ.get("STRATA_ROOT", pathlib.Path(__file__).parents[3]))
+    hand = strata.Hand.from_spec(root / "examples" / "specs" / "egg_hand.toml")
+    return hand, hand.plan()
+
+
+def test_the_plan_is_the_command_lines(egg, egg_spec, strata_bin):
+    hand, plan = egg
+    doc = json.loads(
+        subprocess.run(
+            [strata_bin, "hand", str(egg_spec), "--json"], check=True, capture_output=True, text=True
+        ).stdout
+    )
+    seg = plan.segments
+    assert len(seg["durations"]) == len(doc["segments"])
+    assert np.allclose(seg["durations"], [s["duration"] for s in doc["segments"]], rtol=0, atol=1e-12)
+    assert plan.mu_max == pytest.approx(doc["mu_max"], abs=1e-12)
+    assert hand.fingers == ["f1", "f2", "f3", "f4"]
+
+
+def test_trajectory_arrays(egg):
+    hand, plan = egg
+    traj = plan.trajectory(20.0)
+    n, f = len(traj), len(hand.fingers)
+    assert traj.rotation.shape == (n, 3, 3) and traj.tips.shape == (n, f, 3)
+    assert traj.forces.shape == (n, f, 3) and traj.contact.shape == (n, f)
+    assert len(traj.joints) == f and traj.joints[0].shape == (n, 3)
+    assert traj.subsegment[0] == 0 and traj.subsegment[-1] == plan.subsegments
+    assert np.all(np.diff(traj.time) >= 0)
+    # at the planned pose the re-anchored targets are the plan's; moved with the object else
+    k = n // 2
+    assert np.allclose(traj.targets_at(k, traj.rotation[k], traj.position[k]), traj.targets[k], atol=1e-12)
+    shift = np.array([0.01, -0.02, 0.03])
+    moved = traj.targets_at(k, traj.rotation[k], traj.position[k] + shift)
+    assert np.allclose(moved, traj.targets[k] + shift, atol=1e-12)
+    with pytest.raises(strata.StrataError, match="past the trajectory"):
+        traj.targets_at(n, np.eye(3), [0, 0, 0])
+    with pytest.raises(strata.StrataError, match="not a rotation"):
+        traj.targets_at(0, 2 * np.eye(3), [0, 0, 0])
+
+
+def test_outputs_are_written(egg, tmp_path):
+    _, plan = egg
+    text = plan.write(tmp_path / "out", rate=10.0, mjcf=tmp_path / "mj")
+    for name in ["plan.json", "joints.csv", "contacts.svg", "snapshots.svg", "mu.svg"]:
+        assert (tmp_path / "out" / name).exists(), name
+    assert (tmp_path / "mj" / "hand.xml").exists() and (tmp_path / "mj" / "targets.csv").exists()
+    assert "segments:" in text and "segments:" in plan.summary()
+
+
+def test_replan_from_a_measured_state(egg):
+    hand, plan = egg
+    traj = plan.trajectory(20.0)
+    k = int(np.argmax(traj.subsegment == 3))  # the first sample of subsegment 3
+    # resume there, the object turned 1° further than planned about x
+    c, s = np.cos(np.radians(1.0)), np.sin(np.radians(1.0))
+    off = np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+    rest = hand.replan(2, off @ traj.rotation[k - 1], traj.position[k - 1], traj.contacts(k - 1))
+    assert rest.subsegments == plan.subsegments
+    # it ends at the task's goal, as the whole plan does
+    assert np.allclose(rest.frames["rotation"][-1], plan.frames["rotation"][-1], atol=1e-6)
+
+
+def test_plans_run_in_parallel_threads(egg):
+    hand, plan = egg
+    out = [None, None]
+
+    def run(i):
+        out[i] = len(hand.plan().segments["durations"])
+
+    threads = [threading.Thread(target=run, args=(i,)) for i in range(2)]
+    [t.start() for t in threads]
+    [t.join() for t in threads]
+    assert out == [len(plan.segments["durations"])] * 2
+
+
+def test_a_bad_spec_is_named():
+    with pytest.raises(strata.StrataError, match="squeeze"):
+        strata.Hand.from_toml("name = 'x'\n[contact]\nsqueeze = -1\n", "bad.toml")
