@@ -100,7 +100,9 @@ fn bch_merge(m: usize, k: usize, terms: Vec<Term>, format: &str) -> PyResult<Str
     for (bracket, num, den) in &terms {
         let t: lie_core::Tree = bracket.parse().map_err(error)?;
         let e = b.index_of(&t).ok_or_else(|| {
-            error(format!("{bracket} is not an element of the Lyndon basis to degree {k}"))
+            error(format!(
+                "{bracket} is not an element of the Lyndon basis to degree {k}"
+            ))
         })?;
         let q: Rational = format!("{num}/{den}").parse().map_err(error)?;
         coeffs[e] = q;
@@ -112,7 +114,12 @@ fn bch_merge(m: usize, k: usize, terms: Vec<Term>, format: &str) -> PyResult<Str
 /// text `strata coords` writes: one line per coordinate.
 #[pyfunction]
 #[pyo3(signature = (m, k, basis = "hall"))]
-fn hall_coordinates(py: Python<'_>, m: usize, k: usize, basis: &str) -> PyResult<Vec<(String, String)>> {
+fn hall_coordinates(
+    py: Python<'_>,
+    m: usize,
+    k: usize,
+    basis: &str,
+) -> PyResult<Vec<(String, String)>> {
     let kind = kind(basis)?;
     let ode = py
         .detach(|| lie_core::coords::backward_ode_with(m, k, kind, None))

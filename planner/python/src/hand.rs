@@ -61,7 +61,13 @@ impl Hand {
     /// The fingers' names.
     #[getter]
     fn fingers(&self) -> Vec<String> {
-        self.planner.model().hand.fingers.iter().map(|f| f.name.clone()).collect()
+        self.planner
+            .model()
+            .hand
+            .fingers
+            .iter()
+            .map(|f| f.name.clone())
+            .collect()
     }
 
     /// Per finger, its joints' names.
@@ -77,7 +83,9 @@ impl Hand {
     /// Plan the spec's `[task]` (traced; a lost grasp is explained with the least μ that plans).
     fn plan(&self, py: Python<'_>) -> PyResult<Plan> {
         let planner = self.planner.clone();
-        let task = planner.task().ok_or_else(|| error("the spec has no [task]"))?;
+        let task = planner
+            .task()
+            .ok_or_else(|| error("the spec has no [task]"))?;
         let (plan, seconds) = py.detach(|| {
             let (settings, mut data) = (planner.settings(), HandData::new());
             let t0 = std::time::Instant::now();
@@ -105,7 +113,9 @@ impl Hand {
         contacts: Vec<[f64; 2]>,
     ) -> PyResult<Plan> {
         let planner = self.planner.clone();
-        let task = planner.task().ok_or_else(|| error("the spec has no [task]"))?;
+        let task = planner
+            .task()
+            .ok_or_else(|| error("the spec has no [task]"))?;
         let resume = Resume {
             subsegment,
             rotation: self::rotation(rotation)?,
@@ -334,6 +344,22 @@ impl HandTrajectory {
         let s = self.sample(index)?;
         let r = self::rotation(rotation)?;
         Ok(self.planner.targets_at(s, &r, position))
+    }
+
+    /// The fingertip targets of sample `index` under object-pose feedback of `gain` (the
+    /// library's `feedback_targets`: the grasp at the planned pose corrected past it by `gain`
+    /// times the measured error; 0 is open loop).
+    #[pyo3(signature = (index, rotation, position, gain = 1.0))]
+    fn feedback_targets(
+        &self,
+        index: usize,
+        rotation: Mat3,
+        position: [f64; 3],
+        gain: f64,
+    ) -> PyResult<Vec<[f64; 3]>> {
+        let s = self.sample(index)?;
+        let r = self::rotation(rotation)?;
+        Ok(self.planner.feedback_targets(s, &r, position, gain))
     }
 }
 

@@ -9,7 +9,9 @@ use std::path::Path;
 use std::process::Command;
 
 fn run(cmd: &mut Command, what: &str) -> String {
-    let out = cmd.output().unwrap_or_else(|e| panic!("{what}: cannot run: {e}"));
+    let out = cmd
+        .output()
+        .unwrap_or_else(|e| panic!("{what}: cannot run: {e}"));
     let text = format!(
         "{}{}",
         String::from_utf8_lossy(&out.stdout),
@@ -32,14 +34,24 @@ fn the_python_package_passes_its_tests() {
         ("mujoco", "mujoco"),
         ("ray", "ray>=2.9"),
     ])
-    .unwrap_or_else(|e| panic!("the Python tests need their packages: {e} (or set STRATA_SKIP_PYTHON=1)"));
+    .unwrap_or_else(|e| {
+        panic!("the Python tests need their packages: {e} (or set STRATA_SKIP_PYTHON=1)")
+    });
     let here = Path::new(env!("CARGO_MANIFEST_DIR"));
     let target = strata_tests::python::target_dir();
     let wheels = target.join("python-wheels");
     let _ = std::fs::remove_dir_all(&wheels);
     run(
         Command::new(&python)
-            .args(["-m", "maturin", "build", "--quiet", "--profile", "dev", "--out"])
+            .args([
+                "-m",
+                "maturin",
+                "build",
+                "--quiet",
+                "--profile",
+                "dev",
+                "--out",
+            ])
             .arg(&wheels)
             .arg("--manifest-path")
             .arg(here.join("Cargo.toml"))
@@ -53,7 +65,13 @@ fn the_python_package_passes_its_tests() {
         .expect("maturin wrote a wheel");
     run(
         Command::new(&python)
-            .args(["-m", "pip", "install", "--quiet", "--disable-pip-version-check"])
+            .args([
+                "-m",
+                "pip",
+                "install",
+                "--quiet",
+                "--disable-pip-version-check",
+            ])
             .args(["--force-reinstall", "--no-deps"])
             .arg(&wheel),
         "pip install",

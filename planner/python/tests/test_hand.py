@@ -25,7 +25,7 @@ def test_the_plan_is_the_command_lines(egg, egg_spec, strata_bin):
     hand, plan = egg
     doc = json.loads(
         subprocess.run(
-            [strata_bin, "hand", str(egg_spec), "--json"], check=True, capture_output=True, text=True
+            [strata_bin, "hand", str(egg_spec), "-f", "json"], check=True, capture_output=True, text=True
         ).stdout
     )
     seg = plan.segments
@@ -92,5 +92,7 @@ def test_plans_run_in_parallel_threads(egg):
 
 
 def test_a_bad_spec_is_named():
-    with pytest.raises(strata.StrataError, match="squeeze"):
-        strata.Hand.from_toml("name = 'x'\n[contact]\nsqueeze = -1\n", "bad.toml")
+    with pytest.raises(strata.StrataError, match="bad.toml: .*missing field `mu`"):
+        strata.Hand.from_toml("name = 'x'\n[contact]\nsqueeze = 1\n", "bad.toml")
+    with pytest.raises(strata.StrataError, match="No such file|not found|cannot"):
+        strata.Hand.from_spec("/nonexistent/spec.toml")

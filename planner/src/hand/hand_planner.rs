@@ -210,6 +210,28 @@ impl HandPlanner {
             .collect()
     }
 
+    /// The fingertip targets of sample `s` under object-pose feedback of gain `gain`
+    /// (closed-loop execution, each control cycle): the targets of the plan's grasp with the
+    /// object at the pose corrected past the planned one `(R_p, p_p)` by `gain` times the measured
+    /// error, `R_c = exp(−g log(R_m R_pᵀ)) R_p`, `p_c = p_p − g (p_m − p_p)` ([`Self::targets_at`]).
+    /// The fingers then push the object back toward the plan through their servo stiffness, in
+    /// proportion to the error. `gain = 0` gives the open-loop targets, `gain = −1` the targets
+    /// re-anchored on the measured pose (no correction).
+    pub fn feedback_targets(
+        &self,
+        s: &super::trajectory::Sample,
+        rotation: &crate::rotation::Rotation,
+        position: [f64; 3],
+        gain: f64,
+    ) -> Vec<[f64; 3]> {
+        let error = (rotation * s.rotation.inverse()).scaled_axis();
+        let corrected = crate::rotation::Rotation::new(error * -gain) * s.rotation;
+        let p: [f64; 3] = (Vector3::from(s.position)
+            - (Vector3::from(position) - Vector3::from(s.position)) * gain)
+            .into();
+        self.targets_at(s, &corrected, p)
+    }
+
     /// The joint trajectory of a traced `plan`, sampled at `rate` per second with the spec's
     /// time law, links checked against the object and the commanded squeeze
     /// ([`super::trajectory`]).

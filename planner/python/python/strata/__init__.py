@@ -202,6 +202,15 @@ class Trajectory:
         r = np.asarray(rotation, dtype=float).tolist()
         return np.array(self._native.targets_at(int(index), r, [float(v) for v in position]))
 
+    def feedback_targets(self, index, rotation, position, gain=1.0):
+        """The fingertip targets of sample ``index`` under object-pose feedback: the plan's grasp
+        with the object at the planned pose corrected past it by ``gain`` times the measured
+        error (``rotation`` 3 × 3, ``position``), so the fingers push the object back toward the
+        plan. ``gain=0`` is open loop; F × 3."""
+        r = np.asarray(rotation, dtype=float).tolist()
+        p = [float(v) for v in position]
+        return np.array(self._native.feedback_targets(int(index), r, p, float(gain)))
+
 
 class Plan:
     """A hand plan: its segments, its traced frames, and what is made of it."""

@@ -1,0 +1,124 @@
+"""The closed loop under perturbations: seeded trials of a hand's task in MuJoCo
+(examples/replay/closed_loop.py), each perturbation against the nominal one, and a table of
+success rates. Every trial also places the object off its planned pose at the start (seeded:
+0.3° and 0.3 % of its size, normal), so the seeds differ.
+
+    python examples/replay/perturb.py SPEC --trials 50 --json out/perturb.json
+
+Perturbations: `nominal`; `friction` (every contact's μ × 0.6) and `friction0.8` (× 0.8);
+`mass+50%` and `mass-50%` (the object's mass and inertia scaled, the plan's load unchanged);
+`push` (a force of 20 % of the squeeze on the object for 0.1 s at a random time in the first
+5 s, in a random direction); `noise` (the measured pose seen with 0.2° and 0.2 % of the size of
+normal noise every cycle). Success: every subsegment
+reached (no re-plan refused) within `--tolerance` degrees (default 1) at each subsegment end.
+"""
+
+import argparse
+import json
+import multiprocessing
+import os
+import sys
+import tempfile
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(__file__))
+import closed_loop  # noqa: E402
+
+PERTURBATIONS = ["nominal", "friction", "friction0.8", "mass+50%", "mass-50%", "push", "noise"]
+
+
+# the pose noise of `noise`: degrees, and a fraction of the object's size (normal, every cycle)
+NOISE_DEG, NOISE = 0.2, 0.002
+
+
+def small_rotation(rng, sigma_deg):
+    v = rng.normal(size=3) * np.radians(sigma_deg)
+    a = np.linalg.norm(v)
+    if a == 0:
+        return np.eye(3)
+    k = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]]) / a
+    return np.eye(3) + np.sin(a) * k + (1 - np.cos(a)) * k @ k
+
+
+def trial(args):
+    spec, kind, seed, squeeze, tolerance = args
+    import mujoco
+
+    rng = np.random.default_rng(seed)
+    state = {}
+
+    def edit(m):
+        size = float(np.max(np.linalg.norm(m.mesh_vert, axis=1)))
+        state["size"] = size
+        body = m.body("object").id
+        # the start placed off the plan: the object's free joint, seeded
+        q = m.qpos0.copy()
+        q[:3] += rng.normal(size=3) * 0.003 * size
+        m.qpos0[:] = q
+        if kind == "friction":
+            m.geom_friction[:, 0] *= 0.6
+        if kind == "friction0.8":
+            m.geom_friction[:, 0] *= 0.8
+        if kind in ("mass+50%", "mass-50%"):
+            f = 1.5 if kind == "mass+50%" else 0.5
+            m.body_mass[body] *= f
+            m.body_inertia[body] *= f
+        state["push_at"] = rng.uniform(1.0, 5.0)
+        state["push"] = rng.normal(size=3)
+        state["push"] *= 0.2 * squeeze / np.linalg.norm(state["push"])
+        state["model"] = m
+
+    def disturb(m, d):
+        if kind == "push":
+            body = m.body("object").id
+            on = state["push_at"] <= d.time < state["push_at"] + 0.1
+            d.xfrc_applied[body, :3] = state["push"] if on else 0.0
+
+    def measure(r, p):
+        if kind == "noise":
+            size = state["size"]
+            return small_rotation(rng, NOISE_DEG) @ r, p + rng.normal(size=3) * NOISE * size
+        return r, p
+
+    out = tempfile.mkdtemp(prefix=f"strata_perturb_{kind}_{seed}_")
+    try:
+        errors = closed_loop.closed_loop(spec, out, edit=edit, measure=measure, disturb=disturb)
+    except Exception as e:  # a refused re-plan: the object left the grasp
+        return {"kind": kind, "seed": seed, "ok": False, "why": str(e)[:120]}
+    ok = all(e <= tolerance for e in errors)
+    return {"kind": kind, "seed": seed, "ok": ok, "max_error_deg": max(errors), "errors": errors}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("spec")
+    ap.add_argument("--trials", type=int, default=50)
+    ap.add_argument("--squeeze", type=float, default=30.0, help="the spec's squeeze (sets the push)")
+    ap.add_argument("--tolerance", type=float, default=1.0)
+    ap.add_argument("--processes", type=int, default=os.cpu_count())
+    ap.add_argument("--only", nargs="*", default=PERTURBATIONS)
+    ap.add_argument("--json")
+    a = ap.parse_args()
+    jobs = [(a.spec, k, s, a.squeeze, a.tolerance) for k in a.only for s in range(a.trials)]
+    with multiprocessing.Pool(a.processes) as pool:
+        results = pool.map(trial, jobs, chunksize=1)
+    table = {}
+    for k in a.only:
+        rs = [r for r in results if r["kind"] == k]
+        errs = [r["max_error_deg"] for r in rs if "max_error_deg" in r]
+        table[k] = {
+            "trials": len(rs),
+            "success": sum(r["ok"] for r in rs) / len(rs),
+            "refused": sum("why" in r for r in rs),
+            "median_max_error_deg": float(np.median(errs)) if errs else None,
+            "worst_max_error_deg": max(errs) if errs else None,
+        }
+    print(json.dumps(table, indent=1))
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump({"table": table, "trials": results}, f)
+
+
+if __name__ == "__main__":
+    main()
