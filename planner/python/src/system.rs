@@ -5,6 +5,9 @@ use pyo3::prelude::*;
 
 use crate::error;
 
+/// A plan: segment durations, inputs (a row per segment), the final state, its error.
+type SmoothPlan = (Vec<f64>, Vec<Vec<f64>>, Vec<f64>, f64);
+
 /// A smooth system's planner (interpreted from its spec).
 #[pyclass(frozen, module = "strata._strata")]
 pub struct System {
@@ -35,7 +38,7 @@ impl System {
         py: Python<'_>,
         start: Vec<f64>,
         goal: Vec<f64>,
-    ) -> PyResult<(Vec<f64>, Vec<Vec<f64>>, Vec<f64>, f64)> {
+    ) -> PyResult<SmoothPlan> {
         let p = py
             .detach(|| self.planner.plan(&start, &goal))
             .map_err(error)?;
