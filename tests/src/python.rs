@@ -114,15 +114,7 @@ fn provision(venv: &Path, python: &Path, modules: &[(&str, &str)]) -> Result<(),
     }
     let reqs: Vec<&str> = modules.iter().map(|m| m.1).collect();
     eprintln!("installing {} into {}", reqs.join(" "), venv.display());
-    run(Command::new(python)
-        .args([
-            "-m",
-            "pip",
-            "install",
-            "--quiet",
-            "--disable-pip-version-check",
-        ])
-        .args(&reqs))?;
+    run(pip_install(python).args(&reqs))?;
     if imports(python, modules) {
         Ok(())
     } else {
@@ -134,17 +126,38 @@ fn provision(venv: &Path, python: &Path, modules: &[(&str, &str)]) -> Result<(),
     }
 }
 
-fn run(cmd: &mut Command) -> Result<(), String> {
+/// `python -m pip install --quiet` (the packages to be added as arguments).
+pub fn pip_install(python: &Path) -> Command {
+    let mut cmd = Command::new(python);
+    cmd.args([
+        "-m",
+        "pip",
+        "install",
+        "--quiet",
+        "--disable-pip-version-check",
+    ]);
+    cmd
+}
+
+/// Run `cmd`: its standard output and error together where it succeeds, else what it printed
+/// and its status.
+pub fn run(cmd: &mut Command) -> Result<String, String> {
     let out = cmd
         .output()
         .map_err(|e| format!("cannot run {:?}: {e}", cmd.get_program()))?;
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
     if out.status.success() {
-        Ok(())
+        Ok(text)
     } else {
         Err(format!(
-            "{:?} failed: {}",
+            "{:?} failed ({}): {}",
             cmd.get_program(),
-            String::from_utf8_lossy(&out.stderr).trim()
+            out.status,
+            text.trim()
         ))
     }
 }

@@ -82,23 +82,11 @@ impl Hand {
 
     /// Plan the spec's `[task]` (traced; a lost grasp is explained with the least μ that plans).
     fn plan(&self, py: Python<'_>) -> PyResult<Plan> {
-        let planner = self.planner.clone();
-        let task = planner
-            .task()
-            .ok_or_else(|| error("the spec has no [task]"))?;
-        let (plan, seconds) = py.detach(|| {
+        self.timed(py, |planner, task| {
             let (settings, mut data) = (planner.settings(), HandData::new());
-            let t0 = std::time::Instant::now();
-            let p = planner
-                .plan_with(&task, &settings, &mut data, &mut |_, _| {})
-                .map_err(|e| planner.explain(e, &task, &settings, &mut data));
-            (p, t0.elapsed().as_secs_f64())
-        });
-        Ok(Plan {
-            planner,
-            task,
-            plan: plan.map_err(error)?,
-            seconds,
+            planner
+                .plan_with(task, &settings, &mut data, &mut |_, _| {})
+                .map_err(|e| planner.explain(e, task, &settings, &mut data))
         })
     }
 
@@ -112,19 +100,32 @@ impl Hand {
         position: [f64; 3],
         contacts: Vec<[f64; 2]>,
     ) -> PyResult<Plan> {
-        let planner = self.planner.clone();
-        let task = planner
-            .task()
-            .ok_or_else(|| error("the spec has no [task]"))?;
         let resume = Resume {
             subsegment,
             rotation: self::rotation(rotation)?,
             position,
             contacts,
         };
+        self.timed(py, |planner, task| {
+            planner.replan(task, &resume, &planner.settings(), &mut HandData::new())
+        })
+    }
+}
+
+impl Hand {
+    /// Run `plan` on the spec's task with the GIL released, timed: the [`Plan`].
+    fn timed(
+        &self,
+        py: Python<'_>,
+        plan: impl FnOnce(&HandPlanner, &Task) -> Result<HandPlan, planner::hand::HandError> + Send,
+    ) -> PyResult<Plan> {
+        let planner = self.planner.clone();
+        let task = planner
+            .task()
+            .ok_or_else(|| error("the spec has no [task]"))?;
         let (plan, seconds) = py.detach(|| {
             let t0 = std::time::Instant::now();
-            let p = planner.replan(&task, &resume, &planner.settings(), &mut HandData::new());
+            let p = plan(&planner, &task);
             (p, t0.elapsed().as_secs_f64())
         });
         Ok(Plan {
@@ -134,9 +135,7 @@ impl Hand {
             seconds,
         })
     }
-}
 
-impl Hand {
     fn of(spec: &HandSpec) -> PyResult<Hand> {
         let planner = HandPlanner::from_spec(spec).map_err(error)?;
         Ok(Hand {

@@ -33,12 +33,7 @@ impl System {
 
     /// Plan from `start` to `goal`: `(durations, inputs, final_state, error)`, the inputs one
     /// row per segment.
-    fn plan(
-        &self,
-        py: Python<'_>,
-        start: Vec<f64>,
-        goal: Vec<f64>,
-    ) -> PyResult<SmoothPlan> {
+    fn plan(&self, py: Python<'_>, start: Vec<f64>, goal: Vec<f64>) -> PyResult<SmoothPlan> {
         let p = py
             .detach(|| self.planner.plan(&start, &goal))
             .map_err(error)?;

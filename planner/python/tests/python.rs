@@ -8,17 +8,9 @@
 use std::path::Path;
 use std::process::Command;
 
+/// Run `cmd` (what it printed), or fail the test saying `what` failed and how.
 fn run(cmd: &mut Command, what: &str) -> String {
-    let out = cmd
-        .output()
-        .unwrap_or_else(|e| panic!("{what}: cannot run: {e}"));
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(out.status.success(), "{what} failed:\n{text}");
-    text
+    strata_tests::python::run(cmd).unwrap_or_else(|e| panic!("{what}: {e}"))
 }
 
 #[test]
@@ -64,14 +56,7 @@ fn the_python_package_passes_its_tests() {
         .find(|p| p.extension().is_some_and(|x| x == "whl"))
         .expect("maturin wrote a wheel");
     run(
-        Command::new(&python)
-            .args([
-                "-m",
-                "pip",
-                "install",
-                "--quiet",
-                "--disable-pip-version-check",
-            ])
+        strata_tests::python::pip_install(&python)
             .args(["--force-reinstall", "--no-deps"])
             .arg(&wheel),
         "pip install",

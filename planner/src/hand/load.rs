@@ -71,12 +71,7 @@ pub(super) fn pressing(
 ) -> Result<Pressing, HandError> {
     let nf = contact.len();
     let s = model.hand.squeeze;
-    let normals: Vec<[f64; 3]> = (0..nf)
-        .map(|i| {
-            let k = Hand::finger_state(i);
-            model.surface(x[k], x[k + 1]).1
-        })
-        .collect();
+    let normals: Vec<[f64; 3]> = (0..nf).map(|i| under(model, x, i).1).collect();
     let (forces, mut need) = if load == [0.0; 3] {
         let f = (0..nf).map(|i| blend.internal(i).map(|c| c * s)).collect();
         (f, 1.0)
@@ -99,6 +94,12 @@ pub(super) fn pressing(
         need,
         finger: least.1,
     })
+}
+
+/// The surface point and outward normal under finger `i` in state `x` (object frame).
+fn under(model: &HandModel, x: &[f64], i: usize) -> ([f64; 3], [f64; 3]) {
+    let k = Hand::finger_state(i);
+    model.surface(x[k], x[k + 1])
 }
 
 /// `μ f_n − ‖f_t‖` of a force `f` pressing against the outward normal `n`.
@@ -148,8 +149,7 @@ fn carried(
     let contacts: Vec<Contact> = set
         .iter()
         .map(|&i| {
-            let k = Hand::finger_state(i);
-            let (p, n) = model.surface(x[k], x[k + 1]);
+            let (p, n) = under(model, x, i);
             Contact {
                 p,
                 n: n.map(|v| -v),
