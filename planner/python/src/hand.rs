@@ -12,6 +12,9 @@ use crate::error;
 
 type Mat3 = [[f64; 3]; 3];
 
+/// A task from Python: `(axis, angle, subsegments)`.
+type TaskArgs = ([f64; 3], f64, usize);
+
 fn rows(r: &planner::rotation::Rotation) -> Mat3 {
     let m = r.matrix();
     [0, 1, 2].map(|i| [0, 1, 2].map(|j| m[(i, j)]))
@@ -80,9 +83,11 @@ impl Hand {
             .collect()
     }
 
-    /// Plan the spec's `[task]` (traced; a lost grasp is explained with the least μ that plans).
-    fn plan(&self, py: Python<'_>) -> PyResult<Plan> {
-        self.timed(py, |planner, task| {
+    /// Plan `task` — `(axis, angle, subsegments)`, by default the spec's `[task]` (traced; a
+    /// lost grasp is explained with the least μ that plans).
+    #[pyo3(signature = (task = None))]
+    fn plan(&self, py: Python<'_>, task: Option<TaskArgs>) -> PyResult<Plan> {
+        self.timed(py, task, |planner, task| {
             let (settings, mut data) = (planner.settings(), HandData::new());
             planner
                 .plan_with(task, &settings, &mut data, &mut |_, _| {})
@@ -90,8 +95,10 @@ impl Hand {
         })
     }
 
-    /// Re-plan the rest of the task from a measured state: from `subsegment` (0-based) on, the
-    /// object at `rotation` (3 × 3) and `position`, every finger's contact `(u, v)` on it.
+    /// Re-plan the rest of `task` (default: the spec's) from a measured state: from
+    /// `subsegment` (0-based) on, the object at `rotation` (3 × 3) and `position`, every
+    /// finger's contact `(u, v)` on it.
+    #[pyo3(signature = (subsegment, rotation, position, contacts, task = None))]
     fn replan(
         &self,
         py: Python<'_>,
@@ -99,6 +106,7 @@ impl Hand {
         rotation: Mat3,
         position: [f64; 3],
         contacts: Vec<[f64; 2]>,
+        task: Option<TaskArgs>,
     ) -> PyResult<Plan> {
         let resume = Resume {
             subsegment,
@@ -106,23 +114,29 @@ impl Hand {
             position,
             contacts,
         };
-        self.timed(py, |planner, task| {
+        self.timed(py, task, |planner, task| {
             planner.replan(task, &resume, &planner.settings(), &mut HandData::new())
         })
     }
 }
 
 impl Hand {
-    /// Run `plan` on the spec's task with the GIL released, timed: the [`Plan`].
+    /// Run `plan` on `task` (default: the spec's) with the GIL released, timed: the [`Plan`].
     fn timed(
         &self,
         py: Python<'_>,
+        task: Option<TaskArgs>,
         plan: impl FnOnce(&HandPlanner, &Task) -> Result<HandPlan, planner::hand::HandError> + Send,
     ) -> PyResult<Plan> {
         let planner = self.planner.clone();
-        let task = planner
-            .task()
-            .ok_or_else(|| error("the spec has no [task]"))?;
+        let task = match task {
+            Some((axis, angle, subsegments)) => {
+                Task::new(axis, angle, subsegments).map_err(error)?
+            }
+            None => planner.task().ok_or_else(|| {
+                error("the spec has no [task]: pass task=(axis, angle, subsegments)")
+            })?,
+        };
         let (plan, seconds) = py.detach(|| {
             let t0 = std::time::Instant::now();
             let p = plan(&planner, &task);

@@ -91,6 +91,16 @@ def test_plans_run_in_parallel_threads(egg):
     assert out == [len(plan.segments["durations"])] * 2
 
 
+def test_a_task_of_ones_own(egg):
+    hand, _ = egg
+    quarter = hand.plan(task=([0.0, 0.0, 2.0], 1.5707963267948966, 2))
+    assert quarter.subsegments == 2
+    c, s = 0.0, 1.0  # a quarter turn about z
+    assert abs(quarter.frames["rotation"][-1] - [[c, -s, 0], [s, c, 0], [0, 0, 1]]).max() < 1e-6
+    with pytest.raises(strata.StrataError, match="subsegments"):
+        hand.plan(task=([0.0, 0.0, 1.0], 1.0, 0))
+
+
 def test_a_bad_spec_is_named():
     with pytest.raises(strata.StrataError, match="bad.toml: .*missing field `mu`"):
         strata.Hand.from_toml("name = 'x'\n[contact]\nsqueeze = 1\n", "bad.toml")

@@ -298,14 +298,23 @@ class Hand:
     def joints(self):
         return self._native.joints
 
-    def plan(self):
-        """Plan the spec's task (:class:`Plan`)."""
-        return Plan(self._native.plan())
+    def plan(self, task=None):
+        """Plan ``task`` — ``(axis, angle, subsegments)``: turn the object by ``angle`` about
+        ``axis`` in that many subsegments — or by default the spec's ``[task]`` (:class:`Plan`)."""
+        return Plan(self._native.plan(_task(task)))
 
-    def replan(self, subsegment, rotation, position, contacts):
-        """Re-plan the rest of the task from a measured state: from ``subsegment`` (0-based)
-        on, with the object at ``rotation`` (3 × 3) and ``position`` and the fingers' contacts
-        ``(u, v)`` (F × 2)."""
+    def replan(self, subsegment, rotation, position, contacts, task=None):
+        """Re-plan the rest of ``task`` (default: the spec's) from a measured state: from
+        ``subsegment`` (0-based) on, with the object at ``rotation`` (3 × 3) and ``position``
+        and the fingers' contacts ``(u, v)`` (F × 2)."""
         r = np.asarray(rotation, dtype=float).tolist()
         c = np.asarray(contacts, dtype=float).tolist()
-        return Plan(self._native.replan(int(subsegment), r, [float(v) for v in position], c))
+        p = [float(v) for v in position]
+        return Plan(self._native.replan(int(subsegment), r, p, c, _task(task)))
+
+
+def _task(task):
+    if task is None:
+        return None
+    axis, angle, subsegments = task
+    return ([float(v) for v in axis], float(angle), int(subsegments))
