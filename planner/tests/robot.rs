@@ -344,6 +344,7 @@ fn closed_loop_replans_from_the_measured_object_and_reanchors_the_fingertips() {
             .iter()
             .map(|f| [f[0] + 0.01, f[1] - 0.01])
             .collect(),
+        joints: None,
     };
     let (settings, mut data) = (planner.settings(), planner::hand::HandData::new());
     let rest = planner
@@ -363,6 +364,33 @@ fn closed_loop_replans_from_the_measured_object_and_reanchors_the_fingertips() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("1 contacts, the hand 4 fingers"), "{e}");
+    // the measured joints: inverse kinematics goes on from them (here the plan's own)
+    let measured = Resume {
+        joints: Some(start.joints.clone()),
+        ..resume.clone()
+    };
+    let again = planner
+        .replan(&task, &measured, &settings, &mut data)
+        .unwrap();
+    assert!(again.rotation_error < 1e-9, "{}", again.rotation_error);
+    for (a, b) in again.frames[0].joints.iter().zip(&start.joints) {
+        assert!(
+            a.iter().zip(b).all(|(x, y)| (x - y).abs() < 0.1),
+            "{a:?} {b:?}"
+        );
+    }
+    let wrong = Resume {
+        joints: Some(vec![vec![0.0; 2]; 4]),
+        ..resume
+    };
+    let e = planner
+        .replan(&task, &wrong, &settings, &mut data)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("the measured joints have [2, 2, 2, 2]") && e.contains("[3, 3, 3, 3] joints"),
+        "{e}"
+    );
 }
 
 /// The egg with its fingers given otherwise: `chain` (URDF-style joints in the spec) or

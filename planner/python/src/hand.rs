@@ -73,6 +73,13 @@ impl Hand {
             .collect()
     }
 
+    /// Whether its MuJoCo model drives the fingers at their joints (every finger a chain and
+    /// the spec's `[servo]`): the control loop then sends `feedback_joint_targets`.
+    #[getter]
+    fn joint_servos(&self) -> bool {
+        planner::hand::mjcf::drives_joints(self.planner.model())
+    }
+
     /// Per finger, its joints' names.
     #[getter]
     fn joints(&self) -> Vec<Vec<String>> {
@@ -97,8 +104,10 @@ impl Hand {
 
     /// Re-plan the rest of `task` (default: the spec's) from a measured state: from
     /// `subsegment` (0-based) on, the object at `rotation` (3 × 3) and `position`, every
-    /// finger's contact `(u, v)` on it.
-    #[pyo3(signature = (subsegment, rotation, position, contacts, task = None))]
+    /// finger's contact `(u, v)` on it and, where given, the hand's joint angles per finger
+    /// (inverse kinematics goes on from them).
+    #[pyo3(signature = (subsegment, rotation, position, contacts, joints = None, task = None))]
+    #[allow(clippy::too_many_arguments)]
     fn replan(
         &self,
         py: Python<'_>,
@@ -106,6 +115,7 @@ impl Hand {
         rotation: Mat3,
         position: [f64; 3],
         contacts: Vec<[f64; 2]>,
+        joints: Option<Vec<Vec<f64>>>,
         task: Option<TaskArgs>,
     ) -> PyResult<Plan> {
         let resume = Resume {
@@ -113,6 +123,7 @@ impl Hand {
             rotation: self::rotation(rotation)?,
             position,
             contacts,
+            joints,
         };
         self.timed(py, task, |planner, task| {
             planner.replan(task, &resume, &planner.settings(), &mut HandData::new())
@@ -373,6 +384,24 @@ impl HandTrajectory {
         let s = self.sample(index)?;
         let r = self::rotation(rotation)?;
         Ok(self.planner.feedback_targets(s, &r, position, gain))
+    }
+
+    /// The joint-servo targets of sample `index` under object-pose feedback of `gain` (hands
+    /// with `[servo]`): per finger, `q + τ / kp` for the fingertip on the plan's contact at the
+    /// corrected pose.
+    #[pyo3(signature = (index, rotation, position, gain = 1.0))]
+    fn feedback_joint_targets(
+        &self,
+        py: Python<'_>,
+        index: usize,
+        rotation: Mat3,
+        position: [f64; 3],
+        gain: f64,
+    ) -> PyResult<Vec<Vec<f64>>> {
+        let s = self.sample(index)?;
+        let r = self::rotation(rotation)?;
+        py.detach(|| self.planner.feedback_joint_targets(s, &r, position, gain))
+            .map_err(error)
     }
 }
 

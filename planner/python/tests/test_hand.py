@@ -106,3 +106,35 @@ def test_a_bad_spec_is_named():
         strata.Hand.from_toml("name = 'x'\n[contact]\nsqueeze = 1\n", "bad.toml")
     with pytest.raises(strata.StrataError, match="No such file|not found|cannot"):
         strata.Hand.from_spec("/nonexistent/spec.toml")
+
+
+def urdf_egg(root):
+    """The egg on its URDF finger chains (examples/specs/seed3_finger.urdf), on joint servos."""
+    text = (root / "examples" / "specs" / "egg_hand.toml").read_text()
+    a, b = text.index("[[kinematics]]"), text.index("[[finger]]")
+    urdf = root / "examples" / "specs" / "seed3_finger.urdf"
+    kin = f'[[kinematics]]\nname = "seed3"\nurdf = {{ file = "{urdf}", base = "base", tip = "tip" }}\n\n'
+    text = text[:a] + kin + text[b:]
+    text = text.replace("[task]", "[servo]\nkp = 150\nkd = 3\n\n[task]")
+    text = text.replace("angle = 6.283185307179586\nsubsegments = 10", "angle = 0.6\nsubsegments = 1")
+    return strata.Hand.from_toml(text, str(root / "examples" / "specs" / "egg_urdf.toml"))
+
+
+def test_joint_servo_targets_are_the_mjcfs(root, tmp_path):
+    hand = urdf_egg(root)
+    assert hand.joint_servos
+    plan = hand.plan()
+    traj = plan.trajectory(20.0)
+    plan.mjcf(tmp_path, 20.0)
+    lines = (tmp_path / "targets.csv").read_text().splitlines()
+    header = lines[0].split(",")
+    cols = [header.index(f"{f}.{j}") for f, js in zip(hand.fingers, hand.joints) for j in js]
+    for k in [0, len(traj) // 2, len(traj) - 1]:
+        row = [float(v) for v in lines[k + 1].split(",")]
+        got = traj.feedback_joint_targets(k, traj.rotation[k], traj.position[k], gain=0.0)
+        assert np.allclose(got, [row[c] for c in cols], atol=1e-6), k
+    # the fingertip hand has no joint servos
+    egg = strata.Hand.from_spec(root / "examples" / "specs" / "egg_hand.toml")
+    assert not egg.joint_servos
+    with pytest.raises(strata.StrataError, match=r"\[servo\]"):
+        egg.plan(task=([0, 0, 1], 0.2, 1)).trajectory(10.0).feedback_joint_targets(0, np.eye(3), [0, 0, 0])

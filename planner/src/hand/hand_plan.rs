@@ -120,4 +120,8 @@ pub struct Resume {
     pub position: [f64; 3],
     /// Every finger's measured contact `(u, v)` on the object.
     pub contacts: Vec<[f64; 2]>,
+    /// The hand's measured joint angles, per finger: inverse kinematics starts from them, so
+    /// the re-plan goes on with the branch the hand is on (a joint-servo hand switched to
+    /// another branch would swing through it). `None`: the branch that clears the object most.
+    pub joints: Option<Vec<Vec<f64>>>,
 }

@@ -232,6 +232,49 @@ impl HandPlanner {
         self.targets_at(s, &corrected, p)
     }
 
+    /// The joint-servo targets of sample `s` under object-pose feedback of gain `gain` (the
+    /// control cycle of a position-servo hand, `[servo]`): per finger, the joint angles that
+    /// put its fingertip on the plan's contact at the corrected pose of
+    /// [`Self::feedback_targets`] (inverse kinematics from the sample's joints), plus the
+    /// squeeze through the servos' stiffness, `q + τ / kp` with `τ = Jᵀ f` (the planned force
+    /// turned with the corrected pose) — at `gain = 0` and the planned pose, what `targets.csv`
+    /// sends. An error without `[servo]`, or where a fingertip cannot be reached.
+    pub fn feedback_joint_targets(
+        &self,
+        s: &super::trajectory::Sample,
+        rotation: &crate::rotation::Rotation,
+        position: [f64; 3],
+        gain: f64,
+    ) -> Result<Vec<Vec<f64>>, HandError> {
+        use crate::rotation::apply;
+        let servo = self.model.hand.servo.ok_or_else(|| {
+            HandError::Trajectory("joint-servo targets need the spec's [servo]".into())
+        })?;
+        let error = (rotation * s.rotation.inverse()).scaled_axis();
+        let turn = crate::rotation::Rotation::new(error * -gain);
+        let corrected = turn * s.rotation;
+        let p = Vector3::from(s.position)
+            - (Vector3::from(position) - Vector3::from(s.position)) * gain;
+        (0..s.fingers.len())
+            .map(|i| {
+                let [u, v, h] = s.fingers[i];
+                let (c, n) = self.model.surface(u, v);
+                let h = h + self.model.hand.fingers[i].radius;
+                let local = Vector3::from(c) + Vector3::from(n) * h;
+                let tip: [f64; 3] = (p + Vector3::from(apply(&corrected, local.into()))).into();
+                let q = self
+                    .model
+                    .inverse(i, tip, Some(&s.joints[i]), "under feedback")?;
+                let f = apply(&turn, s.forces[i]);
+                let tau = self.model.joint_torques(i, &q, f);
+                Ok(q.iter()
+                    .zip(&tau)
+                    .map(|(q, t)| servo.target(*q, *t))
+                    .collect())
+            })
+            .collect()
+    }
+
     /// The joint trajectory of a traced `plan`, sampled at `rate` per second with the spec's
     /// time law, links checked against the object and the commanded squeeze
     /// ([`super::trajectory`]).

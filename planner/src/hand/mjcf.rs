@@ -235,7 +235,7 @@ fn header_xml(model: &HandModel, vs: &[[f64; 3]], faces: &[[usize; 3]], w: &mut 
         super::ContactModel::Soft { torsion } => (4, torsion * mu),
     };
     let friction = format!("{} {} 0.0001", num(mu), num(torsion.max(1e-4)));
-    let drive = if h.servo.is_some() && chains::chains(model).is_some() {
+    let drive = if drives_joints(model) {
         "finger chains on joint position servos"
     } else {
         "fingertip spheres on position servos"
@@ -337,6 +337,12 @@ fn tip_actuators_xml(model: &HandModel, i: usize, kv: f64, w: &mut String) {
             num(kv_spin)
         );
     }
+}
+
+/// Whether the model drives the fingers at their joints: every finger given as joints and the
+/// spec's `[servo]` (a position servo per joint, sent `q + τ / kp`); else fingertip servos.
+pub fn drives_joints(model: &HandModel) -> bool {
+    model.hand.servo.is_some() && chains::chains(model).is_some()
 }
 
 /// The object's mass in the model: the spec's `[object] mass`, else [`OBJECT_MASS`].

@@ -159,13 +159,18 @@ impl<'a, 'd> Run<'a, 'd> {
         let nf = model.hand.fingers.len();
         let (r0, x, first) = match resume {
             None => (Rotation::identity(), model.nominal_state()?, 0),
-            Some(m) => (m.rotation, resumed_state(m, nf)?, m.subsegment),
+            Some(m) => (m.rotation, resumed_state(m, model)?, m.subsegment),
         };
         let p0 = [x[0], x[1], x[2]];
+        let measured = resume.and_then(|m| m.joints.as_ref());
         let mut joints: Vec<Vec<f64>> = Vec::new();
         for i in 0..nf {
             let target = model.tip_world(&x, &r0, i);
-            joints.push(model.inverse_clear(i, target, &r0, p0, "its contact at the start")?);
+            let what = "its contact at the start";
+            joints.push(match measured {
+                Some(q) => model.inverse(i, target, Some(&q[i]), what)?,
+                None => model.inverse_clear(i, target, &r0, p0, what)?,
+            });
         }
         let closure0 = data.borrow().closure_time;
         data.borrow_mut().centre = r0;
@@ -481,12 +486,28 @@ impl<'a, 'd> Run<'a, 'd> {
 }
 
 /// The chart state of a measured start (Cayley chart centred at the measured orientation).
-fn resumed_state(m: &Resume, nf: usize) -> Result<Vec<f64>, HandError> {
+fn resumed_state(m: &Resume, model: &HandModel) -> Result<Vec<f64>, HandError> {
+    let nf = model.hand.fingers.len();
     if m.contacts.len() != nf {
         return Err(HandError::ResumeMismatch {
             contacts: m.contacts.len(),
             fingers: nf,
         });
+    }
+    if let Some(q) = &m.joints {
+        let want: Vec<usize> = (0..nf)
+            .map(|i| {
+                model.hand.kinematics[model.hand.fingers[i].kinematics]
+                    .joints
+                    .len()
+            })
+            .collect();
+        let got: Vec<usize> = q.iter().map(Vec::len).collect();
+        if got != want || q.iter().flatten().any(|v| !v.is_finite()) {
+            return Err(HandError::Trajectory(format!(
+                "the measured joints have {got:?} finite angles per finger, the hand's fingers {want:?} joints"
+            )));
+        }
     }
     let mut x = vec![0.0; 6 + 3 * nf];
     x[..3].copy_from_slice(&m.position);

@@ -211,6 +211,15 @@ class Trajectory:
         p = [float(v) for v in position]
         return np.array(self._native.feedback_targets(int(index), r, p, float(gain)))
 
+    def feedback_joint_targets(self, index, rotation, position, gain=1.0):
+        """The joint-servo targets of sample ``index`` under object-pose feedback (hands with
+        ``[servo]``): all fingers' ``q + τ / kp`` in one array, finger by finger — the order
+        of the MJCF's joint actuators."""
+        r = np.asarray(rotation, dtype=float).tolist()
+        p = [float(v) for v in position]
+        q = self._native.feedback_joint_targets(int(index), r, p, float(gain))
+        return np.concatenate([np.asarray(f, dtype=float) for f in q])
+
 
 class Plan:
     """A hand plan: its segments, its traced frames, and what is made of it."""
@@ -298,19 +307,27 @@ class Hand:
     def joints(self):
         return self._native.joints
 
+    @property
+    def joint_servos(self):
+        """Whether the MuJoCo model drives the fingers at their joints (send
+        ``Trajectory.feedback_joint_targets``) rather than at their fingertips."""
+        return self._native.joint_servos
+
     def plan(self, task=None):
         """Plan ``task`` — ``(axis, angle, subsegments)``: turn the object by ``angle`` about
         ``axis`` in that many subsegments — or by default the spec's ``[task]`` (:class:`Plan`)."""
         return Plan(self._native.plan(_task(task)))
 
-    def replan(self, subsegment, rotation, position, contacts, task=None):
+    def replan(self, subsegment, rotation, position, contacts, joints=None, task=None):
         """Re-plan the rest of ``task`` (default: the spec's) from a measured state: from
-        ``subsegment`` (0-based) on, with the object at ``rotation`` (3 × 3) and ``position``
-        and the fingers' contacts ``(u, v)`` (F × 2)."""
+        ``subsegment`` (0-based) on, with the object at ``rotation`` (3 × 3) and ``position``,
+        the fingers' contacts ``(u, v)`` (F × 2) and, where given, the hand's ``joints`` (per
+        finger its angles: the re-plan keeps that inverse-kinematics branch)."""
         r = np.asarray(rotation, dtype=float).tolist()
         c = np.asarray(contacts, dtype=float).tolist()
         p = [float(v) for v in position]
-        return Plan(self._native.replan(int(subsegment), r, p, c, _task(task)))
+        q = None if joints is None else [[float(v) for v in f] for f in joints]
+        return Plan(self._native.replan(int(subsegment), r, p, c, q, _task(task)))
 
 
 def _task(task):

@@ -58,6 +58,9 @@ class Trajectory:
     def feedback_targets(
         self, index: int, rotation: Array, position: Array, gain: float = 1.0
     ) -> np.ndarray: ...
+    def feedback_joint_targets(
+        self, index: int, rotation: Array, position: Array, gain: float = 1.0
+    ) -> np.ndarray: ...
 
 class Plan:
     @property
@@ -86,6 +89,8 @@ class Hand:
     def fingers(self) -> list[str]: ...
     @property
     def joints(self) -> list[list[str]]: ...
+    @property
+    def joint_servos(self) -> bool: ...
     def plan(self, task: Optional[tuple[Array, float, int]] = None) -> Plan: ...
     def replan(
         self,
@@ -93,5 +98,6 @@ class Hand:
         rotation: Array,
         position: Array,
         contacts: Array,
+        joints: Optional[Sequence[Array]] = None,
         task: Optional[tuple[Array, float, int]] = None,
     ) -> Plan: ...
