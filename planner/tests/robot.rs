@@ -357,7 +357,7 @@ fn closed_loop_replans_from_the_measured_object_and_reanchors_the_fingertips() {
     // a measured state with the wrong number of fingers is refused
     let bad = Resume {
         contacts: vec![[0.0, 0.0]],
-        ..resume
+        ..resume.clone()
     };
     let e = planner
         .replan(&task, &bad, &settings, &mut data)
