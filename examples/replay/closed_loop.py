@@ -13,8 +13,7 @@ def closed_loop(spec, out, rate=50.0, gain=1.0, edit=None, measure=None, disturb
     """Perturbations for tests: `edit(model)` before the run, `measure(r, p)` the pose seen,
     `disturb(model, data)` every cycle."""
     edit, disturb, measure = edit or id, disturb or (lambda *_: None), measure or (lambda *p: p)
-    hand = strata.Hand.from_spec(spec)
-    (plan := hand.plan()).mjcf(out, rate)
+    (plan := (hand := strata.Hand.from_spec(spec)).plan()).mjcf(out, rate)
     edit(m := mujoco.MjModel.from_xml_path(f"{out}/hand.xml"))
     d, obj, goal = mujoco.MjData(m), m.body("object").id, plan.trajectory(rate)
     ends = [goal.rotation[goal.subsegment == s][-1] for s in range(1, plan.subsegments + 1)]
@@ -34,8 +33,9 @@ def closed_loop(spec, out, rate=50.0, gain=1.0, edit=None, measure=None, disturb
             if traj.subsegment[k] >= 1 and (k + 1 == len(traj) or traj.subsegment[k + 1] != traj.subsegment[k]):
                 cos = (np.trace(d.xmat[obj].reshape(3, 3) @ ends[len(errors)].T) - 1) / 2  # of the error
                 errors.append(float(np.degrees(np.arccos(np.clip(cos, -1, 1)))))
-                if len(errors) < len(ends):
-                    plan = hand.replan(len(errors), d.xmat[obj].reshape(3, 3), d.xpos[obj], traj.contacts(k), [j[k] for j in traj.joints])
+                if len(errors) < len(ends):  # from the measured pose and contacts (the fingertips' centres)
+                    r, p, tips = d.xmat[obj].reshape(3, 3), d.xpos[obj], [d.geom(f).xpos for f in hand.fingers]
+                    plan = hand.replan(len(errors), r, p, hand.contacts_at(tips, r, p, traj.contacts(k)), [j[k] for j in traj.joints])
                     break
     return errors
 

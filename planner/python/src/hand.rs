@@ -102,6 +102,21 @@ impl Hand {
         })
     }
 
+    /// Every finger's contact `(u, v)` measured from its fingertip sphere's centre `tips` (world,
+    /// F × 3) with the object at `rotation`, `position`, from `guess` (the plan's contacts).
+    fn contacts_at(
+        &self,
+        tips: Vec<[f64; 3]>,
+        rotation: Mat3,
+        position: [f64; 3],
+        guess: Vec<[f64; 2]>,
+    ) -> PyResult<Vec<[f64; 2]>> {
+        let r = self::rotation(rotation)?;
+        self.planner
+            .contacts_at(&tips, &r, position, &guess)
+            .map_err(error)
+    }
+
     /// Re-plan the rest of `task` (default: the spec's) from a measured state: from
     /// `subsegment` (0-based) on, the object at `rotation` (3 × 3) and `position`, every
     /// finger's contact `(u, v)` on it and, where given, the hand's joint angles per finger

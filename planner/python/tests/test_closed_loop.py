@@ -27,3 +27,19 @@ def test_the_loaded_egg_follows_its_plan(closed_loop, root, tmp_path, mass):
     errors = closed_loop(root / "examples" / "specs" / "egg_loaded.toml", tmp_path, edit=heavier)
     assert len(errors) == 3
     assert max(errors) < 1.0, errors
+
+
+def test_the_loaded_egg_on_joint_servos_follows_its_plan(closed_loop, root, tmp_path):
+    # the egg on its URDF finger chains, every joint on a position servo (kp 150, kd 3), its
+    # weight at 10 % of the squeeze: the loop sends joint targets and re-plans from the
+    # contacts measured at the fingertips
+    text = (root / "examples" / "specs" / "egg_loaded.toml").read_text()
+    a, b = text.index("[[kinematics]]"), text.index("[[finger]]")
+    urdf = root / "examples" / "specs" / "seed3_finger.urdf"
+    kin = f'[[kinematics]]\nname = "seed3"\nurdf = {{ file = "{urdf}", base = "base", tip = "tip" }}\n\n'
+    text = text[:a] + kin + text[b:].replace("[task]", "[servo]\nkp = 150\nkd = 3\n\n[task]")
+    spec = tmp_path / "egg_servo.toml"
+    spec.write_text(text)
+    errors = closed_loop(spec, tmp_path / "mj")
+    assert len(errors) == 3
+    assert max(errors) < 1.5, errors

@@ -78,6 +78,19 @@ def test_replan_from_a_measured_state(egg):
     assert np.allclose(rest.frames["rotation"][-1], plan.frames["rotation"][-1], atol=1e-6)
 
 
+def test_contacts_are_measured_from_the_fingertips(egg):
+    _, plan = egg
+    traj = plan.trajectory(20.0)
+    k = len(traj) // 3
+    c = traj.contacts(k)
+    got = egg[0].contacts_at(traj.tips[k], traj.rotation[k], traj.position[k], c + 0.05)
+    assert np.allclose(got, c, atol=1e-9)
+    # moved rigidly with the object, the fingertips sit on the same contacts
+    shift = np.array([0.1, 0.0, -0.2])
+    got = egg[0].contacts_at(traj.tips[k] + shift, traj.rotation[k], traj.position[k] + shift, c)
+    assert np.allclose(got, c, atol=1e-9)
+
+
 def test_plans_run_in_parallel_threads(egg):
     hand, plan = egg
     out = [None, None]

@@ -232,6 +232,58 @@ impl HandPlanner {
         self.targets_at(s, &corrected, p)
     }
 
+    /// Every finger's contact `(u, v)` measured from its fingertip: `tips[i]` the fingertip
+    /// sphere's centre (world) with the object at `(rotation, position)`, the contact is the
+    /// surface point whose offset by the fingertip radius along its outward normal is nearest
+    /// it — Gauss–Newton on `c(u, v) + r n(u, v) − tip` from `guess[i]` (the plan's contact;
+    /// central differences of the chart). What a re-plan starts from ([`Resume::contacts`])
+    /// once the contacts have rolled or slipped off the plan's.
+    pub fn contacts_at(
+        &self,
+        tips: &[[f64; 3]],
+        rotation: &crate::rotation::Rotation,
+        position: [f64; 3],
+        guess: &[[f64; 2]],
+    ) -> Result<Vec<[f64; 2]>, HandError> {
+        let nf = self.model.hand.fingers.len();
+        if tips.len() != nf || guess.len() != nf {
+            return Err(HandError::ResumeMismatch {
+                contacts: tips.len().min(guess.len()),
+                fingers: nf,
+            });
+        }
+        let back = rotation.inverse();
+        Ok((0..nf)
+            .map(|i| {
+                let t = back * (Vector3::from(tips[i]) - Vector3::from(position));
+                let r = self.model.hand.fingers[i].radius;
+                let centre = |u: f64, v: f64| {
+                    let (c, n) = self.model.surface(u, v);
+                    Vector3::from(c) + Vector3::from(n) * r
+                };
+                let mut x = nalgebra::Vector2::from(guess[i]);
+                for _ in 0..30 {
+                    let e = centre(x[0], x[1]) - t;
+                    let h = 1e-6;
+                    let du = (centre(x[0] + h, x[1]) - centre(x[0] - h, x[1])) / (2.0 * h);
+                    let dv = (centre(x[0], x[1] + h) - centre(x[0], x[1] - h)) / (2.0 * h);
+                    let j = nalgebra::Matrix3x2::from_columns(&[du, dv]);
+                    let Some(step) = (j.transpose() * j)
+                        .try_inverse()
+                        .map(|m| m * j.transpose() * e)
+                    else {
+                        break;
+                    };
+                    x -= step;
+                    if step.norm() < 1e-13 {
+                        break;
+                    }
+                }
+                [x[0], x[1]]
+            })
+            .collect())
+    }
+
     /// The joint-servo targets of sample `s` under object-pose feedback of gain `gain` (the
     /// control cycle of a position-servo hand, `[servo]`): per finger, the joint angles that
     /// put its fingertip on the plan's contact at the corrected pose of

@@ -318,6 +318,16 @@ class Hand:
         ``axis`` in that many subsegments — or by default the spec's ``[task]`` (:class:`Plan`)."""
         return Plan(self._native.plan(_task(task)))
 
+    def contacts_at(self, tips, rotation, position, guess):
+        """Every finger's contact ``(u, v)`` measured from its fingertip sphere's centre ``tips``
+        (world, F × 3) with the object at ``rotation`` (3 × 3) and ``position``, found from
+        ``guess`` (the plan's contacts, F × 2): what ``replan`` starts from once the contacts
+        have slipped off the plan's."""
+        t = np.asarray(tips, dtype=float).tolist()
+        r = np.asarray(rotation, dtype=float).tolist()
+        g = np.asarray(guess, dtype=float).tolist()
+        return np.array(self._native.contacts_at(t, r, [float(v) for v in position], g))
+
     def replan(self, subsegment, rotation, position, contacts, joints=None, task=None):
         """Re-plan the rest of ``task`` (default: the spec's) from a measured state: from
         ``subsegment`` (0-based) on, with the object at ``rotation`` (3 × 3) and ``position``,
