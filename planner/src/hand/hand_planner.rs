@@ -224,12 +224,8 @@ impl HandPlanner {
         position: [f64; 3],
         gain: f64,
     ) -> Vec<[f64; 3]> {
-        let error = (rotation * s.rotation.inverse()).scaled_axis();
-        let corrected = crate::rotation::Rotation::new(error * -gain) * s.rotation;
-        let p: [f64; 3] = (Vector3::from(s.position)
-            - (Vector3::from(position) - Vector3::from(s.position)) * gain)
-            .into();
-        self.targets_at(s, &corrected, p)
+        let (_, corrected, p) = corrected_pose(s, rotation, position, gain);
+        self.targets_at(s, &corrected, p.into())
     }
 
     /// Every finger's contact `(u, v)` measured from its fingertip: `tips[i]` the fingertip
@@ -302,11 +298,7 @@ impl HandPlanner {
         let servo = self.model.hand.servo.ok_or_else(|| {
             HandError::Trajectory("joint-servo targets need the spec's [servo]".into())
         })?;
-        let error = (rotation * s.rotation.inverse()).scaled_axis();
-        let turn = crate::rotation::Rotation::new(error * -gain);
-        let corrected = turn * s.rotation;
-        let p = Vector3::from(s.position)
-            - (Vector3::from(position) - Vector3::from(s.position)) * gain;
+        let (turn, corrected, p) = corrected_pose(s, rotation, position, gain);
         (0..s.fingers.len())
             .map(|i| {
                 let [u, v, h] = s.fingers[i];
@@ -404,4 +396,24 @@ impl HandPlanner {
     pub fn fingerprint(&self) -> Option<u64> {
         self.generated
     }
+}
+
+/// The pose of feedback of gain `gain` on sample `s` measured at `(rotation, position)`: the turn
+/// `exp(−g log(R_m R_pᵀ))` applied to the planned orientation, the corrected orientation and
+/// position ([`HandPlanner::feedback_targets`]).
+fn corrected_pose(
+    s: &super::trajectory::Sample,
+    rotation: &crate::rotation::Rotation,
+    position: [f64; 3],
+    gain: f64,
+) -> (
+    crate::rotation::Rotation,
+    crate::rotation::Rotation,
+    Vector3<f64>,
+) {
+    let error = (rotation * s.rotation.inverse()).scaled_axis();
+    let turn = crate::rotation::Rotation::new(error * -gain);
+    let p =
+        Vector3::from(s.position) - (Vector3::from(position) - Vector3::from(s.position)) * gain;
+    (turn, turn * s.rotation, p)
 }
