@@ -31,14 +31,22 @@ impl Chebyshev {
         n: usize,
         mut f: impl FnMut(f64, &mut Vec<f64>) -> Result<(), E>,
     ) -> Result<Self, E> {
-        let n = n.max(2);
-        let nodes = Self::nodes(n);
-        let mut values = Vec::with_capacity(n);
-        for &t in &nodes {
+        let mut values = Vec::with_capacity(n.max(2));
+        for t in Self::nodes(n.max(2)) {
             let mut v = Vec::new();
             f(t, &mut v)?;
             values.push(v);
         }
+        Ok(Self::from_values(values))
+    }
+
+    /// The interpolant through `values[k]` at the `values.len()` (≥ 2) points of
+    /// [`Chebyshev::nodes`]: for callers that reuse values across nested point sets (the
+    /// points for `n` are every other one of those for `2n − 1`).
+    pub fn from_values(values: Vec<Vec<f64>>) -> Self {
+        let n = values.len();
+        assert!(n >= 2, "an interpolant needs two values");
+        let nodes = Self::nodes(n);
         let weights = (0..n)
             .map(|k| {
                 let w = if k % 2 == 0 { 1.0 } else { -1.0 };
@@ -49,11 +57,11 @@ impl Chebyshev {
                 }
             })
             .collect();
-        Ok(Chebyshev {
+        Chebyshev {
             nodes,
             weights,
             values,
-        })
+        }
     }
 
     /// The interpolant at `t` into `out`.
@@ -70,5 +78,36 @@ impl Chebyshev {
             out.iter_mut().zip(v).for_each(|(o, vi)| *o += c * vi);
         }
         out.iter_mut().for_each(|o| *o /= den);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Chebyshev;
+
+    /// The planner reuses solves across point sets: the points for `n` must be exactly (to the
+    /// bit) every other point for `2n − 1`, and an interpolant built from reused values must
+    /// be the one `fit` builds.
+    #[test]
+    fn point_sets_nest_exactly() {
+        for n in [5, 9, 17, 33] {
+            let (coarse, fine) = (Chebyshev::nodes(n), Chebyshev::nodes(2 * n - 1));
+            for (k, t) in coarse.iter().enumerate() {
+                assert_eq!(t.to_bits(), fine[2 * k].to_bits(), "n = {n}, point {k}");
+            }
+            let f = |t: f64, out: &mut Vec<f64>| {
+                *out = vec![(2.0 * t).exp(), t.cos()];
+                Ok::<_, ()>(())
+            };
+            let fitted = Chebyshev::fit(n, f).unwrap();
+            let values = (0..n).map(|k| vec![(2.0 * fine[2 * k]).exp(), fine[2 * k].cos()]);
+            let rebuilt = Chebyshev::from_values(values.collect());
+            for t in [0.013, 0.5, 0.77] {
+                let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
+                fitted.eval(t, &mut a);
+                rebuilt.eval(t, &mut b);
+                assert_eq!(a, b, "n = {n}, t = {t}");
+            }
+        }
     }
 }

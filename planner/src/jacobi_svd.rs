@@ -23,7 +23,10 @@ pub struct JacobiSvd {
     s: usize,
     /// whether the rotated matrix `M` is `Bᵀ` (`n > s`) rather than `B`
     transposed: bool,
-    /// `M`'s `r` rows of length `c`, rotated (row i at `rows[i*c..]`): `σ_i` times a unit vector
+    /// the positions along `M`'s rows (of length `c`) that are nonzero in some row
+    kept: Vec<usize>,
+    /// `M`'s `r` rows, rotated, holding only the `kept` positions (row i at
+    /// `rows[i*kept.len()..]`): `σ_i` times a unit vector
     rows: Vec<f64>,
     /// accumulated rotations (`r × r`), column i at `rot[i*r..]`
     rot: Vec<f64>,
@@ -38,33 +41,58 @@ impl JacobiSvd {
         assert_eq!(b.len(), n * s, "matrix of the wrong size");
         let transposed = n > s;
         let (r, c) = if transposed { (s, n) } else { (n, s) };
-        let rows = if transposed {
-            b.to_vec() // the rows of Bᵀ are B's columns, stored contiguously
-        } else {
-            let mut rows = vec![0.0; n * s];
-            for j in 0..s {
-                for i in 0..n {
-                    rows[i * s + j] = b[j * n + i];
-                }
+        // M's entry (i, k): B's (k, i) when transposed, (i, k) otherwise
+        let entry = |i: usize, k: usize| {
+            if transposed {
+                b[i * n + k]
+            } else {
+                b[k * n + i]
             }
-            rows
         };
+        // the positions along M's rows that are nonzero in some row: a zero column of M
+        // stays zero under every rotation, so the rows are stored without them (the egg's
+        // 18 × 14 system has four zero rows, the lifted heights of its stratum)
+        let kept: Vec<usize> = (0..c)
+            .filter(|&k| (0..r).any(|i| entry(i, k) != 0.0))
+            .collect();
+        let cc = kept.len();
+        let mut rows = vec![0.0; r * cc];
+        for i in 0..r {
+            for (slot, &k) in kept.iter().enumerate() {
+                rows[i * cc + slot] = entry(i, k);
+            }
+        }
         let mut svd = JacobiSvd {
             n,
             s,
             transposed,
+            kept,
             rows,
             rot: vec![0.0; r * r],
             sigma: Vec::new(),
             order: Vec::new(),
         };
         (0..r).for_each(|i| svd.rot[i * r + i] = 1.0);
-        // which entries of each row may be nonzero (rows up to 128 long): rows with disjoint
-        // supports are exactly orthogonal and never need a rotation (a hand's extended system
-        // is block diagonal: the object's fields, and unit fields for each fingertip)
+        svd.rotate_until_orthogonal(r, cc);
+        let norms: Vec<f64> = (0..r)
+            .map(|i| norm(&svd.rows[i * cc..(i + 1) * cc]))
+            .collect();
+        svd.order = (0..r).collect();
+        svd.order.sort_by(|&a, &b| norms[b].total_cmp(&norms[a]));
+        svd.sigma = svd.order.iter().map(|&i| norms[i]).collect();
+        svd
+    }
+
+    /// Cyclic sweeps of [`rotate_pair`] over the `r` rows (of length `c`) until a sweep
+    /// rotates none. Two kinds of pair are skipped without changing any result: rows with
+    /// disjoint supports, which are exactly orthogonal (a hand's extended system is block
+    /// diagonal: the object's fields, and unit fields for each fingertip), and pairs found
+    /// orthogonal before whose rows have not been rotated since (the same test again).
+    fn rotate_until_orthogonal(&mut self, r: usize, c: usize) {
+        // which entries of each row may be nonzero (rows up to 128 long)
         let mut support: Vec<u128> = (0..r)
             .map(|i| {
-                svd.rows[i * c..(i + 1) * c]
+                self.rows[i * c..(i + 1) * c]
                     .iter()
                     .enumerate()
                     .filter(|(_, &v)| v != 0.0)
@@ -74,17 +102,26 @@ impl JacobiSvd {
                     )
             })
             .collect();
+        // how often each row was rotated, and the counts when a pair was last found orthogonal
+        let mut version = vec![0u32; r];
+        let mut orthogonal_at = vec![(u32::MAX, u32::MAX); r * r];
         for _sweep in 0..60 {
             let mut rotated = false;
             for i in 0..r {
                 for j in i + 1..r {
-                    if support[i] & support[j] == 0 {
+                    if support[i] & support[j] == 0
+                        || orthogonal_at[i * r + j] == (version[i], version[j])
+                    {
                         continue;
                     }
-                    if rotate_pair(&mut svd.rows, c, i, j, &mut svd.rot, r) {
+                    if rotate_pair(&mut self.rows, c, i, j, &mut self.rot, r) {
                         rotated = true;
+                        version[i] += 1;
+                        version[j] += 1;
                         support[i] |= support[j];
                         support[j] = support[i];
+                    } else {
+                        orthogonal_at[i * r + j] = (version[i], version[j]);
                     }
                 }
             }
@@ -92,13 +129,6 @@ impl JacobiSvd {
                 break;
             }
         }
-        let norms: Vec<f64> = (0..r)
-            .map(|i| norm(&svd.rows[i * c..(i + 1) * c]))
-            .collect();
-        svd.order = (0..r).collect();
-        svd.order.sort_by(|&a, &b| norms[b].total_cmp(&norms[a]));
-        svd.sigma = svd.order.iter().map(|&i| norms[i]).collect();
-        svd
     }
 
     /// Singular values, largest first (`min(n, s)` of them).
@@ -110,11 +140,8 @@ impl JacobiSvd {
     /// `cutoff` treated as zero: `v = Σ_{σ_i > cutoff} v_i (u_iᵀ d) / σ_i`.
     pub fn solve(&self, d: &[f64], cutoff: f64) -> Vec<f64> {
         assert_eq!(d.len(), self.n, "right-hand side of the wrong size");
-        let (r, c) = if self.transposed {
-            (self.s, self.n)
-        } else {
-            (self.n, self.s)
-        };
+        let r = if self.transposed { self.s } else { self.n };
+        let c = self.kept.len();
         let mut v = vec![0.0; self.s];
         for (&i, &sigma) in self.order.iter().zip(&self.sigma) {
             if sigma <= cutoff || sigma == 0.0 {
@@ -127,13 +154,22 @@ impl JacobiSvd {
             let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
             // M = B: row i is σ_i v_iᵀ and rot's column i is u_i, so the term is
             // row_i (u_iᵀ d) / σ_i²; M = Bᵀ: the roles swap, rot_i (row_iᵀ d) / σ_i²
-            let (k, dir) = if self.transposed {
-                (dot(row, d) / (sigma * sigma), rot)
+            // (a row's dropped positions are zero: they add nothing to a sum)
+            if self.transposed {
+                let k = row
+                    .iter()
+                    .zip(&self.kept)
+                    .map(|(x, &p)| x * d[p])
+                    .sum::<f64>()
+                    / (sigma * sigma);
+                for (x, y) in v.iter_mut().zip(rot) {
+                    *x += k * y;
+                }
             } else {
-                (dot(rot, d) / (sigma * sigma), row)
-            };
-            for (x, y) in v.iter_mut().zip(dir) {
-                *x += k * y;
+                let k = dot(rot, d) / (sigma * sigma);
+                for (y, &p) in row.iter().zip(&self.kept) {
+                    v[p] += k * y;
+                }
             }
         }
         v

@@ -294,28 +294,40 @@ impl<'a> Planner<'a> {
     /// The fictitious inputs along `x + τ d` as a Chebyshev interpolant on 5, 9, 17 or 33 points,
     /// accepted when it matches direct solves at three off-node points to 1e-11 (relative);
     /// `None` when none does (the caller then solves at every integrator stage). Also the
-    /// smallest singular value met.
+    /// smallest singular value met at the interpolant's points.
+    ///
+    /// The point sets are nested (those for `n` are every other one of those for `2n − 1`) and
+    /// the three checks sit at points of the next set, so a finer interpolant reuses every
+    /// solve made for the coarser one and its checks: 17 points cost 20 solves, not 40.
     fn fictitious_interpolant(
         &self,
         x: &[f64],
         d: &[f64],
     ) -> Result<Option<(crate::chebyshev::Chebyshev, f64)>, PlanError> {
-        let at = |tau: f64| -> Vec<f64> { x.iter().zip(d).map(|(a, b)| a + tau * b).collect() };
-        for n in [5, 9, 17, 33] {
-            let mut sig = f64::INFINITY;
-            let cheb = crate::chebyshev::Chebyshev::fit(n, |tau, out| {
-                let (v, sigma) = self.fictitious(&at(tau), d)?;
-                sig = sig.min(sigma);
-                *out = v;
-                Ok::<_, PlanError>(())
-            })?;
-            let nodes = crate::chebyshev::Chebyshev::nodes(n);
+        use crate::chebyshev::Chebyshev;
+        const LEVELS: [usize; 4] = [5, 9, 17, 33];
+        let finest = 2 * LEVELS[3] - 1; // the last level's checks are points of the next set
+        let grid = Chebyshev::nodes(finest);
+        let mut solved: Vec<Option<(Vec<f64>, f64)>> = vec![None; finest];
+        let mut solve = |g: usize| -> Result<Vec<f64>, PlanError> {
+            if solved[g].is_none() {
+                let at: Vec<f64> = x.iter().zip(d).map(|(a, b)| a + grid[g] * b).collect();
+                solved[g] = Some(self.fictitious(&at, d)?);
+            }
+            Ok(solved[g].as_ref().map_or_else(Vec::new, |s| s.0.clone()))
+        };
+        let mut v = vec![0.0; self.sys.extended_len()];
+        for n in LEVELS {
+            let stride = (finest - 1) / (n - 1);
+            let values = (0..n)
+                .map(|k| solve(k * stride))
+                .collect::<Result<_, _>>()?;
+            let cheb = Chebyshev::from_values(values);
             let mut ok = true;
-            let mut v = vec![0.0; self.sys.extended_len()];
             for k in [0, n / 2, n - 2] {
-                let tau = 0.5 * (nodes[k] + nodes[k + 1]);
-                let (direct, _) = self.fictitious(&at(tau), d)?;
-                cheb.eval(tau, &mut v);
+                let g = k * stride + stride / 2;
+                let direct = solve(g)?;
+                cheb.eval(grid[g], &mut v);
                 let scale = direct.iter().fold(1e-300f64, |m, a| m.max(a.abs()));
                 if direct
                     .iter()
@@ -327,6 +339,9 @@ impl<'a> Planner<'a> {
                 }
             }
             if ok {
+                let sig = (0..n)
+                    .filter_map(|k| solved[k * stride].as_ref().map(|s| s.1))
+                    .fold(f64::INFINITY, f64::min);
                 return Ok(Some((cheb, sig)));
             }
         }
