@@ -1,5 +1,6 @@
 //! The egg plan of seed §5 (10 subsegments, force closure checked through Ψ at every segment
-//! end) with generated and with interpreted code, and the traced report stage.
+//! end) with generated and with interpreted code, the traced report stage, and a closed
+//! loop's re-plan of the last subsegment from a measured state.
 //!
 //! `cargo bench -p strata-examples --bench hand`
 
@@ -72,6 +73,35 @@ fn hands(c: &mut Criterion) {
         });
         g.bench_function(format!("{name}/plan+trace/generated"), |b| {
             b.iter(|| generated().plan(&task).unwrap())
+        });
+        // closed loop: the last subsegment re-planned from a measured state (here the task's
+        // pose there, the contacts under the rays), traced as `replan` always is
+        let p = generated();
+        let last = task.subsegments - 1;
+        let rotation = planner::rotation::rodrigues(
+            task.axis,
+            task.angle * last as f64 / task.subsegments as f64,
+        );
+        let contacts = (0..p.model().hand.fingers.len())
+            .map(|i| p.model().nominal_contact(i, &rotation, None).unwrap())
+            .collect();
+        let mut resume = planner::hand::Resume {
+            subsegment: last,
+            rotation,
+            position: [0.0; 3],
+            contacts,
+            joints: None,
+        };
+        // the hand's measured joints, as a closed loop passes them: those of a first re-plan
+        let first = p.replan(&task, &resume, &p.settings(), &mut HandData::new());
+        let first = first.unwrap();
+        resume.joints = Some(first.frames[0].joints.clone());
+        // a fresh workspace each run: measured contacts are new, so no μ* is memoised yet
+        g.bench_function(format!("{name}/replan-one-subsegment/generated"), |b| {
+            b.iter(|| {
+                p.replan(&task, &resume, &p.settings(), &mut HandData::new())
+                    .unwrap()
+            })
         });
     }
     g.finish();
