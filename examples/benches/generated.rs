@@ -51,6 +51,41 @@ fn compare(c: &mut Criterion) {
             b.iter(|| interp.extended_jacobians(black_box(&x), &p, &mut jac))
         });
     }
+    // the baseline copy alone (what a default build ran before the run-time dispatch), for
+    // the car with two trailers at degrees 3 and 4, beside the dispatched method above
+    let x: Vec<f64> = (0..5).map(|i| 0.1 + 0.2 * i as f64).collect();
+    let p = [1.0, 1.0];
+    let mut out = vec![0.0; 5 * 8];
+    g.bench_function("car_two_trailers k3 baseline copy", |b| {
+        b.iter(|| {
+            strata_examples::car_two_trailers_degree3::CarTwoTrailers::extended_kernel(
+                black_box(&x),
+                &p,
+                &mut out,
+            )
+        })
+    });
+    g.bench_function("car_two_trailers k4 baseline copy", |b| {
+        b.iter(|| {
+            strata_examples::car_two_trailers::CarTwoTrailers::extended_kernel(
+                black_box(&x),
+                &p,
+                &mut out,
+            )
+        })
+    });
+    #[cfg(target_arch = "x86_64")]
+    if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") {
+        use strata_examples::car_two_trailers::CarTwoTrailers as K4;
+        use strata_examples::car_two_trailers_degree3::CarTwoTrailers as K3;
+        // SAFETY (both): the features were detected just above
+        g.bench_function("car_two_trailers k3 avx2 copy", |b| {
+            b.iter(|| unsafe { K3::extended_avx2(black_box(&x), &p, &mut out) })
+        });
+        g.bench_function("car_two_trailers k4 avx2 copy", |b| {
+            b.iter(|| unsafe { K4::extended_avx2(black_box(&x), &p, &mut out) })
+        });
+    }
     // the floor under the car with two trailers' brackets: their three sin/cos pairs alone (of
     // θ0, θ0 − θ1, θ1 − θ2), which every evaluation — ours or CasADi's — computes
     let x: Vec<f64> = (0..5).map(|i| 0.1 + 0.2 * i as f64).collect();

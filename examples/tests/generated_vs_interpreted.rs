@@ -137,3 +137,44 @@ fn generated_strata_and_extended_systems_match_interpreted() {
         agree(spec, ext.as_ref(), &ie, &extension.system.param_values());
     }
 }
+
+/// The two compiled copies of a generated evaluation (the baseline kernel, and the AVX2 + FMA
+/// one the methods run on CPUs that have them) give the same bits, so plans do not depend on
+/// the CPU they are made on.
+#[test]
+fn both_cpu_copies_give_the_same_bits() {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if !(is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")) {
+            eprintln!("this CPU has no AVX2 + FMA: only the baseline copy runs here");
+            return;
+        }
+        macro_rules! same_bits {
+            ($($ty:ty, $n:expr, $s:expr, $np:expr);* $(;)?) => {$(
+                for seed in 0..200 {
+                    let x = pseudo_random($n, seed + 7);
+                    let p = pseudo_random($np, seed + 900);
+                    let (mut a, mut b) = (vec![0.0; $n * $s], vec![0.0; $n * $s]);
+                    <$ty>::extended_kernel(&x, &p, &mut a);
+                    // SAFETY: the features were detected above
+                    unsafe { <$ty>::extended_avx2(&x, &p, &mut b) };
+                    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(bits(&a), bits(&b), "{}: seed {seed}", stringify!($ty));
+                    let (mut ja, mut jb) = (vec![0.0; $s * $n * $n], vec![0.0; $s * $n * $n]);
+                    <$ty>::extended_jacobians_kernel(&x, &p, &mut ja);
+                    // SAFETY: as above
+                    unsafe { <$ty>::extended_jacobians_avx2(&x, &p, &mut jb) };
+                    assert_eq!(bits(&ja), bits(&jb), "{} Jacobians: seed {seed}", stringify!($ty));
+                }
+            )*};
+        }
+        use strata_examples::car_two_trailers::CarTwoTrailers as Degree4;
+        use strata_examples::car_two_trailers_degree3::CarTwoTrailers as Degree3;
+        use strata_examples::egg_hand::EggHandExtended;
+        same_bits!(
+            Degree3, Degree3::DIM, Degree3::BRACKETS.len(), Degree3::PARAMS;
+            Degree4, Degree4::DIM, Degree4::BRACKETS.len(), Degree4::PARAMS;
+            EggHandExtended, EggHandExtended::DIM, EggHandExtended::BRACKETS.len(), EggHandExtended::PARAMS;
+        );
+    }
+}

@@ -36,6 +36,7 @@
 use std::path::PathBuf;
 
 mod config;
+mod dispatch;
 mod emit;
 mod hand;
 mod spec;

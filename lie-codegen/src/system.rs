@@ -2,6 +2,7 @@
 //! fields, each field alone, constant fields, Hall brackets to the degree (the extended
 //! system), their Jacobians, constraints and their gradients.
 
+use crate::dispatch;
 use crate::emit::{self, OpCount};
 use crate::{type_name, CodegenError, Generated};
 use lie_core::eval::SystemOutputs;
@@ -38,8 +39,10 @@ pub(crate) fn system_items(
     let c = outputs.constraints.len();
     let pool = sys.pool();
     let ty = format_ident!("{}", type_name(sys.name()));
-    let (mut methods, ops) = eval_methods(pool, &outputs);
-    methods.extend(field_method(pool, &outputs, n, m));
+    let (mut methods, mut kernels, ops) = eval_methods(pool, &outputs);
+    let field = field_method(pool, &outputs, n, m);
+    methods.extend(field.method);
+    kernels.extend(field.kernels);
     let name = sys.name().to_string();
     let (nl, npl, ml, sl, cl) = [n, np, m, s, c].map(Literal::usize_unsuffixed).into();
     let defaults = param_defaults(&sys);
@@ -81,6 +84,7 @@ pub(crate) fn system_items(
             pub const BRACKETS: [&str; #sl] = [#(#brackets),*];
             /// Which fields are constant (their flow is `x + t g`).
             pub const CONSTANT_FIELDS: [bool; #ml] = [#(#constant),*];
+            #kernels
         }
 
         impl ::lie_core::eval::SystemEval for #ty {
@@ -100,8 +104,12 @@ pub(crate) fn system_items(
 }
 
 /// The five evaluation methods of `SystemEval` (fields, extended fields, their Jacobians,
-/// constraints and their gradients), each with its op count.
-fn eval_methods(pool: &lie_core::expr::Pool, outputs: &SystemOutputs) -> (TokenStream, Ops) {
+/// constraints and their gradients), each with its op count, as dispatching methods and
+/// their kernels ([`dispatch`]).
+fn eval_methods(
+    pool: &lie_core::expr::Pool,
+    outputs: &SystemOutputs,
+) -> (TokenStream, TokenStream, Ops) {
     let functions: [(&'static str, &[lie_core::expr::Id], &str); 5] = [
         (
             "fields",
@@ -130,31 +138,30 @@ fn eval_methods(pool: &lie_core::expr::Pool, outputs: &SystemOutputs) -> (TokenS
         ),
     ];
     let mut ops = Vec::new();
-    let mut methods = TokenStream::new();
+    let (mut methods, mut kernels) = (TokenStream::new(), TokenStream::new());
     for (name, ids, doc) in functions {
         let (body, count) = emit::function_body(pool, ids);
-        let f = format_ident!("{}", name);
         let len = Literal::usize_unsuffixed(ids.len());
         let out_check = if ids.is_empty() {
             quote!()
         } else {
             quote!(&& out.len() >= #len)
         };
-        let doc2 = format!(" After CSE: {count}.");
-        let doc = format!(" {doc}");
-        methods.extend(quote! {
-            #[doc = #doc]
-            #[doc = #doc2]
-            #[inline]
-            #[allow(unused_variables, clippy::all)]
-            fn #f(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+        let d = dispatch::dispatched(
+            name,
+            quote!(x: &[f64], p: &[f64], out: &mut [f64]),
+            quote!(x, p, out),
+            &[format!(" {doc}"), format!(" After CSE: {count}.")],
+            quote! {
                 assert!(x.len() >= Self::DIM && p.len() >= Self::PARAMS #out_check, "wrong slice lengths for this system");
                 #body
-            }
-        });
+            },
+        );
+        methods.extend(d.method);
+        kernels.extend(d.kernels);
         ops.push((name, count));
     }
-    (methods, ops)
+    (methods, kernels, ops)
 }
 
 /// `field(j, ..)`: one field alone, for simulating a flow along it (its own CSE pass per
@@ -164,7 +171,7 @@ fn field_method(
     outputs: &SystemOutputs,
     n: usize,
     m: usize,
-) -> TokenStream {
+) -> dispatch::Dispatched {
     let mut arms = TokenStream::new();
     let mut field_ops = Vec::with_capacity(m);
     for j in 0..m {
@@ -183,18 +190,19 @@ fn field_method(
     );
     let nlen = Literal::usize_unsuffixed(n);
     let mlen = Literal::usize_unsuffixed(m);
-    quote! {
-        #[doc = #field_doc]
-        #[inline]
-        #[allow(unused_variables, clippy::all)]
-        fn field(&self, j: usize, x: &[f64], p: &[f64], out: &mut [f64]) {
+    dispatch::dispatched(
+        "field",
+        quote!(j: usize, x: &[f64], p: &[f64], out: &mut [f64]),
+        quote!(j, x, p, out),
+        &[field_doc],
+        quote! {
             assert!(x.len() >= Self::DIM && p.len() >= Self::PARAMS && out.len() >= #nlen && j < #mlen, "wrong slice lengths or field index for this system");
             match j {
                 #arms
                 _ => unreachable!("field index checked above"),
             }
-        }
-    }
+        },
+    )
 }
 
 /// The parameters' default values as `f64` literals.
