@@ -86,6 +86,30 @@ fn compare(c: &mut Criterion) {
             b.iter(|| unsafe { K4::extended_avx2(black_box(&x), &p, &mut out) })
         });
     }
+    // a batch of 64 states through `extended_batch` (four per step in vector lanes): divide by
+    // 64 for the time per state
+    let xs: Vec<f64> = (0..64 * 5)
+        .map(|i| 0.1 + 0.2 * (i % 5) as f64 + 1e-3 * (i / 5) as f64)
+        .collect();
+    let mut batch = vec![0.0; 64 * 5 * 8];
+    g.bench_function("car_two_trailers k3 batch of 64", |b| {
+        b.iter(|| {
+            strata_examples::car_two_trailers_degree3::CarTwoTrailers.extended_batch(
+                black_box(&xs),
+                &p,
+                &mut batch,
+            )
+        })
+    });
+    g.bench_function("car_two_trailers k4 batch of 64", |b| {
+        b.iter(|| {
+            strata_examples::car_two_trailers::CarTwoTrailers.extended_batch(
+                black_box(&xs),
+                &p,
+                &mut batch,
+            )
+        })
+    });
     // the floor under the car with two trailers' brackets: their three sin/cos pairs alone (of
     // θ0, θ0 − θ1, θ1 − θ2), which every evaluation — ours or CasADi's — computes
     let x: Vec<f64> = (0..5).map(|i| 0.1 + 0.2 * i as f64).collect();

@@ -178,3 +178,50 @@ fn both_cpu_copies_give_the_same_bits() {
         );
     }
 }
+
+/// A batch evaluation (four states per step in vector lanes, the rest one at a time) gives, for
+/// every state, the bits `extended` gives for it alone — generated systems, hands and the
+/// trait's default (the interpreted tapes) alike, for batch sizes with and without a remainder.
+#[test]
+fn batch_evaluation_matches_one_state_at_a_time() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut systems: Vec<(String, Box<dyn SystemEval>)> = generated_systems()
+        .into_iter()
+        .map(|(spec, g)| (spec.to_string(), g))
+        .collect();
+    for (spec, strata, ext) in strata_examples::generated_stratified() {
+        systems.push((format!("{spec} (strata)"), strata));
+        systems.push((format!("{spec} (extended)"), ext));
+    }
+    let unicycle = System::from_file(&root.join("specs/unicycle.toml")).unwrap();
+    systems.push((
+        "unicycle (interpreted)".into(),
+        Box::new(InterpretedSystem::new(&unicycle, 3).unwrap()),
+    ));
+    for (name, sys) in &systems {
+        let (n, len) = (sys.dim(), sys.dim() * sys.extended_len());
+        let p = vec![0.9; sys.params()];
+        for k in [0, 1, 3, 4, 5, 9] {
+            let xs = pseudo_random(n * k, 31 + k as u64);
+            let mut batch = vec![f64::NAN; len * k];
+            sys.extended_batch(&xs, &p, &mut batch);
+            for i in 0..k {
+                let mut one = vec![0.0; len];
+                sys.extended(&xs[i * n..(i + 1) * n], &p, &mut one);
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(
+                    bits(&batch[i * len..(i + 1) * len]),
+                    bits(&one),
+                    "{name}: state {i} of {k}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+#[should_panic(expected = "wrong slice lengths")]
+fn a_batch_of_partial_states_is_refused() {
+    let mut out = vec![0.0; 100];
+    strata_examples::unicycle::Unicycle.extended_batch(&[0.0; 4], &[], &mut out);
+}

@@ -57,6 +57,19 @@ fn rat(r: &Rational) -> f64 {
 
 /// The body of a function computing `outputs` into `out[0..]`, and its op counts.
 pub fn function_body(pool: &Pool, outputs: &[Id]) -> (TokenStream, OpCount) {
+    body(pool, outputs, None)
+}
+
+/// The body of a kernel computing `outputs` at `lanes` states at once, from
+/// `x: [[f64; n]; lanes]` into `out: &mut [[f64; outputs.len()]; lanes]`, and its op counts
+/// (per state). Every temporary is an array over the lanes and every operation runs lane by
+/// lane — the same IEEE operations as [`function_body`]'s, so the same bits — which the
+/// compiler turns into vector instructions; calls (`sin`, `cos`, …) stay one per lane.
+pub fn lanes_body(pool: &Pool, outputs: &[Id], lanes: usize) -> (TokenStream, OpCount) {
+    body(pool, outputs, Some(lanes))
+}
+
+fn body(pool: &Pool, outputs: &[Id], lanes: Option<usize>) -> (TokenStream, OpCount) {
     let needed = pool.reachable(outputs);
     let mut names: HashMap<Id, TokenStream> = HashMap::new();
     let mut body = TokenStream::new();
@@ -74,17 +87,39 @@ pub fn function_body(pool: &Pool, outputs: &[Id]) -> (TokenStream, OpCount) {
         if !needed[id.index()] {
             continue;
         }
-        if let Some(l) = leaf(pool.node(id)) {
+        if let Some(l) = leaf(pool.node(id), lanes.is_some()) {
             names.insert(id, l);
             continue;
         }
         let expr = node_expr(pool, id, &names, &mut ops);
         let t = format_ident!("t{}", temp);
         temp += 1;
-        body.extend(quote!(let #t: f64 = #expr;));
-        names.insert(id, quote!(#t));
+        match lanes {
+            None => {
+                body.extend(quote!(let #t: f64 = #expr;));
+                names.insert(id, quote!(#t));
+            }
+            Some(k) => {
+                let k = Literal::usize_unsuffixed(k);
+                body.extend(quote!(let #t: [f64; #k] = ::core::array::from_fn(|l| #expr);));
+                names.insert(id, quote!(#t[l]));
+            }
+        }
     }
-    store_outputs(pool, outputs, &names, &mut body);
+    match lanes {
+        None => store_outputs(pool, outputs, &names, &mut body),
+        Some(k) => {
+            let mut stores = TokenStream::new();
+            store_outputs(pool, outputs, &names, &mut stores);
+            let k = Literal::usize_unsuffixed(k);
+            body.extend(quote! {
+                for l in 0..#k {
+                    let out = &mut out[l];
+                    #stores
+                }
+            });
+        }
+    }
     (body, ops)
 }
 
@@ -114,13 +149,18 @@ fn reciprocal_params(pool: &Pool, needed: &[bool]) -> Vec<u32> {
     recip
 }
 
-/// A leaf's tokens (constants, states, parameters, π, e); `None` for an inner node.
-fn leaf(node: &Node) -> Option<TokenStream> {
+/// A leaf's tokens (constants, states — lane `l`'s in a lanes body —, parameters, π, e);
+/// `None` for an inner node.
+fn leaf(node: &Node, lanes: bool) -> Option<TokenStream> {
     match node {
         Node::Num(c) => Some(lit(rat(c))),
         Node::State(i) => {
             let i = Literal::usize_unsuffixed(*i as usize);
-            Some(quote!(x[#i]))
+            Some(if lanes {
+                quote!(x[l][#i])
+            } else {
+                quote!(x[#i])
+            })
         }
         Node::Param(j) => {
             let j = Literal::usize_unsuffixed(*j as usize);

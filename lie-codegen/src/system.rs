@@ -161,8 +161,54 @@ fn eval_methods(
         kernels.extend(d.kernels);
         ops.push((name, count));
     }
+    let batch = batch_method(pool, &outputs.extended);
+    methods.extend(batch.method);
+    kernels.extend(batch.kernels);
     (methods, kernels, ops)
 }
+
+/// `extended_batch`: four states per step through the lanes body ([`emit::lanes_body`]), the
+/// states left over one at a time through `extended_kernel`.
+fn batch_method(pool: &lie_core::expr::Pool, ids: &[lie_core::expr::Id]) -> dispatch::Dispatched {
+    let (body, count) = emit::lanes_body(pool, ids, LANES);
+    let (k, len) = (
+        Literal::usize_unsuffixed(LANES),
+        Literal::usize_unsuffixed(ids.len()),
+    );
+    dispatch::dispatched(
+        "extended_batch",
+        quote!(xs: &[f64], p: &[f64], out: &mut [f64]),
+        quote!(xs, p, out),
+        &[
+            " The extended system at `xs.len() / n` states, four at a time in vector lanes (the same bits as `extended`).".to_string(),
+            format!(" After CSE, per state: {count}."),
+        ],
+        quote! {
+            assert!(xs.len() % Self::DIM == 0 && out.len() >= xs.len() / Self::DIM * #len && p.len() >= Self::PARAMS, "wrong slice lengths for this system");
+            let states = xs.len() / Self::DIM;
+            let full = states - states % #k;
+            for b in (0..full).step_by(#k) {
+                let x: [[f64; Self::DIM]; #k] = ::core::array::from_fn(|l| {
+                    ::core::array::from_fn(|i| xs[(b + l) * Self::DIM + i])
+                });
+                let mut lanes = [[0.0f64; #len]; #k];
+                {
+                    let out = &mut lanes;
+                    #body
+                }
+                for (l, o) in lanes.iter().enumerate() {
+                    out[(b + l) * #len..(b + l + 1) * #len].copy_from_slice(o);
+                }
+            }
+            for i in full..states {
+                Self::extended_kernel(&xs[i * Self::DIM..(i + 1) * Self::DIM], p, &mut out[i * #len..(i + 1) * #len]);
+            }
+        },
+    )
+}
+
+/// States per step of a batch evaluation: four `f64` lanes fill an AVX2 register.
+const LANES: usize = 4;
 
 /// `field(j, ..)`: one field alone, for simulating a flow along it (its own CSE pass per
 /// field).

@@ -39,6 +39,26 @@ pub trait SystemEval: Send + Sync {
     fn fields(&self, x: &[f64], p: &[f64], out: &mut [f64]);
     /// The extended system `[b_1(x) … b_s(x)]` as an `n × s` matrix.
     fn extended(&self, x: &[f64], p: &[f64], out: &mut [f64]);
+    /// The extended system at many states: `xs` holds `k` states of `n` numbers one after
+    /// another, `out` receives `k` blocks of `n × s` (each as [`Self::extended`] writes it).
+    /// The default calls `extended` per state; generated code evaluates four states per
+    /// step, lane by lane in vector registers, with the same bits.
+    ///
+    /// # Panics
+    /// When `xs` is not a whole number of states or `out` is shorter than `k` blocks.
+    fn extended_batch(&self, xs: &[f64], p: &[f64], out: &mut [f64]) {
+        let (n, len) = (self.dim(), self.dim() * self.extended_len());
+        assert!(
+            n > 0 && xs.len().is_multiple_of(n) && out.len() >= xs.len() / n * len,
+            "extended_batch: {} numbers are not whole states of {n}, or {} outputs are fewer than {} blocks of {len}",
+            xs.len(),
+            out.len(),
+            xs.len() / n.max(1)
+        );
+        for (x, o) in xs.chunks_exact(n).zip(out.chunks_exact_mut(len.max(1))) {
+            self.extended(x, p, o);
+        }
+    }
     /// Jacobians `∂b_j/∂x` of the extended fields, `s` column-major `n × n` blocks.
     fn extended_jacobians(&self, x: &[f64], p: &[f64], out: &mut [f64]);
     /// Constraint values `Φ_i(x)`.
