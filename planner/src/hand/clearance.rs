@@ -43,8 +43,23 @@ impl HandModel {
     /// has it — by its links' collision shapes where its chain has them
     /// (`hand/solids.rs`), else by points along its links (module docs).
     pub fn clearance(&self, i: usize, theta: &[f64], r: &Rotation, p: [f64; 3]) -> (f64, String) {
+        self.clearance_below(i, theta, r, p, f64::INFINITY)
+    }
+
+    /// [`HandModel::clearance`] for a caller that keeps the least clearance seen, `bound`:
+    /// exact (the same bits, and the link) where it is below `bound`, otherwise only known to
+    /// be at least `bound` — links' solids that cannot come nearer are not refined, so
+    /// `bound.min(d)` is what the exact clearance would give, at a fraction of the work.
+    pub fn clearance_below(
+        &self,
+        i: usize,
+        theta: &[f64],
+        r: &Rotation,
+        p: [f64; 3],
+        bound: f64,
+    ) -> (f64, String) {
         if self.has_shapes(i) {
-            return self.solid_clearance(i, theta, r, p);
+            return self.solid_clearance(i, theta, r, p, bound);
         }
         let (d, k) = self.point_clearance(i, theta, r, p);
         (d, format!("link {k}"))

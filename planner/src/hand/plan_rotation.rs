@@ -250,7 +250,7 @@ impl<'a, 'd> Run<'a, 'd> {
         let r = HandModel::orientation(y, &self.r0);
         let p = [y[0], y[1], y[2]];
         for (i, th) in self.joints.iter().enumerate() {
-            let (d, link) = self.model.clearance(i, th, &r, p);
+            let (d, link) = self.model.clearance_below(i, th, &r, p, self.clearance[i]);
             if d <= 0.0 {
                 return Err(HandError::Collision {
                     finger: self.model.hand.fingers[i].name.clone(),

@@ -358,7 +358,7 @@ impl Sampler<'_> {
     ) -> Result<(), HandError> {
         let model = self.model;
         self.joints[i] = model.inverse(i, tip, Some(&self.joints[i]), what)?;
-        let (d, link) = model.clearance(i, &self.joints[i], r, p);
+        let (d, link) = model.clearance_below(i, &self.joints[i], r, p, self.out.clearance[i]);
         if d <= 0.0 {
             return Err(HandError::Collision {
                 finger: model.hand.fingers[i].name.clone(),

@@ -9,13 +9,16 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 impl HandModel {
     /// Finger `i`'s least clearance from the object at orientation `r`, position `p` by its
-    /// links' solids (module docs), the tip link's excepted, and which link has it.
+    /// links' solids (module docs), the tip link's excepted, and which link has it — exact
+    /// where below `bound`, else only known to be at least `bound`
+    /// ([`HandModel::clearance_below`]).
     pub(crate) fn solid_clearance(
         &self,
         i: usize,
         theta: &[f64],
         r: &Rotation,
         p: [f64; 3],
+        bound: f64,
     ) -> (f64, String) {
         let k = self.hand.fingers[i].kinematics;
         let tip_joint = self.hand.kinematics[k]
@@ -25,7 +28,7 @@ impl HandModel {
         let placed = self.placed_solids(i, theta);
         let mut worst = (f64::INFINITY, String::new());
         for q in placed.iter().filter(|q| q.solid.joint != tip_joint) {
-            let d = self.object_distance(&q.solid, &q.pose, r, p, worst.0);
+            let d = self.object_distance(&q.solid, &q.pose, r, p, worst.0.min(bound));
             if d < worst.0 {
                 worst = (d, q.solid.link.clone());
             }
