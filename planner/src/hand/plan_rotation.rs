@@ -264,7 +264,10 @@ impl<'a, 'd> Run<'a, 'd> {
         self.finger_distance = self
             .finger_distance
             .min(self.model.fingers_apart(&self.joints, when)?);
-        self.palm_clearance = self.palm_clearance.min(self.model.palm_apart(&r, p, when)?);
+        let palm = self
+            .model
+            .palm_apart_below(&r, p, self.palm_clearance, when)?;
+        self.palm_clearance = self.palm_clearance.min(palm);
         self.check_curvature(y, when)
     }
 

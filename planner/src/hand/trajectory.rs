@@ -198,7 +198,7 @@ impl Sampler<'_> {
         }
         let fd = model.fingers_apart(&self.joints, &what(segment))?;
         self.out.finger_distance = self.out.finger_distance.min(fd);
-        let pc = model.palm_apart(&r, p, &what(segment))?;
+        let pc = model.palm_apart_below(&r, p, self.out.palm_clearance, &what(segment))?;
         self.out.palm_clearance = self.out.palm_clearance.min(pc);
         self.out.samples.push(Sample {
             time,

@@ -39,9 +39,15 @@ impl HandModel {
     /// The palm's least clearance from the object at orientation `r`, position `p`
     /// (infinite for a hand without a palm shape).
     pub fn palm_clearance(&self, r: &Rotation, p: [f64; 3]) -> f64 {
+        self.palm_clearance_below(r, p, f64::INFINITY)
+    }
+
+    /// [`HandModel::palm_clearance`] exact where below `bound`, otherwise only known to be at
+    /// least `bound` (as [`HandModel::clearance_below`]).
+    fn palm_clearance_below(&self, r: &Rotation, p: [f64; 3], bound: f64) -> f64 {
         let mut worst = f64::INFINITY;
         for s in &self.solids.palm {
-            worst = worst.min(self.object_distance(s, &s.local, r, p, worst));
+            worst = worst.min(self.object_distance(s, &s.local, r, p, worst.min(bound)));
         }
         worst
     }
@@ -49,7 +55,19 @@ impl HandModel {
     /// [`HandModel::palm_clearance`], refused ([`HandError::PalmCollision`]) where the palm
     /// touches the object; `when` says where on the plan.
     pub fn palm_apart(&self, r: &Rotation, p: [f64; 3], when: &str) -> Result<f64, HandError> {
-        let d = self.palm_clearance(r, p);
+        self.palm_apart_below(r, p, f64::INFINITY, when)
+    }
+
+    /// [`HandModel::palm_apart`] for a caller that keeps the least palm clearance seen,
+    /// `bound`: exact below it, otherwise only known to be at least `bound`.
+    pub fn palm_apart_below(
+        &self,
+        r: &Rotation,
+        p: [f64; 3],
+        bound: f64,
+        when: &str,
+    ) -> Result<f64, HandError> {
+        let d = self.palm_clearance_below(r, p, bound);
         if d <= 0.0 {
             return Err(HandError::PalmCollision {
                 depth: -d,
