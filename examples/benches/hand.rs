@@ -93,8 +93,9 @@ fn hands(c: &mut Criterion) {
             joints: None,
         };
         // the hand's measured joints, as a closed loop passes them: those of a first re-plan
-        let first = p.replan(&task, &resume, &p.settings(), &mut HandData::new());
-        let first = first.unwrap();
+        let first = p
+            .replan(&task, &resume, &p.settings(), &mut HandData::new())
+            .unwrap();
         resume.joints = Some(first.frames[0].joints.clone());
         // a fresh workspace each run: measured contacts are new, so no μ* is memoised yet
         g.bench_function(format!("{name}/replan-one-subsegment/generated"), |b| {

@@ -17,10 +17,9 @@
 
 use super::data::HandData;
 use super::hand_plan::{HandPlan, Resume};
+use super::least_friction::{least_friction_for_task, with_least_friction};
 use super::model::{HandError, HandModel};
-use super::plan_rotation::{
-    least_friction_for_task, plan_rotation, with_least_friction, HandSystems,
-};
+use super::plan_rotation::{plan_rotation, HandSystems};
 use super::settings::PlanSettings;
 use super::spec::{Hand, HandSpec};
 use super::HandGeometry;

@@ -15,7 +15,7 @@
 //! | the per-run workspace (μ* memo, force-closure time) | [`HandData`] |
 //! | the settings of a plan (μ, safety, trace, the stratified planner's) | [`PlanSettings`] |
 //! | the planner of a hand, generated or run-time | [`HandPlanner`] (`hand_planner.rs`) |
-//! | the finger-gaiting algorithm, the least μ that plans | [`plan_rotation`], [`least_friction_for_task`] (`plan_rotation.rs`) |
+//! | the finger-gaiting algorithm, the least μ that plans | [`plan_rotation`] (`plan_rotation.rs`), [`least_friction_for_task`] (`least_friction.rs`) |
 //! | a plan, its frames and pieces; its summary | [`HandPlan`], [`PlanSummary`] |
 //! | joint trajectory at a rate, time law, commanded squeeze | [`trajectory()`], [`Trajectory`] (`trajectory.rs`) |
 //! | the forces the fingers press with a load: the loaded grasp of largest margin at every sample, the object's acceleration, the least squeeze | `load.rs` ([`acceleration`]; [`crate::grasp::loaded_squeeze`], [`crate::grasp::least_squeeze`]); the object's [`Weight`] |
@@ -31,6 +31,7 @@ mod hand_plan;
 mod hand_planner;
 mod joint_space;
 mod kinematics;
+mod least_friction;
 mod load;
 pub mod mjcf;
 mod model;
@@ -49,9 +50,10 @@ pub use error::HandError;
 pub use hand_plan::{Frame, HandPlan, PieceReport, Resume, StageTimes};
 pub use hand_planner::{GeneratedHand, HandPlanner};
 pub use joint_space::{joint_space, JointSample};
+pub use least_friction::{least_friction_for_task, with_least_friction};
 pub use load::acceleration;
 pub use model::{HandModel, MIN_LIFT};
-pub use plan_rotation::{least_friction_for_task, plan_rotation, with_least_friction, HandSystems};
+pub use plan_rotation::{plan_rotation, HandSystems};
 pub use settings::PlanSettings;
 pub use strata_spec::hand_spec as spec;
 pub use strata_spec::{chain, collision, hand_system, inertial, Surface};
