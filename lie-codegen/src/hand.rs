@@ -215,7 +215,9 @@ fn hand_fn(h: &Hand) -> TokenStream {
     let servo = option(h.servo.as_ref(), |s| {
         let (kp, kd) = (f(s.kp), f(s.kd));
         let tl = option(s.torque_limit.as_ref(), |t| f(*t));
-        quote!(::planner::hand::Servo { kp: #kp, kd: #kd, torque_limit: #tl })
+        let (arm, damp) = (f(s.dynamics.armature), f(s.dynamics.damping));
+        let dynamics = quote!(::planner::hand::JointDynamics { armature: #arm, damping: #damp });
+        quote!(::planner::hand::Servo { kp: #kp, kd: #kd, torque_limit: #tl, dynamics: #dynamics })
     });
     let weight = option(h.weight.as_ref(), |w| {
         let m = f(w.mass);

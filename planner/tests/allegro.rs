@@ -98,3 +98,53 @@ fn link_shapes_ride_the_chain() {
         }
     }
 }
+
+#[test]
+fn under_feedback_a_target_past_a_joint_limit_stops_the_joint_at_its_limit() {
+    let planner = HandPlanner::from_spec(&allegro("sphere.toml")).unwrap();
+    let model = planner.model();
+    // the index finger with its abduction joint 0.13 rad past its lower limit −0.47: the tip
+    // there is out of reach within the limits (no other joint moves it sideways)
+    let outside = [-0.6, 0.4, 0.6, 0.5];
+    let target = *model.forward(0, &outside).last().unwrap();
+    let e = model
+        .inverse(0, target, Some(&outside), "test")
+        .unwrap_err();
+    assert!(e.to_string().contains("joint_0.0"), "{e}");
+    let q = model
+        .inverse_within_limits(0, target, &outside, "test")
+        .unwrap();
+    let limits = model.hand.kinematics[0].limits.as_ref().unwrap();
+    for (v, l) in q.iter().zip(limits) {
+        assert!(*v >= l[0] && *v <= l[1], "{q:?}");
+    }
+    assert_eq!(q[0], -0.47, "the abduction joint stops at its limit: {q:?}");
+    // and the tip comes no farther from the target than clamping the joints alone would put it
+    let miss = |th: &[f64]| {
+        let t = *model.forward(0, th).last().unwrap();
+        (0..3)
+            .map(|k| (t[k] - target[k]).powi(2))
+            .sum::<f64>()
+            .sqrt()
+    };
+    let clamped = [-0.47, 0.4, 0.6, 0.5];
+    assert!(
+        miss(&q) <= miss(&clamped) + 1e-12,
+        "{} {}",
+        miss(&q),
+        miss(&clamped)
+    );
+    // a reachable target is solved exactly, as by `inverse`
+    let inside = [-0.3, 0.4, 0.6, 0.5];
+    let t2 = *model.forward(0, &inside).last().unwrap();
+    let q2 = model.inverse_within_limits(0, t2, &inside, "test").unwrap();
+    assert!(miss_to(model, &q2, t2) < 1e-9);
+}
+
+fn miss_to(model: &planner::hand::HandModel, th: &[f64], target: [f64; 3]) -> f64 {
+    let t = *model.forward(0, th).last().unwrap();
+    (0..3)
+        .map(|k| (t[k] - target[k]).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}

@@ -147,3 +147,44 @@ fn with_servos_the_mujoco_chains_are_driven_at_their_joints_by_the_servo_targets
         }
     }
 }
+
+#[test]
+fn the_joints_own_armature_and_damping_reach_the_mujoco_model() {
+    let spec = egg_on_urdf_chains_with_servo("[servo]\nkp = 300\narmature = 3e-4\ndamping = 0.01");
+    let (planner, p) = plan(spec).unwrap();
+    let traj = planner.trajectory(&p, 20.0).unwrap();
+    let xml = planner::hand::mjcf::model_xml(planner.model(), &traj).unwrap();
+    let joints: Vec<&str> = xml
+        .lines()
+        .filter(|l| l.contains("<joint name=\"f"))
+        .collect();
+    assert_eq!(joints.len(), 12, "{joints:?}");
+    for j in &joints {
+        assert!(
+            j.contains("armature=\"0.000300000\" damping=\"0.010000000\""),
+            "{j}"
+        );
+    }
+    // without them, the documented defaults
+    let (planner, p) = plan(egg_on_urdf_chains_with_servo("[servo]\nkp = 300")).unwrap();
+    let traj = planner.trajectory(&p, 20.0).unwrap();
+    let xml = planner::hand::mjcf::model_xml(planner.model(), &traj).unwrap();
+    let d = planner::hand::JointDynamics::default();
+    assert_eq!((d.armature, d.damping), (0.05, 0.05));
+    assert!(xml.contains("armature=\"0.050000000\" damping=\"0.050000000\""));
+    // a negative or non-finite value is refused by its key
+    for (key, bad) in [
+        ("armature", "-1e-3"),
+        ("damping", "nan"),
+        ("damping", "inf"),
+    ] {
+        let text = egg_text().replace(
+            "[task]",
+            &format!("[servo]\nkp = 5\n{key} = {bad}\n\n[task]"),
+        );
+        let e = HandSpec::from_toml(&text, "egg.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(&format!("servo {key}")), "{e}");
+    }
+}

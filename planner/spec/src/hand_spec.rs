@@ -35,7 +35,7 @@
 //! | `[contact]` | `model = "point"` (point contact with friction) or `"soft"` with `torsion = γ` (a length); `mu` (> 0); `safety` (friction safety factor s ≥ 1, default 1.1: every grasp the plan visits holds with μ/s); `lift` (height ε of a finger lift, a length); `radius` (fingertip sphere radius of the fingers that give none, default 0: point fingers; a sphere rolls on the object as it turns); `squeeze` (total normal force the fingers press with, default 1) and `stiffness` (of a fingertip's position or impedance control, force per length, default 1000: the commanded tip penetration is force / stiffness) |
 //! | `[task]` | optional: rotate by `angle` (radians) about `axis` in `subsegments` pieces (1 to 10 000) |
 //! | `[motion]` | optional time law of the joint trajectory: `joint_speed` (rad/s, default 1), `joint_acceleration` (rad/s², default 4), `dwell` at every make and break of contact (s, default 0.1) |
-//! | `[servo]` | optional, the joints' position servos ([`Servo`]): `kp` (torque per radian), `kd` (default 0), `torque_limit` (default none); `joints.csv` then carries each joint's servo target `q + τ / kp`, and the MuJoCo export drives fingers given as joints by a position servo per joint |
+//! | `[servo]` | optional, the joints' position servos ([`Servo`]): `kp` (torque per radian), `kd` (default 0), `torque_limit` (default none), and the joints' own dynamics in the MuJoCo model, `armature` (rotor inertia, default 0.05) and `damping` (default 0.05) ([`crate::JointDynamics`]); `joints.csv` then carries each joint's servo target `q + τ / kp`, and the MuJoCo export drives fingers given as joints by a position servo per joint |
 //!
 //! Lengths are in the units of the surface expression. Each expression is at most
 //! [`lie_core::parse::MAX_EXPR_LEN`] bytes and [`lie_core::parse::MAX_DEPTH`] levels deep.
@@ -102,6 +102,10 @@ struct RawServo {
     kd: Option<f64>,
     #[serde(default)]
     torque_limit: Option<f64>,
+    #[serde(default)]
+    armature: Option<f64>,
+    #[serde(default)]
+    damping: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -519,7 +523,10 @@ impl HandSpec {
         let servo = raw
             .servo
             .as_ref()
-            .map(|s| Servo::new(s.kp, s.kd, s.torque_limit))
+            .map(|s| {
+                let dynamics = crate::servo::JointDynamics::new(s.armature, s.damping)?;
+                Servo::new(s.kp, s.kd, s.torque_limit, dynamics)
+            })
             .transpose()
             .map_err(|(key, msg)| err(file, key, msg))?;
         let hand = Hand {

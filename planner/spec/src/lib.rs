@@ -14,7 +14,7 @@
 //! | the stratified system of a hand (seed §5) | [`hand_system`] |
 //! | the rotation task | [`Task`] |
 //! | the time law of the joints | [`Motion`] |
-//! | the joints' position servos (gains, torque limit) | [`Servo`] |
+//! | the joints' position servos (gains, torque limit) and own dynamics | [`Servo`], [`JointDynamics`] |
 //! | numeric evaluation of surface and chains (tapes, or generated code) | [`HandGeometry`] |
 //! | the object's surface: chart, outward normal, contact frame, grid, ray contacts | [`Surface`] |
 //! | the contact model and the wrench each contact transmits | [`ContactModel`] |
@@ -49,7 +49,7 @@ pub use hand_spec::{ChainExprs, ContactModel, Finger, Hand, HandSpec, Kinematics
 pub use layout::{Layout, StratumLayout};
 pub use load::{load, parse, Spec};
 pub use motion::Motion;
-pub use servo::{Servo, SERVO_RANGE};
+pub use servo::{JointDynamics, Servo, SERVO_RANGE};
 pub use surface::{outward_sign, Surface};
 pub use task::{Task, TaskError, MAX_SUBSEGMENTS};
 pub use uv_grid::{uv_grid, Rows};

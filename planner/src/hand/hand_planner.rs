@@ -285,7 +285,10 @@ impl HandPlanner {
     /// [`Self::feedback_targets`] (inverse kinematics from the sample's joints), plus the
     /// squeeze through the servos' stiffness, `q + τ / kp` with `τ = Jᵀ f` (the planned force
     /// turned with the corrected pose) — at `gain = 0` and the planned pose, what `targets.csv`
-    /// sends. An error without `[servo]`, or where a fingertip cannot be reached.
+    /// sends. A corrected contact past a joint's limit or out of reach is replaced by the
+    /// nearest point the finger reaches within its limits
+    /// ([`HandModel::inverse_within_limits`]: the servo stops at its limit, as a real one
+    /// does). An error without `[servo]`.
     pub fn feedback_joint_targets(
         &self,
         s: &super::trajectory::Sample,
@@ -307,7 +310,7 @@ impl HandPlanner {
                 let tip: [f64; 3] = (p + Vector3::from(apply(&corrected, local.into()))).into();
                 let q = self
                     .model
-                    .inverse(i, tip, Some(&s.joints[i]), "under feedback")?;
+                    .inverse_within_limits(i, tip, &s.joints[i], "under feedback")?;
                 let f = apply(&turn, s.forces[i]);
                 let tau = self.model.joint_torques(i, &q, f);
                 Ok(q.iter()

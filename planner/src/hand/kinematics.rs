@@ -46,6 +46,27 @@ impl HandModel {
         Ok(found.swap_remove(0))
     }
 
+    /// Inverse kinematics of finger `i` for a command under feedback: the solution of
+    /// [`HandModel::inverse`] where the target is reachable within the joint limits, else the
+    /// tip position nearest the target that the finger reaches within them — what a position
+    /// servo sent past its limit does, it stops there — by projected damped Newton from
+    /// `guess` (every step clamped to the limits; a joint held at a bound that the step
+    /// pushes further out).
+    pub fn inverse_within_limits(
+        &self,
+        i: usize,
+        target: [f64; 3],
+        guess: &[f64],
+        what: &str,
+    ) -> Result<Vec<f64>, HandError> {
+        match self.inverse(i, target, Some(guess), what) {
+            Err(HandError::JointLimit { .. } | HandError::Unreachable { .. }) => {
+                Ok(self.clamped_ik(i, target, guess.to_vec()))
+            }
+            found => found,
+        }
+    }
+
     /// Inverse kinematics of finger `i` for a world target that keeps the finger out of the
     /// object at orientation `r` and position `p`: of the solutions of every start tried
     /// within the joint limits, the one whose links clear the object most
@@ -228,6 +249,66 @@ impl HandModel {
                 .for_each(|(t, d)| *t += scale * d);
         }
         (res, th)
+    }
+
+    /// Damped Newton on `‖target − tip(θ)‖` with `θ` kept within the joint limits (see
+    /// [`HandModel::inverse_within_limits`]).
+    fn clamped_ik(&self, i: usize, target: [f64; 3], mut th: Vec<f64>) -> Vec<f64> {
+        let (r, b) = self.base_frame(i);
+        let local = apply(
+            &transpose(&r),
+            (Vector3::from(target) - Vector3::from(b)).into(),
+        );
+        let k = self.hand.fingers[i].kinematics;
+        let nj = th.len();
+        let limits = self.hand.kinematics[k].limits.clone().unwrap_or_default();
+        let clamp = |th: &mut [f64]| {
+            th.iter_mut()
+                .zip(&limits)
+                .for_each(|(t, l)| *t = t.clamp(l[0], l[1]));
+        };
+        clamp(&mut th);
+        let mut o = vec![0.0; 3 * (self.hand.kinematics[k].links + 1)];
+        let mut jv = vec![0.0; 3 * nj];
+        for _ in 0..60 {
+            self.geometry
+                .chain_points(k, &th, self.surface.params(), &mut o);
+            let tip = &o[o.len() - 3..];
+            let e = Vector3::from(local) - Vector3::from_column_slice(tip);
+            if e.norm() < 1e-13 {
+                break;
+            }
+            self.geometry
+                .tip_jacobian(k, &th, self.surface.params(), &mut jv);
+            let mut j = nalgebra::DMatrix::from_column_slice(3, nj, &jv);
+            // a joint at a bound that the descent direction Jᵀe pushes past it is held
+            let g = j.transpose() * nalgebra::DVector::from_column_slice(e.as_slice());
+            for (c, l) in limits.iter().enumerate() {
+                if (th[c] <= l[0] && g[c] < 0.0) || (th[c] >= l[1] && g[c] > 0.0) {
+                    j.column_mut(c).fill(0.0);
+                }
+            }
+            let jt = j.transpose();
+            let lambda = 1e-6 + 1e-3 * e.norm().min(1.0);
+            let a = &j * &jt + nalgebra::DMatrix::identity(3, 3) * lambda;
+            let Some(y) = a
+                .lu()
+                .solve(&nalgebra::DVector::from_column_slice(e.as_slice()))
+            else {
+                break;
+            };
+            let step = jt * y;
+            let sn = step.norm();
+            if sn < 1e-15 {
+                break;
+            }
+            let scale = if sn > 0.5 { 0.5 / sn } else { 1.0 };
+            th.iter_mut()
+                .zip(step.iter())
+                .for_each(|(t, d)| *t += scale * d);
+            clamp(&mut th);
+        }
+        th
     }
 
     /// The posture of finger `i` at `theta`: its least distance to a joint limit (`∞` without

@@ -59,7 +59,7 @@ pub use strata_spec::hand_spec as spec;
 pub use strata_spec::{chain, collision, hand_system, inertial, Surface};
 pub use strata_spec::{ChainExprs, ContactModel, Finger, Hand, HandSpec, Kinematics};
 pub use strata_spec::{HandGeometry, TapeGeometry};
-pub use strata_spec::{Motion, Servo, Task, TaskError, Weight, MAX_SUBSEGMENTS};
+pub use strata_spec::{JointDynamics, Motion, Servo, Task, TaskError, Weight, MAX_SUBSEGMENTS};
 pub use summary::PlanSummary;
 pub use trajectory::{
     check_rate, check_torques, profile, spin, trajectory, Sample, Trajectory, MAX_RATE, MAX_SAMPLES,

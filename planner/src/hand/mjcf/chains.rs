@@ -22,13 +22,11 @@ use super::{num, vec3, TIP_MASS};
 use crate::hand::chain::{Joint, JointKind};
 use crate::hand::model::HandModel;
 use crate::hand::trajectory::Trajectory;
+use crate::hand::JointDynamics;
 use std::fmt::Write;
 
-/// Rotor inertia of a chain joint (model units), and the mass of a link.
-const ARMATURE: f64 = 0.05;
+/// The mass of a link the URDF gives none.
 const LINK_MASS: f64 = 0.02;
-/// Joint damping (model units): the tip servos damp the tip's motion, this the chain's own.
-const DAMPING: f64 = 0.05;
 
 /// The chains of every finger, when all are given as joints.
 pub(super) fn chains(model: &HandModel) -> Option<Vec<&(Vec<Joint>, [f64; 3])>> {
@@ -149,7 +147,7 @@ pub(super) fn finger_xml(model: &HandModel, i: usize, tip_radius: f64, w: &mut S
                     limits.next(),
                 ),
             };
-            let servo = model.hand.servo.is_some();
+            let servo = model.hand.servo;
             let _ = writeln!(w, "{pad}{}", joint_xml(&name, &jn, joint, limit, servo));
         }
         // the link's own shapes where the URDF gives them, else a capsule to the next joint
@@ -188,16 +186,19 @@ pub(super) fn finger_xml(model: &HandModel, i: usize, tip_radius: f64, w: &mut S
     }
 }
 
-/// A moving joint's `<joint>`: a hinge or a slide named `finger.joint`, with its range; on a
-/// joint servo (`servo`) the links' gravity compensation goes through the actuator
+/// A moving joint's `<joint>`: a hinge or a slide named `finger.joint`, with its range and
+/// the joint's own armature and damping (the spec's `[servo]`, else
+/// [`JointDynamics::default`]: the tip servos damp the tip's motion, this the chain's own); on
+/// a joint servo the links' gravity compensation goes through the actuator
 /// (`actuatorgravcomp`: a servo's gravity feed-forward, within its torque limit).
 fn joint_xml(
     finger: &str,
     joint_name: &str,
     joint: &Joint,
     limit: Option<&[f64; 2]>,
-    servo: bool,
+    servo: Option<crate::hand::Servo>,
 ) -> String {
+    let dynamics = servo.map_or_else(JointDynamics::default, |s| s.dynamics);
     let kind = if joint.kind == JointKind::Prismatic {
         "slide"
     } else {
@@ -206,7 +207,7 @@ fn joint_xml(
     let range = limit
         .map(|l| format!(" range=\"{} {}\"", num(l[0]), num(l[1])))
         .unwrap_or_default();
-    let through = if servo {
+    let through = if servo.is_some() {
         " actuatorgravcomp=\"true\""
     } else {
         ""
@@ -215,8 +216,8 @@ fn joint_xml(
         "<joint name=\"{finger}.{}\" type=\"{kind}\" axis=\"{}\" armature=\"{}\" damping=\"{}\"{range}{through}/>",
         crate::xml::escape(joint_name),
         vec3(joint.axis),
-        num(ARMATURE),
-        num(DAMPING)
+        num(dynamics.armature),
+        num(dynamics.damping)
     )
 }
 
