@@ -120,9 +120,11 @@ fn the_egg_on_its_urdf_finger_chains_is_held_in_mujoco() {
 fn the_egg_on_joint_position_servos_is_held_in_mujoco() {
     // the egg on its URDF finger chains with `[servo] kp = 150, kd = 3`: the MJCF drives every
     // joint with a position servo of those gains, sent q + τ / kp (targets.csv, as joints.csv).
-    // Measured: held, 0.54° after the first subsegment growing to 2.39° at the end, no
-    // contact missing (BENCHMARKS.md); kp 1000, or kp 300 with kd 1, drop it. The claim
-    // tested is the hold: every subsegment end reached, the egg never dropped.
+    // Measured: held within 0.45–0.99° at every subsegment end, no contact missing, now that
+    // the trajectory rolls each link-fixed fingertip's contact with its link
+    // (planner/src/hand/link_roll.rs); without that roll the error grew to 2.39° at the end
+    // (BENCHMARKS.md). kp 1000, or kp 300 with kd 1, drop it. Tested: every subsegment end
+    // reached within 1.5°, the egg never dropped.
     let Some(py) = mujoco_python() else {
         return;
     };
@@ -132,6 +134,10 @@ fn the_egg_on_joint_position_servos_is_held_in_mujoco() {
     let ends = v["subsegment_errors_deg"].as_array().unwrap();
     assert_eq!(ends.len(), 10, "{v}");
     assert_eq!(v["dropped"], false, "{v}");
+    assert!(
+        ends.iter().all(|e| e.as_f64().unwrap() < 1.5),
+        "an error past 1.5° at a subsegment end: {v}"
+    );
 }
 
 #[test]

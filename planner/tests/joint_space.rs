@@ -188,3 +188,49 @@ fn the_joints_own_armature_and_damping_reach_the_mujoco_model() {
         assert!(e.contains(&format!("servo {key}")), "{e}");
     }
 }
+
+/// A fingertip fixed to its distal link turns with it; the trajectory moves its contact so it
+/// rolls on the object without slipping (`planner/src/hand/link_roll.rs`). Checked sample to
+/// sample on the egg's URDF chains: the tip's material point at the contact moves with the
+/// object's material point there, to a small fraction of the slip `r |θ_l × n|` a translating
+/// fingertip's contact would have.
+#[test]
+fn a_fingertip_fixed_to_its_link_rolls_on_the_object_without_slipping() {
+    use nalgebra::{UnitQuaternion, Vector3};
+    let (planner, p) = plan(egg_on_urdf_chains_with_servo("[servo]\nkp = 150")).unwrap();
+    let traj = planner.trajectory(&p, 50.0).unwrap();
+    let model = planner.model();
+    let (mut slip, mut uncorrected, mut pairs) = (0.0, 0.0, 0);
+    for w in traj.samples.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        for i in 0..model.hand.fingers.len() {
+            if !(a.contact[i] && b.contact[i]) {
+                continue;
+            }
+            let r = model.hand.fingers[i].radius;
+            let (la, lb) = (
+                model.distal_orientation(i, &a.joints[i]).unwrap(),
+                model.distal_orientation(i, &b.joints[i]).unwrap(),
+            );
+            let theta = UnitQuaternion::from_rotation_matrix(&(lb * la.inverse())).scaled_axis();
+            let n = Vector3::from(a.normals[i]);
+            let contact = Vector3::from(a.tips[i]) - n * r;
+            // the tip's material point at the contact, and the object's, over the step
+            let tip_moves =
+                Vector3::from(b.tips[i]) - Vector3::from(a.tips[i]) - theta.cross(&n) * r;
+            let turn = b.rotation * a.rotation.inverse();
+            let object_moves =
+                Vector3::from(b.position) + turn * (contact - Vector3::from(a.position)) - contact;
+            slip += (tip_moves - object_moves).norm();
+            uncorrected += (theta.cross(&n) * r).norm();
+            pairs += 1;
+        }
+    }
+    eprintln!("slip {slip} of {uncorrected} over {pairs} steps");
+    assert!(pairs > 1000, "{pairs}");
+    assert!(uncorrected > 0.0);
+    assert!(
+        slip < 0.05 * uncorrected,
+        "slip {slip} against {uncorrected} without the roll"
+    );
+}

@@ -32,6 +32,7 @@ mod hand_planner;
 mod joint_space;
 mod kinematics;
 mod least_friction;
+mod link_roll;
 mod load;
 pub mod mjcf;
 mod model;

@@ -14,7 +14,11 @@
 //! the rotation fields are `Ṙ = R ω̂` whatever the chart's centre, so this is exact), the joints come from inverse
 //! kinematics warm-started at the previous sample (a continuous branch, within the spec's
 //! joint limits) and every link is checked against the object ([`super::clearance`]); a sample
-//! with a link inside it refuses the trajectory.
+//! with a link inside it refuses the trajectory. A fingertip fixed to its distal link (a
+//! `chain` or `urdf` finger) turns with the link, so its contact rolls further over the object
+//! than the plan's translating fingertip's; each sample adds that roll to the plan's contact
+//! coordinates ([`super::link_roll`]), and the sample's contacts, fingertips, joints and forces
+//! are the rolled ones.
 //!
 //! **Squeeze.** Per finger in contact, the force it presses on the object (world frame). Without
 //! a load: the certifying internal force of the grasp ([`HandModel::squeeze`], normal components
@@ -147,6 +151,8 @@ struct Sampler<'a> {
     /// margin ([`crate::grasp::least_squeeze`]; `∞`: none does), with the finger and the
     /// segment.
     need: (f64, usize, Option<usize>),
+    /// The contacts' offsets of fingertips fixed to their links ([`super::link_roll`]).
+    roll: super::link_roll::LinkRoll,
 }
 
 impl Sampler<'_> {
@@ -163,6 +169,10 @@ impl Sampler<'_> {
     ) -> Result<(), HandError> {
         let model: &HandModel = self.model;
         let nf = model.hand.fingers.len();
+        // the plan's contacts moved as fingertips fixed to their links roll
+        let mut rolled = y.to_vec();
+        self.roll.adjust(model, &mut rolled);
+        let y = &rolled[..];
         let r = HandModel::orientation(y, r0);
         let p = [y[0], y[1], y[2]];
         let what = |k: Option<usize>| match k {
@@ -196,6 +206,7 @@ impl Sampler<'_> {
             }
             forces.push(fw);
         }
+        self.roll.advance(model, &self.joints, y, &r, &contact);
         let fd = model.fingers_apart(&self.joints, &what(segment))?;
         self.out.finger_distance = self.out.finger_distance.min(fd);
         let pc = model.palm_apart_below(&r, p, self.out.palm_clearance, &what(segment))?;
@@ -462,6 +473,7 @@ pub fn trajectory(
             cone_use: 0.0,
         },
         need: (1.0, 0, None),
+        roll: super::link_roll::LinkRoll::new(nf),
     };
     let f0 = &plan.frames[0];
     let forces0 = frame_forces(f0, nf);

@@ -14,9 +14,11 @@
 //! and the egg drifted 6.1° over its turn instead of 3.6°; BENCHMARKS.md.)
 //!
 //! **The fingertip turns with its link.** The planner's fingertip is a translating sphere; a
-//! sphere fixed to the distal link also turns with it, so its contact slides by `r |ω_link × n|`
-//! against friction. That is the drift the chains show beyond the Cartesian fingertips
-//! (BENCHMARKS.md: kept level by a test wrist, the same chains follow to 0.06°).
+//! sphere fixed to the distal link also turns with it, so its contact would slide by
+//! `r |ω_link × n|` against friction — the drift the chains showed beyond the Cartesian
+//! fingertips (the egg's turn 4.00° off at its end on these tip servos, 2.39° on joint
+//! servos). The trajectory rolls each such contact with its link instead
+//! ([`crate::hand::trajectory`], `link_roll.rs`): 0.32° and 0.99° (BENCHMARKS.md).
 
 use super::{num, vec3, TIP_MASS};
 use crate::hand::chain::{Joint, JointKind};
