@@ -4,9 +4,9 @@ object-pose feedback (Trajectory.feedback_targets, feedback_joint_targets) and, 
 subsegment end, re-plan the rest of the task from where the object really is (Hand.replan).
 Prints the orientation error (degrees) at every subsegment end.
 
-    python examples/replay/closed_loop.py examples/specs/egg_hand.toml out/closed_loop
+    python examples/replay/closed_loop.py examples/specs/egg_hand.toml out/closed_loop [--rate 50] [--gain 1]
 """
-import sys, mujoco, numpy as np, strata  # noqa: E401
+import mujoco, numpy as np, strata  # noqa: E401
 
 
 def closed_loop(spec, out, rate=50.0, gain=1.0, edit=None, measure=None, disturb=None):
@@ -41,4 +41,11 @@ def closed_loop(spec, out, rate=50.0, gain=1.0, edit=None, measure=None, disturb
 
 
 if __name__ == "__main__":
-    print(" ".join(f"{e:.3f}" for e in closed_loop(sys.argv[1], sys.argv[2])))
+    import argparse
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("spec", help="the hand's spec (TOML)")
+    ap.add_argument("dir", help="where the MuJoCo model is written")
+    ap.add_argument("--rate", type=float, default=50.0, help="control cycles per second (default 50)")
+    ap.add_argument("--gain", type=float, default=1.0, help="pose feedback gain (default 1; 0: re-plan only)")
+    a = ap.parse_args()
+    print(" ".join(f"{e:.3f}" for e in closed_loop(a.spec, a.dir, rate=a.rate, gain=a.gain)))

@@ -148,3 +148,27 @@ fn miss_to(model: &planner::hand::HandModel, th: &[f64], target: [f64; 3]) -> f6
         .sum::<f64>()
         .sqrt()
 }
+
+#[test]
+fn the_allegro_on_its_servos_plans_within_its_torque_limit() {
+    // sphere_servo.toml: the ball's weight, the maker's servo gains and torque limit, the
+    // joints' estimated dynamics — the spec BENCHMARKS.md's MuJoCo runs are made from
+    let spec = allegro("sphere_servo.toml");
+    let servo = spec.hand.servo.expect("[servo]");
+    assert_eq!(
+        (servo.kp, servo.kd, servo.torque_limit),
+        (0.75, 0.019, Some(0.7))
+    );
+    assert_eq!(
+        (servo.dynamics.armature, servo.dynamics.damping),
+        (3e-4, 0.01)
+    );
+    assert_eq!(spec.hand.weight.map(|w| w.mass), Some(0.05));
+    let planner = HandPlanner::from_spec(&spec).unwrap();
+    let plan = planner.plan(&planner.task().unwrap()).unwrap();
+    // every joint's feed-forward torque within the servo's limit, every held finger within
+    // its friction cone
+    let traj = planner.trajectory(&plan, 50.0).unwrap();
+    planner::hand::check_torques(planner.model(), &traj).unwrap();
+    assert!(traj.cone_use < 1.0, "{}", traj.cone_use);
+}
