@@ -169,3 +169,23 @@ fn divisions_by_parameters_become_one_reciprocal_each() {
     let (_, extended) = g.ops.iter().find(|(f, _)| *f == "extended").unwrap();
     assert_eq!(extended.div, 2, "{extended}");
 }
+
+#[test]
+fn a_hand_on_joint_servos_carries_their_gains_and_dynamics() {
+    // the Allegro on its servos: the generated hand() holds the spec's [servo], the joints'
+    // own armature and damping included, as Rust that parses
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let spec = root.join("../examples/hands/allegro/sphere_servo.toml");
+    let g = lie_codegen::generate_spec(&spec, None).unwrap();
+    syn::parse_file(&g.source).unwrap();
+    let flat: String = g.source.split_whitespace().collect();
+    for want in [
+        "::planner::hand::Servo{kp:0.75f64,kd:0.019f64,torque_limit:Some(0.7f64),",
+        "dynamics:::planner::hand::JointDynamics{armature:0.0003f64,damping:0.01f64,},",
+    ] {
+        let at = flat
+            .find("hand::Servo{")
+            .map_or("", |i| &flat[i..(i + 200).min(flat.len())]);
+        assert!(flat.contains(want), "missing `{want}` in `{at}`");
+    }
+}
