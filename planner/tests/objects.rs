@@ -113,3 +113,26 @@ fn a_rounded_cube_is_convex_for_the_mujoco_export() {
         }
     }
 }
+
+#[test]
+fn the_surface_point_alone_has_the_charts_bits() {
+    // `Surface::point` evaluates only c(u, v)'s nodes (what the distance searches call most):
+    // the same operations as the full chart, so the same bits — on the cube's superellipsoid
+    // (abs powers) and the egg's chart
+    let egg = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/specs/egg_hand.toml");
+    let egg = HandPlanner::from_spec(&HandSpec::from_file(&egg).unwrap()).unwrap();
+    let cube = planner(&cube_text()).unwrap();
+    for p in [&egg, &cube] {
+        let s = &p.model().surface;
+        for k in 0..200 {
+            let (u, v) = (-1.4 + 0.014 * k as f64, -3.1 + 0.031 * k as f64);
+            let (c, _, _) = s.chart(u, v);
+            let q = s.point(u, v);
+            assert_eq!(
+                [c.x.to_bits(), c.y.to_bits(), c.z.to_bits()],
+                [q.x.to_bits(), q.y.to_bits(), q.z.to_bits()],
+                "at ({u}, {v})"
+            );
+        }
+    }
+}

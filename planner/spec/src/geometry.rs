@@ -10,6 +10,14 @@ use lie_core::tape::Tape;
 pub trait HandGeometry: Send + Sync {
     /// `c(u, v)`, `c_u`, `c_v` (object frame), nine numbers in that order.
     fn surface(&self, u: f64, v: f64, p: &[f64], out: &mut [f64; 9]);
+    /// `c(u, v)` alone: the first three outputs of [`HandGeometry::surface`], which an
+    /// implementation may compute without the tangents (the same operations, so the same
+    /// bits); by default through [`HandGeometry::surface`].
+    fn surface_point(&self, u: f64, v: f64, p: &[f64], out: &mut [f64; 3]) {
+        let mut o = [0.0; 9];
+        self.surface(u, v, p, &mut o);
+        out.copy_from_slice(&o[..3]);
+    }
     /// The points of chain `k` at joint angles `theta` (its base frame): every intermediate
     /// link point, base to tip, then the fingertip; three numbers each.
     fn chain_points(&self, k: usize, theta: &[f64], p: &[f64], out: &mut [f64]);
@@ -21,6 +29,8 @@ pub trait HandGeometry: Send + Sync {
 #[derive(Clone, Debug)]
 pub struct TapeGeometry {
     surface: Tape,
+    /// The surface point's nodes alone (what the distance searches evaluate most).
+    point: Tape,
     chains: Vec<(Tape, Tape)>,
 }
 
@@ -29,6 +39,7 @@ impl TapeGeometry {
     pub fn new(spec: &HandSpec) -> TapeGeometry {
         let ids: Vec<Id> = spec.surface.iter().flatten().copied().collect();
         let surface = Tape::compile(&spec.surface_pool, &ids);
+        let point = Tape::compile(&spec.surface_pool, &spec.surface[0]);
         let chains = spec
             .chains
             .iter()
@@ -41,13 +52,20 @@ impl TapeGeometry {
                 )
             })
             .collect();
-        TapeGeometry { surface, chains }
+        TapeGeometry {
+            surface,
+            point,
+            chains,
+        }
     }
 }
 
 impl HandGeometry for TapeGeometry {
     fn surface(&self, u: f64, v: f64, p: &[f64], out: &mut [f64; 9]) {
         self.surface.eval(&[u, v], p, out);
+    }
+    fn surface_point(&self, u: f64, v: f64, p: &[f64], out: &mut [f64; 3]) {
+        self.point.eval(&[u, v], p, out);
     }
     fn chain_points(&self, k: usize, theta: &[f64], p: &[f64], out: &mut [f64]) {
         self.chains[k].0.eval(theta, p, out);

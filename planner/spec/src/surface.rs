@@ -146,6 +146,13 @@ impl Surface {
         (mean + d).abs().max((mean - d).abs())
     }
 
+    /// `c(u, v)` alone (object frame; the same bits as [`Surface::chart`]'s point).
+    pub fn point(&self, u: f64, v: f64) -> Point3<f64> {
+        let mut o = [0.0; 3];
+        self.geometry.surface_point(u, v, &self.params, &mut o);
+        Point3::new(o[0], o[1], o[2])
+    }
+
     /// `c(u, v)` and the outward unit normal `n = ±(c_u × c_v)/‖c_u × c_v‖`.
     pub fn point_normal(&self, u: f64, v: f64) -> (Point3<f64>, Unit<Vector3<f64>>) {
         let (c, cu, cv) = self.chart(u, v);
@@ -185,7 +192,7 @@ impl Surface {
         self.samples.get_or_init(|| {
             let g: Vec<_> = self
                 .grid(24, 48, Rows::Centres)
-                .map(|(u, v)| (u, v, self.point_normal(u, v).0))
+                .map(|(u, v)| (u, v, self.point(u, v)))
                 .collect();
             let radius = g.iter().map(|p| p.2.coords.norm()).fold(0.0, f64::max);
             (g, radius)
@@ -233,7 +240,7 @@ impl Surface {
         let mut step = 1.0;
         while step >= 1e-3 {
             let (nu, nv) = ((u + step * du).clamp(u0, u1), v + step * dv);
-            let d = (p - self.point_normal(nu, nv).0).norm_squared();
+            let d = (p - self.point(nu, nv)).norm_squared();
             if d < best {
                 return Some((d, (nu, nv)));
             }

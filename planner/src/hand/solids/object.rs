@@ -156,7 +156,7 @@ impl HandModel {
                 (-1.0, 1.0),
             ] {
                 let (nu, nv) = ((u + a * du).clamp(u0, u1), v + b * dv);
-                let d = sd(&self.surface.point_normal(nu, nv).0);
+                let d = sd(&self.surface.point(nu, nv));
                 if d < least {
                     (least, u, v, moved) = (d, nu, nv, true);
                     break;
