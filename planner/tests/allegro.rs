@@ -172,3 +172,40 @@ fn the_allegro_on_its_servos_plans_within_its_torque_limit() {
     planner::hand::check_torques(planner.model(), &traj).unwrap();
     assert!(traj.cone_use < 1.0, "{}", traj.cone_use);
 }
+
+#[test]
+fn the_trajectorys_clearances_checked_in_parallel_are_those_sample_by_sample() {
+    // the trajectory checks its samples' clearances in chunks on every core, each chunk with
+    // its own least values: the least clearances are bit for bit those of every sample
+    // checked on its own, in order
+    let planner = HandPlanner::from_spec(&allegro("sphere.toml")).unwrap();
+    let plan = planner.plan(&planner.task().unwrap()).unwrap();
+    let traj = planner.trajectory(&plan, 50.0).unwrap();
+    let model = planner.model();
+    let nf = model.hand.fingers.len();
+    let (mut links, mut apart, mut palm) = (vec![f64::INFINITY; nf], f64::INFINITY, f64::INFINITY);
+    for x in traj.samples.iter().step_by(3).chain(traj.samples.last()) {
+        for (i, th) in x.joints.iter().enumerate() {
+            links[i] = links[i].min(model.clearance(i, th, &x.rotation, x.position).0);
+        }
+        apart = apart.min(model.fingers_apart(&x.joints, "test").unwrap());
+        palm = palm.min(model.palm_clearance(&x.rotation, x.position));
+    }
+    // every third sample: a bound of the least (equal where the least is among them)
+    for (got, sampled) in traj.clearance.iter().zip(&links) {
+        assert!(got <= sampled, "{got} {sampled}");
+    }
+    assert!(traj.finger_distance <= apart && traj.palm_clearance <= palm);
+    // all samples: the same bits
+    for x in &traj.samples {
+        for (i, th) in x.joints.iter().enumerate() {
+            links[i] = links[i].min(model.clearance(i, th, &x.rotation, x.position).0);
+        }
+        apart = apart.min(model.fingers_apart(&x.joints, "test").unwrap());
+        palm = palm.min(model.palm_clearance(&x.rotation, x.position));
+    }
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&traj.clearance), bits(&links));
+    assert_eq!(traj.finger_distance.to_bits(), apart.to_bits());
+    assert_eq!(traj.palm_clearance.to_bits(), palm.to_bits());
+}

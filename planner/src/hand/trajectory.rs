@@ -13,8 +13,10 @@
 //! the segment's fields for `s · duration` from its start (the Cayley chart re-centred there:
 //! the rotation fields are `Ṙ = R ω̂` whatever the chart's centre, so this is exact), the joints come from inverse
 //! kinematics warm-started at the previous sample (a continuous branch, within the spec's
-//! joint limits) and every link is checked against the object ([`super::clearance`]); a sample
-//! with a link inside it refuses the trajectory. A fingertip fixed to its distal link (a
+//! joint limits) and every link is checked against the object ([`super::clearance`]; once all
+//! samples are taken, in chunks of samples on every core, with the same least clearances, bit
+//! for bit, and the same first collision as sample after sample); a sample with a link inside
+//! it refuses the trajectory. A fingertip fixed to its distal link (a
 //! `chain` or `urdf` finger) turns with the link, so its contact rolls further over the object
 //! than the plan's translating fingertip's; each sample adds that roll to the plan's contact
 //! coordinates ([`super::link_roll`]), and the sample's contacts, fingertips, joints and forces
@@ -153,6 +155,10 @@ struct Sampler<'a> {
     need: (f64, usize, Option<usize>),
     /// The contacts' offsets of fingertips fixed to their links ([`super::link_roll`]).
     roll: super::link_roll::LinkRoll,
+    /// How many fingers of the sample being pushed have their joints, and its pose and
+    /// segment (for the clearance checks owed when a later finger's inverse kinematics fails).
+    solved: usize,
+    at: (Rotation, [f64; 3], Option<usize>),
 }
 
 impl Sampler<'_> {
@@ -175,10 +181,8 @@ impl Sampler<'_> {
         let y = &rolled[..];
         let r = HandModel::orientation(y, r0);
         let p = [y[0], y[1], y[2]];
-        let what = |k: Option<usize>| match k {
-            Some(k) => format!("its fingertip during segment {}", k + 1),
-            None => "its fingertip at the start".into(),
-        };
+        self.solved = 0;
+        let what = sample_what;
         let contact = model.in_contact(y);
         let tips: Vec<[f64; 3]> = (0..nf).map(|i| model.tip_world(y, r0, i)).collect();
         // the outward normal under every finger, world frame
@@ -196,10 +200,14 @@ impl Sampler<'_> {
         }
         let mut forces = Vec::with_capacity(nf);
         let mut targets = Vec::with_capacity(nf);
+        self.at = (r, p, segment);
         for (i, fi) in press.forces.iter().enumerate() {
             let (tip, n) = (tips[i], normals[i]);
             let fw = apply(&r, *fi);
-            self.place_finger(i, tip, &r, p, &what(segment))?;
+            // the joints from the last ones (the clearances are checked after, in parallel:
+            // `clearances`)
+            self.joints[i] = model.inverse(i, tip, Some(&self.joints[i]), &what(segment))?;
+            self.solved = i + 1;
             targets.push((Vector3::from(tip) + Vector3::from(fw) / model.hand.stiffness).into());
             if contact[i] {
                 self.note_cone_use(fw, n);
@@ -207,10 +215,6 @@ impl Sampler<'_> {
             forces.push(fw);
         }
         self.roll.advance(model, &self.joints, y, &r, &contact);
-        let fd = model.fingers_apart(&self.joints, &what(segment))?;
-        self.out.finger_distance = self.out.finger_distance.min(fd);
-        let pc = model.palm_apart_below(&r, p, self.out.palm_clearance, &what(segment))?;
-        self.out.palm_clearance = self.out.palm_clearance.min(pc);
         self.out.samples.push(Sample {
             time,
             t,
@@ -357,31 +361,6 @@ impl Sampler<'_> {
         (Vector3::from(hand.load) + Vector3::from(wl)).into()
     }
 
-    /// Solve finger `i`'s joints for its tip (from its last ones) and check its links clear
-    /// the object.
-    fn place_finger(
-        &mut self,
-        i: usize,
-        tip: [f64; 3],
-        r: &Rotation,
-        p: [f64; 3],
-        what: &str,
-    ) -> Result<(), HandError> {
-        let model = self.model;
-        self.joints[i] = model.inverse(i, tip, Some(&self.joints[i]), what)?;
-        let (d, link) = model.clearance_below(i, &self.joints[i], r, p, self.out.clearance[i]);
-        if d <= 0.0 {
-            return Err(HandError::Collision {
-                finger: model.hand.fingers[i].name.clone(),
-                link,
-                depth: -d,
-                what: what.to_string(),
-            });
-        }
-        self.out.clearance[i] = self.out.clearance[i].min(d);
-        Ok(())
-    }
-
     /// Record how much of its friction cone a held finger's force `fw` uses (normal `n`).
     fn note_cone_use(&mut self, fw: [f64; 3], n: [f64; 3]) {
         let hand = &self.model.hand;
@@ -391,6 +370,126 @@ impl Sampler<'_> {
             let used = ft / (hand.mu * fn_.max(0.0));
             self.out.cone_use = self.out.cone_use.max(used);
         }
+    }
+}
+
+/// Where sampling stopped: the fingers solved at the failing sample, at its pose (only their
+/// links are checked: sampling stopped before the rest).
+struct Partial<'a> {
+    joints: &'a [Vec<f64>],
+    rotation: Rotation,
+    position: [f64; 3],
+    segment: Option<usize>,
+}
+
+/// The least clearances of a chunk of samples, or the first collision in it (sample index).
+type ChunkClearance = Result<(Vec<f64>, f64, f64), (usize, Box<HandError>)>;
+
+/// Every sample's links against the object, the fingers against each other and the palm
+/// against the object ([`HandModel::clearance_below`], [`HandModel::fingers_apart`],
+/// [`HandModel::palm_apart_below`]) — in chunks of samples on every core, each keeping its own
+/// least values (exact below them), so the least of all and the first collision are those of
+/// checking sample after sample. Fills `out`'s clearances or returns that first collision.
+fn clearances(
+    model: &HandModel,
+    out: &mut Trajectory,
+    partial: Option<Partial<'_>>,
+) -> Result<(), HandError> {
+    use rayon::prelude::*;
+    let nf = model.hand.fingers.len();
+    let n = out.samples.len();
+    let chunk = n.div_ceil(4 * rayon::current_num_threads()).max(16);
+    let results: Vec<ChunkClearance> = out
+        .samples
+        .par_chunks(chunk)
+        .enumerate()
+        .map(|(c, samples)| {
+            let mut least = (vec![f64::INFINITY; nf], f64::INFINITY, f64::INFINITY);
+            for (k, x) in samples.iter().enumerate() {
+                let what = sample_what(x.segment);
+                check_sample(model, x, &what, &mut least)
+                    .map_err(|e| (c * chunk + k, Box::new(e)))?;
+            }
+            Ok(least)
+        })
+        .collect();
+    // the first collision, in sample order (chunks are in order, each stops at its first)
+    let mut first: Option<(usize, Box<HandError>)> = None;
+    let mut least = (vec![f64::INFINITY; nf], f64::INFINITY, f64::INFINITY);
+    for r in results {
+        match r {
+            Ok((l, fd, pc)) => {
+                least.0.iter_mut().zip(&l).for_each(|(a, b)| *a = a.min(*b));
+                least.1 = least.1.min(fd);
+                least.2 = least.2.min(pc);
+            }
+            Err((k, e)) => {
+                if first.as_ref().is_none_or(|(j, _)| k < *j) {
+                    first = Some((k, e));
+                }
+            }
+        }
+    }
+    if let Some((_, e)) = first {
+        return Err(*e);
+    }
+    if let Some(p) = partial {
+        let what = sample_what(p.segment);
+        for (i, th) in p.joints.iter().enumerate() {
+            let (d, link) = model.clearance_below(i, th, &p.rotation, p.position, least.0[i]);
+            collision(model, i, d, link, &what)?;
+        }
+    }
+    out.clearance = least.0;
+    out.finger_distance = least.1;
+    out.palm_clearance = least.2;
+    Ok(())
+}
+
+/// Sample `x`'s checks, in the order sampling made them: each finger's links, the fingers
+/// apart, the palm; `least` the chunk's least values so far (lowered here).
+fn check_sample(
+    model: &HandModel,
+    x: &Sample,
+    what: &str,
+    least: &mut (Vec<f64>, f64, f64),
+) -> Result<(), HandError> {
+    for (i, th) in x.joints.iter().enumerate() {
+        let (d, link) = model.clearance_below(i, th, &x.rotation, x.position, least.0[i]);
+        collision(model, i, d, link, what)?;
+        least.0[i] = least.0[i].min(d);
+    }
+    let fd = model.fingers_apart(&x.joints, what)?;
+    least.1 = least.1.min(fd);
+    let pc = model.palm_apart_below(&x.rotation, x.position, least.2, what)?;
+    least.2 = least.2.min(pc);
+    Ok(())
+}
+
+/// A link of finger `i` at distance `d` (inside the object where `d ≤ 0`): refused, naming it.
+fn collision(
+    model: &HandModel,
+    i: usize,
+    d: f64,
+    link: String,
+    what: &str,
+) -> Result<(), HandError> {
+    if d > 0.0 {
+        return Ok(());
+    }
+    Err(HandError::Collision {
+        finger: model.hand.fingers[i].name.clone(),
+        link,
+        depth: -d,
+        what: what.to_string(),
+    })
+}
+
+/// What a sample's errors say where it is.
+fn sample_what(segment: Option<usize>) -> String {
+    match segment {
+        Some(k) => format!("its fingertip during segment {}", k + 1),
+        None => "its fingertip at the start".into(),
     }
 }
 
@@ -474,6 +573,8 @@ pub fn trajectory(
         },
         need: (1.0, 0, None),
         roll: super::link_roll::LinkRoll::new(nf),
+        solved: 0,
+        at: (Rotation::identity(), [0.0; 3], None),
     };
     let f0 = &plan.frames[0];
     let forces0 = frame_forces(f0, nf);
@@ -482,11 +583,28 @@ pub fn trajectory(
         to: &forces0,
         w: 0.0,
     };
-    s.push(0.0, 0.0, None, &frame_state(f0), &f0.r, &blend0)?;
-    let mut time = 0.0;
-    for k in 0..plan.segments.len() {
-        time = s.sample_segment(sys, plan, k, time)?;
+    let sampled = s
+        .push(0.0, 0.0, None, &frame_state(f0), &f0.r, &blend0)
+        .and_then(|()| {
+            let mut time = 0.0;
+            for k in 0..plan.segments.len() {
+                time = s.sample_segment(sys, plan, k, time)?;
+            }
+            Ok(())
+        });
+    // the clearances of every sample taken; where sampling stopped, first those of the
+    // fingers it had solved there — an earlier collision is reported before the failure
+    if let Err(e) = sampled {
+        let partial = Partial {
+            joints: &s.joints[..s.solved],
+            rotation: s.at.0,
+            position: s.at.1,
+            segment: s.at.2,
+        };
+        clearances(model, &mut s.out, Some(partial))?;
+        return Err(e);
     }
+    clearances(model, &mut s.out, None)?;
     let (need, finger, segment) = s.need;
     if need > 1.0 + 1e-9 {
         return Err(load_error(model, need, finger, segment));
