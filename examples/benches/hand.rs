@@ -1,6 +1,7 @@
 //! The egg plan of seed §5 (10 subsegments, force closure checked through Ψ at every segment
 //! end) with generated and with interpreted code, the traced report stage, and a closed
-//! loop's re-plan of the last subsegment from a measured state.
+//! loop's re-plan of the last subsegment from a measured state; the Allegro's plan and joint
+//! trajectory.
 //!
 //! `cargo bench -p strata-examples --bench hand`
 
@@ -108,5 +109,29 @@ fn hands(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, hands);
+/// The Allegro hand from its URDF (examples/hands/allegro/sphere.toml): its 2π plan (traced)
+/// and the plan's joint trajectory at 50 samples a second (4 881 samples: inverse kinematics
+/// one after another, then the links', fingers' and palm's clearances on every core).
+fn allegro(c: &mut Criterion) {
+    let mut g = c.benchmark_group("hand");
+    g.sample_size(10)
+        .warm_up_time(std::time::Duration::from_millis(500))
+        .measurement_time(std::time::Duration::from_secs(5));
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("hands/allegro/sphere.toml");
+    let p = HandPlanner::from_file(&path).unwrap();
+    let task = p.task().unwrap();
+    g.bench_function("allegro_sphere/plan", |b| {
+        b.iter(|| {
+            p.plan_with(&task, &p.settings(), &mut HandData::new(), &mut |_, _| {})
+                .unwrap()
+        })
+    });
+    let plan = p.plan(&task).unwrap();
+    g.bench_function("allegro_sphere/trajectory", |b| {
+        b.iter(|| p.trajectory(&plan, 50.0).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group!(benches, hands, allegro);
 criterion_main!(benches);
