@@ -206,12 +206,17 @@ impl HandModel {
         })
     }
 
-    fn newton_ik(&self, i: usize, target: [f64; 3], mut th: Vec<f64>) -> (f64, Vec<f64>) {
+    /// A world target in finger `i`'s base frame (where its chain's points are).
+    fn in_base(&self, i: usize, target: [f64; 3]) -> [f64; 3] {
         let (r, b) = self.base_frame(i);
-        let local = apply(
+        apply(
             &transpose(&r),
             (Vector3::from(target) - Vector3::from(b)).into(),
-        );
+        )
+    }
+
+    fn newton_ik(&self, i: usize, target: [f64; 3], mut th: Vec<f64>) -> (f64, Vec<f64>) {
+        let local = self.in_base(i, target);
         let k = self.hand.fingers[i].kinematics;
         let nj = th.len();
         let centre = self.limit_centre(k, nj);
@@ -254,11 +259,7 @@ impl HandModel {
     /// Damped Newton on `‖target − tip(θ)‖` with `θ` kept within the joint limits (see
     /// [`HandModel::inverse_within_limits`]).
     fn clamped_ik(&self, i: usize, target: [f64; 3], mut th: Vec<f64>) -> Vec<f64> {
-        let (r, b) = self.base_frame(i);
-        let local = apply(
-            &transpose(&r),
-            (Vector3::from(target) - Vector3::from(b)).into(),
-        );
+        let local = self.in_base(i, target);
         let k = self.hand.fingers[i].kinematics;
         let nj = th.len();
         let limits = self.hand.kinematics[k].limits.clone().unwrap_or_default();
