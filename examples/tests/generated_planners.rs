@@ -81,3 +81,26 @@ fn a_generated_hand_planner_matches_the_run_time_one() {
     assert!((a.mu_max - b.mu_max).abs() < 1e-9);
     assert!(a.rotation_error < 1e-10 && b.rotation_error < 1e-10);
 }
+
+#[test]
+fn the_generated_surface_point_has_the_charts_bits() {
+    // the generated geometry's `surface_point` (the point's nodes alone) against its own
+    // chart and against the run-time tapes, bit for bit
+    let generated = strata_examples::egg_hand::planner();
+    let run_time = planner::hand::HandPlanner::from_file(&spec("egg_hand")).unwrap();
+    let (g, t) = (&generated.model().surface, &run_time.model().surface);
+    let bits = |p: [f64; 3]| p.map(f64::to_bits);
+    for k in 0..200 {
+        let (u, v) = (-1.4 + 0.014 * k as f64, -3.1 + 0.031 * k as f64);
+        assert_eq!(
+            bits(g.point(u, v).into()),
+            bits(g.chart(u, v).0.into()),
+            "at ({u}, {v})"
+        );
+        assert_eq!(
+            bits(g.point(u, v).into()),
+            bits(t.point(u, v).into()),
+            "at ({u}, {v})"
+        );
+    }
+}

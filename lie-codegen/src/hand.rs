@@ -290,6 +290,8 @@ pub(crate) fn hand_items(
     let geo = format_ident!("{}Geometry", crate::type_name(&h.name));
     let surface: Vec<Id> = spec.surface.iter().flatten().copied().collect();
     let (sbody, sops) = function_body(&spec.surface_pool, &surface);
+    // the point alone, for the distance searches (the same nodes, so the same bits)
+    let (cbody, cops) = function_body(&spec.surface_pool, &spec.surface[0]);
     let (mut pops, mut jops) = (OpCount::default(), OpCount::default());
     let mut points = Vec::new();
     let mut jacobians = Vec::new();
@@ -319,6 +321,11 @@ pub(crate) fn hand_items(
             fn surface(&self, u: f64, v: f64, p: &[f64], out: &mut [f64; 9]) {
                 let x = [u, v];
                 #sbody
+            }
+            #[allow(unused_variables, clippy::all)]
+            fn surface_point(&self, u: f64, v: f64, p: &[f64], out: &mut [f64; 3]) {
+                let x = [u, v];
+                #cbody
             }
             #[allow(unused_variables, clippy::all)]
             fn chain_points(&self, k: usize, x: &[f64], p: &[f64], out: &mut [f64]) {
@@ -356,6 +363,7 @@ pub(crate) fn hand_items(
         tokens,
         vec![
             ("surface", sops),
+            ("surface_point", cops),
             ("chain_points", pops),
             ("tip_jacobian", jops),
         ],
