@@ -10,16 +10,18 @@
 //! `R (ċ + r ṅ) = r (ω_l − ω_o) × n`     (`n` the outward normal in the world),
 //!
 //! the contact kinematics of a sphere rolling on a surface (Montana's equations for a spherical
-//! fingertip). Without it a link-fixed fingertip slides by `r |ω_l × n|` against friction, and
-//! friction turns the object by more than the plan: the Allegro's first 18° became 23.6° in
-//! MuJoCo (BENCHMARKS.md).
+//! fingertip). Without it a link-fixed fingertip slides by `r |ω_l × n|` against friction,
+//! and friction turns the object off the plan: the egg on its URDF chains ended its turn 4.00°
+//! off on fingertip servos through the chains, 0.32° with the roll (BENCHMARKS.md).
 //!
 //! [`LinkRoll`] integrates the extra part, `Δ(c + r n) = r Rᵀ (θ_l × n)` for the link's turn
 //! `θ_l` (rotation vector) between two samples, as an offset `(Δu, Δv)` of the contact's
 //! coordinates that the trajectory adds to the plan's while the finger touches. It is solved in
 //! the tangent plane of the fingertip's centre surface `c + r n` (by central differences) and
-//! uses the turn from the previous sample to this one for the next (one sample behind: at 50
-//! samples a second the offset lags by one step's increment). When the finger lifts, its offset
+//! integrated explicitly: each sample's contact is moved by the offset so far plus the last
+//! step's increment as the prediction of this one (the turn is known only once this sample's
+//! joints are; what is left is the change between two steps — 2.8 % of the slip on the egg's
+//! URDF chains, `planner/tests/joint_space.rs`). When the finger lifts, its offset
 //! goes to zero while it rises to half the lift height, so it is placed where the plan places
 //! it. Fingers whose kinematics are tip expressions have no links to turn with (their MuJoCo
 //! fingertips translate): their offset stays zero.
