@@ -27,7 +27,7 @@
 //! fingertips translate): their offset stays zero.
 
 use super::model::HandModel;
-use crate::rotation::{apply, Rotation};
+use crate::rotation::Rotation;
 use nalgebra::{UnitQuaternion, Vector3};
 use strata_spec::chain::JointKind;
 use strata_spec::Hand;
@@ -67,20 +67,21 @@ impl LinkRoll {
     }
 
     /// Advance every finger's offset by its link's turn from the last sample to `joints` (the
-    /// adjusted state `y`, the object's orientation `r`, which fingers touch).
+    /// adjusted state `y`, the object's orientation `r`, the outward normals under the fingers
+    /// in the world, which fingers touch).
     pub fn advance(
         &mut self,
         model: &HandModel,
         joints: &[Vec<f64>],
         y: &[f64],
         r: &Rotation,
+        normals: &[[f64; 3]],
         contact: &[bool],
     ) {
         let lift = model.hand.lift;
         for i in 0..self.offset.len() {
             let s = Hand::finger_state(i);
             let radius = model.hand.fingers[i].radius;
-            let link = model.distal_orientation(i, &joints[i]);
             if !contact[i] || radius <= 0.0 {
                 if y[s + 2].abs() >= 0.5 * lift {
                     self.offset[i] = [0.0; 2];
@@ -89,13 +90,14 @@ impl LinkRoll {
                 self.last[i] = None;
                 continue;
             }
+            let link = model.distal_orientation(i, &joints[i]);
             let (Some(now), Some(before)) = (link, self.last[i]) else {
                 self.last[i] = link;
                 continue;
             };
             let turn = UnitQuaternion::from_rotation_matrix(&(now * before.inverse()));
             let theta = turn.scaled_axis();
-            let n = Vector3::from(apply(r, model.surface(y[s], y[s + 1]).1));
+            let n = Vector3::from(normals[i]);
             let want = r.inverse() * (theta.cross(&n) * radius);
             let [du, dv] = tangent_step(model, y[s], y[s + 1], radius, want);
             self.offset[i][0] += du;

@@ -185,7 +185,6 @@ impl Sampler<'_> {
         let r = HandModel::orientation(y, r0);
         let p = [y[0], y[1], y[2]];
         self.solved = 0;
-        let what = sample_what;
         let contact = model.in_contact(y);
         let tips: Vec<[f64; 3]> = (0..nf).map(|i| model.tip_world(y, r0, i)).collect();
         // the outward normal under every finger, world frame
@@ -204,12 +203,13 @@ impl Sampler<'_> {
         let mut forces = Vec::with_capacity(nf);
         let mut targets = Vec::with_capacity(nf);
         self.at = (r, p, segment);
+        let what = sample_what(segment);
         for (i, fi) in press.forces.iter().enumerate() {
             let (tip, n) = (tips[i], normals[i]);
             let fw = apply(&r, *fi);
             // the joints from the last ones (the clearances are checked after, in parallel:
             // `clearances`)
-            self.joints[i] = model.inverse(i, tip, Some(&self.joints[i]), &what(segment))?;
+            self.joints[i] = model.inverse(i, tip, Some(&self.joints[i]), &what)?;
             self.solved = i + 1;
             targets.push((Vector3::from(tip) + Vector3::from(fw) / model.hand.stiffness).into());
             if contact[i] {
@@ -217,7 +217,8 @@ impl Sampler<'_> {
             }
             forces.push(fw);
         }
-        self.roll.advance(model, &self.joints, y, &r, &contact);
+        self.roll
+            .advance(model, &self.joints, y, &r, &normals, &contact);
         self.out.samples.push(Sample {
             time,
             t,
