@@ -111,7 +111,9 @@ fn compare(c: &mut Criterion) {
         })
     });
     // the floor under the car with two trailers' brackets: their three sin/cos pairs alone (of
-    // θ0, θ0 − θ1, θ1 − θ2), which every evaluation — ours or CasADi's — computes
+    // θ0, θ0 − θ1, θ1 − θ2), which every evaluation computes — by the platform's `sin_cos`
+    // (CasADi's C calls `sin` and `cos`), and by `lie_core::trig` in one call of four lanes,
+    // as the generated code does
     let x: Vec<f64> = (0..5).map(|i| 0.1 + 0.2 * i as f64).collect();
     let mut trig = [0.0; 6];
     g.bench_function("car_two_trailers trig floor", |b| {
@@ -121,6 +123,17 @@ fn compare(c: &mut Criterion) {
                 (trig[2 * k], trig[2 * k + 1]) = a.sin_cos();
             }
             black_box(&mut trig);
+        })
+    });
+    g.bench_function("car_two_trailers trig floor strata", |b| {
+        b.iter(|| {
+            let x = black_box(&x);
+            black_box(lie_core::trig::sin_cos_lanes([
+                x[2],
+                x[2] - x[3],
+                x[3] - x[4],
+                0.0,
+            ]))
         })
     });
     g.finish();

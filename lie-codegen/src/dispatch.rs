@@ -6,8 +6,9 @@
 //!
 //! The two copies compute the same bits: Rust never contracts `a * b + c` into a fused
 //! multiply-add on its own and the kernels call no `mul_add`, so the features only widen the
-//! registers and shorten the instruction encoding; `sin`, `cos` and the other calls go to the
-//! same library functions from both.
+//! registers and shorten the instruction encoding; `sin` and `cos` are `lie_core::trig`'s, inlined
+//! into both (plain `+`, `−`, `×`, so the same bits at any vector width), and the other calls go
+//! to the same library functions from both.
 
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};

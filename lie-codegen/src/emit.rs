@@ -1,12 +1,15 @@
 //! Printing expression DAGs as Rust: one SSA temporary per shared node (the pool is
 //! hash-consed, so common subexpressions across all outputs of a function are computed once),
-//! typed `f64` literals, and operation counts.
+//! typed `f64` literals, and operation counts. Sines and cosines are computed together, the
+//! arguments known at one point of the body in one vector call (`waves`).
 
 use lie_core::expr::{Id, Node, Pool};
 use lie_core::Rational;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 use std::collections::HashMap;
+
+mod waves;
 
 /// Operation counts of one emitted function (after CSE).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -17,7 +20,8 @@ pub struct OpCount {
     pub mul: usize,
     /// Divisions.
     pub div: usize,
-    /// Calls: powi, sqrt, powf, sin, cos, …
+    /// Calls: powi, sqrt, powf, tan, … — a sine and a cosine of one argument together count
+    /// as one call (one `lie_core::trig::sin_cos`).
     pub call: usize,
 }
 
@@ -64,7 +68,8 @@ pub fn function_body(pool: &Pool, outputs: &[Id]) -> (TokenStream, OpCount) {
 /// `x: [[f64; n]; lanes]` into `out: &mut [[f64; outputs.len()]; lanes]`, and its op counts
 /// (per state). Every temporary is an array over the lanes and every operation runs lane by
 /// lane — the same IEEE operations as [`function_body`]'s, so the same bits — which the
-/// compiler turns into vector instructions; calls (`sin`, `cos`, …) stay one per lane.
+/// compiler turns into vector instructions; sines and cosines too (`lie_core::trig`), the
+/// other calls (`tan`, `powf`, …) stay one per lane.
 pub fn lanes_body(pool: &Pool, outputs: &[Id], lanes: usize) -> (TokenStream, OpCount) {
     body(pool, outputs, Some(lanes))
 }
@@ -83,26 +88,28 @@ fn body(pool: &Pool, outputs: &[Id], lanes: Option<usize>) -> (TokenStream, OpCo
         ops.div += 1;
         body.extend(quote!(let #r: f64 = 1.0 / p[#jl];));
     }
-    for id in pool.ids() {
-        if !needed[id.index()] {
-            continue;
-        }
+    for id in pool.ids().filter(|id| needed[id.index()]) {
         if let Some(l) = leaf(pool.node(id), lanes.is_some()) {
             names.insert(id, l);
-            continue;
         }
-        let expr = node_expr(pool, id, &names, &mut ops);
-        let t = format_ident!("t{}", temp);
-        temp += 1;
-        match lanes {
-            None => {
-                body.extend(quote!(let #t: f64 = #expr;));
-                names.insert(id, quote!(#t));
-            }
-            Some(k) => {
-                let k = Literal::usize_unsuffixed(k);
-                body.extend(quote!(let #t: [f64; #k] = ::core::array::from_fn(|l| #expr);));
-                names.insert(id, quote!(#t[l]));
+    }
+    for level in waves::levels(pool, &needed) {
+        ops.call += level.wave.len();
+        waves::emit_wave(&level.wave, lanes, &mut names, &mut body, &mut temp);
+        for id in level.inner {
+            let expr = node_expr(pool, id, &names, &mut ops);
+            let t = format_ident!("t{}", temp);
+            temp += 1;
+            match lanes {
+                None => {
+                    body.extend(quote!(let #t: f64 = #expr;));
+                    names.insert(id, quote!(#t));
+                }
+                Some(k) => {
+                    let k = Literal::usize_unsuffixed(k);
+                    body.extend(quote!(let #t: [f64; #k] = ::core::array::from_fn(|l| #expr);));
+                    names.insert(id, quote!(#t[l]));
+                }
             }
         }
     }

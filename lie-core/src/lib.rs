@@ -46,7 +46,7 @@ pub use algebra::{assoc, basis, bch, lie, lie_series, rational, tree, word};
 pub(crate) use algebra::{exact_int, fxhash};
 pub use coordinates::{coords, poly, poly_lie, synthesis, tensor};
 #[cfg(feature = "systems")]
-pub use systems::{controllability, eval, expr, field, parse, stratified, system, tape};
+pub use systems::{controllability, eval, expr, field, parse, stratified, system, tape, trig};
 
 pub use assoc::Series;
 pub use basis::{Basis, BasisKind, Elem};

@@ -100,11 +100,12 @@ impl Func {
             _ => return None,
         })
     }
-    /// Evaluate.
+    /// Evaluate (`sin` and `cos` by [`crate::trig`], the generated code's own, so the tape and
+    /// generated code give the same bits).
     pub fn apply(self, x: f64) -> f64 {
         match self {
-            Func::Sin => x.sin(),
-            Func::Cos => x.cos(),
+            Func::Sin => crate::trig::sin(x),
+            Func::Cos => crate::trig::cos(x),
             Func::Tan => x.tan(),
             Func::Asin => x.asin(),
             Func::Acos => x.acos(),

@@ -9,3 +9,4 @@ pub mod parse;
 pub mod stratified;
 pub mod system;
 pub mod tape;
+pub mod trig;
