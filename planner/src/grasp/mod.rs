@@ -233,7 +233,9 @@ pub struct FrictionBounds {
 /// the cone programs stop at a relative gap of 1e-9, or where the solver cannot resolve more
 /// — typically a soft grasp whose optimum loads a finger by less than the torsion over the
 /// grasp's size (at torsion 1e-20 times the size: μ*(soft) is then below what forces of that
-/// resolution reach, and the bracket says how far).
+/// resolution reach, and the bracket says how far). Such an open soft bracket never ends above
+/// the point contacts' μ* (τ = 0 is a soft force): its upper end is lowered to it where it is
+/// less, and the method is then the point search's.
 pub fn least_friction_bounds(
     contacts: &[Contact],
     model: ContactModel,
@@ -244,10 +246,17 @@ pub fn least_friction_bounds(
         return Err(GraspError::RankDeficient(rank));
     }
     if conic_path(&sc) {
-        return conic_least_friction(&sc).map(|(lower, upper, _)| FrictionBounds {
+        let (lower, upper, _) = conic_least_friction(&sc)?;
+        let bounds = FrictionBounds {
             lower,
             upper,
             method: Method::Conic,
+        };
+        return Ok(match model {
+            ContactModel::Soft { .. } if upper > lower * (1.0 + conic::GAP) => {
+                no_more_than_point(contacts, bounds)
+            }
+            _ => bounds,
         });
     }
     let exact = |(mu, method): (f64, Method)| FrictionBounds {
@@ -261,6 +270,21 @@ pub fn least_friction_bounds(
         Primal::Unknown => Some(unloaded_limit(&sc)).filter(|u| u.is_finite()),
     };
     dual(&sc, sigma, upper).map(|mu| exact((mu, Method::Dual)))
+}
+
+/// A soft grasp's bracket the cone programs left open, its upper end lowered to the point
+/// contacts' μ* where that is less: a point-contact force (τ = 0) is a soft-finger force, so
+/// `μ*(soft) ≤ μ*(point)` and the point certificate holds for the soft grasp (a soft grasp at
+/// a torsion of 1e-39 of its size left [0.394, 0.569] open, its point μ* 0.394 exact).
+fn no_more_than_point(contacts: &[Contact], soft: FrictionBounds) -> FrictionBounds {
+    match least_friction_bounds(contacts, ContactModel::Point) {
+        Ok(point) if point.upper < soft.upper => FrictionBounds {
+            lower: soft.lower.min(point.upper),
+            upper: point.upper,
+            method: point.method,
+        },
+        _ => soft,
+    }
 }
 
 /// μ* by the dual search alone (what [`least_friction_with`] falls back to; for checks).
