@@ -110,33 +110,115 @@ fn compare(c: &mut Criterion) {
             )
         })
     });
+    // the same at angles past π/4 (θ0 = 2.5, θ0 − θ1 = 1.8, θ1 − θ2 = 1.6), where the sines
+    // and cosines are reduced (`lie_core::trig`); beside `casadi_brackets.py --state
+    // 0.1,0.3,2.5,0.7,-0.9`
+    let wide = [0.1, 0.3, 2.5, 0.7, -0.9];
+    let xs_wide: Vec<f64> = (0..64 * 5)
+        .map(|i| wide[i % 5] + 1e-3 * (i / 5) as f64)
+        .collect();
+    g.bench_function("car_two_trailers k3 generated, wide angles", |b| {
+        b.iter(|| {
+            strata_examples::car_two_trailers_degree3::CarTwoTrailers.extended(
+                black_box(&wide),
+                &p,
+                &mut out,
+            )
+        })
+    });
+    g.bench_function("car_two_trailers k4 generated, wide angles", |b| {
+        b.iter(|| {
+            strata_examples::car_two_trailers::CarTwoTrailers.extended(
+                black_box(&wide),
+                &p,
+                &mut out,
+            )
+        })
+    });
+    g.bench_function("car_two_trailers k3 batch of 64, wide angles", |b| {
+        b.iter(|| {
+            strata_examples::car_two_trailers_degree3::CarTwoTrailers.extended_batch(
+                black_box(&xs_wide),
+                &p,
+                &mut batch,
+            )
+        })
+    });
+    g.bench_function("car_two_trailers k4 batch of 64, wide angles", |b| {
+        b.iter(|| {
+            strata_examples::car_two_trailers::CarTwoTrailers.extended_batch(
+                black_box(&xs_wide),
+                &p,
+                &mut batch,
+            )
+        })
+    });
     // the floor under the car with two trailers' brackets: their three sin/cos pairs alone (of
     // θ0, θ0 − θ1, θ1 − θ2), which every evaluation computes — by the platform's `sin_cos`
     // (CasADi's C calls `sin` and `cos`), and by `lie_core::trig` in one call of four lanes,
     // as the generated code does
     let x: Vec<f64> = (0..5).map(|i| 0.1 + 0.2 * i as f64).collect();
-    let mut trig = [0.0; 6];
-    g.bench_function("car_two_trailers trig floor", |b| {
-        b.iter(|| {
-            let x = black_box(&x);
-            for (k, a) in [x[2], x[2] - x[3], x[3] - x[4]].into_iter().enumerate() {
-                (trig[2 * k], trig[2 * k + 1]) = a.sin_cos();
-            }
-            black_box(&mut trig);
-        })
-    });
-    g.bench_function("car_two_trailers trig floor strata", |b| {
-        b.iter(|| {
-            let x = black_box(&x);
-            black_box(lie_core::trig::sin_cos_lanes([
-                x[2],
-                x[2] - x[3],
-                x[3] - x[4],
-                0.0,
-            ]))
-        })
-    });
+    // the same three pairs by `lie_core::trig`: one `sin_cos_lanes` of four compiled for the
+    // baseline and with AVX2, and three scalar `sin_cos`; at the benchmark state and at wide
+    // angles
+    for (label, x) in [("", x.clone()), (", wide angles", wide.to_vec())] {
+        g.bench_function(format!("car_two_trailers trig floor{label}"), |b| {
+            b.iter(|| black_box(trig_platform(black_box(&x))))
+        });
+        g.bench_function(format!("car_two_trailers trig strata lanes{label}"), |b| {
+            b.iter(|| black_box(trig_lanes(black_box(&x))))
+        });
+        #[cfg(target_arch = "x86_64")]
+        if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") {
+            g.bench_function(format!("car_two_trailers trig strata lanes avx2{label}"), |b| {
+                // SAFETY: the features were detected just above
+                b.iter(|| black_box(unsafe { trig_lanes_avx2(black_box(&x)) }))
+            });
+        }
+        g.bench_function(format!("car_two_trailers trig strata scalar{label}"), |b| {
+            b.iter(|| black_box(trig_scalar(black_box(&x))))
+        });
+    }
     g.finish();
+}
+
+/// The three angles of the car with two trailers' sines and cosines.
+fn angles(x: &[f64]) -> [f64; 3] {
+    [x[2], x[2] - x[3], x[3] - x[4]]
+}
+
+/// Their sines and cosines by the platform's `sin_cos` (what CasADi's C calls).
+#[inline(never)]
+fn trig_platform(x: &[f64]) -> [f64; 6] {
+    let [a, b, c] = angles(x).map(f64::sin_cos);
+    [a.0, a.1, b.0, b.1, c.0, c.1]
+}
+
+/// By `lie_core::trig::sin_cos`, one angle at a time.
+#[inline(never)]
+fn trig_scalar(x: &[f64]) -> [f64; 6] {
+    let [a, b, c] = angles(x).map(lie_core::trig::sin_cos);
+    [a.0, a.1, b.0, b.1, c.0, c.1]
+}
+
+/// By one `lie_core::trig::sin_cos_lanes` of four, as the generated code calls it.
+#[inline(never)]
+fn trig_lanes(x: &[f64]) -> [f64; 6] {
+    let [a, b, c] = angles(x);
+    let (s, k) = lie_core::trig::sin_cos_lanes([a, b, c, 0.0]);
+    [s[0], k[0], s[1], k[1], s[2], k[2]]
+}
+
+/// [`trig_lanes`] compiled with AVX2 and FMA, as the generated code's dispatched copy.
+///
+/// # Safety
+/// The CPU must have AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn trig_lanes_avx2(x: &[f64]) -> [f64; 6] {
+    let [a, b, c] = angles(x);
+    let (s, k) = lie_core::trig::sin_cos_lanes([a, b, c, 0.0]);
+    [s[0], k[0], s[1], k[1], s[2], k[2]]
 }
 
 criterion_group!(benches, compare, plans, scaling);

@@ -6,11 +6,12 @@ brackets listed by `strata hall`, fields from examples/specs/car_two_trailers.to
 [f, g] = Dg f - Df g as in DESIGN.md §2) with CasADi SX, applies CasADi's CSE, generates C,
 compiles it with `gcc -O3 -march=native`, checks its values against strata's generated code
 (`cargo run --release -p strata-examples --example extended_values`) and times one evaluation
-of all brackets (median and least of 7 runs of 2e6 calls).
+of all brackets (median and least of 7 runs of 2e6 calls), at the state 0.1, 0.3, 0.5, 0.7, 0.9 or the one
+given (`--state 0.1,0.3,2.5,0.7,-0.9`: angles past π/4, where sines and cosines are reduced).
 
     pip install casadi
     cargo build --release -p strata-cli -p strata-examples --examples
-    python3 examples/peers/casadi_brackets.py
+    python3 examples/peers/casadi_brackets.py [--state x0,x1,x2,x3,x4]
 """
 import json, os, subprocess, sys, tempfile
 
@@ -83,14 +84,15 @@ static double now(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t);
 int main(void) {
   double x[5], p[2] = {1.0, 1.0}, out[%(nout)d], w[%(nw)d + 1]; long long int iw[%(niw)d + 1];
   const double* arg[2] = {x, p}; double* res[1] = {out};
-  for (int i = 0; i < 5; i++) x[i] = 0.1 + 0.2 * i;
+  const double x0[5] = {%(state)s};
+  for (int i = 0; i < 5; i++) x[i] = x0[i];
   ext(arg, res, iw, w, 0);
   for (int i = 0; i < %(nout)d; i++) printf("%%.17g ", out[i]);
   printf("\n");
   double best[7]; volatile double sink = 0;
   for (int r = 0; r < 7; r++) {
     long n = 2000000; double t0 = now();
-    for (long i = 0; i < n; i++) { x[0] = 0.1 + 1e-12 * (double)(i & 7); ext(arg, res, iw, w, 0); sink += out[i %% %(nout)d]; }
+    for (long i = 0; i < n; i++) { x[0] = x0[0] + 1e-12 * (double)(i & 7); ext(arg, res, iw, w, 0); sink += out[i %% %(nout)d]; }
     best[r] = (now() - t0) / n * 1e9;
   }
   for (int a = 0; a < 7; a++) for (int b = a + 1; b < 7; b++) if (best[b] < best[a]) { double t = best[a]; best[a] = best[b]; best[b] = t; }
@@ -103,7 +105,14 @@ int main(void) {
 def main():
     if not os.path.exists(STRATA) or not os.path.exists(VALUES):
         sys.exit("build first: cargo build --release -p strata-cli -p strata-examples --examples")
-    ours = json.loads(subprocess.check_output([VALUES]))
+    state = "0.1,0.3,0.5,0.7,0.9"
+    if len(sys.argv) == 3 and sys.argv[1] == "--state":
+        state = sys.argv[2]
+    elif len(sys.argv) != 1:
+        sys.exit("usage: casadi_brackets.py [--state x0,x1,x2,x3,x4]")
+    if len(state.split(",")) != 5:
+        sys.exit(f"--state needs five numbers, not {state!r}")
+    ours = json.loads(subprocess.check_output([VALUES, state]))
     x, p = ca.SX.sym("x", 5), ca.SX.sym("p", 2)
     for degree in (3, 4):
         # dense output, n × s column-major like strata's (CasADi writes only structural
@@ -115,7 +124,8 @@ def main():
             cg.add(f)
             cg.generate(d + os.sep)
             with open(os.path.join(d, "h.c"), "w") as h:
-                h.write(HARNESS % {"nout": e.numel(), "nw": f.sz_w(), "niw": f.sz_iw()})
+                h.write(HARNESS % {"nout": e.numel(), "nw": f.sz_w(), "niw": f.sz_iw(),
+                                  "state": state})
             exe = os.path.join(d, "bench")
             subprocess.check_call(["gcc", "-O3", "-march=native", "-o", exe,
                                    os.path.join(d, "h.c"), os.path.join(d, "ext.c"), "-lm"])
@@ -125,7 +135,7 @@ def main():
         err = max(abs(a - b) for a, b in zip(values, want))
         assert len(values) == len(want) and err < 1e-12, (degree, err)
         median, least = lines[1].split()
-        print(f"casadi {ca.__version__} car_two_trailers k{degree}: {len(values)} outputs, "
+        print(f"casadi {ca.__version__} car_two_trailers k{degree} at {state}: {len(values)} outputs, "
               f"{f.n_instructions()} instructions, {median} ns/call median of 7 (least {least}), "
               f"max |casadi - strata| = {err:.1e}")
 

@@ -33,6 +33,15 @@ enum Op {
     },
     Powf(usize, usize),
     Func(Func, usize),
+    /// The sine and cosine of one argument, by one `trig::sin_cos`: the value of slot `sin` and
+    /// of slot `cos`, one of which is this op's own; the other is [`Op::Filled`].
+    SinCos {
+        arg: usize,
+        sin: usize,
+        cos: usize,
+    },
+    /// A value an earlier op wrote (the second of a [`Op::SinCos`] pair).
+    Filled,
     Atan2(usize, usize),
 }
 
@@ -47,6 +56,26 @@ fn c_is_negative(pool: &Pool, id: Id) -> bool {
     matches!(pool.node(id), Node::Mul(c, _) if c.signum() < 0)
 }
 
+/// The arguments whose sine and cosine are both needed: their slots (`sin`, `cos`, in the
+/// order [`Tape::compile`] assigns them, one per needed node) and the node of the pair that comes
+/// first, which computes both ([`crate::trig::sin_cos`], the bits of each alone).
+fn sin_cos_pairs(pool: &Pool, needed: &[bool]) -> HashMap<Id, (usize, usize, Id)> {
+    let mut found: HashMap<Id, [Option<(Id, usize)>; 2]> = HashMap::new();
+    let ids = pool.ids().filter(|id| needed[id.index()]);
+    for (slot, id) in ids.enumerate() {
+        if let Node::Func(f @ (Func::Sin | Func::Cos), a) = pool.node(id) {
+            found.entry(*a).or_default()[usize::from(*f == Func::Cos)] = Some((id, slot));
+        }
+    }
+    found
+        .into_iter()
+        .filter_map(|(a, pair)| match pair {
+            [Some((si, ss)), Some((ci, cs))] => Some((a, (ss, cs, si.min(ci)))),
+            _ => None,
+        })
+        .collect()
+}
+
 /// Compiled straight-line program for a list of outputs.
 #[derive(Clone, Debug)]
 pub struct Tape {
@@ -58,6 +87,7 @@ impl Tape {
     /// Compile the nodes reachable from `outputs`.
     pub fn compile(pool: &Pool, outputs: &[Id]) -> Tape {
         let needed = pool.reachable(outputs);
+        let pairs = sin_cos_pairs(pool, &needed);
         let mut slot: HashMap<Id, usize> = HashMap::new();
         let mut ops = Vec::new();
         for id in pool.ids() {
@@ -109,7 +139,15 @@ impl Tape {
                     }
                 }
                 Node::Powf(a, b) => Op::Powf(s(a), s(b)),
-                Node::Func(f, a) => Op::Func(*f, s(a)),
+                Node::Func(f, a) => match pairs.get(a) {
+                    Some(&(sin, cos, first)) if first == id => Op::SinCos {
+                        arg: s(a),
+                        sin,
+                        cos,
+                    },
+                    Some(_) if matches!(f, Func::Sin | Func::Cos) => Op::Filled,
+                    _ => Op::Func(*f, s(a)),
+                },
                 Node::Atan2(y, x) => Op::Atan2(s(y), s(x)),
             };
             slot.insert(id, ops.len());
@@ -198,6 +236,17 @@ impl Tape {
                 }
                 Op::Powf(a, b) => v[*a].powf(v[*b]),
                 Op::Func(f, a) => f.apply(v[*a]),
+                Op::SinCos { arg, sin, cos } => {
+                    let (sv, cv) = crate::trig::sin_cos(v[*arg]);
+                    if *sin == i {
+                        v[*cos] = cv;
+                        sv
+                    } else {
+                        v[*sin] = sv;
+                        cv
+                    }
+                }
+                Op::Filled => v[i],
                 Op::Atan2(y, x) => v[*y].atan2(v[*x]),
             };
         }

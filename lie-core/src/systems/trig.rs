@@ -72,7 +72,9 @@ const C6: f64 = -1.1359647557788195e-11;
 /// `(sin x, cos x)`.
 #[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    if within(x) {
+    if small(x) {
+        (kernel_sin(x, 0.0), kernel_cos(x, 0.0))
+    } else if within(x) {
         reduced(x)
     } else {
         (x.sin(), x.cos())
@@ -82,6 +84,9 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 /// `sin x`: the bits of [`sin_cos`]`(x).0`, with only the kernel its quadrant selects.
 #[inline]
 pub fn sin(x: f64) -> f64 {
+    if small(x) {
+        return kernel_sin(x, 0.0);
+    }
     if !within(x) {
         return x.sin();
     }
@@ -97,6 +102,9 @@ pub fn sin(x: f64) -> f64 {
 /// `cos x`: the bits of [`sin_cos`]`(x).1`, with only the kernel its quadrant selects.
 #[inline]
 pub fn cos(x: f64) -> f64 {
+    if small(x) {
+        return kernel_cos(x, 0.0);
+    }
     if !within(x) {
         return x.cos();
     }
@@ -110,18 +118,27 @@ pub fn cos(x: f64) -> f64 {
 }
 
 /// `(sin xₗ, cos xₗ)` for every lane `l`, each the bits of [`sin_cos`]`(xₗ)`; branch-free over
-/// the lanes (vector instructions) unless a lane is beyond [`REDUCED_LIMIT`] or not finite.
+/// the lanes (vector instructions): the kernels alone when every lane is below π/4 (0.78),
+/// the reduction too otherwise, and the platform's functions for a lane beyond
+/// [`REDUCED_LIMIT`] or not finite.
 #[inline(always)]
 pub fn sin_cos_lanes<const L: usize>(x: [f64; L]) -> ([f64; L], [f64; L]) {
     let mut s = [0.0; L];
     let mut c = [0.0; L];
+    // bitwise ors, not `all`: one vector compare instead of a branch per lane
+    let (mut large, mut beyond) = (false, false);
+    for v in x {
+        large |= !small(v);
+        beyond |= !within(v);
+    }
+    if !large {
+        for l in 0..L {
+            (s[l], c[l]) = (kernel_sin(x[l], 0.0), kernel_cos(x[l], 0.0));
+        }
+        return (s, c);
+    }
     for l in 0..L {
         (s[l], c[l]) = reduced(x[l]);
-    }
-    // a bitwise or, not `all`: one vector compare instead of a branch per lane
-    let mut beyond = false;
-    for v in x {
-        beyond |= !within(v);
     }
     if beyond {
         for l in 0..L {
@@ -131,6 +148,17 @@ pub fn sin_cos_lanes<const L: usize>(x: [f64; L]) -> ([f64; L], [f64; L]) {
         }
     }
     (s, c)
+}
+
+/// Below this magnitude `x · 2/π` rounds to `n = 0` (it is below 0.4966), where the reduction
+/// gives `y₀ = x`, `y₁ = +0` and the first quadrant exactly (every product with `n` is `+0`
+/// and every difference exact): it is skipped, the same bits (tested), half the work.
+const UNREDUCED: f64 = 0.78;
+
+/// Whether `|x| < UNREDUCED` (false for NaN): no reduction needed.
+#[inline(always)]
+fn small(x: f64) -> bool {
+    x.abs() < UNREDUCED
 }
 
 /// Whether `x` is reduced here: `|x| ≤ REDUCED_LIMIT` (false for NaN).

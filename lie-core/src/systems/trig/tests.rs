@@ -91,6 +91,27 @@ fn within_one_ulp_next_to_the_multiples_of_a_quarter_turn() {
 }
 
 #[test]
+fn below_a_quarter_turn_the_skipped_reduction_changes_no_bit() {
+    let mut rng = Rng(7);
+    let args = (0..200_000).map(|_| 1.6 * (rng.next() - 0.5)).chain([
+        0.0,
+        -0.0,
+        f64::from_bits(1),
+        UNREDUCED.next_down(),
+        -UNREDUCED.next_down(),
+    ]);
+    for x in args {
+        let (s, c) = reduced(x);
+        let (s1, c1) = sin_cos(x);
+        assert_eq!(
+            (s.to_bits(), c.to_bits()),
+            (s1.to_bits(), c1.to_bits()),
+            "{x:e}"
+        );
+    }
+}
+
+#[test]
 fn zeros_keep_their_sign_and_the_rest_goes_to_the_platform() {
     assert_eq!(sin(0.0).to_bits(), 0.0f64.to_bits());
     assert_eq!(sin(-0.0).to_bits(), (-0.0f64).to_bits());
@@ -110,7 +131,9 @@ fn zeros_keep_their_sign_and_the_rest_goes_to_the_platform() {
 fn every_lane_gives_the_bits_of_one_argument_alone() {
     fn check<const L: usize>(rng: &mut Rng) {
         for round in 0..2_000 {
+            // every third round all lanes below a quarter turn (the kernels alone)
             let x: [f64; L] = std::array::from_fn(|l| match (round + l) % 9 {
+                _ if round % 3 == 0 => 1.56 * (rng.next() - 0.5),
                 0 => 3.0 * REDUCED_LIMIT * (rng.next() - 0.5),
                 1 if round % 5 == 0 => f64::NAN,
                 _ => 20.0 * (rng.next() - 0.5),
