@@ -170,10 +170,13 @@ fn compare(c: &mut Criterion) {
         });
         #[cfg(target_arch = "x86_64")]
         if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") {
-            g.bench_function(format!("car_two_trailers trig strata lanes avx2{label}"), |b| {
-                // SAFETY: the features were detected just above
-                b.iter(|| black_box(unsafe { trig_lanes_avx2(black_box(&x)) }))
-            });
+            g.bench_function(
+                format!("car_two_trailers trig strata lanes avx2{label}"),
+                |b| {
+                    // SAFETY: the features were detected just above
+                    b.iter(|| black_box(unsafe { trig_lanes_avx2(black_box(&x)) }))
+                },
+            );
         }
         g.bench_function(format!("car_two_trailers trig strata scalar{label}"), |b| {
             b.iter(|| black_box(trig_scalar(black_box(&x))))
