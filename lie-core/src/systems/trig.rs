@@ -23,10 +23,11 @@
 //! Accuracy: within one unit in the last place of the platform's `sin`/`cos` (glibc's, correctly
 //! rounded in practice), tested at four million arguments across the range and log-uniform
 //! down to subnormals, and at the doubles next to 28 000 multiples of π/2 (`tests` below); on
-//! [−10, 10] 97 % of the results are the platform's bits. Speed (this machine, release, one
-//! `sin_cos` per number over 4 096 numbers): the platform's 20.3 ns, [`sin_cos`] 15.6 ns,
-//! [`sin_cos_lanes`] in a kernel compiled with AVX2 4.1 ns, at the x86-64 baseline (SSE2)
-//! 8.6 ns.
+//! [−10, 10] 97 % of the results are the platform's bits. Speed: below π/4 the reduction is
+//! skipped (it would give `y = x` exactly); the three pairs of the car with two trailers take
+//! ~14–23 ns in one four-lane call compiled with AVX2 against ~35–60 ns by the platform, but a
+//! scalar call past π/4 is slower than glibc's (`cargo bench -p strata-examples --bench
+//! generated -- trig`; BENCHMARKS.md).
 //!
 //! ```
 //! use lie_core::trig;
