@@ -85,37 +85,37 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 /// `sin x`: the bits of [`sin_cos`]`(x).0`, with only the kernel its quadrant selects.
 #[inline]
 pub fn sin(x: f64) -> f64 {
-    if small(x) {
-        return kernel_sin(x, 0.0);
-    }
-    if !within(x) {
-        return x.sin();
-    }
-    let (y0, y1, quadrant) = reduce(x);
-    let a = if quadrant & 1 == 1 {
-        kernel_cos(y0, y1)
-    } else {
-        kernel_sin(y0, y1)
-    };
-    f64::from_bits(a.to_bits() ^ ((quadrant & 2) << 62))
+    one_of_pair(x, 0)
 }
 
 /// `cos x`: the bits of [`sin_cos`]`(x).1`, with only the kernel its quadrant selects.
 #[inline]
 pub fn cos(x: f64) -> f64 {
+    one_of_pair(x, 1)
+}
+
+/// `sin x` (`shift` 0) or `cos x = sin(x + π/2)` (`shift` 1: the quadrant one further on).
+#[inline(always)]
+fn one_of_pair(x: f64, shift: u64) -> f64 {
+    let cosine = shift == 1;
     if small(x) {
-        return kernel_cos(x, 0.0);
+        return if cosine {
+            kernel_cos(x, 0.0)
+        } else {
+            kernel_sin(x, 0.0)
+        };
     }
     if !within(x) {
-        return x.cos();
+        return if cosine { x.cos() } else { x.sin() };
     }
     let (y0, y1, quadrant) = reduce(x);
-    let b = if quadrant & 1 == 1 {
-        kernel_sin(y0, y1)
-    } else {
+    let q = quadrant + shift;
+    let a = if q & 1 == 1 {
         kernel_cos(y0, y1)
+    } else {
+        kernel_sin(y0, y1)
     };
-    f64::from_bits(b.to_bits() ^ (((quadrant + 1) & 2) << 62))
+    f64::from_bits(a.to_bits() ^ ((q & 2) << 62))
 }
 
 /// `(sin xₗ, cos xₗ)` for every lane `l`, each the bits of [`sin_cos`]`(xₗ)`; branch-free over
