@@ -9,7 +9,7 @@ Perturbations: `nominal`; `friction` (every contact's μ × 0.6) and `friction0.
 `mass+50%` and `mass-50%` (the object's mass and inertia scaled, the plan's load unchanged);
 `push` (a force of 20 % of the squeeze on the object for 0.1 s at a random time in the first
 5 s, in a random direction); `noise` (the measured pose seen with 0.2° and 0.2 % of the size of
-normal noise every cycle). Success: every subsegment
+normal noise every cycle); `friction&mass+50%` (both at once). Success: every subsegment
 reached (no re-plan refused) within `--tolerance` degrees (default 1) at each subsegment end.
 """
 
@@ -25,7 +25,8 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(__file__))
 import closed_loop  # noqa: E402
 
-PERTURBATIONS = ["nominal", "friction", "friction0.8", "mass+50%", "mass-50%", "push", "noise"]
+PERTURBATIONS = ["nominal", "friction", "friction0.8", "mass+50%", "mass-50%", "push", "noise",
+                 "friction&mass+50%"]
 
 
 # the pose noise of `noise`: degrees, and a fraction of the object's size (normal, every cycle)
@@ -56,12 +57,12 @@ def trial(args):
         q = m.qpos0.copy()
         q[:3] += rng.normal(size=3) * 0.003 * size
         m.qpos0[:] = q
-        if kind == "friction":
+        if kind in ("friction", "friction&mass+50%"):
             m.geom_friction[:, 0] *= 0.6
         if kind == "friction0.8":
             m.geom_friction[:, 0] *= 0.8
-        if kind in ("mass+50%", "mass-50%"):
-            f = 1.5 if kind == "mass+50%" else 0.5
+        if kind in ("mass+50%", "mass-50%", "friction&mass+50%"):
+            f = 0.5 if kind == "mass-50%" else 1.5
             m.body_mass[body] *= f
             m.body_inertia[body] *= f
         state["push_at"] = rng.uniform(1.0, 5.0)

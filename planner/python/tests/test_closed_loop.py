@@ -1,6 +1,7 @@
 """The closed-loop example (examples/replay/closed_loop.py) in MuJoCo: the egg with its weight,
 pose feedback at 50 Hz and a re-plan at every subsegment end, within 1° at every subsegment end
-— as planned, and with the object 50 % heavier than planned."""
+— as planned, and with the object 50 % heavier than planned; and the egg with its fingers
+spread for the load (egg_loaded_spread.toml) with the contacts' friction at 0.6 × the spec's."""
 
 import sys
 
@@ -43,3 +44,15 @@ def test_the_loaded_egg_on_joint_servos_follows_its_plan(closed_loop, root, tmp_
     errors = closed_loop(spec, tmp_path / "mj")
     assert len(errors) == 3
     assert max(errors) < 1.5, errors
+
+
+def test_the_spread_egg_is_held_at_six_tenths_of_its_friction(closed_loop, root, tmp_path):
+    # every three-finger grasp of this layout needs μ* ≤ 0.312, below 0.6 × 0.7 = 0.42 (with
+    # the seed's diagonal layout, egg_loaded.toml, 0.428: dropped at this friction)
+    def slippery(m):
+        m.geom_friction[:, 0] *= 0.6
+
+    spec = root / "examples" / "specs" / "egg_loaded_spread.toml"
+    errors = closed_loop(spec, tmp_path, edit=slippery)
+    assert len(errors) == 3
+    assert max(errors) < 1.0, errors
