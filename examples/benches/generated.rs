@@ -87,77 +87,37 @@ fn compare(c: &mut Criterion) {
         });
     }
     // a batch of 64 states through `extended_batch` (four per step in vector lanes): divide by
-    // 64 for the time per state
-    let xs: Vec<f64> = (0..64 * 5)
-        .map(|i| 0.1 + 0.2 * (i % 5) as f64 + 1e-3 * (i / 5) as f64)
-        .collect();
-    let mut batch = vec![0.0; 64 * 5 * 8];
-    g.bench_function("car_two_trailers k3 batch of 64", |b| {
-        b.iter(|| {
-            strata_examples::car_two_trailers_degree3::CarTwoTrailers.extended_batch(
-                black_box(&xs),
-                &p,
-                &mut batch,
-            )
-        })
-    });
-    g.bench_function("car_two_trailers k4 batch of 64", |b| {
-        b.iter(|| {
-            strata_examples::car_two_trailers::CarTwoTrailers.extended_batch(
-                black_box(&xs),
-                &p,
-                &mut batch,
-            )
-        })
-    });
-    // the same at angles past π/4 (θ0 = 2.5, θ0 − θ1 = 1.8, θ1 − θ2 = 1.6), where the sines
-    // and cosines are reduced (`lie_core::trig`); beside `casadi_brackets.py --state
-    // 0.1,0.3,2.5,0.7,-0.9`
+    // 64 for the time per state; then one call and the batch at angles past π/4 (θ0 = 2.5,
+    // θ0 − θ1 = 1.8, θ1 − θ2 = 1.6), where the sines and cosines are reduced
+    // (`lie_core::trig`), beside `casadi_brackets.py --state 0.1,0.3,2.5,0.7,-0.9`
     let wide = [0.1, 0.3, 2.5, 0.7, -0.9];
-    let xs_wide: Vec<f64> = (0..64 * 5)
-        .map(|i| wide[i % 5] + 1e-3 * (i / 5) as f64)
-        .collect();
-    g.bench_function("car_two_trailers k3 generated, wide angles", |b| {
-        b.iter(|| {
-            strata_examples::car_two_trailers_degree3::CarTwoTrailers.extended(
-                black_box(&wide),
-                &p,
-                &mut out,
-            )
-        })
-    });
-    g.bench_function("car_two_trailers k4 generated, wide angles", |b| {
-        b.iter(|| {
-            strata_examples::car_two_trailers::CarTwoTrailers.extended(
-                black_box(&wide),
-                &p,
-                &mut out,
-            )
-        })
-    });
-    g.bench_function("car_two_trailers k3 batch of 64, wide angles", |b| {
-        b.iter(|| {
-            strata_examples::car_two_trailers_degree3::CarTwoTrailers.extended_batch(
-                black_box(&xs_wide),
-                &p,
-                &mut batch,
-            )
-        })
-    });
-    g.bench_function("car_two_trailers k4 batch of 64, wide angles", |b| {
-        b.iter(|| {
-            strata_examples::car_two_trailers::CarTwoTrailers.extended_batch(
-                black_box(&xs_wide),
-                &p,
-                &mut batch,
-            )
-        })
-    });
-    // the floor under the car with two trailers' brackets: their three sin/cos pairs alone (of
-    // θ0, θ0 − θ1, θ1 − θ2), which every evaluation computes — by the platform's `sin_cos`
-    // (CasADi's C calls `sin` and `cos`), and by `lie_core::trig` in one call of four lanes,
-    // as the generated code does
-    let x: Vec<f64> = (0..5).map(|i| 0.1 + 0.2 * i as f64).collect();
+    let states = |x: &[f64]| -> Vec<f64> {
+        (0..64 * 5)
+            .map(|i| x[i % 5] + 1e-3 * (i / 5) as f64)
+            .collect()
+    };
+    let mut batch = vec![0.0; 64 * 5 * 8];
+    let cars: [(&str, &dyn SystemEval); 2] = [
+        (
+            "k3",
+            &strata_examples::car_two_trailers_degree3::CarTwoTrailers,
+        ),
+        ("k4", &strata_examples::car_two_trailers::CarTwoTrailers),
+    ];
+    for (label, at) in [("", &x[..]), (", wide angles", &wide[..])] {
+        let xs = states(at);
+        for (k, car) in cars {
+            // one call at the benchmark state is `{k} generated` above
+            if !label.is_empty() {
+                g.bench_function(format!("car_two_trailers {k} generated{label}"), |b| {
+                    b.iter(|| car.extended(black_box(at), &p, &mut out))
+                });
+            }
+            g.bench_function(format!("car_two_trailers {k} batch of 64{label}"), |b| {
+                b.iter(|| car.extended_batch(black_box(&xs), &p, &mut batch))
+            });
+        }
+    }
     // the same three pairs by `lie_core::trig`: one `sin_cos_lanes` of four compiled for the
     // baseline and with AVX2, and three scalar `sin_cos`; at the benchmark state and at wide
     // angles

@@ -74,7 +74,7 @@ const C6: f64 = -1.1359647557788195e-11;
 #[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     if small(x) {
-        (kernel_sin(x, 0.0), kernel_cos(x, 0.0))
+        unreduced(x)
     } else if within(x) {
         reduced(x)
     } else {
@@ -134,7 +134,7 @@ pub fn sin_cos_lanes<const L: usize>(x: [f64; L]) -> ([f64; L], [f64; L]) {
     }
     if !large {
         for l in 0..L {
-            (s[l], c[l]) = (kernel_sin(x[l], 0.0), kernel_cos(x[l], 0.0));
+            (s[l], c[l]) = unreduced(x[l]);
         }
         return (s, c);
     }
@@ -166,6 +166,12 @@ fn small(x: f64) -> bool {
 #[inline(always)]
 fn within(x: f64) -> bool {
     x.abs() <= REDUCED_LIMIT
+}
+
+/// Steps 2–3 for `|x| < UNREDUCED`: the kernels at `y = x`, the first quadrant.
+#[inline(always)]
+fn unreduced(x: f64) -> (f64, f64) {
+    (kernel_sin(x, 0.0), kernel_cos(x, 0.0))
 }
 
 /// Steps 1–3 of the module's method for `|x| ≤ REDUCED_LIMIT` (meaningless bits beyond).
