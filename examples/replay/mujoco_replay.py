@@ -58,7 +58,10 @@ def replay(directory, gravity=None, settle=0.5):
     object_body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "object")
     object_geom = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "object")
     finger_geoms = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f) for f in fingers]
-    size = float(np.max(np.linalg.norm(model.mesh_vert, axis=1)))
+    # the object's own mesh (the hand's hulls are meshes too)
+    mesh = model.geom_dataid[object_geom]
+    start, count = model.mesh_vertadr[mesh], model.mesh_vertnum[mesh]
+    size = float(np.max(np.linalg.norm(model.mesh_vert[start:start + count], axis=1)))
     time = rows[:, col["time"]]
     plan_q = rows[:, [col[c] for c in ("qw", "qx", "qy", "qz")]]
     plan_p = rows[:, [col[c] for c in ("px", "py", "pz")]]

@@ -50,7 +50,8 @@ def trial(args):
     state = {}
 
     def edit(m):
-        size = float(np.max(np.linalg.norm(m.mesh_vert, axis=1)))
+        g = m.geom_dataid[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "object")]
+        size = float(np.max(np.linalg.norm(m.mesh_vert[m.mesh_vertadr[g]:m.mesh_vertadr[g] + m.mesh_vertnum[g]], axis=1)))
         state["size"] = size
         body = m.body("object").id
         # the start placed off the plan: the object's free joint, seeded

@@ -171,7 +171,11 @@ fn finger(x: &Finger) -> TokenStream {
         None => quote!(None),
     };
     let radius = f(x.radius);
-    quote!(::planner::hand::Finger { name: #n.to_string(), kinematics: #k, base: #b, rpy: #y, ray: #r, guess: #g, radius: #radius })
+    let fit = option(x.tip_fit.as_ref(), |t| {
+        let (c, r, d) = (f3(t.centre), f(t.radius), f(t.deviation));
+        quote!(::planner::hand::TipFit { centre: #c, radius: #r, deviation: #d })
+    });
+    quote!(::planner::hand::Finger { name: #n.to_string(), kinematics: #k, base: #b, rpy: #y, ray: #r, guess: #g, radius: #radius, tip_fit: #fit })
 }
 
 fn task(t: &Task) -> TokenStream {

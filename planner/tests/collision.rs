@@ -239,3 +239,116 @@ fn each_fingertip_has_its_own_radius() {
         "{err}"
     );
 }
+
+/// A binary STL whose vertices are `points` (three to a facet; a hull needs only the points).
+fn points_stl(points: &[[f32; 3]]) -> Vec<u8> {
+    let mut p = points.to_vec();
+    while p.len() % 3 != 0 {
+        p.push(points[0]);
+    }
+    let mut b = vec![0u8; 80];
+    b.extend((p.len() as u32 / 3).to_le_bytes());
+    for t in p.chunks(3) {
+        b.extend([0u8; 12]);
+        for v in t {
+            for x in v {
+                b.extend(x.to_le_bytes());
+            }
+        }
+        b.extend([0u8; 2]);
+    }
+    b
+}
+
+/// A fingertip mesh of the thumb's last link: a cylinder of radius `r` along z from the joint
+/// to `z = l`, closed by a hemisphere there (in millimetres).
+fn fingertip_points(r: f32, l: f32) -> Vec<[f32; 3]> {
+    let mut p = Vec::new();
+    for i in 0..48 {
+        let a = std::f32::consts::TAU * i as f32 / 48.0;
+        for j in 0..=8 {
+            p.push([r * a.cos(), r * a.sin(), l * j as f32 / 8.0]);
+        }
+        for j in 1..=12 {
+            let b = std::f32::consts::FRAC_PI_2 * j as f32 / 12.0;
+            p.push([r * b.cos() * a.cos(), r * b.cos() * a.sin(), l + r * b.sin()]);
+        }
+    }
+    p
+}
+
+/// The thumb's last link `link_15.0` given a fingertip mesh (radius 12 mm, its end centred where
+/// the URDF's tip sphere is, 42.3 mm out), and the thumb's `tip_link` that link.
+fn mesh_thumb(name: &str, points: &[[f32; 3]]) -> PathBuf {
+    let path = variant(
+        name,
+        &|s| s.replace("tip_link = \"link_15.0_tip\"", "tip_link = \"link_15.0\""),
+        &|u| {
+            u.replacen(
+                "<collision><origin xyz=\"0 0 0.02115\" rpy=\"0 0 0\"/><geometry><box size=\"0.0196 0.0275 0.0423\"/></geometry></collision>",
+                "<collision><geometry><mesh filename=\"thumb_tip.stl\" scale=\"0.001 0.001 0.001\"/></geometry></collision>",
+                1,
+            )
+        },
+    );
+    std::fs::write(path.with_file_name("thumb_tip.stl"), points_stl(points)).unwrap();
+    path
+}
+
+#[test]
+fn a_mesh_fingertip_gets_a_fitted_sphere() {
+    // the thumb touches with its last link's mesh: its fingertip sphere is fitted to the
+    // mesh's rounded end — the URDF's own tip sphere, to the mesh's faceting — and plans
+    let path = mesh_thumb("fitted_tip", &fingertip_points(12.0, 42.3));
+    let spec = HandSpec::from_file(&path).unwrap();
+    let thumb = &spec.hand.fingers[3];
+    let fit = thumb.tip_fit.as_ref().expect("the thumb's tip is fitted");
+    assert!((fit.radius - 0.012).abs() < 2e-4, "{fit:?}");
+    for (c, e) in fit.centre.iter().zip([0.0, 0.0, 0.0423]) {
+        assert!((c - e).abs() < 3e-4, "{fit:?}");
+    }
+    assert!(fit.deviation < 3e-4, "{fit:?}");
+    assert_eq!(thumb.radius, fit.radius);
+    assert!(spec.hand.fingers[..3].iter().all(|f| f.tip_fit.is_none()));
+    let p = HandPlanner::from_spec(&spec).unwrap();
+    let plan = p.plan(&p.task().unwrap()).unwrap();
+    assert!(plan.rotation_error < 1e-9, "{}", plan.rotation_error);
+    // in MuJoCo the thumb touches with its own mesh; the planner's sphere is only shown
+    let traj = p.trajectory(&plan, 5.0).unwrap();
+    let xml = planner::hand::mjcf::model_xml(p.model(), &traj).unwrap();
+    assert!(xml.contains("<geom name=\"thumb\" type=\"mesh\""), "the thumb's mesh touches");
+    assert!(xml.contains("name=\"thumb_planned\" contype=\"0\" conaffinity=\"0\""));
+    assert!(xml.contains("<geom name=\"index\" type=\"sphere\""));
+}
+
+#[test]
+fn a_flat_fingertip_is_refused_by_name() {
+    // a box-ended link is not like a sphere at its end: the error names the finger and link
+    let corners: Vec<[f32; 3]> = (0..8)
+        .map(|k| {
+            let s = |i: usize, h: f32| if k >> i & 1 == 1 { h } else { -h };
+            [s(0, 12.0), s(1, 12.0), 21.15 + s(2, 21.15)]
+        })
+        .collect();
+    let path = mesh_thumb("flat_tip", &corners);
+    let err = HandSpec::from_file(&path).unwrap_err().to_string();
+    assert!(
+        err.contains("finger `thumb` tip_link")
+            && err.contains("link `link_15.0` has no collision sphere")
+            && err.contains("not like a sphere"),
+        "{err}"
+    );
+    // with the contact point and radius given, the same link plans
+    let given = variant(
+        "flat_tip_given",
+        &|s| {
+            s.replace(
+                "tip_link = \"link_15.0_tip\"",
+                "tip_link = \"link_15.0\"\ncontact = [0.0, 0.0, 0.0423]\nradius = 0.012",
+            )
+        },
+        &|u| u,
+    );
+    let spec = HandSpec::from_file(&given).unwrap();
+    assert!(spec.hand.fingers[3].tip_fit.is_none());
+}

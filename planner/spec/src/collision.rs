@@ -163,6 +163,39 @@ impl Shape {
         }
     }
 
+    /// The support function `h(n) = max { n · x : x in the shape }` for a direction `n` in
+    /// the frame the shape is given in: how far the shape reaches along `n` (for a unit `n`,
+    /// the distance from the origin to its supporting plane with normal `n`).
+    ///
+    /// ```
+    /// use strata_spec::collision::{Geometry, Shape};
+    /// let ball = Shape { rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+    ///     xyz: [0.0, 0.0, 2.0], geometry: Geometry::Sphere { radius: 0.5 } };
+    /// assert_eq!(ball.support([0.0, 0.0, 1.0]), 2.5);
+    /// assert_eq!(ball.support([1.0, 0.0, 0.0]), 0.5);
+    /// ```
+    pub fn support(&self, n: [f64; 3]) -> f64 {
+        let r = &self.rotation;
+        // n in the shape's own frame: Rᵀ n
+        let m: [f64; 3] = std::array::from_fn(|j| (0..3).map(|i| r[i][j] * n[i]).sum());
+        let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        let own = match &self.geometry {
+            Geometry::Box { size } => (0..3).map(|k| 0.5 * size[k] * m[k].abs()).sum(),
+            Geometry::Cylinder { radius, length } => {
+                radius * m[0].hypot(m[1]) + 0.5 * length * m[2].abs()
+            }
+            Geometry::Sphere { radius } => radius * dot(m, m).sqrt(),
+            Geometry::Capsule { radius, length } => {
+                radius * dot(m, m).sqrt() + 0.5 * length * m[2].abs()
+            }
+            Geometry::Hull { points } => points
+                .iter()
+                .map(|p| dot(*p, m))
+                .fold(f64::NEG_INFINITY, f64::max),
+        };
+        dot(self.xyz, n) + own
+    }
+
     /// The radius of a sphere about the shape's origin that holds it.
     pub fn bounding_radius(&self) -> f64 {
         let norm = |p: [f64; 3]| p.iter().map(|v| v * v).sum::<f64>().sqrt();
@@ -245,6 +278,9 @@ pub fn read_mesh_points(
 
 /// An STL's vertices: binary when the length matches its facet count, ASCII otherwise.
 fn stl_points(b: &[u8]) -> Result<Vec<[f64; 3]>, String> {
+    if b.is_empty() {
+        return Err("the file is empty (a mesh that was not downloaded, e.g. a Git LFS file not pulled?)".into());
+    }
     if b.len() >= 84 {
         let n = u32::from_le_bytes([b[80], b[81], b[82], b[83]]) as usize;
         if n.checked_mul(50).and_then(|m| m.checked_add(84)) == Some(b.len()) {
@@ -316,6 +352,8 @@ mod tests {
         assert_eq!(p[3], [0.0, 0.0, 0.001]);
         let err = read_mesh_points(&b[..100], "a.stl", [1.0; 3]).unwrap_err();
         assert!(err.contains("neither a binary STL"), "{err}");
+        let err = read_mesh_points(b"", "m.stl", [1.0; 3]).unwrap_err();
+        assert!(err.contains("the file is empty"), "{err}");
     }
 
     #[test]

@@ -178,6 +178,9 @@ struct RawFinger {
     ray: [f64; 3],
     #[serde(default)]
     guess: Option<Vec<f64>>,
+    /// The fingertip sphere fitted to the tip link (set while the hand is expanded).
+    #[serde(skip)]
+    tip_fit: Option<crate::tip_sphere::TipFit>,
 }
 
 #[derive(Deserialize)]
@@ -268,6 +271,10 @@ pub struct Finger {
     pub guess: Option<Vec<f64>>,
     /// Fingertip radius `r ≥ 0` ([`Hand::radius`] unless the finger or its tip link gives one).
     pub radius: f64,
+    /// Where the fingertip sphere was fitted to the tip link's collision shapes (a URDF tip
+    /// link without a sphere, [`crate::tip_sphere`]): the fit, whose centre is the contact
+    /// point and whose radius is `radius` unless the finger gives one.
+    pub tip_fit: Option<crate::tip_sphere::TipFit>,
 }
 
 /// A parsed, checked hand spec: the numeric [`Hand`] and the expressions of its surface and

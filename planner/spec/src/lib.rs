@@ -11,6 +11,7 @@
 //! | hand specs: object surface, fingers, contact model, friction, motion, task | [`hand_spec`] |
 //! | finger chains as joints (URDF-style, or from a URDF file) | [`chain`] |
 //! | the links' and palm's collision shapes (URDF primitives, meshes as vertices) | [`collision`] |
+//! | the fingertip sphere fitted to a tip link without one | [`tip_sphere`] |
 //! | the stratified system of a hand (seed §5) | [`hand_system`] |
 //! | the rotation task | [`Task`] |
 //! | the time law of the joints | [`Motion`] |
@@ -35,6 +36,7 @@ mod geometry;
 pub mod hand_spec;
 pub mod hand_system;
 pub mod inertial;
+pub mod tip_sphere;
 mod layout;
 mod load;
 mod motion;

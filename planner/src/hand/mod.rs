@@ -58,6 +58,7 @@ pub use plan_rotation::{plan_rotation, HandSystems};
 pub use settings::PlanSettings;
 pub use strata_spec::hand_spec as spec;
 pub use strata_spec::{chain, collision, hand_system, inertial, Surface};
+pub use strata_spec::tip_sphere::TipFit;
 pub use strata_spec::{ChainExprs, ContactModel, Finger, Hand, HandSpec, Kinematics};
 pub use strata_spec::{HandGeometry, TapeGeometry};
 pub use strata_spec::{JointDynamics, Motion, Servo, Task, TaskError, Weight, MAX_SUBSEGMENTS};

@@ -74,6 +74,7 @@ impl PlanSummary<'_> {
             "force closure: max mu* = {:.4} along the motion (every stratum visited), mu = {}, {margin} (safety factor {})\n",
             plan.mu_max, mu, plan.settings.safety
         );
+        s += &fitted_tips_line(model);
         if let Some(max) = self.model.hand.max_curvature {
             s += &format!(
                 "contacts: at a curvature of at most {:.4} (max_curvature {max}: the fingers stay off the edges)\n",
@@ -160,6 +161,29 @@ impl PlanSummary<'_> {
         }
         s
     }
+}
+
+/// The fingertip spheres fitted to their tip links' collision shapes (none: no line).
+fn fitted_tips_line(model: &HandModel) -> String {
+    let per: Vec<String> = model
+        .hand
+        .fingers
+        .iter()
+        .filter_map(|f| {
+            let t = f.tip_fit.as_ref()?;
+            Some(format!(
+                "{} radius {:.4} at [{:.4}, {:.4}, {:.4}], within {:.4} of its shapes",
+                f.name, t.radius, t.centre[0], t.centre[1], t.centre[2], t.deviation
+            ))
+        })
+        .collect();
+    if per.is_empty() {
+        return String::new();
+    }
+    format!(
+        "fingertips fitted to the tip links' collision shapes (contact point in the link's frame): {}\n",
+        per.join("; ")
+    )
 }
 
 /// Per finger over the trajectory: the least distance to a joint limit and the least

@@ -71,6 +71,7 @@ pub(super) fn fingers_of(
             rpy: f.base_rpy(),
             ray: f.ray.map(|v| v / rn),
             guess: f.guess.clone(),
+            tip_fit: f.tip_fit.clone(),
         });
     }
     Ok(fingers)

@@ -84,9 +84,10 @@ pub(super) fn expand(raw: &mut RawHand, file: &str) -> Result<Expanded, SpecErro
                 "with `tip_link`, the chain and its base come from `[hand]`: leave out `kinematics`, `base`, `yaw` and `rpy`",
             ));
         }
-        let spheres: Vec<([f64; 3], f64)> = urdf_link_collisions(&text, &tip_link)
-            .map_err(|e| err(file, format!("{loc} tip_link"), e))?
-            .into_iter()
+        let collisions = urdf_link_collisions(&text, &tip_link)
+            .map_err(|e| err(file, format!("{loc} tip_link"), e))?;
+        let spheres: Vec<([f64; 3], f64)> = collisions
+            .iter()
             .filter_map(|c| match c.geometry {
                 crate::collision::UrdfGeometry::Sphere { radius } => Some((c.xyz, radius)),
                 _ => None,
@@ -94,18 +95,18 @@ pub(super) fn expand(raw: &mut RawHand, file: &str) -> Result<Expanded, SpecErro
             .collect();
         let contact = match (f.contact, spheres.first()) {
             (Some(c), _) => c,
-            (None, Some((c, _))) => *c,
+            (None, Some((c, r))) => {
+                f.radius.get_or_insert(*r);
+                *c
+            }
             (None, None) => {
-                return Err(err(
-                    file,
-                    format!("{loc} tip_link"),
-                    format!("link `{tip_link}` has no collision sphere to take the contact point from; give `contact = [x, y, z]` (in the link's frame)"),
-                ))
+                let fit = fitted_tip(&collisions, &path, &tip_link, &loc, file)?;
+                f.radius.get_or_insert(fit.radius);
+                let centre = fit.centre;
+                f.tip_fit = Some(fit);
+                centre
             }
         };
-        if let Some((_, r)) = spheres.first() {
-            f.radius.get_or_insert(*r);
-        }
         raw.kinematics.push(RawKinematics::from_urdf(
             f.name.clone(),
             RawUrdf::new(hand.urdf.clone(), hand.palm.clone(), tip_link),
@@ -120,6 +121,30 @@ pub(super) fn expand(raw: &mut RawHand, file: &str) -> Result<Expanded, SpecErro
     }
     Ok(Expanded {
         palm: palm_shapes(&text, &hand, &path, file)?,
+    })
+}
+
+/// The fingertip sphere fitted to tip link `tip_link`'s collision shapes (it has no sphere
+/// and the finger gives no `contact`; [`crate::tip_sphere`]), or an error naming the finger.
+fn fitted_tip(
+    collisions: &[crate::chain::UrdfCollision],
+    urdf: &std::path::Path,
+    tip_link: &str,
+    loc: &str,
+    file: &str,
+) -> Result<crate::tip_sphere::TipFit, SpecError> {
+    let dir = urdf.parent().unwrap_or(std::path::Path::new("."));
+    let shapes = collisions
+        .iter()
+        .map(|c| Shape::from_urdf(c, dir))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| err(file, format!("{loc} tip_link"), e))?;
+    crate::tip_sphere::fit_tip_sphere(&shapes).map_err(|e| {
+        err(
+            file,
+            format!("{loc} tip_link"),
+            format!("link `{tip_link}` has no collision sphere, and no fingertip sphere fits it: {e} (the contact point in the link's frame, e.g. `contact = [x, y, z]`)"),
+        )
     })
 }
 

@@ -156,10 +156,18 @@ pub(super) fn finger_xml(model: &HandModel, i: usize, tip_radius: f64, w: &mut S
         // (or to the fingertip)
         if !kin.shapes.is_empty() {
             let last = j + 1 == joints.len();
+            let mut named = false;
             for (k, ls) in kin.shapes.iter().enumerate().filter(|(_, s)| s.joint == j) {
                 if !(last && super::shapes::is_tip_sphere(&ls.shape, *tip)) {
                     let mesh = super::shapes::mesh_name(&f.name, k);
-                    let _ = writeln!(w, "{pad}{}", super::shapes::geom_xml(&ls.shape, &mesh));
+                    let mut geom = super::shapes::geom_xml(&ls.shape, &mesh);
+                    // a fitted fingertip touches with the tip link's own shape: the first one
+                    // carries the finger's name (the replay counts its contacts)
+                    if last && f.tip_fit.is_some() && !named {
+                        geom = geom.replacen("<geom ", &format!("<geom name=\"{name}\" "), 1);
+                        named = true;
+                    }
+                    let _ = writeln!(w, "{pad}{geom}");
                 }
             }
             continue;
@@ -175,9 +183,17 @@ pub(super) fn finger_xml(model: &HandModel, i: usize, tip_radius: f64, w: &mut S
         }
     }
     let pad = "  ".repeat(depth + 3);
+    // the planner's fingertip sphere: the finger's contact geom, unless it was fitted to the
+    // tip link's shapes — then those touch (the robot's own fingertip) and the sphere is only
+    // shown
+    let sphere = if f.tip_fit.is_some() {
+        format!("{name}_planned\" contype=\"0\" conaffinity=\"0\" group=\"3")
+    } else {
+        name.to_string()
+    };
     let _ = writeln!(
         w,
-        "{pad}<body pos=\"{}\" gravcomp=\"1\"><site name=\"{name}_tip\"/><geom name=\"{name}\" type=\"sphere\" size=\"{}\" mass=\"{}\" rgba=\"0.3 0.4 0.8 1\"/></body>",
+        "{pad}<body pos=\"{}\" gravcomp=\"1\"><site name=\"{name}_tip\"/><geom name=\"{sphere}\" type=\"sphere\" size=\"{}\" mass=\"{}\" rgba=\"0.3 0.4 0.8 1\"/></body>",
         vec3(*tip),
         num(tip_radius.max(1e-4)),
         // the URDF's tip link already has its mass
