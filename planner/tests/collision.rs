@@ -243,7 +243,7 @@ fn each_fingertip_has_its_own_radius() {
 /// A binary STL whose vertices are `points` (three to a facet; a hull needs only the points).
 fn points_stl(points: &[[f32; 3]]) -> Vec<u8> {
     let mut p = points.to_vec();
-    while p.len() % 3 != 0 {
+    while !p.len().is_multiple_of(3) {
         p.push(points[0]);
     }
     let mut b = vec![0u8; 80];
@@ -271,7 +271,11 @@ fn fingertip_points(r: f32, l: f32) -> Vec<[f32; 3]> {
         }
         for j in 1..=12 {
             let b = std::f32::consts::FRAC_PI_2 * j as f32 / 12.0;
-            p.push([r * b.cos() * a.cos(), r * b.cos() * a.sin(), l + r * b.sin()]);
+            p.push([
+                r * b.cos() * a.cos(),
+                r * b.cos() * a.sin(),
+                l + r * b.sin(),
+            ]);
         }
     }
     p
@@ -316,7 +320,10 @@ fn a_mesh_fingertip_gets_a_fitted_sphere() {
     // in MuJoCo the thumb touches with its own mesh; the planner's sphere is only shown
     let traj = p.trajectory(&plan, 5.0).unwrap();
     let xml = planner::hand::mjcf::model_xml(p.model(), &traj).unwrap();
-    assert!(xml.contains("<geom name=\"thumb\" type=\"mesh\""), "the thumb's mesh touches");
+    assert!(
+        xml.contains("<geom name=\"thumb\" type=\"mesh\""),
+        "the thumb's mesh touches"
+    );
     assert!(xml.contains("name=\"thumb_planned\" contype=\"0\" conaffinity=\"0\""));
     assert!(xml.contains("<geom name=\"index\" type=\"sphere\""));
 }

@@ -279,7 +279,10 @@ pub fn read_mesh_points(
 /// An STL's vertices: binary when the length matches its facet count, ASCII otherwise.
 fn stl_points(b: &[u8]) -> Result<Vec<[f64; 3]>, String> {
     if b.is_empty() {
-        return Err("the file is empty (a mesh that was not downloaded, e.g. a Git LFS file not pulled?)".into());
+        return Err(
+            "the file is empty (a mesh that was not downloaded, e.g. a Git LFS file not pulled?)"
+                .into(),
+        );
     }
     if b.len() >= 84 {
         let n = u32::from_le_bytes([b[80], b[81], b[82], b[83]]) as usize;

@@ -36,13 +36,13 @@ mod geometry;
 pub mod hand_spec;
 pub mod hand_system;
 pub mod inertial;
-pub mod tip_sphere;
 mod layout;
 mod load;
 mod motion;
 mod servo;
 mod surface;
 mod task;
+pub mod tip_sphere;
 mod uv_grid;
 
 pub use degree::{hand_degree, least_degree, DegreeError, RankFailure, MAX_DEGREE};

@@ -86,7 +86,12 @@ fn a_capsule_and_a_cylinder_end() {
     let fit = fit_tip_sphere(&[capsule]).unwrap();
     assert!((fit.radius - 0.008).abs() < 1e-9 && (fit.centre[2] - 0.04).abs() < 1e-9);
     // a box's flat end is not a sphere
-    let flat = shape([0.0, 0.0, 0.02], Geometry::Box { size: [0.03, 0.03, 0.04] });
+    let flat = shape(
+        [0.0, 0.0, 0.02],
+        Geometry::Box {
+            size: [0.03, 0.03, 0.04],
+        },
+    );
     let err = fit_tip_sphere(&[flat]).unwrap_err();
     assert!(err.contains("not like a sphere"), "{err}");
 }
@@ -100,7 +105,12 @@ fn no_shapes_no_sphere() {
 #[test]
 fn the_support_function_of_each_shape() {
     let n = [0.6, 0.0, 0.8];
-    let b = shape([0.0; 3], Geometry::Box { size: [2.0, 4.0, 6.0] });
+    let b = shape(
+        [0.0; 3],
+        Geometry::Box {
+            size: [2.0, 4.0, 6.0],
+        },
+    );
     assert!((b.support(n) - (0.6 + 2.4)).abs() < 1e-12);
     let c = shape(
         [0.0; 3],
