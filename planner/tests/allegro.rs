@@ -209,3 +209,34 @@ fn the_trajectorys_clearances_checked_in_parallel_are_those_sample_by_sample() {
     assert_eq!(traj.finger_distance.to_bits(), apart.to_bits());
     assert_eq!(traj.palm_clearance.to_bits(), palm.to_bits());
 }
+
+#[test]
+fn the_joints_default_dynamics_are_the_fingers_own_scale() {
+    // sphere.toml gives no [servo]: its joints' armature is the largest inertia a joint
+    // moves (its links' masses about its origin, straight fingers), not the generic 0.05
+    let spec = allegro("sphere.toml");
+    let index = planner::hand::JointDynamics::of_links(&spec.hand.kinematics[..1]);
+    // joint_0.0 carries link_0.0 (0.01 kg, its centre 0.0082 out), link_1.0 (0.05, 0.0164 +
+    // 0.027), link_2.0 (0.04, 0.0704 + 0.0192), link_3.0 (0.03, 0.1088 + 0.01335) and the tip
+    // (0.01, 0.1355): the URDF's own numbers
+    let want = 0.01 * 0.0082f64.powi(2)
+        + 0.05 * 0.0434f64.powi(2)
+        + 0.04 * 0.0896f64.powi(2)
+        + 0.03 * 0.12215f64.powi(2)
+        + 0.01 * 0.1355f64.powi(2);
+    assert!((index.armature - want).abs() < 1e-12 * want, "{index:?} against {want}");
+    assert_eq!(index.damping, index.armature);
+    let hand = spec.hand.joint_dynamics();
+    assert!(hand.armature >= index.armature && hand.armature < 2e-3, "{hand:?}");
+    // the MuJoCo model's joints have it
+    let p = HandPlanner::from_spec(&spec).unwrap();
+    let plan = p.plan(&p.task().unwrap()).unwrap();
+    let xml = planner::hand::mjcf::model_xml(p.model(), &p.trajectory(&plan, 5.0).unwrap()).unwrap();
+    assert!(xml.contains(&format!("armature=\"{:.9}\"", hand.armature)), "armature");
+    // a chain without masses keeps the generic placeholders
+    let egg = strata_spec::load("../examples/specs/egg_hand.toml".as_ref()).unwrap();
+    let strata_spec::Spec::Hand(egg) = egg else {
+        panic!("a hand spec")
+    };
+    assert_eq!(egg.hand.joint_dynamics(), planner::hand::JointDynamics::default());
+}

@@ -531,7 +531,11 @@ impl HandSpec {
             .servo
             .as_ref()
             .map(|s| {
-                let dynamics = crate::servo::JointDynamics::new(s.armature, s.damping)?;
+                let dynamics = crate::servo::JointDynamics::new_or(
+                    s.armature,
+                    s.damping,
+                    crate::servo::JointDynamics::of_links(&kinematics),
+                )?;
                 Servo::new(s.kp, s.kd, s.torque_limit, dynamics)
             })
             .transpose()

@@ -113,6 +113,7 @@ pub(super) fn finger_xml(model: &HandModel, i: usize, tip_radius: f64, w: &mut S
     let mut limits = kin.limits.iter().flatten();
     let capsule = 0.5 * tip_radius.max(1e-3);
     let mut depth = 0;
+    let dynamics = model.hand.joint_dynamics();
     for (j, joint) in joints.iter().enumerate() {
         let q = rpy_quat(joint.rpy);
         let _ = writeln!(
@@ -150,7 +151,7 @@ pub(super) fn finger_xml(model: &HandModel, i: usize, tip_radius: f64, w: &mut S
                 ),
             };
             let servo = model.hand.servo;
-            let _ = writeln!(w, "{pad}{}", joint_xml(&name, &jn, joint, limit, servo));
+            let _ = writeln!(w, "{pad}{}", joint_xml(&name, &jn, joint, limit, servo, dynamics));
         }
         // the link's own shapes where the URDF gives them, else a capsule to the next joint
         // (or to the fingertip)
@@ -205,8 +206,9 @@ pub(super) fn finger_xml(model: &HandModel, i: usize, tip_radius: f64, w: &mut S
 }
 
 /// A moving joint's `<joint>`: a hinge or a slide named `finger.joint`, with its range and
-/// the joint's own armature and damping (the spec's `[servo]`, else
-/// [`JointDynamics::default`]: the tip servos damp the tip's motion, this the chain's own); on
+/// the joint's own armature and damping (the spec's `[servo]`, else the default of the hand's
+/// chains, [`JointDynamics::of_links`]: the tip servos damp the tip's motion, this the
+/// chain's own); on
 /// a joint servo the links' gravity compensation goes through the actuator
 /// (`actuatorgravcomp`: a servo's gravity feed-forward, within its torque limit).
 fn joint_xml(
@@ -215,8 +217,8 @@ fn joint_xml(
     joint: &Joint,
     limit: Option<&[f64; 2]>,
     servo: Option<crate::hand::Servo>,
+    dynamics: JointDynamics,
 ) -> String {
-    let dynamics = servo.map_or_else(JointDynamics::default, |s| s.dynamics);
     let kind = if joint.kind == JointKind::Prismatic {
         "slide"
     } else {
