@@ -19,6 +19,8 @@ def closed_loop(spec, out, rate=50.0, gain=1.0, edit=None, measure=None, disturb
     ends = [goal.rotation[goal.subsegment == s][-1] for s in range(1, plan.subsegments + 1)]
     mujoco.mj_resetDataKeyframe(m, d, 0) if m.nkey else None  # finger chains start at their keyframe
     rest, errors = 0.0 if m.nkey else goal.tips[0], []  # fingertip bodies start at the tips, chains' are world targets
+    # the fingertip spheres' centres: a tip fitted to its link's mesh touches with the mesh, its sphere is `f_planned`
+    spheres = [f + "_planned" if mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f + "_planned") >= 0 else f for f in hand.fingers]
     # the command: to joint servos, or to fingertip servos
     send = lambda t, k, p: t.feedback_joint_targets(k, *p, gain) if hand.joint_servos else (t.feedback_targets(k, *p, gain) - rest).ravel()  # noqa: E731
     d.ctrl[:] = send(goal, 0, (goal.rotation[0], goal.position[0]))
@@ -34,7 +36,7 @@ def closed_loop(spec, out, rate=50.0, gain=1.0, edit=None, measure=None, disturb
                 cos = (np.trace(d.xmat[obj].reshape(3, 3) @ ends[len(errors)].T) - 1) / 2  # of the error
                 errors.append(float(np.degrees(np.arccos(np.clip(cos, -1, 1)))))
                 if len(errors) < len(ends):  # from the measured pose and contacts (the fingertips' centres)
-                    r, p, tips = d.xmat[obj].reshape(3, 3), d.xpos[obj], [d.geom(f).xpos for f in hand.fingers]
+                    r, p, tips = d.xmat[obj].reshape(3, 3), d.xpos[obj], [d.geom(g).xpos for g in spheres]
                     plan = hand.replan(len(errors), r, p, hand.contacts_at(tips, r, p, traj.contacts(k)), [j[k] for j in traj.joints])
                     break
     return errors
