@@ -224,19 +224,32 @@ fn the_joints_default_dynamics_are_the_fingers_own_scale() {
         + 0.04 * 0.0896f64.powi(2)
         + 0.03 * 0.12215f64.powi(2)
         + 0.01 * 0.1355f64.powi(2);
-    assert!((index.armature - want).abs() < 1e-12 * want, "{index:?} against {want}");
+    assert!(
+        (index.armature - want).abs() < 1e-12 * want,
+        "{index:?} against {want}"
+    );
     assert_eq!(index.damping, index.armature);
     let hand = spec.hand.joint_dynamics();
-    assert!(hand.armature >= index.armature && hand.armature < 2e-3, "{hand:?}");
+    assert!(
+        hand.armature >= index.armature && hand.armature < 2e-3,
+        "{hand:?}"
+    );
     // the MuJoCo model's joints have it
     let p = HandPlanner::from_spec(&spec).unwrap();
     let plan = p.plan(&p.task().unwrap()).unwrap();
-    let xml = planner::hand::mjcf::model_xml(p.model(), &p.trajectory(&plan, 5.0).unwrap()).unwrap();
-    assert!(xml.contains(&format!("armature=\"{:.9}\"", hand.armature)), "armature");
+    let xml =
+        planner::hand::mjcf::model_xml(p.model(), &p.trajectory(&plan, 5.0).unwrap()).unwrap();
+    assert!(
+        xml.contains(&format!("armature=\"{:.9}\"", hand.armature)),
+        "armature"
+    );
     // a chain without masses keeps the generic placeholders
     let egg = strata_spec::load("../examples/specs/egg_hand.toml".as_ref()).unwrap();
     let strata_spec::Spec::Hand(egg) = egg else {
         panic!("a hand spec")
     };
-    assert_eq!(egg.hand.joint_dynamics(), planner::hand::JointDynamics::default());
+    assert_eq!(
+        egg.hand.joint_dynamics(),
+        planner::hand::JointDynamics::default()
+    );
 }

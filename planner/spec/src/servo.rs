@@ -68,10 +68,7 @@ impl JointDynamics {
     /// assert_eq!(JointDynamics::of_links(&[]), JointDynamics::default());
     /// ```
     pub fn of_links(kinematics: &[crate::Kinematics]) -> Self {
-        let largest = kinematics
-            .iter()
-            .map(load_inertia)
-            .fold(0.0, f64::max);
+        let largest = kinematics.iter().map(load_inertia).fold(0.0, f64::max);
         if largest > 0.0 && largest.is_finite() {
             JointDynamics {
                 armature: largest,
@@ -126,7 +123,10 @@ fn load_inertia(k: &crate::Kinematics) -> f64 {
     };
     // the child frame of every joint at the zero posture: rotation and origin
     let mut frames = Vec::with_capacity(joints.len());
-    let (mut r, mut o) = (nalgebra::Matrix3::<f64>::identity(), nalgebra::Vector3::zeros());
+    let (mut r, mut o) = (
+        nalgebra::Matrix3::<f64>::identity(),
+        nalgebra::Vector3::zeros(),
+    );
     for j in joints {
         let xyz = j.origin.clone().map(|s| s.parse::<f64>().unwrap_or(0.0));
         o += r * nalgebra::Vector3::from(xyz);
@@ -138,7 +138,11 @@ fn load_inertia(k: &crate::Kinematics) -> f64 {
         .iter()
         .filter_map(|l| {
             let (r, o) = frames.get(l.joint)?;
-            Some((l.joint, l.inertial.mass, o + r * nalgebra::Vector3::from(l.inertial.xyz)))
+            Some((
+                l.joint,
+                l.inertial.mass,
+                o + r * nalgebra::Vector3::from(l.inertial.xyz),
+            ))
         })
         .collect();
     joints

@@ -151,7 +151,11 @@ pub(super) fn finger_xml(model: &HandModel, i: usize, tip_radius: f64, w: &mut S
                 ),
             };
             let servo = model.hand.servo;
-            let _ = writeln!(w, "{pad}{}", joint_xml(&name, &jn, joint, limit, servo, dynamics));
+            let _ = writeln!(
+                w,
+                "{pad}{}",
+                joint_xml(&name, &jn, joint, limit, servo, dynamics)
+            );
         }
         // the link's own shapes where the URDF gives them, else a capsule to the next joint
         // (or to the fingertip)
