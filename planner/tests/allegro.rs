@@ -253,3 +253,56 @@ fn the_joints_default_dynamics_are_the_fingers_own_scale() {
         planner::hand::JointDynamics::default()
     );
 }
+
+#[test]
+fn a_resumed_plan_accepts_a_link_touching_as_measured() {
+    // a closed loop measures the index's distal box already in the ball (MuJoCo's soft
+    // contacts): the rest of the task is planned from there — that link may stay as deep as
+    // twice the measured depth — where a fresh plan refuses any link inside
+    let spec = allegro("sphere.toml");
+    let p = HandPlanner::from_spec(&spec).unwrap();
+    let task = p.task().unwrap();
+    let plan = p.plan(&task).unwrap();
+    assert!(plan.link_allowance.iter().all(|a| *a == 0.0));
+    let start = &plan.frames[plan.charts[1]];
+    // the index's contact slid over the ball until its distal box enters it (README: at the
+    // ball's sides it does)
+    let mut touched = None;
+    'search: for dir in [[0.0, -1.0], [-1.0, 0.0], [1.0, 0.0], [0.0, 1.0]] {
+        for k in 1..40 {
+            let d = 0.01 * k as f64;
+            let resume = planner::hand::Resume {
+                subsegment: 1,
+                rotation: start.r,
+                position: start.p,
+                contacts: start
+                    .fingers
+                    .iter()
+                    .enumerate()
+                    .map(|(i, f)| match i {
+                        0 => [f[0] + d * dir[0], f[1] + d * dir[1]],
+                        _ => [f[0], f[1]],
+                    })
+                    .collect(),
+                joints: Some(start.joints.clone()),
+            };
+            let data = &mut planner::hand::HandData::new();
+            match p.replan(&task, &resume, &p.settings(), data) {
+                Ok(rest) if rest.link_allowance[0] > 0.0 => {
+                    touched = Some(rest);
+                    break 'search;
+                }
+                Ok(_) => continue,
+                // out of reach or limits this way: the next direction
+                Err(_) => continue 'search,
+            }
+        }
+    }
+    let rest = touched.expect("the index's box enters the ball somewhere");
+    assert!(rest.link_allowance[1..].iter().all(|a| *a == 0.0));
+    assert!(rest.clearance[0] < 0.0 && rest.clearance[0] >= -rest.link_allowance[0]);
+    assert!(rest.rotation_error < 1e-9, "{}", rest.rotation_error);
+    // and its trajectory is checked with the same allowance
+    let traj = p.trajectory(&rest, 20.0).unwrap();
+    assert!(traj.clearance[0] >= -rest.link_allowance[0]);
+}

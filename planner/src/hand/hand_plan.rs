@@ -42,6 +42,10 @@ pub struct StageTimes {
     pub closure: Duration,
 }
 
+/// How much deeper than measured a resumed plan lets a link that already touches the object
+/// at its start go ([`HandPlan::link_allowance`]).
+pub const RESUMED_LINK_ALLOWANCE: f64 = 2.0;
+
 /// A planned rotation task.
 #[derive(Clone, Debug)]
 pub struct HandPlan {
@@ -73,8 +77,13 @@ pub struct HandPlan {
     pub rotation_path: f64,
     /// Per finger, the least clearance of its links from the object over the frames
     /// ([`HandModel::clearance`](super::HandModel::clearance); the subsegment ends when not traced). Positive: a plan whose
-    /// links enter the object is refused.
+    /// links enter the object is refused — beyond `link_allowance`.
     pub clearance: Vec<f64>,
+    /// Per finger, how deep its links may be inside the object: 0, except in a plan resumed
+    /// from a measured state in which a link already touches the object (a closed loop's
+    /// contact that cannot be undone): then [`RESUMED_LINK_ALLOWANCE`] times the depth
+    /// measured there — the plan and its trajectory refuse only deeper.
+    pub link_allowance: Vec<f64>,
     /// The least signed distance between two fingers' solids, or a finger's and the palm's,
     /// over the same frames.
     pub finger_distance: f64,

@@ -11,7 +11,7 @@
 //! with a margin: every grasp visited holds with `μ/s`.
 
 use super::data::HandData;
-use super::hand_plan::{Frame, HandPlan, PieceReport, Resume, StageTimes};
+use super::hand_plan::{Frame, HandPlan, PieceReport, Resume, StageTimes, RESUMED_LINK_ALLOWANCE};
 use super::settings::PlanSettings;
 use super::Task;
 use crate::hand::Hand;
@@ -105,6 +105,8 @@ struct Run<'a, 'd> {
     x: Vec<f64>,
     joints: Vec<Vec<f64>>,
     clearance: Vec<f64>,
+    /// How deep each finger's links may be inside the object ([`HandPlan::link_allowance`]).
+    allowance: Vec<f64>,
     finger_distance: f64,
     palm_clearance: f64,
     curvature: f64,
@@ -185,6 +187,7 @@ impl<'a, 'd> Run<'a, 'd> {
             x,
             joints,
             clearance: vec![f64::INFINITY; nf],
+            allowance: vec![0.0; nf],
             finger_distance: f64::INFINITY,
             palm_clearance: f64::INFINITY,
             curvature: 0.0,
@@ -200,6 +203,9 @@ impl<'a, 'd> Run<'a, 'd> {
             closure0,
         };
         let x = run.x.clone();
+        if resume.is_some() {
+            run.allow_measured_contacts(&x);
+        }
         run.check_clearance(&x, "at the start")?;
         let mu0 = run.mu_star(&x, "at the start")?;
         if mu0 >= settings.planning_mu() {
@@ -244,15 +250,26 @@ impl<'a, 'd> Run<'a, 'd> {
         }
     }
 
+    /// A resumed (measured) start: every finger whose links already touch the object there
+    /// may keep them as deep as [`RESUMED_LINK_ALLOWANCE`] times that.
+    fn allow_measured_contacts(&mut self, y: &[f64]) {
+        let r = HandModel::orientation(y, &self.r0);
+        let p = [y[0], y[1], y[2]];
+        for (i, th) in self.joints.iter().enumerate() {
+            let (d, _) = self.model.clearance_below(i, th, &r, p, f64::INFINITY);
+            self.allowance[i] = RESUMED_LINK_ALLOWANCE * (-d).max(0.0);
+        }
+    }
+
     /// Check every finger's links against the object (and each other) in state `y` (chart at
     /// the run's `R_0`) with the run's joints; keep the least clearances seen; refuse a link
-    /// inside the object or two fingers touching.
+    /// inside the object (deeper than its allowance) or two fingers touching.
     fn check_clearance(&mut self, y: &[f64], when: &str) -> Result<(), HandError> {
         let r = HandModel::orientation(y, &self.r0);
         let p = [y[0], y[1], y[2]];
         for (i, th) in self.joints.iter().enumerate() {
             let (d, link) = self.model.clearance_below(i, th, &r, p, self.clearance[i]);
-            if d <= 0.0 {
+            if link_inside(d, self.allowance[i]) {
                 return Err(HandError::Collision {
                     finger: self.model.hand.fingers[i].name.clone(),
                     link,
@@ -465,6 +482,7 @@ impl<'a, 'd> Run<'a, 'd> {
         let closure = self.closure_time() - self.closure0;
         Ok(HandPlan {
             clearance: self.clearance,
+            link_allowance: self.allowance,
             finger_distance: self.finger_distance,
             palm_clearance: self.palm_clearance,
             contact_curvature: self.curvature,
@@ -520,4 +538,14 @@ fn resumed_state(m: &Resume, model: &HandModel) -> Result<Vec<f64>, HandError> {
         x[s..s + 2].copy_from_slice(c);
     }
     Ok(x)
+}
+
+/// Whether a link at signed distance `d` from the object is inside it beyond `allowance`
+/// (`allowance = 0`: any `d ≤ 0`).
+pub(super) fn link_inside(d: f64, allowance: f64) -> bool {
+    if allowance > 0.0 {
+        d < -allowance
+    } else {
+        d <= 0.0
+    }
 }

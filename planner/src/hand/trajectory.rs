@@ -493,10 +493,10 @@ pub fn trajectory(
             position: s.at.1,
             segment: s.at.2,
         };
-        clearances(model, &mut s.out, Some(partial))?;
+        clearances(model, &mut s.out, Some(partial), &plan.link_allowance)?;
         return Err(e);
     }
-    clearances(model, &mut s.out, None)?;
+    clearances(model, &mut s.out, None, &plan.link_allowance)?;
     let (need, finger, segment) = s.need;
     if need > 1.0 + 1e-9 {
         return Err(load_error(model, need, finger, segment));

@@ -28,6 +28,7 @@ pub(super) fn clearances(
     model: &HandModel,
     out: &mut Trajectory,
     partial: Option<Partial<'_>>,
+    allowance: &[f64],
 ) -> Result<(), HandError> {
     use rayon::prelude::*;
     let nf = model.hand.fingers.len();
@@ -41,7 +42,7 @@ pub(super) fn clearances(
             let mut least = (vec![f64::INFINITY; nf], f64::INFINITY, f64::INFINITY);
             for (k, x) in samples.iter().enumerate() {
                 let what = sample_what(x.segment);
-                check_sample(model, x, &what, &mut least)
+                check_sample(model, x, &what, &mut least, allowance)
                     .map_err(|e| (c * chunk + k, Box::new(e)))?;
             }
             Ok(least)
@@ -71,7 +72,7 @@ pub(super) fn clearances(
         let what = sample_what(p.segment);
         for (i, th) in p.joints.iter().enumerate() {
             let (d, link) = model.clearance_below(i, th, &p.rotation, p.position, least.0[i]);
-            collision(model, i, d, link, &what)?;
+            collision(model, i, d, link, &what, allowance[i])?;
         }
     }
     out.clearance = least.0;
@@ -87,10 +88,11 @@ fn check_sample(
     x: &Sample,
     what: &str,
     least: &mut (Vec<f64>, f64, f64),
+    allowance: &[f64],
 ) -> Result<(), HandError> {
     for (i, th) in x.joints.iter().enumerate() {
         let (d, link) = model.clearance_below(i, th, &x.rotation, x.position, least.0[i]);
-        collision(model, i, d, link, what)?;
+        collision(model, i, d, link, what, allowance[i])?;
         least.0[i] = least.0[i].min(d);
     }
     let fd = model.fingers_apart(&x.joints, what)?;
@@ -100,15 +102,18 @@ fn check_sample(
     Ok(())
 }
 
-/// A link of finger `i` at distance `d` (inside the object where `d ≤ 0`): refused, naming it.
+/// A link of finger `i` at distance `d` (inside the object where `d ≤ 0`, beyond
+/// `allowance`: [`HandPlan::link_allowance`](crate::hand::HandPlan::link_allowance)): refused,
+/// naming it.
 fn collision(
     model: &HandModel,
     i: usize,
     d: f64,
     link: String,
     what: &str,
+    allowance: f64,
 ) -> Result<(), HandError> {
-    if d > 0.0 {
+    if !crate::hand::plan_rotation::link_inside(d, allowance) {
         return Ok(());
     }
     Err(HandError::Collision {
