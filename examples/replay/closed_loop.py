@@ -1,17 +1,19 @@
 """Closed-loop execution in MuJoCo from Python: plan a hand, then every control cycle (50 Hz)
 send the fingertip targets — or, for a hand on joint servos, the joint targets — under
 object-pose feedback (Trajectory.feedback_targets, feedback_joint_targets) and, at every
-subsegment end, re-plan the rest of the task from where the object really is (Hand.replan).
-Prints the orientation error (degrees) at every subsegment end.
+subsegment end, re-plan the rest of the task from where the object really is (Hand.replan;
+where that is refused, the current plan goes on under feedback). Prints the orientation error
+(degrees) at every subsegment end, as it goes on standard error and all at the end.
 
     python examples/replay/closed_loop.py examples/specs/egg_hand.toml out/closed_loop [--rate 50] [--gain 1]
 """
 import mujoco, numpy as np, strata  # noqa: E401
 
 
-def closed_loop(spec, out, rate=50.0, gain=1.0, edit=None, measure=None, disturb=None):
+def closed_loop(spec, out, rate=50.0, gain=1.0, edit=None, measure=None, disturb=None, progress=None):
     """Perturbations for tests: `edit(model)` before the run, `measure(r, p)` the pose seen,
-    `disturb(model, data)` every cycle."""
+    `disturb(model, data)` every cycle; `progress(subsegment, error)` at every subsegment end (the
+    error in degrees, or the message of a refused re-plan)."""
     edit, disturb, measure = edit or id, disturb or (lambda *_: None), measure or (lambda *p: p)
     (plan := (hand := strata.Hand.from_spec(spec)).plan()).mjcf(out, rate)
     edit(m := mujoco.MjModel.from_xml_path(f"{out}/hand.xml"))
@@ -35,10 +37,14 @@ def closed_loop(spec, out, rate=50.0, gain=1.0, edit=None, measure=None, disturb
             if traj.subsegment[k] >= 1 and (k + 1 == len(traj) or traj.subsegment[k + 1] != traj.subsegment[k]):
                 cos = (np.trace(d.xmat[obj].reshape(3, 3) @ ends[len(errors)].T) - 1) / 2  # of the error
                 errors.append(float(np.degrees(np.arccos(np.clip(cos, -1, 1)))))
+                (progress or (lambda *_: None))(len(errors), errors[-1])
                 if len(errors) < len(ends):  # from the measured pose and contacts (the fingertips' centres)
                     r, p, tips = d.xmat[obj].reshape(3, 3), d.xpos[obj], [d.geom(g).xpos for g in spheres]
-                    plan = hand.replan(len(errors), r, p, hand.contacts_at(tips, r, p, traj.contacts(k)), [j[k] for j in traj.joints])
-                    break
+                    try:
+                        plan = hand.replan(len(errors), r, p, hand.contacts_at(tips, r, p, traj.contacts(k)), [j[k] for j in traj.joints])
+                        break
+                    except strata.StrataError as e:  # no plan from here: keep to the current one, with feedback
+                        (progress or (lambda *_: None))(len(errors), f"re-plan refused ({e}); the current plan goes on")
     return errors
 
 
@@ -50,4 +56,6 @@ if __name__ == "__main__":
     ap.add_argument("--rate", type=float, default=50.0, help="control cycles per second (default 50)")
     ap.add_argument("--gain", type=float, default=1.0, help="pose feedback gain (default 1; 0: re-plan only)")
     a = ap.parse_args()
-    print(" ".join(f"{e:.3f}" for e in closed_loop(a.spec, a.dir, rate=a.rate, gain=a.gain)))
+    import sys
+    shown = lambda s, e: print(f"subsegment {s}: {e:.3f} deg" if isinstance(e, float) else f"subsegment {s}: {e}", file=sys.stderr, flush=True)  # noqa: E731
+    print(" ".join(f"{e:.3f}" for e in closed_loop(a.spec, a.dir, rate=a.rate, gain=a.gain, progress=shown)))

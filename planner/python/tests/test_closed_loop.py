@@ -56,3 +56,20 @@ def test_the_spread_egg_is_held_at_six_tenths_of_its_friction(closed_loop, root,
     errors = closed_loop(spec, tmp_path, edit=slippery)
     assert len(errors) == 3
     assert max(errors) < 1.0, errors
+
+
+def test_a_refused_replan_leaves_the_current_plan_running(closed_loop, root, tmp_path, monkeypatch):
+    # a re-plan the planner refuses (here: every one) does not stop the loop: the current plan
+    # goes on under pose feedback, and the refusal is reported
+    import strata
+
+    def refuse(self, subsegment, *args, **kwargs):
+        raise strata.StrataError(f"refused at subsegment {subsegment}")
+
+    monkeypatch.setattr(strata.Hand, "replan", refuse)
+    seen = []
+    errors = closed_loop(root / "examples" / "specs" / "egg_loaded.toml", tmp_path, progress=lambda s, e: seen.append((s, e)))
+    assert len(errors) == 3
+    assert max(errors) < 2.0, errors
+    refusals = [e for _, e in seen if isinstance(e, str)]
+    assert len(refusals) == 2 and "refused at subsegment 1" in refusals[0], seen
