@@ -3,7 +3,9 @@ send the fingertip targets — or, for a hand on joint servos, the joint targets
 object-pose feedback (Trajectory.feedback_targets, feedback_joint_targets) and, at every
 subsegment end, re-plan the rest of the task from where the object really is (Hand.replan;
 where that is refused, the current plan goes on under feedback). Prints the orientation error
-(degrees) at every subsegment end, as it goes on standard error and all at the end.
+(degrees) at every subsegment end, as it goes on standard error and all at the end; a dropped
+object (a quarter of its size off its planned position) ends the run, with fewer errors than
+subsegments.
 
     python examples/replay/closed_loop.py examples/specs/egg_hand.toml out/closed_loop [--rate 50] [--gain 1]
 """
@@ -27,6 +29,9 @@ def closed_loop(spec, out, rate=50.0, gain=1.0, edit=None, measure=None, disturb
     send = lambda t, k, p: t.feedback_joint_targets(k, *p, gain) if hand.joint_servos else (t.feedback_targets(k, *p, gain) - rest).ravel()  # noqa: E731
     d.ctrl[:] = send(goal, 0, (goal.rotation[0], goal.position[0]))
     mujoco.mj_step(m, d, nstep=int(0.5 / m.opt.timestep))  # settle on the squeeze
+    # dropped: the object a quarter of its size off its planned position (its own mesh's size)
+    mesh = m.geom_dataid[m.geom("object").id]
+    size = float(np.max(np.linalg.norm(m.mesh_vert[m.mesh_vertadr[mesh]:m.mesh_vertadr[mesh] + m.mesh_vertnum[mesh]], axis=1)))
     while plan is not None:
         traj, plan, t0 = plan.trajectory(rate), None, d.time
         for k in range(len(traj)):
@@ -34,6 +39,9 @@ def closed_loop(spec, out, rate=50.0, gain=1.0, edit=None, measure=None, disturb
             disturb(m, d)
             d.ctrl[:] = send(traj, k, pose)
             mujoco.mj_step(m, d, nstep=max(0, round((t0 + traj.time[k] - d.time) / m.opt.timestep)))
+            if np.linalg.norm(d.xpos[obj] - traj.position[k]) > 0.25 * size:
+                (progress or (lambda *_: None))(len(errors) + 1, "dropped")
+                return errors
             if traj.subsegment[k] >= 1 and (k + 1 == len(traj) or traj.subsegment[k + 1] != traj.subsegment[k]):
                 cos = (np.trace(d.xmat[obj].reshape(3, 3) @ ends[len(errors)].T) - 1) / 2  # of the error
                 errors.append(float(np.degrees(np.arccos(np.clip(cos, -1, 1)))))

@@ -73,3 +73,15 @@ def test_a_refused_replan_leaves_the_current_plan_running(closed_loop, root, tmp
     assert max(errors) < 2.0, errors
     refusals = [e for _, e in seen if isinstance(e, str)]
     assert len(refusals) == 2 and "refused at subsegment 1" in refusals[0], seen
+
+
+def test_a_dropped_object_ends_the_loop(closed_loop, root, tmp_path):
+    # the egg with its fingers' friction gone falls out of its grasp under its weight: the
+    # loop stops there instead of running the plan on in empty air
+    def frictionless(m):
+        m.geom_friction[:, 0] = 0.0
+        m.opt.gravity[:] = (0.0, 0.0, -9.81 * 5)
+
+    seen = []
+    errors = closed_loop(root / "examples" / "specs" / "egg_loaded.toml", tmp_path, edit=frictionless, progress=lambda s, e: seen.append(e))
+    assert len(errors) < 3 and seen[-1] == "dropped", seen
