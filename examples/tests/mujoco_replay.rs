@@ -212,3 +212,22 @@ print(json.dumps({
     assert_eq!(v["actuators"], 16, "{v}");
     assert_eq!(v["gravity"][2].as_f64().unwrap(), -9.80665, "{v}");
 }
+
+#[test]
+fn the_allegro_sphere_is_held_on_its_chains() {
+    // the Allegro example (its URDF's chains, fingertip servos through them, the joints'
+    // dynamics of the hand's own scale, no gravity), a quarter of its turn: within 5° at every
+    // subsegment end (the full turn, and its closed loop, in BENCHMARKS.md and the pytest)
+    let Some(py) = mujoco_python() else {
+        return;
+    };
+    let hands = concat!(env!("CARGO_MANIFEST_DIR"), "/hands/allegro");
+    let text = std::fs::read_to_string(format!("{hands}/sphere.toml"))
+        .unwrap()
+        .replace("angle = 6.283185307179586", "angle = 1.5707963267948966")
+        .replace("subsegments = 20", "subsegments = 5");
+    let spec =
+        planner::hand::HandSpec::from_toml(&text, &format!("{hands}/sphere_quarter.toml")).unwrap();
+    let planner = planner::hand::HandPlanner::from_spec(&spec).unwrap();
+    assert_held(&replay(&py, &planner, "allegro_quarter"), 5);
+}

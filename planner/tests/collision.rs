@@ -84,12 +84,12 @@ fn the_plan_is_checked_with_the_links_and_palm_shapes() {
 
 #[test]
 fn a_side_contact_is_refused_for_the_distal_box() {
-    // at the sphere's side (the layout of the sphere example before link shapes were checked),
-    // the index fingertip touches with the side of its distal link, whose box is wider than
-    // the tip sphere: refused, naming that link (lines through the joints missed it)
+    // past the sphere's side toward the thumb, the index fingertip touches with the side of
+    // its distal link, whose box is wider than the tip sphere: refused, naming that link
+    // (lines through the joints missed it)
     let path = variant(
         "side",
-        &|s| s.replace("ray = [-0.7, 1.0, -0.3]", "ray = [0.0, 1.0, 0.0]"),
+        &|s| s.replace("ray = [-0.2, 1.0, 0.0]", "ray = [0.6, 1.0, 0.0]"),
         &|u| u,
     );
     let err = planner(&path)
@@ -134,16 +134,16 @@ fn a_mesh_is_its_convex_hull() {
         let link = u.find("<link name=\"link_3.0\">").unwrap();
         let box_at = link
             + u[link..]
-                .find("<box size=\"0.0196 0.0275 0.0267\"/>")
+                .find("<box size=\"0.0196 0.0275 0.0157\"/>")
                 .unwrap();
         let origin = link
             + u[link..]
-                .find("<origin xyz=\"0 0 0.01335\" rpy=\"0 0 0\"/><geometry>")
+                .find("<origin xyz=\"0 0 0.00785\" rpy=\"0 0 0\"/><geometry>")
                 .unwrap();
         let mut u = u;
-        u.replace_range(box_at..box_at + "<box size=\"0.0196 0.0275 0.0267\"/>".len(), "<mesh filename=\"package://allegro_meshes/meshes/link_3.0.stl\" scale=\"0.001 0.001 0.001\"/>");
+        u.replace_range(box_at..box_at + "<box size=\"0.0196 0.0275 0.0157\"/>".len(), "<mesh filename=\"package://allegro_meshes/meshes/link_3.0.stl\" scale=\"0.001 0.001 0.001\"/>");
         u.replace_range(
-            origin..origin + "<origin xyz=\"0 0 0.01335\" rpy=\"0 0 0\"/>".len(),
+            origin..origin + "<origin xyz=\"0 0 0.00785\" rpy=\"0 0 0\"/>".len(),
             "<origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>",
         );
         u
@@ -153,7 +153,7 @@ fn a_mesh_is_its_convex_hull() {
     // in millimetres, scaled by the URDF's `scale`
     std::fs::write(
         meshes.join("link_3.0.stl"),
-        box_stl([19.6, 27.5, 26.7], [0.0, 0.0, 13.35]),
+        box_stl([19.6, 27.5, 15.7], [0.0, 0.0, 7.85]),
     )
     .unwrap();
     let mesh = planner(&path).unwrap();
@@ -174,7 +174,7 @@ fn a_mesh_is_its_convex_hull() {
     // a missing mesh is named with where it was looked for
     let path = variant("missing", &|s| s, &|u| {
         u.replacen(
-            "<box size=\"0.0196 0.0275 0.0267\"/>",
+            "<box size=\"0.0196 0.0275 0.0157\"/>",
             "<mesh filename=\"package://nowhere/m.stl\"/>",
             1,
         )
@@ -289,7 +289,7 @@ fn mesh_thumb(name: &str, points: &[[f32; 3]]) -> PathBuf {
         &|s| s.replace("tip_link = \"link_15.0_tip\"", "tip_link = \"link_15.0\""),
         &|u| {
             u.replacen(
-                "<collision><origin xyz=\"0 0 0.02115\" rpy=\"0 0 0\"/><geometry><box size=\"0.0196 0.0275 0.0423\"/></geometry></collision>",
+                "<collision><origin xyz=\"0 0 0.01565\" rpy=\"0 0 0\"/><geometry><box size=\"0.0196 0.0275 0.0313\"/></geometry></collision>",
                 "<collision><geometry><mesh filename=\"thumb_tip.stl\" scale=\"0.001 0.001 0.001\"/></geometry></collision>",
                 1,
             )

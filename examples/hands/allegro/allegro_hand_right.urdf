@@ -1,7 +1,11 @@
 <?xml version="1.0"?>
 <!-- The Allegro hand (right), kinematics from its maker's published numbers: joint names,
      origins, axes and limits as in simlabrobotics/allegro_hand_ros; collision shapes are the
-     boxes and fingertip spheres given there (no meshes). Lengths in metres, angles in radians.
+     boxes and fingertip spheres given there (no meshes), except the distal links' boxes
+     (link_3.0, 7.0, 11.0, 15.0): the published ones run on to the tip sphere's centre, 11 mm
+     past the maker's meshes link_3.0.STL and link_15.0.STL (their z ends at 0.0157 and
+     0.0313), where the narrower fingertip (link_*_tip, the sphere) is the finger; here they
+     end where the meshes do. Lengths in metres, angles in radians.
      Masses: 0.4 kg palm, links 0.03-0.05 kg (simple boxes; the published file gives none). -->
 <robot name="allegro_hand_right">
   <link name="base_link">
@@ -40,7 +44,7 @@
   </joint>
   <link name="link_3.0">
     <inertial><origin xyz="0 0 0.01335"/><mass value="0.03"/><inertia ixx="1e-5" iyy="1e-5" izz="1e-5" ixy="0" ixz="0" iyz="0"/></inertial>
-    <collision><origin xyz="0 0 0.01335" rpy="0 0 0"/><geometry><box size="0.0196 0.0275 0.0267"/></geometry></collision>
+    <collision><origin xyz="0 0 0.00785" rpy="0 0 0"/><geometry><box size="0.0196 0.0275 0.0157"/></geometry></collision>
   </link>
   <joint name="joint_3.0" type="revolute">
     <parent link="link_2.0"/><child link="link_3.0"/>
@@ -88,7 +92,7 @@
   </joint>
   <link name="link_7.0">
     <inertial><origin xyz="0 0 0.01335"/><mass value="0.03"/><inertia ixx="1e-5" iyy="1e-5" izz="1e-5" ixy="0" ixz="0" iyz="0"/></inertial>
-    <collision><origin xyz="0 0 0.01335" rpy="0 0 0"/><geometry><box size="0.0196 0.0275 0.0267"/></geometry></collision>
+    <collision><origin xyz="0 0 0.00785" rpy="0 0 0"/><geometry><box size="0.0196 0.0275 0.0157"/></geometry></collision>
   </link>
   <joint name="joint_7.0" type="revolute">
     <parent link="link_6.0"/><child link="link_7.0"/>
@@ -136,7 +140,7 @@
   </joint>
   <link name="link_11.0">
     <inertial><origin xyz="0 0 0.01335"/><mass value="0.03"/><inertia ixx="1e-5" iyy="1e-5" izz="1e-5" ixy="0" ixz="0" iyz="0"/></inertial>
-    <collision><origin xyz="0 0 0.01335" rpy="0 0 0"/><geometry><box size="0.0196 0.0275 0.0267"/></geometry></collision>
+    <collision><origin xyz="0 0 0.00785" rpy="0 0 0"/><geometry><box size="0.0196 0.0275 0.0157"/></geometry></collision>
   </link>
   <joint name="joint_11.0" type="revolute">
     <parent link="link_10.0"/><child link="link_11.0"/>
@@ -184,7 +188,7 @@
   </joint>
   <link name="link_15.0">
     <inertial><origin xyz="0 0 0.02115"/><mass value="0.03"/><inertia ixx="1e-5" iyy="1e-5" izz="1e-5" ixy="0" ixz="0" iyz="0"/></inertial>
-    <collision><origin xyz="0 0 0.02115" rpy="0 0 0"/><geometry><box size="0.0196 0.0275 0.0423"/></geometry></collision>
+    <collision><origin xyz="0 0 0.01565" rpy="0 0 0"/><geometry><box size="0.0196 0.0275 0.0313"/></geometry></collision>
   </link>
   <joint name="joint_15.0" type="revolute">
     <parent link="link_14.0"/><child link="link_15.0"/>

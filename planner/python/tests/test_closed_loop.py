@@ -85,3 +85,12 @@ def test_a_dropped_object_ends_the_loop(closed_loop, root, tmp_path):
     seen = []
     errors = closed_loop(root / "examples" / "specs" / "egg_loaded.toml", tmp_path, edit=frictionless, progress=lambda s, e: seen.append(e))
     assert len(errors) < 3 and seen[-1] == "dropped", seen
+
+
+def test_the_allegro_sphere_closed_loop_is_within_two_degrees(closed_loop, root, tmp_path):
+    # the Allegro example's full 2π turn on its URDF chains (fingertip servos, no gravity):
+    # pose feedback at 50 Hz and a re-plan at every subsegment end keep every subsegment end
+    # within 2° (open loop: up to 5.4°, BENCHMARKS.md)
+    errors = closed_loop(root / "examples" / "hands" / "allegro" / "sphere.toml", tmp_path)
+    assert len(errors) == 20
+    assert max(errors) < 2.0, errors
