@@ -258,13 +258,16 @@ fn the_joints_default_dynamics_are_the_fingers_own_scale() {
 fn a_resumed_plan_accepts_a_link_touching_as_measured() {
     // a closed loop measures the index's distal box already in the ball (MuJoCo's soft
     // contacts): the rest of the task is planned from there — that link may stay as deep as
-    // twice the measured depth — where a fresh plan refuses any link inside
+    // twice the measured depth, every other as deep as a hundredth of the ball's size — where
+    // a fresh plan refuses any link inside
     let spec = allegro("sphere.toml");
     let p = HandPlanner::from_spec(&spec).unwrap();
     let task = p.task().unwrap();
     let plan = p.plan(&task).unwrap();
     assert!(plan.link_allowance.iter().all(|a| *a == 0.0));
     let start = &plan.frames[plan.charts[1]];
+    // every resumed plan allows a hundredth of the ball's size; one touching, more
+    let floor = planner::hand::RESUMED_LINK_FLOOR * p.model().size();
     // the index's contact slid over the ball until its distal box enters it (README: at the
     // ball's sides it does)
     let mut touched = None;
@@ -288,7 +291,7 @@ fn a_resumed_plan_accepts_a_link_touching_as_measured() {
             };
             let data = &mut planner::hand::HandData::new();
             match p.replan(&task, &resume, &p.settings(), data) {
-                Ok(rest) if rest.link_allowance[0] > 0.0 => {
+                Ok(rest) if rest.link_allowance[0] > floor => {
                     touched = Some(rest);
                     break 'search;
                 }
@@ -299,7 +302,7 @@ fn a_resumed_plan_accepts_a_link_touching_as_measured() {
         }
     }
     let rest = touched.expect("the index's box enters the ball somewhere");
-    assert!(rest.link_allowance[1..].iter().all(|a| *a == 0.0));
+    assert!(rest.link_allowance[1..].iter().all(|a| *a == floor));
     assert!(rest.clearance[0] < 0.0 && rest.clearance[0] >= -rest.link_allowance[0]);
     assert!(rest.rotation_error < 1e-9, "{}", rest.rotation_error);
     // and its trajectory is checked with the same allowance

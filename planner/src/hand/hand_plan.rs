@@ -46,6 +46,11 @@ pub struct StageTimes {
 /// at its start go ([`HandPlan::link_allowance`]).
 pub const RESUMED_LINK_ALLOWANCE: f64 = 2.0;
 
+/// The least allowance of a resumed plan, as a fraction of the object's size: a measured state
+/// is known to the contacts' softness and the sensors' noise, so a link that merely reaches the
+/// object along the re-planned motion (by less than this) does not stop a closed loop.
+pub const RESUMED_LINK_FLOOR: f64 = 0.01;
+
 /// A planned rotation task.
 #[derive(Clone, Debug)]
 pub struct HandPlan {
@@ -79,10 +84,11 @@ pub struct HandPlan {
     /// ([`HandModel::clearance`](super::HandModel::clearance); the subsegment ends when not traced). Positive: a plan whose
     /// links enter the object is refused — beyond `link_allowance`.
     pub clearance: Vec<f64>,
-    /// Per finger, how deep its links may be inside the object: 0, except in a plan resumed
-    /// from a measured state in which a link already touches the object (a closed loop's
-    /// contact that cannot be undone): then [`RESUMED_LINK_ALLOWANCE`] times the depth
-    /// measured there — the plan and its trajectory refuse only deeper.
+    /// Per finger, how deep its links may be inside the object: 0 in a plan from the nominal
+    /// grasp; in a plan resumed from a measured state (a closed loop's), [`RESUMED_LINK_FLOOR`]
+    /// of the object's size, or [`RESUMED_LINK_ALLOWANCE`] times the depth measured there
+    /// where a link already touches the object (a contact that cannot be undone) — the plan and
+    /// its trajectory refuse only deeper.
     pub link_allowance: Vec<f64>,
     /// The least signed distance between two fingers' solids, or a finger's and the palm's,
     /// over the same frames.

@@ -48,7 +48,9 @@ pub use data::HandData;
 pub use solids::Part;
 // The spec layer (`strata-spec`), under the paths the hand's users and generated code name.
 pub use error::HandError;
-pub use hand_plan::{Frame, HandPlan, PieceReport, Resume, StageTimes, RESUMED_LINK_ALLOWANCE};
+pub use hand_plan::{
+    Frame, HandPlan, PieceReport, Resume, StageTimes, RESUMED_LINK_ALLOWANCE, RESUMED_LINK_FLOOR,
+};
 pub use hand_planner::{GeneratedHand, HandPlanner};
 pub use joint_space::{joint_space, JointSample};
 pub use least_friction::{least_friction_for_task, with_least_friction};

@@ -11,7 +11,9 @@
 //! with a margin: every grasp visited holds with `μ/s`.
 
 use super::data::HandData;
-use super::hand_plan::{Frame, HandPlan, PieceReport, Resume, StageTimes, RESUMED_LINK_ALLOWANCE};
+use super::hand_plan::{
+    Frame, HandPlan, PieceReport, Resume, StageTimes, RESUMED_LINK_ALLOWANCE, RESUMED_LINK_FLOOR,
+};
 use super::settings::PlanSettings;
 use super::Task;
 use crate::hand::Hand;
@@ -255,9 +257,10 @@ impl<'a, 'd> Run<'a, 'd> {
     fn allow_measured_contacts(&mut self, y: &[f64]) {
         let r = HandModel::orientation(y, &self.r0);
         let p = [y[0], y[1], y[2]];
+        let floor = RESUMED_LINK_FLOOR * self.model.size();
         for (i, th) in self.joints.iter().enumerate() {
             let (d, _) = self.model.clearance_below(i, th, &r, p, f64::INFINITY);
-            self.allowance[i] = RESUMED_LINK_ALLOWANCE * (-d).max(0.0);
+            self.allowance[i] = (RESUMED_LINK_ALLOWANCE * (-d).max(0.0)).max(floor);
         }
     }
 
