@@ -10,7 +10,8 @@ Perturbations: `nominal`; `friction` (every contact's μ × 0.6) and `friction0.
 `push` (a force of 20 % of the squeeze on the object for 0.1 s at a random time in the first
 5 s, in a random direction); `noise` (the measured pose seen with 0.2° and 0.2 % of the size of
 normal noise every cycle); `friction&mass+50%` (both at once). Success: every subsegment
-reached (no re-plan refused) within `--tolerance` degrees (default 1) at each subsegment end.
+reached, the object not dropped, within `--tolerance` degrees (default 1) at each subsegment
+end (a refused re-plan leaves the current plan running; each trial counts them).
 """
 
 import argparse
@@ -84,12 +85,17 @@ def trial(args):
         return r, p
 
     out = tempfile.mkdtemp(prefix=f"strata_perturb_{kind}_{seed}_")
+    notes = []  # refused re-plans (the loop goes on with the current plan) and a drop
     try:
-        errors = closed_loop.closed_loop(spec, out, edit=edit, measure=measure, disturb=disturb)
-    except Exception as e:  # a refused re-plan: the object left the grasp
+        errors = closed_loop.closed_loop(spec, out, edit=edit, measure=measure, disturb=disturb,
+                                         progress=lambda s, e: notes.append(e) if isinstance(e, str) else None)
+    except Exception as e:  # the plan itself refused
         return {"kind": kind, "seed": seed, "ok": False, "why": str(e)[:120]}
-    ok = all(e <= tolerance for e in errors)
-    return {"kind": kind, "seed": seed, "ok": ok, "max_error_deg": max(errors), "errors": errors}
+    dropped = "dropped" in notes
+    refused = sum(1 for n in notes if n != "dropped")
+    ok = bool(errors) and not dropped and all(e <= tolerance for e in errors)
+    return {"kind": kind, "seed": seed, "ok": ok, "max_error_deg": max(errors, default=float("nan")),
+            "errors": errors, "dropped": dropped, "replans_refused": refused}
 
 
 def main():
@@ -108,11 +114,13 @@ def main():
     table = {}
     for k in a.only:
         rs = [r for r in results if r["kind"] == k]
-        errs = [r["max_error_deg"] for r in rs if "max_error_deg" in r]
+        errs = [r["max_error_deg"] for r in rs if "max_error_deg" in r and r["errors"]]
         table[k] = {
             "trials": len(rs),
             "success": sum(r["ok"] for r in rs) / len(rs),
             "refused": sum("why" in r for r in rs),
+            "dropped": sum(r.get("dropped", False) for r in rs),
+            "replans_refused": sum(r.get("replans_refused", 0) for r in rs),
             "median_max_error_deg": float(np.median(errs)) if errs else None,
             "worst_max_error_deg": max(errs) if errs else None,
         }
