@@ -140,6 +140,22 @@ fn the_egg_on_joint_position_servos_is_held_in_mujoco() {
     );
 }
 
+/// The Allegro example's sphere spec turned by `angle` in `subsegments`, `edit` applied to its
+/// text (read as a spec beside the example's URDF).
+fn allegro_sphere(
+    angle: f64,
+    subsegments: usize,
+    edit: &dyn Fn(String) -> String,
+) -> planner::hand::HandSpec {
+    let hands = concat!(env!("CARGO_MANIFEST_DIR"), "/hands/allegro");
+    let text = std::fs::read_to_string(format!("{hands}/sphere.toml"))
+        .unwrap()
+        .replace("angle = 6.283185307179586", &format!("angle = {angle:?}"))
+        .replace("subsegments = 20", &format!("subsegments = {subsegments}"));
+    planner::hand::HandSpec::from_toml(&edit(text), &format!("{hands}/sphere_variant.toml"))
+        .unwrap()
+}
+
 #[test]
 fn the_allegro_model_has_its_urdf_links_masses_shapes_and_palm() {
     // the real hand's MJCF (issue 26, item 4): every link body carries the URDF's <inertial>,
@@ -149,16 +165,11 @@ fn the_allegro_model_has_its_urdf_links_masses_shapes_and_palm() {
     let Some(py) = mujoco_python() else {
         return;
     };
-    let hands = concat!(env!("CARGO_MANIFEST_DIR"), "/hands/allegro");
-    let text = std::fs::read_to_string(format!("{hands}/sphere.toml"))
-        .unwrap()
-        .replace("angle = 6.283185307179586", "angle = 0.3")
-        .replace("subsegments = 20", "subsegments = 1")
-        .replace("[object]", "[object]\nmass = 0.05")
-        .replace("squeeze = 4", "squeeze = 8")
-        + "\n[servo]\nkp = 0.75\nkd = 0.019\n";
-    let spec =
-        planner::hand::HandSpec::from_toml(&text, &format!("{hands}/sphere_servo.toml")).unwrap();
+    let spec = allegro_sphere(0.3, 1, &|t| {
+        t.replace("[object]", "[object]\nmass = 0.05")
+            .replace("squeeze = 4", "squeeze = 8")
+            + "\n[servo]\nkp = 0.75\nkd = 0.019\n"
+    });
     let want: f64 = spec
         .hand
         .fingers
@@ -221,13 +232,7 @@ fn the_allegro_sphere_is_held_on_its_chains() {
     let Some(py) = mujoco_python() else {
         return;
     };
-    let hands = concat!(env!("CARGO_MANIFEST_DIR"), "/hands/allegro");
-    let text = std::fs::read_to_string(format!("{hands}/sphere.toml"))
-        .unwrap()
-        .replace("angle = 6.283185307179586", "angle = 1.5707963267948966")
-        .replace("subsegments = 20", "subsegments = 5");
-    let spec =
-        planner::hand::HandSpec::from_toml(&text, &format!("{hands}/sphere_quarter.toml")).unwrap();
+    let spec = allegro_sphere(std::f64::consts::FRAC_PI_2, 5, &|t| t);
     let planner = planner::hand::HandPlanner::from_spec(&spec).unwrap();
     assert_held(&replay(&py, &planner, "allegro_quarter"), 5);
 }
