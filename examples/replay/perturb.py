@@ -18,6 +18,7 @@ import argparse
 import json
 import multiprocessing
 import os
+import shutil
 import sys
 import tempfile
 
@@ -91,6 +92,8 @@ def trial(args):
                                          progress=lambda s, e: notes.append(e) if isinstance(e, str) else None)
     except Exception as e:  # the plan itself refused
         return {"kind": kind, "seed": seed, "ok": False, "why": str(e)[:120]}
+    finally:
+        shutil.rmtree(out, ignore_errors=True)
     dropped = "dropped" in notes
     refused = sum(1 for n in notes if n != "dropped")
     ok = bool(errors) and not dropped and all(e <= tolerance for e in errors)
