@@ -1,7 +1,7 @@
 """The closed loop under perturbations: seeded trials of a hand's task in MuJoCo
 (examples/replay/closed_loop.py), each perturbation against the nominal one, and a table of
-success rates. Every trial also places the object off its planned pose at the start (seeded:
-0.3° and 0.3 % of its size, normal), so the seeds differ.
+success rates. Every trial also places the object off its planned position at the start (seeded:
+0.3 % of its size, normal; in the keyframe too, for a hand of finger chains), so the seeds differ.
 
     python examples/replay/perturb.py SPEC --trials 50 --json out/perturb.json
 
@@ -56,10 +56,13 @@ def trial(args):
         size = float(np.max(np.linalg.norm(m.mesh_vert[m.mesh_vertadr[g]:m.mesh_vertadr[g] + m.mesh_vertnum[g]], axis=1)))
         state["size"] = size
         body = m.body("object").id
-        # the start placed off the plan: the object's free joint, seeded
-        q = m.qpos0.copy()
-        q[:3] += rng.normal(size=3) * 0.003 * size
-        m.qpos0[:] = q
+        # the start placed off the plan: the object's free joint, seeded — in the keyframe too,
+        # where finger chains start from one (it, not qpos0, is what the loop resets to)
+        adr = m.jnt_qposadr[m.joint("object").id]
+        off = rng.normal(size=3) * 0.003 * size
+        m.qpos0[adr:adr + 3] += off
+        if m.nkey:
+            m.key_qpos[0, adr:adr + 3] += off
         if kind in ("friction", "friction&mass+50%"):
             m.geom_friction[:, 0] *= 0.6
         if kind == "friction0.8":
