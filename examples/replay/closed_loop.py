@@ -12,6 +12,14 @@ subsegments.
 import mujoco, numpy as np, strata  # noqa: E401
 
 
+def object_size(m):
+    """The object's size in MuJoCo model `m`: its own mesh's farthest vertex (the hand's hulls
+    are meshes too)."""
+    mesh = m.geom_dataid[m.geom("object").id]
+    start, count = m.mesh_vertadr[mesh], m.mesh_vertnum[mesh]
+    return float(np.max(np.linalg.norm(m.mesh_vert[start:start + count], axis=1)))
+
+
 def closed_loop(spec, out, rate=50.0, gain=1.0, edit=None, measure=None, disturb=None, progress=None):
     """Perturbations for tests: `edit(model)` before the run, `measure(r, p)` the pose seen,
     `disturb(model, data)` every cycle; `progress(subsegment, error)` at every subsegment end (the
@@ -29,9 +37,7 @@ def closed_loop(spec, out, rate=50.0, gain=1.0, edit=None, measure=None, disturb
     send = lambda t, k, p: t.feedback_joint_targets(k, *p, gain) if hand.joint_servos else (t.feedback_targets(k, *p, gain) - rest).ravel()  # noqa: E731
     d.ctrl[:] = send(goal, 0, (goal.rotation[0], goal.position[0]))
     mujoco.mj_step(m, d, nstep=int(0.5 / m.opt.timestep))  # settle on the squeeze
-    # dropped: the object a quarter of its size off its planned position (its own mesh's size)
-    mesh = m.geom_dataid[m.geom("object").id]
-    size = float(np.max(np.linalg.norm(m.mesh_vert[m.mesh_vertadr[mesh]:m.mesh_vertadr[mesh] + m.mesh_vertnum[mesh]], axis=1)))
+    size = object_size(m)  # dropped: the object a quarter of its size off its planned position
     while plan is not None:
         traj, plan, t0 = plan.trajectory(rate), None, d.time
         for k in range(len(traj)):

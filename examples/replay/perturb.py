@@ -46,14 +46,11 @@ def small_rotation(rng, sigma_deg):
 
 def trial(args):
     spec, kind, seed, squeeze, tolerance = args
-    import mujoco
-
     rng = np.random.default_rng(seed)
     state = {}
 
     def edit(m):
-        g = m.geom_dataid[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "object")]
-        size = float(np.max(np.linalg.norm(m.mesh_vert[m.mesh_vertadr[g]:m.mesh_vertadr[g] + m.mesh_vertnum[g]], axis=1)))
+        size = closed_loop.object_size(m)
         state["size"] = size
         body = m.body("object").id
         # the start placed off the plan: the object's free joint, seeded — in the keyframe too,

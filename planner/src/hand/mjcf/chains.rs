@@ -128,20 +128,7 @@ pub(super) fn finger_xml(model: &HandModel, i: usize, tip_radius: f64, w: &mut S
         );
         depth += 1;
         let pad = "  ".repeat(depth + 3);
-        // every moving body has mass, whether or not a link starts here: the URDF's, or a
-        // placeholder
-        match kin.inertials.iter().find(|i| i.joint == j) {
-            Some(i) => {
-                let _ = writeln!(w, "{pad}{}", super::shapes::inertial_xml(&i.inertial));
-            }
-            None => {
-                let _ = writeln!(
-                    w,
-                    "{pad}<inertial pos=\"0 0 0\" mass=\"{}\" diaginertia=\"1e-4 1e-4 1e-4\"/>",
-                    num(LINK_MASS)
-                );
-            }
-        }
+        let _ = writeln!(w, "{pad}{}", body_inertial_xml(kin, j));
         if joint.kind != JointKind::Fixed {
             let (jn, limit) = match joint.mimic {
                 Some(m) => (mimic_name(&kin.joints, m.leader, j), None),
@@ -160,21 +147,7 @@ pub(super) fn finger_xml(model: &HandModel, i: usize, tip_radius: f64, w: &mut S
         // the link's own shapes where the URDF gives them, else a capsule to the next joint
         // (or to the fingertip)
         if !kin.shapes.is_empty() {
-            let last = j + 1 == joints.len();
-            let mut named = false;
-            for (k, ls) in kin.shapes.iter().enumerate().filter(|(_, s)| s.joint == j) {
-                if !(last && super::shapes::is_tip_sphere(&ls.shape, *tip)) {
-                    let mesh = super::shapes::mesh_name(&f.name, k);
-                    let mut geom = super::shapes::geom_xml(&ls.shape, &mesh);
-                    // a fitted fingertip touches with the tip link's own shape: the first one
-                    // carries the finger's name (the replay counts its contacts)
-                    if last && f.tip_fit.is_some() && !named {
-                        geom = geom.replacen("<geom ", &format!("<geom name=\"{name}\" "), 1);
-                        named = true;
-                    }
-                    let _ = writeln!(w, "{pad}{geom}");
-                }
-            }
+            link_shapes_xml(model, i, j, &pad, w);
             continue;
         }
         let next = joints.get(j + 1).map_or(*tip, |n| numbers(&n.origin));
@@ -187,26 +160,73 @@ pub(super) fn finger_xml(model: &HandModel, i: usize, tip_radius: f64, w: &mut S
             );
         }
     }
-    let pad = "  ".repeat(depth + 3);
-    // the planner's fingertip sphere: the finger's contact geom, unless it was fitted to the
-    // tip link's shapes — then those touch (the robot's own fingertip) and the sphere is only
-    // shown
-    let sphere = if f.tip_fit.is_some() {
-        format!("{name}_planned\" contype=\"0\" conaffinity=\"0\" group=\"3")
-    } else {
-        name.to_string()
-    };
     let _ = writeln!(
         w,
-        "{pad}<body pos=\"{}\" gravcomp=\"1\"><site name=\"{name}_tip\"/><geom name=\"{sphere}\" type=\"sphere\" size=\"{}\" mass=\"{}\" rgba=\"0.3 0.4 0.8 1\"/></body>",
-        vec3(*tip),
-        num(tip_radius.max(1e-4)),
-        // the URDF's tip link already has its mass
-        num(if kin.inertials.is_empty() { TIP_MASS } else { 0.0 })
+        "{}{}",
+        "  ".repeat(depth + 3),
+        tip_body_xml(model, i, tip_radius)
     );
     for d in (0..=depth).rev() {
         let _ = writeln!(w, "{}</body>", "  ".repeat(d + 2));
     }
+}
+
+/// The `<inertial>` of the body after joint `j`: every moving body has mass, whether or not a
+/// link starts there — the URDF's, or a placeholder.
+fn body_inertial_xml(kin: &crate::hand::Kinematics, j: usize) -> String {
+    match kin.inertials.iter().find(|i| i.joint == j) {
+        Some(i) => super::shapes::inertial_xml(&i.inertial),
+        None => format!(
+            "<inertial pos=\"0 0 0\" mass=\"{}\" diaginertia=\"1e-4 1e-4 1e-4\"/>",
+            num(LINK_MASS)
+        ),
+    }
+}
+
+/// The URDF collision shapes of finger `i`'s link after joint `j` (the tip link's sphere
+/// excepted: the fingertip body stands for it). A fitted fingertip touches with the tip link's
+/// own shape: the first one carries the finger's name (the replay counts its contacts).
+fn link_shapes_xml(model: &HandModel, i: usize, j: usize, pad: &str, w: &mut String) {
+    let f = &model.hand.fingers[i];
+    let kin = &model.hand.kinematics[f.kinematics];
+    let Some((joints, tip)) = &kin.chain else {
+        return;
+    };
+    let last = j + 1 == joints.len();
+    let mut named = !(last && f.tip_fit.is_some());
+    for (k, ls) in kin.shapes.iter().enumerate().filter(|(_, s)| s.joint == j) {
+        if last && super::shapes::is_tip_sphere(&ls.shape, *tip) {
+            continue;
+        }
+        let mut geom = super::shapes::geom_xml(&ls.shape, &super::shapes::mesh_name(&f.name, k));
+        if !named {
+            let name = crate::xml::escape(&f.name);
+            geom = geom.replacen("<geom ", &format!("<geom name=\"{name}\" "), 1);
+            named = true;
+        }
+        let _ = writeln!(w, "{pad}{geom}");
+    }
+}
+
+/// Finger `i`'s fingertip body: its site and the planner's fingertip sphere — the finger's
+/// contact geom, unless the sphere was fitted to the tip link's shapes: then those touch (the
+/// robot's own fingertip) and the sphere (`NAME_planned`) is only shown.
+fn tip_body_xml(model: &HandModel, i: usize, tip_radius: f64) -> String {
+    let f = &model.hand.fingers[i];
+    let kin = &model.hand.kinematics[f.kinematics];
+    let tip = kin.chain.as_ref().map_or([0.0; 3], |(_, t)| *t);
+    let name = crate::xml::escape(&f.name);
+    let sphere = match f.tip_fit {
+        Some(_) => format!("name=\"{name}_planned\" contype=\"0\" conaffinity=\"0\" group=\"3\""),
+        None => format!("name=\"{name}\""),
+    };
+    format!(
+        "<body pos=\"{}\" gravcomp=\"1\"><site name=\"{name}_tip\"/><geom {sphere} type=\"sphere\" size=\"{}\" mass=\"{}\" rgba=\"0.3 0.4 0.8 1\"/></body>",
+        vec3(tip),
+        num(tip_radius.max(1e-4)),
+        // the URDF's tip link already has its mass
+        num(if kin.inertials.is_empty() { TIP_MASS } else { 0.0 })
+    )
 }
 
 /// A moving joint's `<joint>`: a hinge or a slide named `finger.joint`, with its range and
