@@ -5,8 +5,8 @@
 //! forces (none may raise the least margin of an optimum).
 
 use planner::grasp::{
-    least_friction_loaded, least_squeeze, loaded_squeeze, squeeze, Contact, ContactModel,
-    GraspError, Wrench,
+    least_friction_loaded, least_friction_loaded_above, least_squeeze, loaded_squeeze, squeeze,
+    Contact, ContactModel, FrictionSearch, GraspError, Wrench,
 };
 use strata_tests::rng::SampleRng;
 
@@ -331,4 +331,50 @@ fn the_least_friction_is_where_the_loaded_margin_vanishes() {
         assert!(above.margin > -1e-9, "{mu}: {}", above.margin);
         assert!(below.margin < 0.0, "{mu}: {}", below.margin);
     }
+}
+
+#[test]
+fn a_search_from_a_floor_or_a_guess_finds_the_same_least_friction() {
+    // the planner's Ψ asks for max(closure's μ*, loaded μ*), searched from the previous
+    // sample's: every floor and guess — near, far, above and below the root — gives the root of
+    // the plain search to its relative 1e-9, or the floor where the floor carries the load
+    let mut rng = SampleRng::seeded(21);
+    for _ in 0..10 {
+        let c = grasp(&mut rng);
+        let load = Wrench {
+            force: [
+                uniform(&mut rng, -1.0, 1.0),
+                uniform(&mut rng, -1.0, 1.0),
+                -2.0,
+            ],
+            moment: [0.0; 3],
+        };
+        let mu = least_friction_loaded(&c, ContactModel::Point, load, 8.0).unwrap();
+        for floor in [0.0, 0.3 * mu, 0.999 * mu, 1.5 * mu] {
+            for guess in [
+                None,
+                Some(mu),
+                Some(0.5 * mu),
+                Some(1.000001 * mu),
+                Some(40.0 * mu),
+            ] {
+                let search = FrictionSearch { floor, guess };
+                let got = least_friction_loaded_above(&c, ContactModel::Point, load, 8.0, search)
+                    .unwrap();
+                let want = mu.max(floor);
+                assert!(
+                    (got - want).abs() <= 2e-9 * want,
+                    "floor {floor} guess {guess:?}: {got} against {want}"
+                );
+            }
+        }
+    }
+    let c = grasp(&mut rng);
+    let search = FrictionSearch {
+        floor: -1.0,
+        guess: None,
+    };
+    let e = least_friction_loaded_above(&c, ContactModel::Point, Wrench::default(), 1.0, search)
+        .unwrap_err();
+    assert!(e.to_string().contains("floor must be at least 0"), "{e}");
 }

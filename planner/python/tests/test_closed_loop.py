@@ -1,7 +1,8 @@
 """The closed-loop example (examples/replay/closed_loop.py) in MuJoCo: the egg with its weight,
 pose feedback at 50 Hz and a re-plan at every subsegment end, within 1° at every subsegment end
 — as planned, and with the object 50 % heavier than planned; and the egg with its fingers
-spread for the load (egg_loaded_spread.toml) with the contacts' friction at 0.6 × the spec's."""
+spread for the load (egg_loaded_spread.toml) with the contacts' friction at 0.6 × the spec's;
+the Allegro sphere on its URDF chains, and on its maker's joint servos under gravity."""
 
 import sys
 
@@ -93,4 +94,17 @@ def test_the_allegro_sphere_closed_loop_is_within_two_degrees(closed_loop, root,
     # within 2° (open loop: up to 5.4°, BENCHMARKS.md)
     errors = closed_loop(root / "examples" / "hands" / "allegro" / "sphere.toml", tmp_path)
     assert len(errors) == 20
+    assert max(errors) < 2.0, errors
+
+
+def test_the_allegro_sphere_on_its_makers_servos_under_gravity_closed_loop(closed_loop, root, tmp_path):
+    # sphere_servo.toml: every joint on the maker's position servos (kp 0.75 N·m/rad), the
+    # ball's 50 g under gravity, palm up; the full 2π with pose feedback at 50 Hz and a re-plan
+    # at every subsegment end: within 2° at every subsegment end, never dropped (0.13–0.38°,
+    # BENCHMARKS.md)
+    seen = []
+    spec = root / "examples" / "hands" / "allegro" / "sphere_servo.toml"
+    errors = closed_loop(spec, tmp_path, progress=lambda s, e: seen.append(e))
+    assert "dropped" not in seen, seen
+    assert len(errors) == 20, seen
     assert max(errors) < 2.0, errors

@@ -234,7 +234,61 @@ pub fn least_friction_loaded(
     load: Wrench,
     squeeze: f64,
 ) -> Result<f64, GraspError> {
+    let search = FrictionSearch::default();
+    least_friction_loaded_above(contacts, model, load, squeeze, search)
+}
+
+/// Where [`least_friction_loaded_above`] starts its search.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FrictionSearch {
+    /// The answer is `max(floor, μ*)`: one cone program where the load is already carried at
+    /// `floor` (the optimal margin `t*(μ)` does not decrease with μ, so `t*(floor) ≥ 0` means
+    /// `μ* ≤ floor`). Zero: `μ*` itself.
+    pub floor: f64,
+    /// A guess of `μ*` (say, the previous sample's): the bracket is grown outwards from it
+    /// (relative steps `1e-6`, ×16) instead of by doubling from μ = 1, so a good guess costs
+    /// about five cone programs instead of fourteen. The answer is the same root to the same
+    /// relative `1e-9`; its last bits depend on the guess.
+    pub guess: Option<f64>,
+}
+
+/// `max(search.floor, μ*)` with `μ*` the [`least_friction_loaded`], searched from
+/// `search.guess` where there is one ([`FrictionSearch`]). The planner's `Ψ` needs no more than
+/// this: the larger of the closure's μ* and the loaded one, the previous sample's loaded μ* as
+/// the guess.
+///
+/// ```
+/// use planner::grasp::{least_friction_loaded, least_friction_loaded_above, Contact, ContactModel, FrictionSearch, Wrench};
+/// let contacts: Vec<Contact> = (0..3).map(|k| {
+///     let a = k as f64 * 2.0 * std::f64::consts::PI / 3.0;
+///     Contact { p: [a.cos(), a.sin(), 0.0], n: [-a.cos(), -a.sin(), 0.0] }
+/// }).collect();
+/// let load = Wrench { force: [0.0, 0.0, -0.3], moment: [0.0; 3] };
+/// let m = least_friction_loaded(&contacts, ContactModel::Point, load, 3.0).unwrap();
+/// assert!((m - 0.1).abs() < 1e-7); // each finger lifts 0.1 and presses 1
+/// let above = |floor, guess| {
+///     let search = FrictionSearch { floor, guess };
+///     least_friction_loaded_above(&contacts, ContactModel::Point, load, 3.0, search).unwrap()
+/// };
+/// assert_eq!(above(0.5, None), 0.5);
+/// // the same root to a relative 1e-9, from other brackets
+/// assert!((above(0.01, None) - m).abs() <= 1e-9 * m);
+/// assert!((above(0.0, Some(0.12)) - m).abs() <= 1e-9 * m);
+/// ```
+pub fn least_friction_loaded_above(
+    contacts: &[Contact],
+    model: ContactModel,
+    load: Wrench,
+    squeeze: f64,
+    search: FrictionSearch,
+) -> Result<f64, GraspError> {
     check_load(load, Some(squeeze))?;
+    let floor = search.floor;
+    if floor.is_nan() || floor < 0.0 {
+        return Err(GraspError::Load(format!(
+            "the friction search's floor must be at least 0, got {floor}"
+        )));
+    }
     let sc = prepare(contacts, model)?;
     let local = Local::new(&sc);
     let rhs = scaled_load(contacts, load, squeeze, sc.length);
@@ -244,20 +298,108 @@ pub fn least_friction_loaded(
             .map(|m| m.t)
             .ok_or(GraspError::Unresolved)
     };
-    let t0 = t(0.0)?;
-    if t0 >= 0.0 {
-        return Ok(0.0);
+    if floor >= MAX_MU {
+        return Ok(floor);
     }
-    let (mut lo, mut hi) = ((0.0, t0), (1.0, t(1.0)?));
+    let guess = search.guess.filter(|g| *g > floor && *g < MAX_MU);
+    let bracket = match guess {
+        Some(g) => bracket_around(&t, floor, g)?,
+        None => bracket_by_doubling(&t, floor)?,
+    };
+    match bracket {
+        Bracket::Carried => Ok(floor),
+        Bracket::Between(lo, hi) => illinois(&t, lo, hi),
+        Bracket::Beyond => Ok(f64::INFINITY),
+    }
+}
+
+/// A point of `t*(μ)`: `(μ, t*)`.
+type Sample = (f64, f64);
+
+/// Where the root of `t*(μ)` lies above a floor.
+enum Bracket {
+    /// At or below the floor: the load is carried there.
+    Carried,
+    /// Between two samples, `t*(lo) < 0 ≤ t*(hi)`.
+    Between(Sample, Sample),
+    /// Past [`MAX_MU`].
+    Beyond,
+}
+
+/// The root's bracket, `t*(floor)` first, then doubling from μ = 1 (or twice the floor).
+fn bracket_by_doubling(
+    t: &dyn Fn(f64) -> Result<f64, GraspError>,
+    floor: f64,
+) -> Result<Bracket, GraspError> {
+    let mut lo = (floor, t(floor)?);
+    if lo.1 >= 0.0 {
+        return Ok(Bracket::Carried);
+    }
+    let start = if floor < 1.0 { 1.0 } else { 2.0 * floor };
+    let mut hi = (start, t(start)?);
     while hi.1 < 0.0 {
         if hi.0 >= MAX_MU {
-            return Ok(f64::INFINITY);
+            return Ok(Bracket::Beyond);
         }
         lo = hi;
         let mu = 2.0 * hi.0;
         hi = (mu, t(mu)?);
     }
-    // Illinois: halve the retained end's value when the same end is kept twice
+    Ok(Bracket::Between(lo, hi))
+}
+
+/// The root's bracket grown outwards from `guess` (above `floor`) in relative steps of `1e-6`
+/// multiplied by 16; `t*(floor)` only where the steps down reach it.
+fn bracket_around(
+    t: &dyn Fn(f64) -> Result<f64, GraspError>,
+    floor: f64,
+    guess: f64,
+) -> Result<Bracket, GraspError> {
+    let at = (guess, t(guess)?);
+    let mut step = 1e-6 * guess;
+    if at.1 >= 0.0 {
+        let mut hi = at;
+        loop {
+            let mu = hi.0 - step;
+            if mu <= floor {
+                let lo = (floor, t(floor)?);
+                return Ok(if lo.1 >= 0.0 {
+                    Bracket::Carried
+                } else {
+                    Bracket::Between(lo, hi)
+                });
+            }
+            let s = (mu, t(mu)?);
+            if s.1 < 0.0 {
+                return Ok(Bracket::Between(s, hi));
+            }
+            hi = s;
+            step *= 16.0;
+        }
+    }
+    let mut lo = at;
+    loop {
+        let mu = lo.0 + step;
+        if mu >= MAX_MU {
+            return Ok(Bracket::Beyond);
+        }
+        let s = (mu, t(mu)?);
+        if s.1 >= 0.0 {
+            return Ok(Bracket::Between(lo, s));
+        }
+        lo = s;
+        step *= 16.0;
+    }
+}
+
+/// The root of `t*(μ)` in the bracket `(lo, hi)` to a relative `1e-9`, by regula falsi with
+/// the Illinois modification (halve the retained end's value when the same end is kept
+/// twice): the `hi` end, where the load is carried.
+fn illinois(
+    t: &dyn Fn(f64) -> Result<f64, GraspError>,
+    mut lo: Sample,
+    mut hi: Sample,
+) -> Result<f64, GraspError> {
     let mut side = 0i8;
     for _ in 0..100 {
         if hi.0 - lo.0 <= 1e-9 * hi.0 {

@@ -55,7 +55,10 @@ mod search;
 
 use dual::{dual, unloaded_limit};
 use ellipsoid::Settings;
-pub use loaded::{least_friction_loaded, least_squeeze, loaded_squeeze, LoadedGrasp, Wrench};
+pub use loaded::{
+    least_friction_loaded, least_friction_loaded_above, least_squeeze, loaded_squeeze,
+    FrictionSearch, LoadedGrasp, Wrench,
+};
 use map::Scaled;
 pub use map::{grasp_map, grasp_map_soft};
 use primal::{primal, Internal, Primal};

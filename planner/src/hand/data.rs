@@ -19,6 +19,9 @@ use std::time::Duration;
 pub struct HandData {
     pub(crate) mu_star: HashMap<Vec<u64>, Result<f64, GraspError>>,
     pub(crate) loaded_mu_star: HashMap<Vec<u64>, Result<f64, GraspError>>,
+    /// Per set of fingers touching (a bit each), the last loaded μ* computed for it in this
+    /// plan: where the next one's search starts ([`crate::grasp::FrictionSearch::guess`]).
+    pub(crate) loaded_guess: HashMap<u64, f64>,
     /// The chart's centre `R_0` of the subsegment being planned.
     pub(crate) centre: Rotation,
     pub(crate) closure_time: Duration,
@@ -44,6 +47,7 @@ impl HandData {
     pub fn clear(&mut self) {
         self.mu_star.clear();
         self.loaded_mu_star.clear();
+        self.loaded_guess.clear();
         self.closure_time = Duration::ZERO;
     }
 }

@@ -6,7 +6,8 @@ use super::data::HandData;
 use super::spec::{Hand, HandSpec};
 use super::{HandGeometry, Surface, TapeGeometry};
 use crate::grasp::{
-    least_friction_loaded, least_friction_with, squeeze, Contact, ContactForce, GraspError, Wrench,
+    least_friction_loaded_above, least_friction_with, squeeze, Contact, ContactForce,
+    FrictionSearch, GraspError, Wrench,
 };
 use crate::rotation::{apply, cayley, mul, transpose, Rotation};
 use nalgebra::Vector3;
@@ -221,17 +222,24 @@ impl HandModel {
         if unloaded || closure >= planning_mu {
             return planning_mu - closure;
         }
-        match self.loaded_mu_star(data, x) {
-            Ok(m) => planning_mu - closure.max(m),
+        match self.loaded_mu_star(data, x, closure) {
+            Ok(m) => planning_mu - m,
             Err(_) => -1.0,
         }
     }
 
-    /// The least μ with which the fingers touching in `x` carry the static load
-    /// ([`Hand::static_load`], in the object frame at the chart centre `data.centre`) with the
-    /// spec's squeeze ([`least_friction_loaded`]); memoised in `data` on the contacts and the
-    /// load's direction.
-    pub fn loaded_mu_star(&self, data: &mut HandData, x: &[f64]) -> Result<f64, GraspError> {
+    /// The larger of `closure` (the grasp's own μ*, [`Self::mu_star`]) and the least μ with
+    /// which the fingers touching in `x` carry the static load ([`Hand::static_load`], in the
+    /// object frame at the chart centre `data.centre`) with the spec's squeeze
+    /// ([`least_friction_loaded_above`]: one cone program where the closure's μ* already
+    /// carries it, the search started from the plan's previous loaded μ* of the same fingers); memoised in `data`
+    /// on the contacts and the load's direction.
+    pub fn loaded_mu_star(
+        &self,
+        data: &mut HandData,
+        x: &[f64],
+        closure: f64,
+    ) -> Result<f64, GraspError> {
         let r = Self::orientation(x, &data.centre);
         let load = apply(&transpose(&r), self.hand.static_load());
         let mut key = self.contact_key(x);
@@ -244,12 +252,26 @@ impl HandModel {
             force: load,
             moment: [0.0; 3],
         };
-        let m = least_friction_loaded(
-            &self.contacts(x),
+        let stratum = self
+            .in_contact(x)
+            .iter()
+            .enumerate()
+            .fold(0u64, |m, (i, &c)| m | (u64::from(c) << i));
+        let search = FrictionSearch {
+            floor: closure,
+            guess: data.loaded_guess.get(&stratum).copied(),
+        };
+        let contacts = self.contacts(x);
+        let m = least_friction_loaded_above(
+            &contacts,
             self.hand.model,
             wrench,
             self.hand.squeeze,
+            search,
         );
+        if let Some(&m) = m.as_ref().ok().filter(|m| **m > closure && m.is_finite()) {
+            data.loaded_guess.insert(stratum, m);
+        }
         data.closure_time += t0.elapsed();
         data.loaded_mu_star.insert(key, m.clone());
         m

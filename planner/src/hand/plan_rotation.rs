@@ -71,6 +71,9 @@ pub fn plan_rotation(
 ) -> Result<HandPlan, HandError> {
     model.check_scale()?;
     task.check()?;
+    // the loaded μ* search starts from the previous sample's, within this plan only: a plan
+    // does not depend on what the workspace planned before
+    data.loaded_guess.clear();
     let data = RefCell::new(data);
     let mu_p = settings.planning_mu();
     let psi = |x: &[f64]| model.psi(&mut data.borrow_mut(), x, mu_p);
