@@ -236,3 +236,21 @@ fn the_allegro_sphere_is_held_on_its_chains() {
     let planner = planner::hand::HandPlanner::from_spec(&spec).unwrap();
     assert_held(&replay(&py, &planner, "allegro_quarter"), 5);
 }
+
+#[test]
+fn the_allegro_sphere_on_its_makers_servos_is_held_open_loop() {
+    // sphere_servo.toml: every joint on the maker's position servos (kp 0.75 N·m/rad), the
+    // ball's 50 g under gravity, palm up, the full 2π, open loop (targets.csv alone): within 5°
+    // at every subsegment end and at the end, never dropped (measured 0.26–3.62°; before the
+    // torques were taken at the contact, 41.7° at the end — BENCHMARKS.md)
+    let Some(py) = mujoco_python() else {
+        return;
+    };
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/hands/allegro/sphere_servo.toml"
+    );
+    let spec = planner::hand::HandSpec::from_file(path.as_ref()).unwrap();
+    let planner = planner::hand::HandPlanner::from_spec(&spec).unwrap();
+    assert_held(&replay(&py, &planner, "allegro_servo"), 20);
+}

@@ -1,11 +1,11 @@
-//! The joint-space trajectory (issue 26, item 3): feed-forward torques `τ = Jᵀ f`, joint
+//! The joint-space trajectory (issue 26, item 3): feed-forward torques `τ = J_cᵀ f`, joint
 //! velocities and the position-servo targets `q + τ / kp` of `joints.csv`, checked against
 //! forward kinematics (virtual work) and the servo's own law.
 
 mod common;
 
 use common::{egg_text, plan, with};
-use planner::hand::{joint_space, HandSpec};
+use planner::hand::{joint_space, HandPlanner, HandSpec};
 
 fn egg_with_servo(servo: &str) -> HandSpec {
     with(&egg_text(), "[task]", &format!("{servo}\n\n[task]"))
@@ -233,4 +233,149 @@ fn a_fingertip_fixed_to_its_link_rolls_on_the_object_without_slipping() {
         slip < 0.05 * uncorrected,
         "slip {slip} against {uncorrected} without the roll"
     );
+}
+
+/// The material point of finger `i`'s fingertip at `theta` that sits at `contact` at `theta0`:
+/// it moves with the tip's centre and turns with the distal link.
+fn tip_point(
+    model: &planner::hand::HandModel,
+    i: usize,
+    theta0: &[f64],
+    contact: [f64; 3],
+    theta: &[f64],
+) -> [f64; 3] {
+    let (t0, t) = (
+        *model.forward(i, theta0).last().unwrap(),
+        *model.forward(i, theta).last().unwrap(),
+    );
+    let (r0, r) = (
+        model.distal_orientation(i, theta0).unwrap(),
+        model.distal_orientation(i, theta).unwrap(),
+    );
+    let arm = nalgebra::Vector3::from(contact) - nalgebra::Vector3::from(t0);
+    let moved = r * r0.inverse() * arm;
+    [0, 1, 2].map(|k| t[k] + moved[k])
+}
+
+#[test]
+fn a_link_fixed_fingertip_presses_at_its_contact() {
+    // the Allegro on its servos: the torques are the virtual work of the contact force on the
+    // fingertip's material point at the contact (centre − r n), which turns with the distal
+    // link — not on the tip's centre: the force's tangential part has a moment about it
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/hands/allegro/sphere_servo.toml"
+    );
+    let (planner, p) = plan(HandSpec::from_file(path.as_ref()).unwrap()).unwrap();
+    let traj = planner.trajectory(&p, 10.0).unwrap();
+    let model = planner.model();
+    let js = joint_space(model, &traj);
+    let h = 1e-6;
+    let (mut checked, mut moment) = (0, 0.0f64);
+    for (x, j) in traj.samples.iter().zip(&js).step_by(53) {
+        for i in 0..x.joints.len() {
+            let r = model.hand.fingers[i].radius;
+            let contact = [0, 1, 2].map(|k| x.tips[i][k] - r * x.normals[i][k]);
+            let centre_only = model.joint_torques(i, &x.joints[i], x.forces[i], [0.0; 3]);
+            for k in 0..x.joints[i].len() {
+                let (mut a, mut b) = (x.joints[i].clone(), x.joints[i].clone());
+                a[k] -= h;
+                b[k] += h;
+                let (pa, pb) = (
+                    tip_point(model, i, &x.joints[i], contact, &a),
+                    tip_point(model, i, &x.joints[i], contact, &b),
+                );
+                let work: f64 = (0..3)
+                    .map(|r| x.forces[i][r] * (pb[r] - pa[r]) / (2.0 * h))
+                    .sum();
+                assert!(
+                    (work - j.torque[i][k]).abs() < 1e-8,
+                    "finger {i} joint {k}: {work} vs {}",
+                    j.torque[i][k]
+                );
+                moment = moment.max((j.torque[i][k] - centre_only[k]).abs());
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 100, "{checked}");
+    // the moment term is not negligible on this hand (of the order of 10⁻³ N·m against
+    // torques of 10⁻¹)
+    assert!(moment > 1e-4, "{moment}");
+}
+
+#[test]
+fn the_angular_jacobian_is_the_distal_links_turn_per_joint() {
+    // central differences of the distal orientation, on the Allegro's fingers and on a finger
+    // whose last joint mimics the second (multiplier −0.8, offset 0.1)
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/hands/allegro/sphere.toml"
+    );
+    let allegro = HandPlanner::from_spec(&HandSpec::from_file(path.as_ref()).unwrap()).unwrap();
+    let urdf = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/specs/seed3_finger.urdf"
+    ))
+    .unwrap()
+    .replacen(
+        "<axis xyz=\"0 -1 0\"/>",
+        "<axis xyz=\"0 -1 0\"/>\n    <mimic joint=\"t2\" multiplier=\"-0.8\" offset=\"0.1\"/>",
+        1,
+    );
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("angular_jacobian");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("mimic.urdf");
+    std::fs::write(&file, urdf).unwrap();
+    let text = egg_text();
+    let (a, b) = (
+        text.find("[[kinematics]]").unwrap(),
+        text.find("[[finger]]").unwrap(),
+    );
+    let kin = format!(
+        "[[kinematics]]\nname = \"seed3\"\nurdf = {{ file = {:?}, base = \"base\", tip = \"tip\" }}\n\n",
+        file.display().to_string()
+    );
+    // two joints now: the three-joint guesses go
+    let fingers: String = text[b..]
+        .lines()
+        .filter(|l| !l.trim_start().starts_with("guess"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let spec = format!("{}{kin}{fingers}", &text[..a]);
+    let mimic = HandPlanner::from_spec(&HandSpec::from_toml(&spec, "mimic.toml").unwrap()).unwrap();
+    let h = 1e-6;
+    for (planner, thetas) in [
+        (
+            &allegro,
+            vec![vec![0.1, 0.4, 0.7, 0.5], vec![-0.3, 1.0, 0.2, 1.2]],
+        ),
+        (&mimic, vec![vec![0.3, 0.5], vec![-0.7, 1.1]]),
+    ] {
+        let model = planner.model();
+        for th in &thetas {
+            let omega = model.angular_jacobian(0, th).unwrap();
+            assert_eq!(omega.len(), th.len());
+            for k in 0..th.len() {
+                let (mut a, mut b) = (th.clone(), th.clone());
+                a[k] -= h;
+                b[k] += h;
+                let (ra, rb) = (
+                    model.distal_orientation(0, &a).unwrap(),
+                    model.distal_orientation(0, &b).unwrap(),
+                );
+                // ω̂ = Ṙ Rᵀ (the rotation's own axis-angle is too coarse at this step)
+                let r = model.distal_orientation(0, th).unwrap();
+                let d = (rb.matrix() - ra.matrix()) / (2.0 * h) * r.matrix().transpose();
+                let turn = [d[(2, 1)], d[(0, 2)], d[(1, 0)]];
+                for r in 0..3 {
+                    assert!(
+                        (turn[r] - omega[k][r]).abs() < 1e-7,
+                        "joint {k}: {turn:?} vs {:?}",
+                        omega[k]
+                    );
+                }
+            }
+        }
+    }
 }

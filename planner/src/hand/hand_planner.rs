@@ -283,8 +283,8 @@ impl HandPlanner {
     /// control cycle of a position-servo hand, `[servo]`): per finger, the joint angles that
     /// put its fingertip on the plan's contact at the corrected pose of
     /// [`Self::feedback_targets`] (inverse kinematics from the sample's joints), plus the
-    /// squeeze through the servos' stiffness, `q + τ / kp` with `τ = Jᵀ f` (the planned force
-    /// turned with the corrected pose) — at `gain = 0` and the planned pose, what `targets.csv`
+    /// squeeze through the servos' stiffness, `q + τ / kp` with `τ = J_cᵀ f` (the planned force
+    /// turned with the corrected pose, at the contact: [`HandModel::joint_torques`]) — at `gain = 0` and the planned pose, what `targets.csv`
     /// sends. A corrected contact past a joint's limit or out of reach is replaced by the
     /// nearest point the finger reaches within its limits
     /// ([`HandModel::inverse_within_limits`]: the servo stops at its limit, as a real one
@@ -312,7 +312,7 @@ impl HandPlanner {
                     .model
                     .inverse_within_limits(i, tip, &s.joints[i], "under feedback")?;
                 let f = apply(&turn, s.forces[i]);
-                let tau = self.model.joint_torques(i, &q, f);
+                let tau = self.model.joint_torques(i, &q, f, apply(&corrected, n));
                 Ok(q.iter()
                     .zip(&tau)
                     .map(|(q, t)| servo.target(*q, *t))

@@ -1,7 +1,8 @@
 //! The trajectory in joint space, as a position-servo (or torque-controlled) hand is sent it:
 //! per sample and joint the kinematic angle `q`, its velocity, the feed-forward torque
-//! `τ = Jᵀ f` with which the finger presses the planned contact force `f` on the object (`J` its
-//! tip Jacobian, world frame: seed eq. 16's finger block), and — for the spec's servos — the
+//! `τ = J_cᵀ f` with which the finger presses the planned contact force `f` on the object (`J_c`
+//! the Jacobian of the fingertip's point at the contact, world frame: seed eq. 16's finger
+//! block and the distal link's turn, [`HandModel::joint_torques`]), and — for the spec's servos — the
 //! position target `q* = q + τ / kp` (the squeeze reaches the object through the servos' own
 //! stiffness, so the stiffness the joints give the tip, anisotropic as it is, is the one used).
 
@@ -12,7 +13,7 @@ use super::{HandModel, Trajectory};
 pub struct JointSample {
     /// Joint velocity (central differences of the samples; one-sided at the ends).
     pub velocity: Vec<Vec<f64>>,
-    /// Feed-forward torque `τ = Jᵀ f`.
+    /// Feed-forward torque `τ = J_cᵀ f` ([`HandModel::joint_torques`]).
     pub torque: Vec<Vec<f64>>,
 }
 
@@ -33,7 +34,7 @@ pub fn joint_space(model: &HandModel, traj: &Trajectory) -> Vec<JointSample> {
                 })
                 .collect();
             let torque = (0..s[k].joints.len())
-                .map(|i| model.joint_torques(i, &s[k].joints[i], s[k].forces[i]))
+                .map(|i| model.joint_torques(i, &s[k].joints[i], s[k].forces[i], s[k].normals[i]))
                 .collect();
             JointSample { velocity, torque }
         })

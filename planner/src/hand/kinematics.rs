@@ -357,12 +357,40 @@ fn null_step(j: &nalgebra::DMatrix<f64>, th: &[f64], centre: &[f64]) -> nalgebra
 const NULL_GAIN: f64 = 0.5;
 
 impl HandModel {
-    /// The torques with which finger `i` at `theta` presses `force` (world) on the object:
-    /// `τ = J(θ)ᵀ f`.
-    pub fn joint_torques(&self, i: usize, theta: &[f64], force: [f64; 3]) -> Vec<f64> {
+    /// The torques with which finger `i` at `theta` presses `force` (world) on the object at
+    /// its contact, where the object's outward normal is `normal` (world): `τ = J_cᵀ f` with
+    /// `J_c` the Jacobian of the fingertip's material point at the contact, `c = t − r n` on a
+    /// tip of radius `r` — the tip centre's `J(θ)` (seed eq. 16's finger block) and the distal
+    /// link's turn, `J_c = J − [c − t]_× J_ω`, so
+    ///
+    /// `τ = J(θ)ᵀ f + J_ω(θ)ᵀ ((c − t) × f)`,
+    ///
+    /// the second term the moment of the force's tangential part about the tip's centre
+    /// ([`Self::angular_jacobian`]; zero for a point finger or one given by tip expressions,
+    /// whose tip translates). On soft servos it matters: the Allegro's ball, carried by
+    /// friction at its fingertips, sank 0.3 mm at every finger lift without it (BENCHMARKS.md,
+    /// "The Allegro on its maker's servos").
+    pub fn joint_torques(
+        &self,
+        i: usize,
+        theta: &[f64],
+        force: [f64; 3],
+        normal: [f64; 3],
+    ) -> Vec<f64> {
         let j = self.hand_jacobian(i, theta);
-        (0..j.ncols())
+        let mut tau: Vec<f64> = (0..j.ncols())
             .map(|c| (0..3).map(|r| j[(r, c)] * force[r]).sum())
-            .collect()
+            .collect();
+        let r = self.hand.fingers[i].radius;
+        if r > 0.0 {
+            if let Some(omega) = self.angular_jacobian(i, theta) {
+                let arm = normal.map(|v| -r * v);
+                let moment = crate::rotation::cross(arm, force);
+                for (t, w) in tau.iter_mut().zip(&omega) {
+                    *t += (0..3).map(|k| w[k] * moment[k]).sum::<f64>();
+                }
+            }
+        }
+        tau
     }
 }

@@ -133,33 +133,54 @@ impl HandModel {
     /// joint, its turn about its axis (a mimic joint at `multiplier · θ_leader + offset`).
     /// `None` for a finger given by tip expressions.
     pub fn distal_orientation(&self, i: usize, theta: &[f64]) -> Option<Rotation> {
-        distal(self, i, theta)
+        distal(self, i, theta).map(|(rot, _)| rot)
+    }
+
+    /// The angular Jacobian of finger `i`'s distal link at `theta`: per independent joint, the
+    /// world angular velocity of the link per unit joint velocity (a revolute joint's world
+    /// axis, plus `multiplier ·` the axis of every joint that mimics it; zero for a prismatic
+    /// one). `None` for a finger given by tip expressions (its fingertip translates).
+    pub fn angular_jacobian(&self, i: usize, theta: &[f64]) -> Option<Vec<[f64; 3]>> {
+        distal(self, i, theta).map(|(_, columns)| columns)
     }
 }
 
-fn distal(model: &HandModel, i: usize, theta: &[f64]) -> Option<Rotation> {
+/// The distal link's world orientation and angular Jacobian columns (one per independent
+/// joint) of finger `i` at `theta`.
+fn distal(model: &HandModel, i: usize, theta: &[f64]) -> Option<(Rotation, Vec<[f64; 3]>)> {
     let f = &model.hand.fingers[i];
     let (joints, _) = model.hand.kinematics[f.kinematics].chain.as_ref()?;
     let (mut rot, _) = model.base_frame(i);
+    let mut columns = vec![[0.0; 3]; theta.len()];
     let mut independent = 0usize;
     for joint in joints {
         rot *= crate::rotation::from_rows(strata_spec::chain::rpy_matrix(joint.rpy));
         if joint.kind == JointKind::Fixed {
             continue;
         }
-        let q = match joint.mimic {
-            Some(m) => m.multiplier * theta.get(m.leader).copied().unwrap_or(0.0) + m.offset,
+        let (leader, scale, q) = match joint.mimic {
+            Some(m) => (
+                m.leader,
+                m.multiplier,
+                m.multiplier * theta.get(m.leader).copied().unwrap_or(0.0) + m.offset,
+            ),
             None => {
                 independent += 1;
-                theta.get(independent - 1).copied().unwrap_or(0.0)
+                let k = independent - 1;
+                (k, 1.0, theta.get(k).copied().unwrap_or(0.0))
             }
         };
         if joint.kind == JointKind::Revolute {
             let axis = Vector3::from(joint.axis);
             if let Some(a) = nalgebra::Unit::try_new(axis, 1e-300) {
+                // the axis in the world: the frame before the joint's own turn
+                let world = rot * a.into_inner();
+                if let Some(c) = columns.get_mut(leader) {
+                    (0..3).for_each(|r| c[r] += scale * world[r]);
+                }
                 rot *= Rotation::from_axis_angle(&a, q);
             }
         }
     }
-    Some(rot)
+    Some((rot, columns))
 }

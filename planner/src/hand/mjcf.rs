@@ -254,9 +254,12 @@ fn header_xml(model: &HandModel, vs: &[[f64; 3]], faces: &[[usize; 3]], w: &mut 
         None => h.load.map(|c| c / m),
         Some(wt) => [0, 1, 2].map(|k| wt.gravity[k] + h.load[k] / m),
     };
+    // MuJoCo's soft contacts let a contact inside its friction cone creep (the ball the
+    // Allegro carries by friction sank 0.05–0.08 mm/s under constant servo targets): the
+    // noslip pass removes that creep, so friction acts as Coulomb's law does on a fingertip
     let _ = writeln!(
         w,
-        "  <option timestep=\"0.0005\" gravity=\"{}\" cone=\"elliptic\" impratio=\"10\" integrator=\"implicitfast\"/>",
+        "  <option timestep=\"0.0005\" gravity=\"{}\" cone=\"elliptic\" impratio=\"10\" noslip_iterations=\"5\" integrator=\"implicitfast\"/>",
         vec3(g)
     );
     let _ = writeln!(

@@ -19,7 +19,7 @@
 //! | a plan, its frames and pieces; its summary | [`HandPlan`], [`PlanSummary`] |
 //! | joint trajectory at a rate, time law, commanded squeeze | [`trajectory()`], [`Trajectory`] (`trajectory.rs`) |
 //! | the forces the fingers press with a load: the loaded grasp of largest margin at every sample, the object's acceleration, the least squeeze | `load.rs` ([`acceleration`]; [`crate::grasp::loaded_squeeze`], [`crate::grasp::least_squeeze`]); the object's [`Weight`] |
-//! | joint space: velocities, feed-forward torques `Jᵀ f`, servo targets | [`joint_space()`], [`JointSample`] (`joint_space.rs`) |
+//! | joint space: velocities, feed-forward torques `J_cᵀ f`, servo targets | [`joint_space()`], [`JointSample`] (`joint_space.rs`) |
 //! | what went wrong | [`HandError`] |
 //! | MuJoCo model and actuator targets | [`mjcf`] |
 //! | plan JSON, joints CSV and figures | [`report`] |

@@ -16,7 +16,7 @@ use crate::svg::{document, Curve, Panel};
 /// plan's input time), `segment` (1-based; 0 for the start), the segment's stratum (its
 /// contacts) and role, then every finger's joints (`finger.joint`, radians or lengths: the
 /// kinematic angles), their velocities (`finger.joint.velocity`, per s), the feed-forward
-/// torques with which they press the planned contact forces (`finger.joint.torque` = `Jᵀ f`:
+/// torques with which they press the planned contact forces (`finger.joint.torque` = `J_cᵀ f`, at the contact:
 /// what a torque-controlled hand is sent) and, when the spec has `[servo]`, every joint's
 /// position-servo target (`finger.joint.target` = `q + τ / kp`: what a position-servo hand is
 /// sent) — see [`joint_space`]. Each configuration comes from inverse kinematics warm-started

@@ -515,7 +515,7 @@ pub fn check_torques(model: &HandModel, traj: &Trajectory) -> Result<(), HandErr
     };
     for x in &traj.samples {
         for (i, f) in model.hand.fingers.iter().enumerate() {
-            let taus = model.joint_torques(i, &x.joints[i], x.forces[i]);
+            let taus = model.joint_torques(i, &x.joints[i], x.forces[i], x.normals[i]);
             if let Some((j, t)) = taus.iter().enumerate().find(|(_, t)| t.abs() > limit) {
                 return Err(HandError::TorqueLimit {
                     finger: f.name.clone(),
