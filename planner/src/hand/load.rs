@@ -9,6 +9,7 @@ use super::Hand;
 use crate::grasp::{least_squeeze, loaded_squeeze, Contact, Wrench};
 use crate::rotation::dot;
 use nalgebra::Vector3;
+use std::collections::HashMap;
 
 /// The acceleration at `t[2]` from positions at three increasing times: the backward second
 /// difference `2 ((x₂ − x₁)/(t₂ − t₁) − (x₁ − x₀)/(t₁ − t₀)) / (t₂ − t₀)` (zero where two
@@ -68,6 +69,7 @@ pub(super) fn pressing(
     blend: &Blend<'_>,
     load: [f64; 3],
     mu: f64,
+    memo: &mut CarriedMemo,
 ) -> Result<Pressing, HandError> {
     let nf = contact.len();
     let s = model.hand.squeeze;
@@ -76,7 +78,7 @@ pub(super) fn pressing(
         let f = (0..nf).map(|i| blend.internal(i).map(|c| c * s)).collect();
         (f, 1.0)
     } else {
-        loaded(model, x, contact, blend, load, mu)?
+        loaded(model, x, contact, blend, load, mu, memo)?
     };
     // the least margin at the planning μ over the fingers pressing
     let mut least = (f64::INFINITY, 0);
@@ -116,6 +118,7 @@ fn loaded(
     blend: &Blend<'_>,
     load: [f64; 3],
     mu: f64,
+    memo: &mut CarriedMemo,
 ) -> Result<(Vec<[f64; 3]>, f64), HandError> {
     let nf = contact.len();
     let pressing_in = |f: &[[f64; 3]]| -> Vec<usize> {
@@ -124,16 +127,56 @@ fn loaded(
             .collect()
     };
     let (a, b) = (pressing_in(blend.from), pressing_in(blend.to));
-    let (fa, need_a) = carried(model, x, &a, load, mu)?;
+    let (fa, need_a) = memo.carried(model, x, &a, load, mu)?;
     let (fb, need_b) = if b == a {
         (fa.clone(), need_a)
     } else {
-        carried(model, x, &b, load, mu)?
+        memo.carried(model, x, &b, load, mu)?
     };
     let forces = (0..nf)
         .map(|i| (Vector3::from(fa[i]) * (1.0 - blend.w) + Vector3::from(fb[i]) * blend.w).into())
         .collect();
     Ok((forces, need_a.max(need_b)))
+}
+
+/// The loaded grasps a trajectory has computed, by their inputs' bits: while a finger is
+/// unloaded, lifted or placed the object stands still and the others' contacts do not move, so
+/// consecutive samples ask for the same cone program — answered once, with the same bits.
+/// Bounded: cleared when it holds [`CarriedMemo::CAPACITY`] grasps.
+#[derive(Debug, Default)]
+pub(super) struct CarriedMemo {
+    grasps: HashMap<Vec<u64>, (Vec<[f64; 3]>, f64)>,
+}
+
+impl CarriedMemo {
+    /// The most grasps kept.
+    const CAPACITY: usize = 256;
+
+    /// [`carried`], memoised on the set, its contacts, the load and μ.
+    fn carried(
+        &mut self,
+        model: &HandModel,
+        x: &[f64],
+        set: &[usize],
+        load: [f64; 3],
+        mu: f64,
+    ) -> Result<(Vec<[f64; 3]>, f64), HandError> {
+        let mut key: Vec<u64> = set.iter().map(|&i| i as u64).collect();
+        for &i in set {
+            let s = Hand::finger_state(i);
+            key.extend([x[s].to_bits(), x[s + 1].to_bits()]);
+        }
+        key.extend(load.iter().chain([&mu]).map(|v| v.to_bits()));
+        if let Some(hit) = self.grasps.get(&key) {
+            return Ok(hit.clone());
+        }
+        let got = carried(model, x, set, load, mu)?;
+        if self.grasps.len() >= Self::CAPACITY {
+            self.grasps.clear();
+        }
+        self.grasps.insert(key, got.clone());
+        Ok(got)
+    }
 }
 
 /// The loaded grasp of fingers `set` in state `x` (their forces, zero for the others) and the

@@ -34,7 +34,7 @@
 //! the contact point moved into the object by `f / k`.
 
 use super::hand_plan::{Frame, HandPlan};
-use super::load::{acceleration, load_error, pressing, Blend};
+use super::load::{acceleration, load_error, pressing, Blend, CarriedMemo};
 use super::model::{HandError, HandModel};
 use super::plan_rotation::HandSystems;
 use super::Hand;
@@ -162,6 +162,8 @@ struct Sampler<'a> {
     /// segment (for the clearance checks owed when a later finger's inverse kinematics fails).
     solved: usize,
     at: (Rotation, [f64; 3], Option<usize>),
+    /// The loaded grasps computed so far ([`CarriedMemo`]).
+    carried: CarriedMemo,
 }
 
 impl Sampler<'_> {
@@ -196,7 +198,15 @@ impl Sampler<'_> {
             .collect();
         // the load in the object frame (Rᵀ load), carried with the squeeze
         let load = apply(&r.transpose(), self.load_at(time, p));
-        let press = pressing(model, y, &contact, blend, load, self.planning_mu)?;
+        let press = pressing(
+            model,
+            y,
+            &contact,
+            blend,
+            load,
+            self.planning_mu,
+            &mut self.carried,
+        )?;
         if press.need > self.need.0 {
             self.need = (press.need, press.finger, segment);
         }
@@ -467,6 +477,7 @@ pub fn trajectory(
         roll: super::link_roll::LinkRoll::new(nf),
         solved: 0,
         at: (Rotation::identity(), [0.0; 3], None),
+        carried: CarriedMemo::default(),
     };
     let f0 = &plan.frames[0];
     let forces0 = frame_forces(f0, nf);
