@@ -294,6 +294,10 @@ pub(crate) struct Margin {
     pub f: Vec<f64>,
     /// The multipliers of `G̃ f = 0`: a twist.
     pub twist: [f64; 6],
+    /// `dt*/dμ` by the envelope theorem: `Σ_i z_i f̃_n,i`, the multipliers of the cones' first
+    /// rows (`μ f_n,i − d_i t ≥ ‖·‖`, where μ enters) times the normal forces (solver values,
+    /// before the projection; zero for the problems without μ).
+    pub slope: f64,
 }
 
 /// Solve the margin problem at `mu` with weights `d` (`None` where the solver fails).
@@ -324,10 +328,12 @@ pub(crate) fn margin_for(
     }
     let mut twist = [0.0; 6];
     twist.copy_from_slice(&z[..6]);
+    let slope = (0..k).map(|i| z[7 + k + w * i] * x[w * i]).sum();
     Some(Margin {
         t: x[nx - 1],
         f,
         twist,
+        slope,
     })
 }
 
@@ -452,6 +458,7 @@ fn margin_nonneg(local: &Local) -> Option<Margin> {
         t,
         f,
         twist: [0.0; 6],
+        slope: 0.0,
     })
 }
 

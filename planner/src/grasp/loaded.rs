@@ -245,10 +245,12 @@ pub struct FrictionSearch {
     /// `floor` (the optimal margin `t*(μ)` does not decrease with μ, so `t*(floor) ≥ 0` means
     /// `μ* ≤ floor`). Zero: `μ*` itself.
     pub floor: f64,
-    /// A guess of `μ*` (say, the previous sample's): the bracket is grown outwards from it
-    /// (relative steps `1e-6`, ×16) instead of by doubling from μ = 1, so a good guess costs
-    /// about five cone programs instead of fourteen. The answer is the same root to the same
-    /// relative `1e-9`; its last bits depend on the guess.
+    /// A guess of `μ*` (say, the previous sample's): two Newton steps from it on `t*(μ)` (its
+    /// slope from the cone program's multipliers) and a probe either side, or where those do
+    /// not bracket the root, a bracket grown outwards from it (relative steps `1e-6`, ×16) —
+    /// instead of doubling from μ = 1: a good guess costs four cone programs instead of
+    /// fourteen. The answer is the same root to the same relative `1e-9`; its last bits depend
+    /// on the guess.
     pub guess: Option<f64>,
 }
 
@@ -293,18 +295,24 @@ pub fn least_friction_loaded_above(
     let local = Local::new(&sc);
     let rhs = scaled_load(contacts, load, squeeze, sc.length);
     let ones = vec![1.0; local.k()];
-    let t = |mu: f64| -> Result<f64, GraspError> {
+    let probe = |mu: f64| -> Result<(f64, f64), GraspError> {
         margin_for(&local, mu, &ones, Some(&rhs))
-            .map(|m| m.t)
+            .map(|m| (m.t, m.slope))
             .ok_or(GraspError::Unresolved)
     };
+    let t = |mu: f64| probe(mu).map(|(t, _)| t);
     if floor >= MAX_MU {
         return Ok(floor);
     }
+    // Newton from the guess, or from the floor where there is none or it lies below (its
+    // first probe then tells whether the floor carries the load)
     let guess = search.guess.filter(|g| *g > floor && *g < MAX_MU);
-    let bracket = match guess {
-        Some(g) => bracket_around(&t, floor, g)?,
-        None => bracket_by_doubling(&t, floor)?,
+    let bracket = match newton_bracket(&probe, &t, floor, guess.unwrap_or(floor))? {
+        Some(b) => b,
+        None => match guess {
+            Some(g) => bracket_around(&t, floor, g)?,
+            None => bracket_by_doubling(&t, floor)?,
+        },
     };
     match bracket {
         Bracket::Carried => Ok(floor),
@@ -346,6 +354,49 @@ fn bracket_by_doubling(
         hi = (mu, t(mu)?);
     }
     Ok(Bracket::Between(lo, hi))
+}
+
+/// The root's bracket by Newton steps from `guess` (at least `floor`; [`Bracket::Carried`] where
+/// it is the floor and the floor carries the load) on `t*(μ)` with its slope (the envelope
+/// theorem's, [`super::conic::Margin::slope`]; near the root `t*` is piecewise linear, the root
+/// a kink, so a step from either side lands on it) until a step is below a relative `10⁻¹⁰`
+/// (at most [`NEWTON_STEPS`]), then one probe a relative `4·10⁻¹⁰` either side: where those two
+/// straddle the root, a bracket already within the search's relative `10⁻⁹` — three or four
+/// cone programs from a close guess; `None` (the caller grows a bracket instead) where a slope
+/// is not positive or the probes do not straddle the root.
+/// The most Newton steps [`newton_bracket`] takes.
+const NEWTON_STEPS: usize = 8;
+
+fn newton_bracket(
+    probe: &dyn Fn(f64) -> Result<(f64, f64), GraspError>,
+    t: &dyn Fn(f64) -> Result<f64, GraspError>,
+    floor: f64,
+    guess: f64,
+) -> Result<Option<Bracket>, GraspError> {
+    let mut mu = guess;
+    for _ in 0..NEWTON_STEPS {
+        let (value, slope) = probe(mu)?;
+        if mu == floor && value >= 0.0 {
+            return Ok(Some(Bracket::Carried));
+        }
+        if !(slope > 0.0 && value.is_finite()) {
+            return Ok(None);
+        }
+        let step = value / slope;
+        mu -= step;
+        if !(mu > floor && mu < MAX_MU) {
+            return Ok(None);
+        }
+        if step.abs() < 1e-10 * mu {
+            break;
+        }
+    }
+    let (lo, hi) = (mu * (1.0 - 4e-10), mu * (1.0 + 4e-10));
+    if lo <= floor {
+        return Ok(None);
+    }
+    let (at_lo, at_hi) = (t(lo)?, t(hi)?);
+    Ok((at_lo < 0.0 && at_hi >= 0.0).then_some(Bracket::Between((lo, at_lo), (hi, at_hi))))
 }
 
 /// The root's bracket grown outwards from `guess` (above `floor`) in relative steps of `1e-6`
@@ -427,4 +478,58 @@ fn illinois(
         }
     }
     Ok(hi.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_margins_slope_is_its_derivative_in_mu() {
+        // the envelope theorem's dt*/dμ against one-sided differences of t*(μ), on four
+        // contacts of an ellipsoid carrying a tilted weight: below, at and above the least μ
+        let contacts: Vec<Contact> = [(0.3, 0.2), (1.9, -0.3), (3.4, 0.25), (4.9, -0.1)]
+            .iter()
+            .map(|&(az, el): &(f64, f64)| {
+                let p = [el.cos() * az.cos(), el.cos() * az.sin(), 1.4 * el.sin()];
+                let n = [-p[0], -p[1], -p[2] / (1.4 * 1.4)];
+                let l = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+                Contact {
+                    p,
+                    n: n.map(|v| v / l),
+                }
+            })
+            .collect();
+        let load = Wrench {
+            force: [0.3, -0.2, -1.5],
+            moment: [0.0; 3],
+        };
+        let sc = prepare(&contacts, ContactModel::Point).unwrap();
+        let local = Local::new(&sc);
+        let rhs = scaled_load(&contacts, load, 6.0, sc.length);
+        let ones = vec![1.0; local.k()];
+        let at = |mu: f64| margin_for(&local, mu, &ones, Some(&rhs)).unwrap();
+        let root = least_friction_loaded(&contacts, ContactModel::Point, load, 6.0).unwrap();
+        for mu in [0.8 * root, root, 1.3 * root] {
+            let h = 1e-5 * mu;
+            let (left, right) = ((at(mu).t - at(mu - h).t) / h, (at(mu + h).t - at(mu).t) / h);
+            let slope = at(mu).slope;
+            let (lo, hi) = (left.min(right), left.max(right));
+            if hi - lo < 1e-4 * hi {
+                // smooth here: the derivative
+                assert!(
+                    (slope - 0.5 * (lo + hi)).abs() < 1e-5 * hi,
+                    "at {mu}: {slope} against {lo}…{hi}"
+                );
+            } else {
+                // a kink (the root is one: the active cones change there): between the
+                // one-sided slopes
+                assert!(
+                    slope > lo * (1.0 - 1e-4) && slope < hi * (1.0 + 1e-4),
+                    "at {mu}: {slope} against {lo}…{hi}"
+                );
+            }
+            assert!(slope > 0.0, "{slope}");
+        }
+    }
 }

@@ -20,7 +20,8 @@ pub struct HandData {
     pub(crate) mu_star: HashMap<Vec<u64>, Result<f64, GraspError>>,
     pub(crate) loaded_mu_star: HashMap<Vec<u64>, Result<f64, GraspError>>,
     /// Per set of fingers touching (a bit each), the last loaded μ* computed for it in this
-    /// plan: where the next one's search starts ([`crate::grasp::FrictionSearch::guess`]).
+    /// plan, and under `u64::MAX` the last of any: where the next one's search starts
+    /// ([`crate::grasp::FrictionSearch::guess`]).
     pub(crate) loaded_guess: HashMap<u64, f64>,
     /// The chart's centre `R_0` of the subsegment being planned.
     pub(crate) centre: Rotation,

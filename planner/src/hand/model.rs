@@ -53,6 +53,10 @@ fn root(k: &strata_spec::Kinematics) -> [f64; 3] {
     })
 }
 
+/// The key of [`HandData`]'s loaded μ* guesses under which the last one of any stratum is kept
+/// (a stratum's own key is its contact mask, a bit per finger: never all ones past bit 63).
+const ANY_STRATUM: u64 = u64::MAX;
+
 impl HandModel {
     /// The model of a hand spec, evaluated by tapes compiled from its expressions.
     pub fn from_spec(spec: &HandSpec) -> HandModel {
@@ -259,7 +263,12 @@ impl HandModel {
             .fold(0u64, |m, (i, &c)| m | (u64::from(c) << i));
         let search = FrictionSearch {
             floor: closure,
-            guess: data.loaded_guess.get(&stratum).copied(),
+            // the same fingers' last, else the last of any (Newton gets there from afar too)
+            guess: data
+                .loaded_guess
+                .get(&stratum)
+                .or_else(|| data.loaded_guess.get(&ANY_STRATUM))
+                .copied(),
         };
         let contacts = self.contacts(x);
         let m = least_friction_loaded_above(
@@ -271,6 +280,7 @@ impl HandModel {
         );
         if let Some(&m) = m.as_ref().ok().filter(|m| **m > closure && m.is_finite()) {
             data.loaded_guess.insert(stratum, m);
+            data.loaded_guess.insert(ANY_STRATUM, m);
         }
         data.closure_time += t0.elapsed();
         data.loaded_mu_star.insert(key, m.clone());
