@@ -26,26 +26,16 @@ fn mujoco_python() -> Option<PathBuf> {
     }
 }
 
-/// Replay the planner's task (its trajectory sampled at the default rate); the script's report.
+/// Replay the planner's task (its trajectory sampled at the spec's `[motion] rate`); the
+/// script's report.
 fn replay(
     python: &std::path::Path,
     planner: &planner::hand::HandPlanner,
     name: &str,
 ) -> serde_json::Value {
-    replay_at(python, planner, name, planner::hand::report::DEFAULT_RATE)
-}
-
-/// [`replay`] with the trajectory sampled `rate` times a second.
-fn replay_at(
-    python: &std::path::Path,
-    planner: &planner::hand::HandPlanner,
-    name: &str,
-    rate: f64,
-) -> serde_json::Value {
     let dir = std::env::temp_dir().join(format!("strata_replay_{name}_{}", std::process::id()));
     let opts = planner::hand::report::ReportOptions {
         mjcf: Some(&dir),
-        rate,
         ..Default::default()
     };
     planner::hand::report::run_hand(planner, &opts, &mut |_, _| {}).unwrap();
@@ -252,7 +242,7 @@ fn the_allegro_sphere_is_held_on_its_chains() {
 fn the_allegro_sphere_on_its_makers_servos_is_held_open_loop() {
     // sphere_servo.toml: every joint on the maker's position servos (kp 0.75 N·m/rad), the
     // ball's 50 g under gravity, palm up, the full 2π, open loop (targets.csv alone, sampled
-    // 100 times a second, as README asks for soft servos): within 5° at every subsegment end
+    // 100 times a second, the spec's `[motion] rate`): within 5° at every subsegment end
     // and at the end, never dropped. Measured 0.20–3.68° (at 200/s 3.62° at the end; at the
     // default 50/s 6.10°, and 3.62° for a plan differing in its last bits; before the torques
     // were taken at the contact, 41.7° — BENCHMARKS.md)
@@ -265,7 +255,8 @@ fn the_allegro_sphere_on_its_makers_servos_is_held_open_loop() {
     );
     let spec = planner::hand::HandSpec::from_file(path.as_ref()).unwrap();
     let planner = planner::hand::HandPlanner::from_spec(&spec).unwrap();
-    let v = replay_at(&py, &planner, "allegro_servo", 100.0);
+    assert_eq!(planner.model().hand.motion.rate, 100.0);
+    let v = replay(&py, &planner, "allegro_servo");
     assert_held(&v, 20);
     assert_eq!(
         v["contacts_missing_at_subsegment_ends"],

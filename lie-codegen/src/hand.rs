@@ -230,10 +230,11 @@ fn hand_fn(h: &Hand) -> TokenStream {
     });
     let palm = h.palm.iter().map(shape);
     let max_curvature = option(h.max_curvature.as_ref(), |k| f(*k));
-    let (vs, va, dw) = (
+    let (vs, va, dw, hz) = (
         f(h.motion.joint_speed),
         f(h.motion.joint_acceleration),
         f(h.motion.dwell),
+        f(h.motion.rate),
     );
     quote! {
         /// The hand: names, parameters, fingers, contact model, friction and task.
@@ -255,7 +256,7 @@ fn hand_fn(h: &Hand) -> TokenStream {
                 radius: #radius,
                 lift: #lift,
                 task: #t,
-                motion: ::planner::hand::Motion { joint_speed: #vs, joint_acceleration: #va, dwell: #dw },
+                motion: ::planner::hand::Motion { joint_speed: #vs, joint_acceleration: #va, dwell: #dw, rate: #hz },
                 servo: #servo,
                 weight: #weight,
                 palm: vec![#(#palm),*],

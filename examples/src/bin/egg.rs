@@ -33,7 +33,7 @@ fn run() -> Result<String, String> {
     let mut spec = "specs/egg_hand.toml".to_string();
     let mut interpreted = false;
     let mut repeat: Option<usize> = None;
-    let mut rate = planner::hand::report::DEFAULT_RATE;
+    let mut rate = None;
     let number = |v: Option<String>, what: &str| -> Result<f64, String> {
         v.and_then(|n| n.parse().ok())
             .ok_or_else(|| format!("{what} needs a number"))
@@ -44,7 +44,7 @@ fn run() -> Result<String, String> {
             "--out" => out = args.next().ok_or("--out needs a directory")?.into(),
             "--spec" => spec = args.next().ok_or("--spec needs a file")?,
             "--interpreted" => interpreted = true,
-            "--rate" => rate = number(args.next(), "--rate")?,
+            "--rate" => rate = Some(number(args.next(), "--rate")?),
             "--time" => {
                 repeat = Some(
                     args.next()
@@ -56,7 +56,7 @@ fn run() -> Result<String, String> {
                 return Ok(concat!(
                     "usage: egg [--out DIR] [--spec specs/egg_hand.toml|specs/ellipsoid_hand.toml] [--interpreted] [--rate HZ] [--time N]\n",
                     "  --out DIR      write plan.json, joints.csv and the figures here, the MuJoCo model in DIR/mujoco (default out/egg)\n",
-                    "  --rate HZ      samples per second of the joint trajectory (default 50)\n",
+                    "  --rate HZ      samples per second of the joint trajectory (default: the spec's [motion] rate, 50)\n",
                     "  --spec FILE    the hand to plan (generated: the egg and the ellipsoid)\n",
                     "  --interpreted  read the spec and plan with run-time tapes instead of the generated code\n",
                     "  --time N       plan only (no figures), N times, and print the median time by stage\n"

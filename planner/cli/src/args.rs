@@ -72,9 +72,10 @@ pub enum Command {
         /// Output format (text summary or the plan JSON).
         #[arg(short, long, value_enum, default_value_t = Format::Text)]
         format: Format,
-        /// Samples per second of the joint trajectory (joints.csv, plan.json).
-        #[arg(long, default_value_t = planner::hand::report::DEFAULT_RATE)]
-        rate: f64,
+        /// Samples per second of the joint trajectory (joints.csv, plan.json, the MuJoCo
+        /// targets); default: the spec's `[motion] rate` (50 unless it says otherwise).
+        #[arg(long)]
+        rate: Option<f64>,
         /// Write the joint trajectory (the CSV of joints.csv) to this file.
         #[arg(long)]
         trajectory: Option<PathBuf>,

@@ -173,6 +173,14 @@ fn inputs_that_never_end_are_refused() {
         &[("[task]", "[motion]\ndwell = 1e5\n\n[task]")],
     );
     refused("dwell 1e5", &["hand", &dwell], "motion dwell");
+    for (name, rate) in [("rate 0", "0"), ("rate 1e9", "1e9"), ("rate -3", "-3")] {
+        let spec = egg(
+            &d,
+            &name.replace(' ', "_"),
+            &[("[task]", &format!("[motion]\nrate = {rate}\n\n[task]"))],
+        );
+        refused(name, &["hand", &spec], "motion rate");
+    }
     let slow = egg(
         &d,
         "slow",

@@ -250,9 +250,11 @@ impl Plan {
         )
     }
 
-    /// The joint trajectory sampled at `rate` per second with the spec's time law.
-    #[pyo3(signature = (rate = 50.0))]
-    fn trajectory(&self, py: Python<'_>, rate: f64) -> PyResult<HandTrajectory> {
+    /// The joint trajectory sampled at `rate` per second (default: the spec's `[motion] rate`)
+    /// with the spec's time law.
+    #[pyo3(signature = (rate = None))]
+    fn trajectory(&self, py: Python<'_>, rate: Option<f64>) -> PyResult<HandTrajectory> {
+        let rate = rate.unwrap_or(self.planner.model().hand.motion.rate);
         let traj = py
             .detach(|| self.planner.trajectory(&self.plan, rate))
             .map_err(error)?;
@@ -273,12 +275,12 @@ impl Plan {
 
     /// Write the usual outputs into `dir` (`plan.json`, `joints.csv`, the figures) and, with
     /// `mjcf`, the MuJoCo model and targets there; the text summary.
-    #[pyo3(signature = (dir, rate = 50.0, mjcf = None))]
+    #[pyo3(signature = (dir, rate = None, mjcf = None))]
     fn write(
         &self,
         py: Python<'_>,
         dir: std::path::PathBuf,
-        rate: f64,
+        rate: Option<f64>,
         mjcf: Option<std::path::PathBuf>,
     ) -> PyResult<String> {
         let opts = ReportOptions {
@@ -292,9 +294,10 @@ impl Plan {
             .map_err(error)
     }
 
-    /// Write the MuJoCo model (`hand.xml`) and actuator targets (`targets.csv`) into `dir`.
-    #[pyo3(signature = (dir, rate = 50.0))]
-    fn mjcf(&self, py: Python<'_>, dir: std::path::PathBuf, rate: f64) -> PyResult<String> {
+    /// Write the MuJoCo model (`hand.xml`) and actuator targets (`targets.csv`) into `dir`,
+    /// sampled `rate` times a second (default: the spec's `[motion] rate`).
+    #[pyo3(signature = (dir, rate = None))]
+    fn mjcf(&self, py: Python<'_>, dir: std::path::PathBuf, rate: Option<f64>) -> PyResult<String> {
         let opts = ReportOptions {
             rate,
             mjcf: Some(&dir),

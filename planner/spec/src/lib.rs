@@ -50,7 +50,7 @@ pub use geometry::{HandGeometry, TapeGeometry};
 pub use hand_spec::{ChainExprs, ContactModel, Finger, Hand, HandSpec, Kinematics, Weight};
 pub use layout::{Layout, StratumLayout};
 pub use load::{load, parse, Spec};
-pub use motion::Motion;
+pub use motion::{Motion, DEFAULT_RATE, MAX_RATE};
 pub use servo::{JointDynamics, Servo, SERVO_RANGE};
 pub use surface::{outward_sign, Surface};
 pub use task::{Task, TaskError, MAX_SUBSEGMENTS};

@@ -9,15 +9,27 @@ pub struct Motion {
     pub joint_acceleration: f64,
     /// Rest at every make and break of contact (s).
     pub dwell: f64,
+    /// Samples per second of the joint trajectory (`joints.csv`, the MuJoCo targets) where the
+    /// caller names none: a hand on soft joint servos wants 100 (BENCHMARKS.md, "The Allegro on
+    /// its maker's servos").
+    pub rate: f64,
 }
 
+/// The default of [`Motion::rate`] (per second).
+pub const DEFAULT_RATE: f64 = 50.0;
+
+/// The largest [`Motion::rate`] (per second).
+pub const MAX_RATE: f64 = 10_000.0;
+
 impl Default for Motion {
-    /// 1 rad/s, 4 rad/s², 0.1 s: a slow, safe first setting for a real hand.
+    /// 1 rad/s, 4 rad/s², 0.1 s: a slow, safe first setting for a real hand; 50 samples a
+    /// second.
     fn default() -> Motion {
         Motion {
             joint_speed: 1.0,
             joint_acceleration: 4.0,
             dwell: 0.1,
+            rate: DEFAULT_RATE,
         }
     }
 }
@@ -35,6 +47,7 @@ pub(crate) struct RawMotion {
     joint_speed: Option<f64>,
     joint_acceleration: Option<f64>,
     dwell: Option<f64>,
+    rate: Option<f64>,
 }
 
 impl Motion {
@@ -65,6 +78,15 @@ impl Motion {
                 return Err(("motion dwell".into(), "must be in [0, 3600] seconds"));
             }
             motion.dwell = v;
+        }
+        if let Some(v) = m.rate {
+            if !(v > 0.0 && v <= MAX_RATE) {
+                return Err((
+                    "motion rate".into(),
+                    "must be in (0, 10000] samples per second",
+                ));
+            }
+            motion.rate = v;
         }
         Ok(motion)
     }

@@ -326,14 +326,15 @@ pub enum ReportError {
 }
 
 /// What [`run_hand`] writes.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub struct ReportOptions<'a> {
     /// Write `plan.json`, `joints.csv`, `contacts.svg`, `snapshots.svg` and `mu.svg` here.
     pub out: Option<&'a std::path::Path>,
     /// Return the plan JSON instead of the text summary.
     pub json: bool,
-    /// Samples per second of the joint trajectory.
-    pub rate: f64,
+    /// Samples per second of the joint trajectory; `None`: the spec's (`[motion] rate`,
+    /// default [`DEFAULT_RATE`]).
+    pub rate: Option<f64>,
     /// Write a MuJoCo model of hand and object and the trajectory's actuator targets here
     /// ([`super::mjcf`]).
     pub mjcf: Option<&'a std::path::Path>,
@@ -342,17 +343,12 @@ pub struct ReportOptions<'a> {
 }
 
 /// The default sample rate of the joint trajectory (per second).
-pub const DEFAULT_RATE: f64 = 50.0;
+pub const DEFAULT_RATE: f64 = strata_spec::DEFAULT_RATE;
 
-impl Default for ReportOptions<'_> {
-    fn default() -> Self {
-        ReportOptions {
-            out: None,
-            json: false,
-            rate: DEFAULT_RATE,
-            mjcf: None,
-            trajectory: None,
-        }
+impl ReportOptions<'_> {
+    /// The sample rate these options ask for: theirs, else the spec's `[motion] rate`.
+    pub fn rate_for(&self, model: &HandModel) -> f64 {
+        self.rate.unwrap_or(model.hand.motion.rate)
     }
 }
 
@@ -371,7 +367,7 @@ pub fn run_hand(
     let task = planner.task().ok_or_else(|| ReportError::NoTask {
         hand: model.hand.name.clone(),
     })?;
-    super::trajectory::check_rate(opts.rate).map_err(hand_err)?;
+    super::trajectory::check_rate(opts.rate_for(model)).map_err(hand_err)?;
     let (settings, mut data) = (planner.settings(), HandData::new());
     let t0 = std::time::Instant::now();
     let plan = planner
@@ -396,7 +392,9 @@ pub fn write_plan(
         hand: model.hand.name.clone(),
         source: Box::new(source),
     };
-    let traj = planner.trajectory(plan, opts.rate).map_err(hand_err)?;
+    let traj = planner
+        .trajectory(plan, opts.rate_for(model))
+        .map_err(hand_err)?;
     let doc = crate::document::PlanDocument::hand(planner, plan, &traj).to_json();
     let write = |dir: &std::path::Path, name: &str, text: &str| {
         std::fs::create_dir_all(dir).map_err(|source| ReportError::Io {

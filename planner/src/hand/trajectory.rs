@@ -396,7 +396,7 @@ fn sample_what(segment: Option<usize>) -> String {
 }
 
 /// The highest sample rate (per second): a servo loop's rate, not more.
-pub const MAX_RATE: f64 = 10_000.0;
+pub const MAX_RATE: f64 = strata_spec::MAX_RATE;
 
 /// The most samples of a joint trajectory (each is a simulation and an inverse kinematics
 /// solve: about a minute of work, some hundreds of MB of output).
