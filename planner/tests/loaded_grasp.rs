@@ -310,19 +310,19 @@ fn a_bad_load_or_squeeze_is_named() {
     assert!(e.to_string().contains("not finite"), "{e}");
 }
 
+/// A weight of 2 along −z tilted by up to 1 sideways, about the origin.
+fn tilted_weight(rng: &mut SampleRng) -> Wrench {
+    Wrench {
+        force: [uniform(rng, -1.0, 1.0), uniform(rng, -1.0, 1.0), -2.0],
+        moment: [0.0; 3],
+    }
+}
+
 #[test]
 fn the_least_friction_is_where_the_loaded_margin_vanishes() {
     let mut rng = SampleRng::seeded(9);
     for _ in 0..10 {
-        let c = grasp(&mut rng);
-        let load = Wrench {
-            force: [
-                uniform(&mut rng, -1.0, 1.0),
-                uniform(&mut rng, -1.0, 1.0),
-                -2.0,
-            ],
-            moment: [0.0; 3],
-        };
+        let (c, load) = (grasp(&mut rng), tilted_weight(&mut rng));
         let mu = least_friction_loaded(&c, ContactModel::Point, load, 8.0).unwrap();
         assert!(mu.is_finite() && mu > 0.0, "{mu}");
         // the loaded margin is negative below it and nonnegative just above it
@@ -340,15 +340,7 @@ fn a_search_from_a_floor_or_a_guess_finds_the_same_least_friction() {
     // the plain search to its relative 1e-9, or the floor where the floor carries the load
     let mut rng = SampleRng::seeded(21);
     for _ in 0..10 {
-        let c = grasp(&mut rng);
-        let load = Wrench {
-            force: [
-                uniform(&mut rng, -1.0, 1.0),
-                uniform(&mut rng, -1.0, 1.0),
-                -2.0,
-            ],
-            moment: [0.0; 3],
-        };
+        let (c, load) = (grasp(&mut rng), tilted_weight(&mut rng));
         let mu = least_friction_loaded(&c, ContactModel::Point, load, 8.0).unwrap();
         for floor in [0.0, 0.3 * mu, 0.999 * mu, 1.5 * mu] {
             for guess in [
