@@ -10,8 +10,7 @@ pub struct Motion {
     /// Rest at every make and break of contact (s).
     pub dwell: f64,
     /// Samples per second of the joint trajectory (`joints.csv`, the MuJoCo targets) where the
-    /// caller names none: a hand on soft joint servos wants 100 (BENCHMARKS.md, "The Allegro on
-    /// its maker's servos").
+    /// caller names none.
     pub rate: f64,
 }
 
