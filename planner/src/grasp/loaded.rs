@@ -245,9 +245,9 @@ pub struct FrictionSearch {
     /// `floor` (the optimal margin `t*(μ)` does not decrease with μ, so `t*(floor) ≥ 0` means
     /// `μ* ≤ floor`). Zero: `μ*` itself.
     pub floor: f64,
-    /// A guess of `μ*` (say, the previous sample's): two Newton steps from it on `t*(μ)` (its
-    /// slope from the cone program's multipliers) and a probe either side, or where those do
-    /// not bracket the root, a bracket grown outwards from it (relative steps `1e-6`, ×16) —
+    /// A guess of `μ*` (say, the previous sample's): Newton steps from it on `t*(μ)` (its slope
+    /// from the cone program's multipliers) and a probe either side, or where those do not
+    /// bracket the root, a bracket grown outwards from it (relative steps `1e-6`, ×16) —
     /// instead of doubling from μ = 1: a good guess costs four cone programs instead of
     /// fourteen. The answer is the same root to the same relative `1e-9`; its last bits depend
     /// on the guess.
@@ -356,6 +356,9 @@ fn bracket_by_doubling(
     Ok(Bracket::Between(lo, hi))
 }
 
+/// The most Newton steps [`newton_bracket`] takes.
+const NEWTON_STEPS: usize = 8;
+
 /// The root's bracket by Newton steps from `guess` (at least `floor`; [`Bracket::Carried`] where
 /// it is the floor and the floor carries the load) on `t*(μ)` with its slope (the envelope
 /// theorem's, [`super::conic::Margin::slope`]; near the root `t*` is piecewise linear, the root
@@ -364,9 +367,6 @@ fn bracket_by_doubling(
 /// straddle the root, a bracket already within the search's relative `10⁻⁹` — three or four
 /// cone programs from a close guess; `None` (the caller grows a bracket instead) where a slope
 /// is not positive or the probes do not straddle the root.
-/// The most Newton steps [`newton_bracket`] takes.
-const NEWTON_STEPS: usize = 8;
-
 fn newton_bracket(
     probe: &dyn Fn(f64) -> Result<(f64, f64), GraspError>,
     t: &dyn Fn(f64) -> Result<f64, GraspError>,

@@ -284,8 +284,8 @@ impl HandPlanner {
     /// put its fingertip on the plan's contact at the corrected pose of
     /// [`Self::feedback_targets`] (inverse kinematics from the sample's joints), plus the
     /// squeeze through the servos' stiffness, `q + τ / kp` with `τ = J_cᵀ f` (the planned force
-    /// turned with the corrected pose, at the contact: [`HandModel::joint_torques`]) — at `gain = 0` and the planned pose, what `targets.csv`
-    /// sends. A corrected contact past a joint's limit or out of reach is replaced by the
+    /// turned with the corrected pose, at the contact: [`HandModel::joint_torques`]) — at
+    /// `gain = 0` and the planned pose, what `targets.csv` sends. A corrected contact past a joint's limit or out of reach is replaced by the
     /// nearest point the finger reaches within its limits
     /// ([`HandModel::inverse_within_limits`]: the servo stops at its limit, as a real one
     /// does). An error without `[servo]`.

@@ -2,8 +2,8 @@
 //! per sample and joint the kinematic angle `q`, its velocity, the feed-forward torque
 //! `τ = J_cᵀ f` with which the finger presses the planned contact force `f` on the object (`J_c`
 //! the Jacobian of the fingertip's point at the contact, world frame: seed eq. 16's finger
-//! block and the distal link's turn, [`HandModel::joint_torques`]), and — for the spec's servos — the
-//! position target `q* = q + τ / kp` (the squeeze reaches the object through the servos' own
+//! block and the distal link's turn, [`HandModel::joint_torques`]), and — for the spec's
+//! servos — the position target `q* = q + τ / kp` (the squeeze reaches the object through the servos' own
 //! stiffness, so the stiffness the joints give the tip, anisotropic as it is, is the one used).
 
 use super::{HandModel, Trajectory};

@@ -236,8 +236,8 @@ impl HandModel {
     /// which the fingers touching in `x` carry the static load ([`Hand::static_load`], in the
     /// object frame at the chart centre `data.centre`) with the spec's squeeze
     /// ([`least_friction_loaded_above`]: one cone program where the closure's μ* already
-    /// carries it, the search started from the plan's previous loaded μ* of the same fingers); memoised in `data`
-    /// on the contacts and the load's direction.
+    /// carries it, the search started from the plan's previous loaded μ* of the same fingers);
+    /// memoised in `data` on the contacts and the load's direction.
     pub fn loaded_mu_star(
         &self,
         data: &mut HandData,
