@@ -169,3 +169,64 @@ fn the_mujoco_model_gives_the_object_its_mass_and_gravity() {
         .unwrap();
     assert!(object.contains("mass=\"0.250000000\""), "{object}");
 }
+
+/// Σ f_i and Σ r_i × f_i of sample `s`'s forces (world), `r_i` the contacts from the centre.
+fn net_wrench(planner: &planner::hand::HandPlanner, s: &planner::hand::Sample) -> [f64; 6] {
+    let mut w = [0.0; 6];
+    for (i, f) in s.forces.iter().enumerate() {
+        let lift = s.fingers[i][2] + planner.model().hand.fingers[i].radius;
+        let r: [f64; 3] = [0, 1, 2].map(|c| s.tips[i][c] - s.normals[i][c] * lift - s.position[c]);
+        let m = [
+            r[1] * f[2] - r[2] * f[1],
+            r[2] * f[0] - r[0] * f[2],
+            r[0] * f[1] - r[1] * f[0],
+        ];
+        for c in 0..3 {
+            w[c] += f[c];
+            w[c + 3] += m[c];
+        }
+    }
+    w
+}
+
+#[test]
+fn an_unplanned_load_is_carried_on_top_of_the_planned_forces_in_proportion_to_the_squeeze() {
+    let (planner, p) = plan(egg_with_object("mass = 0.3")).unwrap();
+    let traj = planner.trajectory(&p, 20.0).unwrap();
+    let extra = [0.2, -0.1, -1.5]; // half the weight more, and a sideways push
+    let stiffness = planner.model().hand.stiffness;
+    let (mut lifted, mut sets) = (0, std::collections::BTreeSet::new());
+    for s in &traj.samples {
+        let c = planner.carrying(s, extra);
+        let (before, after) = (net_wrench(&planner, s), net_wrench(&planner, &c));
+        // the extra force is balanced, and no moment is added about the centre
+        for k in 0..6 {
+            let want = before[k] - if k < 3 { extra[k] } else { 0.0 };
+            assert!(
+                (after[k] - want).abs() < 1e-9,
+                "{k}: {after:?} against {before:?}"
+            );
+        }
+        let pressing: Vec<bool> = s
+            .forces
+            .iter()
+            .map(|f| f.iter().any(|v| *v != 0.0))
+            .collect();
+        sets.insert(pressing.clone());
+        for (i, presses) in pressing.iter().enumerate() {
+            let moved = [0, 1, 2].map(|k| c.forces[i][k] - s.forces[i][k]);
+            if !presses {
+                // a finger that carries no share of the squeeze carries none of the extra load
+                assert_eq!(moved, [0.0; 3], "finger {i} at t = {}", s.time);
+                lifted += 1;
+            }
+            for (k, d) in moved.iter().enumerate() {
+                let target = s.targets[i][k] + d / stiffness;
+                assert!((c.targets[i][k] - target).abs() < 1e-15);
+            }
+        }
+        assert_eq!(planner.carrying(s, [0.0; 3]).forces, s.forces);
+    }
+    // the gait's three- and four-finger grasps were both met
+    assert!(lifted > 0 && sets.len() > 1, "{sets:?}");
+}

@@ -390,24 +390,27 @@ impl HandTrajectory {
 
     /// The fingertip targets of sample `index` under object-pose feedback of `gain` (the
     /// library's `feedback_targets`: the grasp at the planned pose corrected past it by `gain`
-    /// times the measured error; 0 is open loop).
-    #[pyo3(signature = (index, rotation, position, gain = 1.0))]
+    /// times the measured error; 0 is open loop), with `load` (world force, N) carried on top
+    /// of the planned forces where given (the library's `carrying`).
+    #[pyo3(signature = (index, rotation, position, gain = 1.0, load = None))]
     fn feedback_targets(
         &self,
         index: usize,
         rotation: Mat3,
         position: [f64; 3],
         gain: f64,
+        load: Option<[f64; 3]>,
     ) -> PyResult<Vec<[f64; 3]>> {
-        let s = self.sample(index)?;
+        let s = self.loaded_sample(index, load)?;
         let r = self::rotation(rotation)?;
-        Ok(self.planner.feedback_targets(s, &r, position, gain))
+        Ok(self.planner.feedback_targets(&s, &r, position, gain))
     }
 
     /// The joint-servo targets of sample `index` under object-pose feedback of `gain` (hands
     /// with `[servo]`): per finger, `q + τ / kp` for the fingertip on the plan's contact at the
-    /// corrected pose.
-    #[pyo3(signature = (index, rotation, position, gain = 1.0))]
+    /// corrected pose, with `load` (world force, N) carried on top of the planned forces where
+    /// given.
+    #[pyo3(signature = (index, rotation, position, gain = 1.0, load = None))]
     fn feedback_joint_targets(
         &self,
         py: Python<'_>,
@@ -415,15 +418,32 @@ impl HandTrajectory {
         rotation: Mat3,
         position: [f64; 3],
         gain: f64,
+        load: Option<[f64; 3]>,
     ) -> PyResult<Vec<Vec<f64>>> {
-        let s = self.sample(index)?;
+        let s = self.loaded_sample(index, load)?;
         let r = self::rotation(rotation)?;
-        py.detach(|| self.planner.feedback_joint_targets(s, &r, position, gain))
+        py.detach(|| self.planner.feedback_joint_targets(&s, &r, position, gain))
             .map_err(error)
     }
 }
 
 impl HandTrajectory {
+    /// Sample `index`, with `load` carried on top of its planned forces where given (finite).
+    fn loaded_sample(
+        &self,
+        index: usize,
+        load: Option<[f64; 3]>,
+    ) -> PyResult<std::borrow::Cow<'_, planner::hand::Sample>> {
+        let s = self.sample(index)?;
+        match load {
+            None => Ok(std::borrow::Cow::Borrowed(s)),
+            Some(l) if l.iter().all(|v| v.is_finite()) => {
+                Ok(std::borrow::Cow::Owned(self.planner.carrying(s, l)))
+            }
+            Some(l) => Err(error(format!("load {l:?}: every component must be finite"))),
+        }
+    }
+
     fn sample(&self, index: usize) -> PyResult<&planner::hand::Sample> {
         self.traj.samples.get(index).ok_or_else(|| {
             error(format!(

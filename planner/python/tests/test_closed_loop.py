@@ -108,3 +108,21 @@ def test_the_allegro_sphere_on_its_makers_servos_under_gravity_closed_loop(close
     assert "dropped" not in seen, seen
     assert len(errors) == 20, seen
     assert max(errors) < 2.0, errors
+
+
+def test_the_allegro_sphere_half_again_as_heavy_as_planned_is_held_by_the_load_estimate(closed_loop, root, tmp_path):
+    # the ball at 75 g against the spec's 50 g: the loop estimates the unplanned 25 g from the
+    # ball's sag (LoadEstimate) and carries it on top of the planned forces; without the
+    # estimate the ball is dropped in subsegment 15 (BENCHMARKS.md)
+    def heavier(m):
+        body = m.body("object").id
+        m.body_mass[body] *= 1.5
+        m.body_inertia[body] *= 1.5
+
+    seen, masses = [], []
+    spec = root / "examples" / "hands" / "allegro" / "sphere_servo.toml"
+    errors = closed_loop(spec, tmp_path, edit=heavier, progress=lambda s, e: seen.append(e), estimate=masses.append)
+    assert "dropped" not in seen, seen
+    assert len(errors) == 20, seen
+    assert max(errors) < 2.0, errors
+    assert abs(masses[-1] - 0.025) < 0.005, masses

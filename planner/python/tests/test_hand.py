@@ -151,3 +151,21 @@ def test_joint_servo_targets_are_the_mjcfs(root, tmp_path):
     assert not egg.joint_servos
     with pytest.raises(strata.StrataError, match=r"\[servo\]"):
         egg.plan(task=([0, 0, 1], 0.2, 1)).trajectory(10.0).feedback_joint_targets(0, np.eye(3), [0, 0, 0])
+
+
+def test_an_unplanned_load_moves_the_servo_targets(root):
+    # `load`: a world force carried on top of the planned forces through the servos' J_cᵀ f
+    hand = strata.Hand.from_spec(root / "examples" / "hands" / "allegro" / "sphere_servo.toml")
+    traj = hand.plan(task=([0, 0, 1], 0.3, 1)).trajectory(20.0)
+    k = len(traj) // 2
+    pose = (traj.rotation[k], traj.position[k])
+    plain = traj.feedback_joint_targets(k, *pose)
+    assert np.array_equal(plain, traj.feedback_joint_targets(k, *pose, load=[0.0, 0.0, 0.0]))
+    heavier = traj.feedback_joint_targets(k, *pose, load=[0.0, 0.0, -0.25])
+    assert 1e-4 < np.max(np.abs(heavier - plain)) < 0.5
+    tips = traj.feedback_targets(k, *pose, load=[0.0, 0.0, -0.25]) - traj.feedback_targets(k, *pose)
+    assert np.max(np.abs(tips)) > 0
+    with pytest.raises(ValueError, match="3 components"):
+        traj.feedback_joint_targets(k, *pose, load=[0.0, -0.25])
+    with pytest.raises(strata.StrataError, match="finite"):
+        traj.feedback_joint_targets(k, *pose, load=[0.0, 0.0, float("nan")])

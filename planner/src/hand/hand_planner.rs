@@ -227,6 +227,20 @@ impl HandPlanner {
         self.targets_at(s, &corrected, p.into())
     }
 
+    /// Sample `s` with a load the plan did not include also carried: `extra` (world force on
+    /// the object through its centre — a closed loop's estimate of unplanned weight) shared by
+    /// the pressing fingers in proportion to their normal forces, `Δf = W Gᵀ (G W Gᵀ)⁺
+    /// (−F_extra, 0)` on top of the planned forces (seed eq. 17; `unplanned_load.rs`), the
+    /// fingertip targets moved by `Δf / stiffness`. Feed it to [`Self::feedback_targets`] or
+    /// [`Self::feedback_joint_targets`], whose `q + τ / kp` then carries it through the servos.
+    pub fn carrying(
+        &self,
+        s: &super::trajectory::Sample,
+        extra: [f64; 3],
+    ) -> super::trajectory::Sample {
+        super::unplanned_load::carrying(&self.model, s, extra)
+    }
+
     /// Every finger's contact `(u, v)` measured from its fingertip: `tips[i]` the fingertip
     /// sphere's centre (world) with the object at `(rotation, position)`, the contact is the
     /// surface point whose offset by the fingertip radius along its outward normal is nearest

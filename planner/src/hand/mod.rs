@@ -19,6 +19,7 @@
 //! | a plan, its frames and pieces; its summary | [`HandPlan`], [`PlanSummary`] |
 //! | joint trajectory at a rate, time law, commanded squeeze | [`trajectory()`], [`Trajectory`] (`trajectory.rs`) |
 //! | the forces the fingers press with a load: the loaded grasp of largest margin at every sample, the object's acceleration, the least squeeze | `load.rs` ([`acceleration`]; [`crate::grasp::loaded_squeeze`], [`crate::grasp::least_squeeze`]); the object's [`Weight`] |
+//! | a load the plan did not include, carried on top of a sample's forces (a closed loop's estimate) | [`HandPlanner::carrying`] (`unplanned_load.rs`) |
 //! | joint space: velocities, feed-forward torques `J_cᵀ f`, servo targets | [`joint_space()`], [`JointSample`] (`joint_space.rs`) |
 //! | what went wrong | [`HandError`] |
 //! | MuJoCo model and actuator targets | [`mjcf`] |
@@ -43,6 +44,7 @@ mod settings;
 mod solids;
 mod summary;
 mod trajectory;
+mod unplanned_load;
 
 pub use data::HandData;
 pub use solids::Part;

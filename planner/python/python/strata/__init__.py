@@ -202,23 +202,37 @@ class Trajectory:
         r = np.asarray(rotation, dtype=float).tolist()
         return np.array(self._native.targets_at(int(index), r, [float(v) for v in position]))
 
-    def feedback_targets(self, index, rotation, position, gain=1.0):
+    def feedback_targets(self, index, rotation, position, gain=1.0, load=None):
         """The fingertip targets of sample ``index`` under object-pose feedback: the plan's grasp
         with the object at the planned pose corrected past it by ``gain`` times the measured
         error (``rotation`` 3 × 3, ``position``), so the fingers push the object back toward the
-        plan. ``gain=0`` is open loop; F × 3."""
+        plan. ``gain=0`` is open loop. ``load`` (a world force in N on the object's centre, e.g.
+        the loop's estimate of weight the plan did not include) is carried on top of the
+        planned forces, shared by the pressing fingers in proportion to their normal forces;
+        F × 3."""
         r = np.asarray(rotation, dtype=float).tolist()
         p = [float(v) for v in position]
-        return np.array(self._native.feedback_targets(int(index), r, p, float(gain)))
+        return np.array(self._native.feedback_targets(int(index), r, p, float(gain), _load(load)))
 
-    def feedback_joint_targets(self, index, rotation, position, gain=1.0):
+    def feedback_joint_targets(self, index, rotation, position, gain=1.0, load=None):
         """The joint-servo targets of sample ``index`` under object-pose feedback (hands with
         ``[servo]``): all fingers' ``q + τ / kp`` in one array, finger by finger — the order
-        of the MJCF's joint actuators."""
+        of the MJCF's joint actuators; ``load`` as in :meth:`feedback_targets`, carried
+        through the servos' ``τ = J_cᵀ f``."""
         r = np.asarray(rotation, dtype=float).tolist()
         p = [float(v) for v in position]
-        q = self._native.feedback_joint_targets(int(index), r, p, float(gain))
+        q = self._native.feedback_joint_targets(int(index), r, p, float(gain), _load(load))
         return np.concatenate([np.asarray(f, dtype=float) for f in q])
+
+
+def _load(load):
+    """An optional world force as three floats (``None`` stays ``None``)."""
+    if load is None:
+        return None
+    f = [float(v) for v in np.asarray(load, dtype=float).ravel()]
+    if len(f) != 3:
+        raise ValueError(f"load: a force has 3 components, not {len(f)}")
+    return f
 
 
 class Plan:
