@@ -112,8 +112,13 @@ def main():
     ap.add_argument("--json")
     a = ap.parse_args()
     jobs = [(a.spec, k, s, a.squeeze, a.tolerance) for k in a.only for s in range(a.trials)]
-    with multiprocessing.Pool(a.processes) as pool:
-        results = pool.map(trial, jobs, chunksize=1)
+    results = []
+    with multiprocessing.Pool(a.processes) as pool:  # the trials in job order, counted as they end
+        for r in pool.imap(trial, jobs, chunksize=1):
+            results.append(r)
+            print(f"\r{len(results)}/{len(jobs)} trials ({r['kind']} {r['seed']}: {'ok' if r['ok'] else 'failed'})",
+                  end="", file=sys.stderr, flush=True)
+    print(file=sys.stderr)
     table = {}
     for k in a.only:
         rs = [r for r in results if r["kind"] == k]
