@@ -11,7 +11,9 @@ Perturbations: `nominal`; `friction` (every contact's μ × 0.6) and `friction0.
 5 s, in a random direction); `noise` (the measured pose seen with 0.2° and 0.2 % of the size of
 normal noise every cycle); `friction&mass+50%` (both at once). Success: every subsegment
 reached, the object not dropped, within `--tolerance` degrees (default 1) at each subsegment
-end (a refused re-plan leaves the current plan running; each trial counts them).
+end (a refused re-plan leaves the current plan running; each trial counts them). The loop
+estimates the unplanned weight (`--load-gain`, closed_loop.py's `LoadEstimate`); the table
+gives the median of the mass it ends with.
 """
 
 import argparse
@@ -45,7 +47,7 @@ def small_rotation(rng, sigma_deg):
 
 
 def trial(args):
-    spec, kind, seed, squeeze, tolerance = args
+    spec, kind, seed, squeeze, tolerance, load_gain = args
     rng = np.random.default_rng(seed)
     state = {}
 
@@ -87,9 +89,11 @@ def trial(args):
 
     out = tempfile.mkdtemp(prefix=f"strata_perturb_{kind}_{seed}_")
     notes = []  # refused re-plans (the loop goes on with the current plan) and a drop
+    masses = []  # the unplanned mass estimated at every subsegment end (kg)
     try:
         errors = closed_loop.closed_loop(spec, out, edit=edit, measure=measure, disturb=disturb,
-                                         progress=lambda s, e: notes.append(e) if isinstance(e, str) else None)
+                                         progress=lambda s, e: notes.append(e) if isinstance(e, str) else None,
+                                         load_gain=load_gain, estimate=masses.append)
     except Exception as e:  # the plan itself refused
         return {"kind": kind, "seed": seed, "ok": False, "why": str(e)[:120]}
     finally:
@@ -98,7 +102,8 @@ def trial(args):
     refused = sum(1 for n in notes if n != "dropped")
     ok = bool(errors) and not dropped and all(e <= tolerance for e in errors)
     return {"kind": kind, "seed": seed, "ok": ok, "max_error_deg": max(errors, default=float("nan")),
-            "errors": errors, "dropped": dropped, "replans_refused": refused}
+            "errors": errors, "dropped": dropped, "replans_refused": refused,
+            "estimated_mass_g": 1000 * masses[-1] if masses else None}
 
 
 def main():
@@ -109,9 +114,11 @@ def main():
     ap.add_argument("--tolerance", type=float, default=1.0)
     ap.add_argument("--processes", type=int, default=os.cpu_count())
     ap.add_argument("--only", nargs="*", default=PERTURBATIONS)
+    ap.add_argument("--load-gain", type=float, default=8.0,
+                    help="closed_loop.py's unplanned-weight estimate, 1/s (default 8; 0: none)")
     ap.add_argument("--json")
     a = ap.parse_args()
-    jobs = [(a.spec, k, s, a.squeeze, a.tolerance) for k in a.only for s in range(a.trials)]
+    jobs = [(a.spec, k, s, a.squeeze, a.tolerance, a.load_gain) for k in a.only for s in range(a.trials)]
     results = []
     with multiprocessing.Pool(a.processes) as pool:  # the trials in job order, counted as they end
         for r in pool.imap(trial, jobs, chunksize=1):
@@ -123,6 +130,7 @@ def main():
     for k in a.only:
         rs = [r for r in results if r["kind"] == k]
         errs = [r["max_error_deg"] for r in rs if "max_error_deg" in r and r["errors"]]
+        est = [r["estimated_mass_g"] for r in rs if r.get("estimated_mass_g") is not None]
         table[k] = {
             "trials": len(rs),
             "success": sum(r["ok"] for r in rs) / len(rs),
@@ -131,6 +139,7 @@ def main():
             "replans_refused": sum(r.get("replans_refused", 0) for r in rs),
             "median_max_error_deg": float(np.median(errs)) if errs else None,
             "worst_max_error_deg": max(errs) if errs else None,
+            "median_estimated_mass_g": float(np.median(est)) if est else None,
         }
     print(json.dumps(table, indent=1))
     if a.json:

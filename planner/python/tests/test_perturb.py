@@ -19,8 +19,8 @@ def perturb(root):
 
 def test_a_dropped_trial_fails(perturb, root):
     spec = str(root / "examples" / "specs" / "egg_loaded_spread.toml")
-    nominal = perturb.trial((spec, "nominal", 0, 30.0, 1.0))
+    nominal = perturb.trial((spec, "nominal", 0, 30.0, 1.0, 8.0))
     assert nominal["ok"] and not nominal["dropped"] and len(nominal["errors"]) == 3, nominal
-    both = perturb.trial((spec, "friction&mass+50%", 0, 30.0, 1.0))
+    both = perturb.trial((spec, "friction&mass+50%", 0, 30.0, 1.0, 8.0))
     assert not both["ok"], both
     assert both["dropped"] or max(both["errors"]) > 1.0, both

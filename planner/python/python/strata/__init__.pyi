@@ -56,10 +56,20 @@ class Trajectory:
     def contacts(self, index: int) -> np.ndarray: ...
     def targets_at(self, index: int, rotation: Array, position: Array) -> np.ndarray: ...
     def feedback_targets(
-        self, index: int, rotation: Array, position: Array, gain: float = 1.0
+        self,
+        index: int,
+        rotation: Array,
+        position: Array,
+        gain: float = 1.0,
+        load: Optional[Array] = None,
     ) -> np.ndarray: ...
     def feedback_joint_targets(
-        self, index: int, rotation: Array, position: Array, gain: float = 1.0
+        self,
+        index: int,
+        rotation: Array,
+        position: Array,
+        gain: float = 1.0,
+        load: Optional[Array] = None,
     ) -> np.ndarray: ...
 
 class Plan:
