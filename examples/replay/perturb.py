@@ -118,17 +118,35 @@ def main():
                     help="closed_loop.py's unplanned-weight estimate, 1/s (default 8; 0: none)")
     ap.add_argument("--json")
     a = ap.parse_args()
-    jobs = [(a.spec, k, s, a.squeeze, a.tolerance, a.load_gain) for k in a.only for s in range(a.trials)]
+    # seed by seed, every perturbation at each: a run stopped early has as many trials of each
+    jobs = [(a.spec, k, s, a.squeeze, a.tolerance, a.load_gain) for s in range(a.trials) for k in a.only]
     results = []
     with multiprocessing.Pool(a.processes) as pool:  # the trials in job order, counted as they end
         for r in pool.imap(trial, jobs, chunksize=1):
             results.append(r)
             print(f"\r{len(results)}/{len(jobs)} trials ({r['kind']} {r['seed']}: {'ok' if r['ok'] else 'failed'})",
                   end="", file=sys.stderr, flush=True)
+            if a.json:  # the trials so far, kept as they end
+                write_json(a.json, tabulate(a.only, results), results)
     print(file=sys.stderr)
+    table = tabulate(a.only, results)
+    print(json.dumps(table, indent=1))
+    if a.json:
+        write_json(a.json, table, results)
+
+
+def write_json(path, table, results):
+    with open(path, "w") as f:
+        json.dump({"table": table, "trials": results}, f)
+
+
+def tabulate(kinds, results):
+    """Per perturbation: trials, success rate, refusals, drops and the errors' median and worst."""
     table = {}
-    for k in a.only:
+    for k in kinds:
         rs = [r for r in results if r["kind"] == k]
+        if not rs:
+            continue
         errs = [r["max_error_deg"] for r in rs if "max_error_deg" in r and r["errors"]]
         est = [r["estimated_mass_g"] for r in rs if r.get("estimated_mass_g") is not None]
         table[k] = {
@@ -141,10 +159,7 @@ def main():
             "worst_max_error_deg": max(errs) if errs else None,
             "median_estimated_mass_g": float(np.median(est)) if est else None,
         }
-    print(json.dumps(table, indent=1))
-    if a.json:
-        with open(a.json, "w") as f:
-            json.dump({"table": table, "trials": results}, f)
+    return table
 
 
 if __name__ == "__main__":
