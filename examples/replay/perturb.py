@@ -5,6 +5,9 @@ success rates. Every trial also places the object off its planned position at th
 
     python examples/replay/perturb.py SPEC --trials 50 --json out/perturb.json
 
+prints the table in Markdown; `--json` keeps it with every trial (after every trial, so a run
+stopped early keeps what it did).
+
 Perturbations: `nominal`; `friction` (every contact's μ × 0.6) and `friction0.8` (× 0.8);
 `mass+50%` and `mass-50%` (the object's mass and inertia scaled, the plan's load unchanged);
 `push` (a force of 20 % of the squeeze on the object for 0.1 s at a random time in the first
@@ -130,7 +133,7 @@ def main():
                 write_json(a.json, tabulate(a.only, results), results)
     print(file=sys.stderr)
     table = tabulate(a.only, results)
-    print(json.dumps(table, indent=1))
+    print(markdown(table))
     if a.json:
         write_json(a.json, table, results)
 
@@ -138,6 +141,20 @@ def main():
 def write_json(path, table, results):
     with open(path, "w") as f:
         json.dump({"table": table, "trials": results}, f)
+
+
+def markdown(table):
+    """The table as Markdown, a row per perturbation (BENCHMARKS.md's form)."""
+    def deg(v):
+        return "—" if v is None else f"{v:.2f}°"
+
+    rows = ["| perturbation | trials | success | dropped | re-plans refused | median / worst largest error "
+            "at a subsegment end | median estimated unplanned mass |", "|---|---|---|---|---|---|---|"]
+    for k, t in table.items():
+        est = "—" if t["median_estimated_mass_g"] is None else f"{t['median_estimated_mass_g']:.1f} g"
+        rows.append(f"| {k} | {t['trials']} | {100 * t['success']:.0f} % | {t['dropped']} | {t['replans_refused']} | "
+                    f"{deg(t['median_max_error_deg'])} / {deg(t['worst_max_error_deg'])} | {est} |")
+    return "\n".join(rows)
 
 
 def tabulate(kinds, results):

@@ -24,3 +24,18 @@ def test_a_dropped_trial_fails(perturb, root):
     both = perturb.trial((spec, "friction&mass+50%", 0, 30.0, 1.0, 8.0))
     assert not both["ok"], both
     assert both["dropped"] or max(both["errors"]) > 1.0, both
+
+
+def test_the_table_counts_each_perturbation_and_a_refused_plan_fails(perturb):
+    ok = {"ok": True, "max_error_deg": 0.2, "errors": [0.1, 0.2], "dropped": False,
+          "replans_refused": 1, "estimated_mass_g": 25.0}
+    results = [dict(ok, kind="nominal", seed=0), dict(ok, kind="nominal", seed=1, max_error_deg=0.4),
+               dict(ok, kind="push", seed=0, ok=False, dropped=True, max_error_deg=40.0),
+               {"kind": "push", "seed": 1, "ok": False, "why": "refused"}]
+    table = perturb.tabulate(["nominal", "push", "noise"], results)
+    assert set(table) == {"nominal", "push"}  # a perturbation without trials has no row
+    assert table["nominal"]["success"] == 1.0 and table["nominal"]["worst_max_error_deg"] == 0.4
+    assert table["nominal"]["replans_refused"] == 2
+    assert table["push"]["success"] == 0.0 and table["push"]["dropped"] == 1 and table["push"]["refused"] == 1
+    rows = perturb.markdown(table).splitlines()
+    assert len(rows) == 4 and rows[3].startswith("| push | 2 | 0 % | 1 |"), rows
