@@ -113,7 +113,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("spec")
     ap.add_argument("--trials", type=int, default=50)
-    ap.add_argument("--squeeze", type=float, default=30.0, help="the spec's squeeze (sets the push)")
+    ap.add_argument("--squeeze", type=float, help="the squeeze that sets the push (default: the spec's)")
     ap.add_argument("--tolerance", type=float, default=1.0)
     ap.add_argument("--processes", type=int, default=os.cpu_count())
     ap.add_argument("--only", nargs="*", default=PERTURBATIONS)
@@ -121,6 +121,8 @@ def main():
                     help="closed_loop.py's unplanned-weight estimate, 1/s (default 8; 0: none)")
     ap.add_argument("--json")
     a = ap.parse_args()
+    if a.squeeze is None:
+        a.squeeze = spec_squeeze(a.spec)
     # seed by seed, every perturbation at each: a run stopped early has as many trials of each
     jobs = [(a.spec, k, s, a.squeeze, a.tolerance, a.load_gain) for s in range(a.trials) for k in a.only]
     results = []
@@ -136,6 +138,19 @@ def main():
     print(markdown(table))
     if a.json:
         write_json(a.json, table, results)
+
+
+def spec_squeeze(spec):
+    """The spec's `[contact] squeeze` (the spec layer's default 1 where it gives none)."""
+    try:
+        import tomllib
+    except ImportError:  # Python < 3.11
+        sys.exit("perturb.py: give --squeeze (reading it from the spec needs Python 3.11's tomllib)")
+    with open(spec, "rb") as f:
+        squeeze = tomllib.load(f).get("contact", {}).get("squeeze", 1.0)
+    if not isinstance(squeeze, (int, float)) or not squeeze > 0:
+        sys.exit(f"perturb.py: {spec}: [contact] squeeze is {squeeze!r}; give --squeeze")
+    return float(squeeze)
 
 
 def write_json(path, table, results):

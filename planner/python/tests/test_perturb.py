@@ -39,3 +39,8 @@ def test_the_table_counts_each_perturbation_and_a_refused_plan_fails(perturb):
     assert table["push"]["success"] == 0.0 and table["push"]["dropped"] == 1 and table["push"]["refused"] == 1
     rows = perturb.markdown(table).splitlines()
     assert len(rows) == 4 and rows[3].startswith("| push | 2 | 0 % | 1 |"), rows
+
+
+def test_the_push_is_sized_by_the_specs_own_squeeze(perturb, root):
+    assert perturb.spec_squeeze(str(root / "examples" / "hands" / "allegro" / "sphere_servo.toml")) == 4.0
+    assert perturb.spec_squeeze(str(root / "examples" / "specs" / "egg_loaded_spread.toml")) == 30.0
