@@ -197,7 +197,7 @@ fn an_unplanned_load_is_carried_on_top_of_the_planned_forces_in_proportion_to_th
     let stiffness = planner.model().hand.stiffness;
     let (mut lifted, mut sets) = (0, std::collections::BTreeSet::new());
     for s in &traj.samples {
-        let c = planner.carrying(s, extra);
+        let c = planner.carrying(s, extra).unwrap();
         let (before, after) = (net_wrench(&planner, s), net_wrench(&planner, &c));
         // the extra force is balanced, and no moment is added about the centre
         for k in 0..6 {
@@ -225,8 +225,13 @@ fn an_unplanned_load_is_carried_on_top_of_the_planned_forces_in_proportion_to_th
                 assert!((c.targets[i][k] - target).abs() < 1e-15);
             }
         }
-        assert_eq!(planner.carrying(s, [0.0; 3]).forces, s.forces);
+        assert_eq!(planner.carrying(s, [0.0; 3]).unwrap().forces, s.forces);
     }
+    let refused = planner.carrying(&traj.samples[0], [0.0, f64::NAN, 0.0]);
+    assert!(
+        refused.is_err_and(|e| e.to_string().contains("must be finite")),
+        "a NaN load is refused"
+    );
     // the gait's three- and four-finger grasps were both met
     assert!(lifted > 0 && sets.len() > 1, "{sets:?}");
 }

@@ -428,7 +428,8 @@ impl HandTrajectory {
 }
 
 impl HandTrajectory {
-    /// Sample `index`, with `load` carried on top of its planned forces where given (finite).
+    /// Sample `index`, with `load` carried on top of its planned forces where given (the library
+    /// refuses a non-finite one).
     fn loaded_sample(
         &self,
         index: usize,
@@ -437,10 +438,11 @@ impl HandTrajectory {
         let s = self.sample(index)?;
         match load {
             None => Ok(std::borrow::Cow::Borrowed(s)),
-            Some(l) if l.iter().all(|v| v.is_finite()) => {
-                Ok(std::borrow::Cow::Owned(self.planner.carrying(s, l)))
-            }
-            Some(l) => Err(error(format!("load {l:?}: every component must be finite"))),
+            Some(l) => self
+                .planner
+                .carrying(s, l)
+                .map(std::borrow::Cow::Owned)
+                .map_err(error),
         }
     }
 

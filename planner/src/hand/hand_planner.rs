@@ -233,12 +233,18 @@ impl HandPlanner {
     /// (−F_extra, 0)` on top of the planned forces (seed eq. 17; `unplanned_load.rs`), the
     /// fingertip targets moved by `Δf / stiffness`. Feed it to [`Self::feedback_targets`] or
     /// [`Self::feedback_joint_targets`], whose `q + τ / kp` then carries it through the servos.
+    /// A non-finite `extra` is refused ([`HandError::Trajectory`]), not carried into the targets.
     pub fn carrying(
         &self,
         s: &super::trajectory::Sample,
         extra: [f64; 3],
-    ) -> super::trajectory::Sample {
-        super::unplanned_load::carrying(&self.model, s, extra)
+    ) -> Result<super::trajectory::Sample, HandError> {
+        if !extra.iter().all(|v| v.is_finite()) {
+            return Err(HandError::Trajectory(format!(
+                "the extra load {extra:?} must be finite in every component"
+            )));
+        }
+        Ok(super::unplanned_load::carrying(&self.model, s, extra))
     }
 
     /// Every finger's contact `(u, v)` measured from its fingertip: `tips[i]` the fingertip
