@@ -19,8 +19,9 @@
 
 use super::model::HandModel;
 use super::trajectory::Sample;
+use crate::grasp::{grasp_map, Contact};
 use crate::rotation::dot;
-use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+use nalgebra::{DMatrix, DVector, Vector3};
 
 /// The per-finger force corrections `Δf` (world frame) that carry `extra` (a world force on the
 /// object through its centre) on top of sample `s`'s planned forces (module docs).
@@ -32,34 +33,34 @@ pub(super) fn extra_forces(model: &HandModel, s: &Sample, extra: [f64; 3]) -> Ve
         return vec![[0.0; 3]; nf];
     }
     let share = |i: usize| if s.contact[i] { normal(i) / total } else { 0.0 };
-    // G W Gᵀ = Σ w_i (I, [r_i]×)ᵀ (I, [r_i]×)
-    let mut gwg = SMatrix::<f64, 6, 6>::zeros();
-    for i in 0..nf {
-        let g = block(model, s, i);
-        gwg += g * g.transpose() * share(i);
-    }
-    let b = SVector::<f64, 6>::new(-extra[0], -extra[1], -extra[2], 0.0, 0.0, 0.0);
-    let Ok(pinv) = gwg.pseudo_inverse(1e-12 * gwg.norm()) else {
+    let g = grasp_map(&contacts(model, s));
+    let w = DMatrix::from_diagonal(&DVector::from_fn(3 * nf, |r, _| share(r / 3)));
+    let gwg = &g * &w * g.transpose();
+    let b = DVector::from_column_slice(&[-extra[0], -extra[1], -extra[2], 0.0, 0.0, 0.0]);
+    let Ok(pinv) = gwg.clone().pseudo_inverse(1e-12 * gwg.norm()) else {
         return vec![[0.0; 3]; nf];
     };
-    let y = pinv * b;
+    let df = w * g.transpose() * (pinv * b);
     (0..nf)
-        .map(|i| (block(model, s, i).transpose() * y * share(i)).into())
+        .map(|i| [df[3 * i], df[3 * i + 1], df[3 * i + 2]])
         .collect()
 }
 
-/// Finger `i`'s 6 × 3 block `(I; [r_i]×)` of the grasp map, `r_i` its contact point
-/// (world) from the object's centre: the fingertip less its height and radius along the
-/// outward normal.
-fn block(model: &HandModel, s: &Sample, i: usize) -> SMatrix<f64, 6, 3> {
-    let lift = s.fingers[i][2] + model.hand.fingers[i].radius;
-    let r =
-        Vector3::from(s.tips[i]) - Vector3::from(s.normals[i]) * lift - Vector3::from(s.position);
-    let mut g = SMatrix::<f64, 6, 3>::zeros();
-    g.fixed_view_mut::<3, 3>(0, 0)
-        .copy_from(&Matrix3::identity());
-    g.fixed_view_mut::<3, 3>(3, 0).copy_from(&r.cross_matrix());
-    g
+/// The contact points (world) from the object's centre, as the grasp map takes them: each
+/// fingertip less its height and radius along the outward normal.
+fn contacts(model: &HandModel, s: &Sample) -> Vec<Contact> {
+    (0..s.forces.len())
+        .map(|i| {
+            let lift = s.fingers[i][2] + model.hand.fingers[i].radius;
+            let p = Vector3::from(s.tips[i])
+                - Vector3::from(s.normals[i]) * lift
+                - Vector3::from(s.position);
+            Contact {
+                p: p.into(),
+                n: (-Vector3::from(s.normals[i])).into(),
+            }
+        })
+        .collect()
 }
 
 /// Sample `s` with `extra` also carried: its forces plus [`extra_forces`], its fingertip
