@@ -5,7 +5,7 @@
 //! this form; [`AffineCones::least_ratio`] and [`AffineCones::largest_margin`] are the two
 //! searches on it.
 
-use super::ellipsoid::{self, Settings};
+use super::ellipsoid::{self, with_dim, Dim, Settings};
 
 /// Affine cone data for `k` contacts over `n` variables.
 ///
@@ -68,8 +68,15 @@ impl AffineCones {
 
     /// `(s_i, q_i)` at `y`.
     pub fn at(&self, i: usize, y: &[f64]) -> (f64, [f64; 4]) {
+        self.at_in(ellipsoid::Dynamic(self.n), i, y)
+    }
+
+    /// [`Self::at`] for `d = n` variables known at compile time (the same bits).
+    #[inline(always)]
+    fn at_in<D: Dim>(&self, d: D, i: usize, y: &[f64]) -> (f64, [f64; 4]) {
+        let n = d.get();
         let mut v = self.offset[i];
-        for (c, x) in self.coef[i * self.n..(i + 1) * self.n].iter().zip(y) {
+        for (c, x) in self.coef[i * n..(i + 1) * n].iter().zip(&y[..n]) {
             for r in 0..5 {
                 v[r] += c[r] * x;
             }
@@ -78,12 +85,14 @@ impl AffineCones {
     }
 
     /// `Q_iᵀ q / ‖q‖`, the gradient of `‖q_i‖` (zero where `q = 0`), into `out`.
-    fn norm_gradient(&self, i: usize, q: &[f64; 4], out: &mut [f64]) -> f64 {
+    #[inline(always)]
+    fn norm_gradient<D: Dim>(&self, d: D, i: usize, q: &[f64; 4], out: &mut [f64]) -> f64 {
+        let n = d.get();
         let nq = norm(q);
-        out.iter_mut().for_each(|o| *o = 0.0);
+        out[..n].iter_mut().for_each(|o| *o = 0.0);
         if nq > 0.0 {
             let w = q.map(|x| x / nq);
-            for (o, c) in out.iter_mut().zip(&self.coef[i * self.n..(i + 1) * self.n]) {
+            for (o, c) in out[..n].iter_mut().zip(&self.coef[i * n..(i + 1) * n]) {
                 *o = c[1] * w[0] + c[2] * w[1] + c[3] * w[2] + c[4] * w[3];
             }
         }
@@ -96,13 +105,23 @@ impl AffineCones {
     /// infeasible one is cut by `s_i ≥ floor`. Returns the best point better than
     /// `settings.level`.
     pub fn least_ratio(&self, floor: f64, settings: Settings) -> Option<(f64, Vec<f64>)> {
+        with_dim!(self.n, |d| self.least_ratio_in(d, floor, settings))
+    }
+
+    /// [`Self::least_ratio`] for `d = n` variables.
+    fn least_ratio_in<D: Dim>(
+        &self,
+        d: D,
+        floor: f64,
+        settings: Settings,
+    ) -> Option<(f64, Vec<f64>)> {
         let mut g = vec![0.0; self.n];
         let mut eval = |y: &[f64], level: f64, cut: &mut [f64]| -> (f64, f64) {
             // the largest ratio, compared squared and cross-multiplied (no root or division
             // per contact): `(‖q‖², s, contact)`
             let mut worst = (0.0f64, 1.0f64, usize::MAX, [0.0; 4]);
             for i in 0..self.k {
-                let (s, q) = self.at(i, y);
+                let (s, q) = self.at_in(d, i, y);
                 let q2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
                 let apex = floor == 0.0 && s == 0.0 && q2 == 0.0;
                 if !apex && s <= floor {
@@ -123,7 +142,7 @@ impl AffineCones {
                 return (0.0, 0.0);
             }
             // the cut of the worst contact's cone at the level t: ‖q‖ − t s ≤ 0
-            let nq = self.norm_gradient(at, &q, &mut g);
+            let nq = self.norm_gradient(d, at, &q, &mut g);
             let v = nq / s;
             let t = level.min(v);
             for ((c, ga), sa) in cut.iter_mut().zip(&g).zip(self.sa(at)) {
@@ -131,18 +150,23 @@ impl AffineCones {
             }
             (v, (nq - t * s).max(0.0))
         };
-        ellipsoid::minimise(self.n, settings, &mut eval)
+        ellipsoid::minimise(d, settings, &mut eval)
     }
 
     /// Maximise the least cone margin `min_i (μ s_i − ‖q_i‖)` (a concave function; deep cuts
     /// by the least margin's constraint at the best level). Returns the largest margin met and
     /// its `y`.
     pub fn largest_margin(&self, mu: f64, settings: Settings) -> (f64, Vec<f64>) {
+        with_dim!(self.n, |d| self.largest_margin_in(d, mu, settings))
+    }
+
+    /// [`Self::largest_margin`] for `d = n` variables.
+    fn largest_margin_in<D: Dim>(&self, d: D, mu: f64, settings: Settings) -> (f64, Vec<f64>) {
         let mut g = vec![0.0; self.n];
         let mut eval = |y: &[f64], level: f64, cut: &mut [f64]| -> (f64, f64) {
-            let (m, i, q) = self.least_margin(mu, y);
+            let (m, i, q) = self.least_margin(d, mu, y);
             // minimise −m; better points have ‖q_i‖ − μ s_i ≤ level for every i
-            self.norm_gradient(i, &q, &mut g);
+            self.norm_gradient(d, i, &q, &mut g);
             for ((c, ga), sa) in cut.iter_mut().zip(&g).zip(self.sa(i)) {
                 *c = ga - mu * sa;
             }
@@ -153,16 +177,16 @@ impl AffineCones {
             enough: f64::NEG_INFINITY,
             ..settings
         };
-        ellipsoid::minimise(self.n, settings, &mut eval)
+        ellipsoid::minimise(d, settings, &mut eval)
             .map(|(v, y)| (-v, y))
             .unwrap_or((f64::NEG_INFINITY, vec![0.0; self.n]))
     }
 
     /// The least margin at `y`, the contact attaining it and its `q`.
-    fn least_margin(&self, mu: f64, y: &[f64]) -> (f64, usize, [f64; 4]) {
+    fn least_margin<D: Dim>(&self, d: D, mu: f64, y: &[f64]) -> (f64, usize, [f64; 4]) {
         let mut worst = (f64::INFINITY, 0, [0.0; 4]);
         for i in 0..self.k {
-            let (s, q) = self.at(i, y);
+            let (s, q) = self.at_in(d, i, y);
             let m = mu * s - norm(&q);
             if m < worst.0 {
                 worst = (m, i, q);

@@ -38,14 +38,66 @@ impl Settings {
     }
 }
 
-/// What a problem reports at a point: its value (`+∞` where infeasible), and through `cut`
-/// the gradient `g` of the cut function, returning its value `c ≥ 0` at the point.
-pub(crate) type Eval<'a> = dyn FnMut(&[f64], f64, &mut [f64]) -> (f64, f64) + 'a;
+/// The number of variables, known when the code is compiled ([`Fixed`]) or only when it runs
+/// ([`Dynamic`]). The search is written once over a `Dim`; the small dimensions the grasp
+/// analysis meets run as [`Fixed`] copies, whose loops have constant trip counts the compiler
+/// unrolls — the same operations in the same order, so the same bits.
+pub(crate) trait Dim: Copy {
+    /// The number of variables.
+    fn get(self) -> usize;
+}
 
-/// Minimise over the ball of `settings.radius` in `n` variables. `eval(y, level, cut)` gets
+/// A dimension fixed at compile time.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Fixed<const N: usize>;
+
+impl<const N: usize> Dim for Fixed<N> {
+    #[inline(always)]
+    fn get(self) -> usize {
+        N
+    }
+}
+
+/// A dimension known only at run time.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Dynamic(pub usize);
+
+impl Dim for Dynamic {
+    #[inline(always)]
+    fn get(self) -> usize {
+        self.0
+    }
+}
+
+/// `with_dim!(n, |d| body)`: `body` with `d` a [`Fixed`] dimension for `n` in 2..=8 and a
+/// [`Dynamic`] one otherwise (each arm a copy of `body`, compiled for its dimension).
+macro_rules! with_dim {
+    ($n:expr, |$d:ident| $body:expr) => {
+        match $n {
+            2 => { let $d = $crate::grasp::ellipsoid::Fixed::<2>; $body }
+            3 => { let $d = $crate::grasp::ellipsoid::Fixed::<3>; $body }
+            4 => { let $d = $crate::grasp::ellipsoid::Fixed::<4>; $body }
+            5 => { let $d = $crate::grasp::ellipsoid::Fixed::<5>; $body }
+            6 => { let $d = $crate::grasp::ellipsoid::Fixed::<6>; $body }
+            7 => { let $d = $crate::grasp::ellipsoid::Fixed::<7>; $body }
+            8 => { let $d = $crate::grasp::ellipsoid::Fixed::<8>; $body }
+            n => { let $d = $crate::grasp::ellipsoid::Dynamic(n); $body }
+        }
+    };
+}
+pub(crate) use with_dim;
+
+/// Minimise over the ball of `settings.radius` in `dim` variables. `eval(y, level, cut)` —
+/// what a problem reports at a point: its value (`+∞` where infeasible), and through `cut`
+/// the gradient `g` of the cut function, returning its value `c ≥ 0` at the point — gets
 /// the level to cut at (the best value so far, or the point's own value where that is better).
 /// Returns the best point met that is better than `settings.level`, with its value.
-pub(crate) fn minimise(n: usize, s: Settings, eval: &mut Eval<'_>) -> Option<(f64, Vec<f64>)> {
+pub(crate) fn minimise<D: Dim>(
+    dim: D,
+    s: Settings,
+    mut eval: impl FnMut(&[f64], f64, &mut [f64]) -> (f64, f64),
+) -> Option<(f64, Vec<f64>)> {
+    let n = dim.get();
     let mut best: Option<(f64, Vec<f64>)> = None;
     let mut level = s.level;
     let mut cut = vec![0.0; n];
@@ -76,16 +128,20 @@ pub(crate) fn minimise(n: usize, s: Settings, eval: &mut Eval<'_>) -> Option<(f6
                 }
             }
         }
-        _ => shrink(n, s, &mut level, &mut visit),
+        _ => shrink(dim, s, &mut level, &mut visit),
     }
     best
 }
 
-/// A point's visit: evaluate, update the level, return the cut's depth.
-type Visit<'a> = dyn FnMut(&[f64], &mut f64, &mut [f64]) -> f64 + 'a;
-
-/// The ellipsoid `{y + L u : ‖u‖ ≤ 1}` kept in square-root form (it stays positive definite).
-fn shrink(n: usize, s: Settings, level: &mut f64, visit: &mut Visit<'_>) {
+/// The ellipsoid `{y + L u : ‖u‖ ≤ 1}` kept in square-root form (it stays positive definite);
+/// `visit(y, level, cut)` evaluates a point, updates the level and returns the cut's depth.
+fn shrink<D: Dim>(
+    dim: D,
+    s: Settings,
+    level: &mut f64,
+    visit: &mut impl FnMut(&[f64], &mut f64, &mut [f64]) -> f64,
+) {
+    let n = dim.get();
     let nf = n as f64;
     let mut l = vec![0.0; n * n];
     for a in 0..n {
@@ -168,7 +224,7 @@ mod tests {
             }
             (v, (dc - level.min(v)).max(0.0))
         };
-        let (v, y) = minimise(3, settings(10.0), &mut eval).unwrap();
+        let (v, y) = minimise(Fixed::<3>, settings(10.0), &mut eval).unwrap();
         assert!((v - 3f64.sqrt()).abs() < 1e-9, "{v}");
         assert!((y[0] - 2.0).abs() < 1e-6 && (y[1] - 1.0).abs() < 1e-6 && y[2].abs() < 1e-6);
     }
@@ -179,7 +235,7 @@ mod tests {
             cut[0] = (y[0] - 0.3).signum();
             ((y[0] - 0.3).abs(), 0.0)
         };
-        let (v, _) = minimise(1, settings(1.0), &mut eval).unwrap();
+        let (v, _) = minimise(Dynamic(1), settings(1.0), &mut eval).unwrap();
         assert!(v < 1e-13);
     }
 
@@ -195,6 +251,6 @@ mod tests {
             level: 0.5,
             ..settings(1.0)
         };
-        assert!(minimise(2, s, &mut eval).is_none());
+        assert!(minimise(Fixed::<2>, s, &mut eval).is_none());
     }
 }
