@@ -19,8 +19,11 @@ import mujoco, numpy as np, strata  # noqa: E401
 
 def object_size(m):
     """The object's size in MuJoCo model `m`: its own mesh's farthest vertex (the hand's hulls
-    are meshes too)."""
-    mesh = m.geom_dataid[m.geom("object").id]
+    are meshes too), or a sphere's or ellipsoid's bounding radius."""
+    geom = m.geom("object").id
+    if m.geom_type[geom] != mujoco.mjtGeom.mjGEOM_MESH:
+        return float(m.geom_rbound[geom])
+    mesh = m.geom_dataid[geom]
     start, count = m.mesh_vertadr[mesh], m.mesh_vertnum[mesh]
     return float(np.max(np.linalg.norm(m.mesh_vert[start:start + count], axis=1)))
 

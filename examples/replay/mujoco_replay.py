@@ -6,7 +6,7 @@
     python3 examples/replay/mujoco_replay.py out/egg/mujoco [--gravity G] [--plot FILE] [--json FILE]
 
 DIR holds what `strata hand SPEC --mjcf DIR` (or the egg example) writes: `hand.xml` (object
-mesh, fingertip spheres on position servos, the spec's friction, its load as gravity) and
+mesh, or MuJoCo's sphere or ellipsoid where the object is one; fingertip spheres on position servos, the spec's friction, its load as gravity) and
 `targets.csv` (per sample:
 time, subsegment, every finger's fingertip servo targets and contact flag, the planned object
 pose; finger chains are servoed at their fingertips through the chain, from a world site).
@@ -58,10 +58,14 @@ def replay(directory, gravity=None, settle=0.5):
     object_body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "object")
     object_geom = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "object")
     finger_geoms = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f) for f in fingers]
-    # the object's own mesh (the hand's hulls are meshes too)
-    mesh = model.geom_dataid[object_geom]
-    start, count = model.mesh_vertadr[mesh], model.mesh_vertnum[mesh]
-    size = float(np.max(np.linalg.norm(model.mesh_vert[start:start + count], axis=1)))
+    # the object's own mesh (the hand's hulls are meshes too), or its sphere's or ellipsoid's
+    # bounding radius
+    if model.geom_type[object_geom] == mujoco.mjtGeom.mjGEOM_MESH:
+        mesh = model.geom_dataid[object_geom]
+        start, count = model.mesh_vertadr[mesh], model.mesh_vertnum[mesh]
+        size = float(np.max(np.linalg.norm(model.mesh_vert[start:start + count], axis=1)))
+    else:
+        size = float(model.geom_rbound[object_geom])
     time = rows[:, col["time"]]
     plan_q = rows[:, [col[c] for c in ("qw", "qx", "qy", "qz")]]
     plan_p = rows[:, [col[c] for c in ("px", "py", "pz")]]

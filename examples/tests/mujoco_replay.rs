@@ -243,9 +243,10 @@ fn the_allegro_sphere_on_its_makers_servos_is_held_open_loop() {
     // sphere_servo.toml: every joint on the maker's position servos (kp 0.75 N·m/rad), the
     // ball's 50 g under gravity, palm up, the full 2π, open loop (targets.csv alone, sampled
     // 100 times a second, the spec's `[motion] rate`): held, every planned contact kept, within
-    // 8° at every subsegment end. Measured 0.20–3.68°; but runs whose targets differ by 1e-4
-    // rad end 3.4–6.1° off, so the issue's 5° is not asserted (BENCHMARKS.md, "The Allegro on
-    // its maker's servos"; before the torques were taken at the contact, 41.7°)
+    // the issue's 5° at every subsegment end and at the end. Measured 0.11–1.26° (1.05° at the
+    // end) with the ball as MuJoCo's sphere, at 50, 100 and 200 samples a second alike; as the
+    // inscribed mesh it was exported as before, 3.4–6.1° at the end (BENCHMARKS.md, "The ball
+    // as MuJoCo's sphere"; before the torques were taken at the contact, 41.7°)
     let Some(py) = mujoco_python() else {
         return;
     };
@@ -260,7 +261,12 @@ fn the_allegro_sphere_on_its_makers_servos_is_held_open_loop() {
     let ends = v["subsegment_errors_deg"].as_array().unwrap();
     assert_eq!(ends.len(), 20, "{v}");
     assert_eq!(v["dropped"], false, "{v}");
-    assert!(ends.iter().all(|e| e.as_f64().unwrap() < 8.0), "{v}");
+    assert!(ends.iter().all(|e| e.as_f64().unwrap() < 5.0), "{v}");
+    assert!(v["final_error_deg"].as_f64().unwrap() < 5.0, "{v}");
+    assert!(
+        v["max_position_drift"].as_f64().unwrap() < 0.002,
+        "the ball sank (measured 1.5 mm): {v}"
+    );
     assert_eq!(
         v["contacts_missing_at_subsegment_ends"],
         serde_json::json!([]),

@@ -136,3 +136,63 @@ fn the_surface_point_alone_has_the_charts_bits() {
         }
     }
 }
+
+/// The shape the MJCF export gives the object of spec `file` with its surface replaced by
+/// `surface` (three expressions) where given.
+fn mujoco_shape(file: &str, surface: Option<&str>) -> planner::hand::mjcf::ObjectShape {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../examples")
+        .join(file);
+    let mut text = std::fs::read_to_string(&path).unwrap();
+    if let Some(s) = surface {
+        let start = text.find("surface = [").unwrap();
+        let end = start + text[start..].find('\n').unwrap();
+        text.replace_range(start..end, &format!("surface = [{s}]"));
+    }
+    let spec = HandSpec::from_toml(&text, &path.to_string_lossy()).unwrap();
+    planner::hand::mjcf::ObjectShape::of(&planner::hand::HandModel::from_spec(&spec)).unwrap()
+}
+
+#[test]
+fn mujoco_gets_the_exact_sphere_or_ellipsoid_where_the_object_is_one() {
+    use planner::hand::mjcf::ObjectShape;
+    // the Allegro's ball (its chart without the poles): MuJoCo's sphere of radius a
+    match mujoco_shape("hands/allegro/sphere.toml", None) {
+        ObjectShape::Sphere { centre, radius } => {
+            assert!((radius - 0.035).abs() < 1e-15, "{radius}");
+            assert_eq!(centre, [0.0; 3]);
+        }
+        other => panic!("{other:?}"),
+    }
+    // the ellipsoid: its three semi-axes
+    match mujoco_shape("specs/ellipsoid_hand.toml", None) {
+        ObjectShape::Ellipsoid { centre, axes } => {
+            for (a, want) in axes.iter().zip([1.2, 0.9, 0.8]) {
+                assert!((a - want).abs() < 1e-12, "{axes:?}");
+            }
+            assert!(centre.iter().all(|c| c.abs() < 1e-12), "{centre:?}");
+        }
+        other => panic!("{other:?}"),
+    }
+    // a ball off the object's origin: its centre found
+    let off = r#""0.01 + a * cos(u) * cos(v)", "a * cos(u) * sin(v)", "-0.02 + a * sin(u)""#;
+    match mujoco_shape("hands/allegro/sphere.toml", Some(off)) {
+        ObjectShape::Sphere { centre, radius } => {
+            assert!((radius - 0.035).abs() < 1e-12, "{radius}");
+            assert!((centre[0] - 0.01).abs() < 1e-12 && (centre[2] + 0.02).abs() < 1e-12);
+            assert!(centre[1].abs() < 1e-12, "{centre:?}");
+        }
+        other => panic!("{other:?}"),
+    }
+    // the egg, the cube and a sphere dented by one part in a million stay meshes
+    let dented =
+        r#""a * (1 + 1e-6 * cos(3 * v)) * cos(u) * cos(v)", "a * cos(u) * sin(v)", "a * sin(u)""#;
+    for (file, surface) in [
+        ("specs/egg_hand.toml", None),
+        ("specs/cube_hand.toml", None),
+        ("hands/allegro/sphere.toml", Some(dented)),
+    ] {
+        let shape = mujoco_shape(file, surface);
+        assert!(matches!(shape, ObjectShape::Mesh(_)), "{file}: {shape:?}");
+    }
+}

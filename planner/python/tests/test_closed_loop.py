@@ -100,8 +100,8 @@ def test_the_allegro_sphere_closed_loop_is_within_two_degrees(closed_loop, root,
 def test_the_allegro_sphere_on_its_makers_servos_under_gravity_closed_loop(closed_loop, root, tmp_path):
     # sphere_servo.toml: every joint on the maker's position servos (kp 0.75 N·m/rad), the
     # ball's 50 g under gravity, palm up; the full 2π with pose feedback at 50 Hz and a re-plan
-    # at every subsegment end: within 2° at every subsegment end, never dropped (0.07–0.22°,
-    # BENCHMARKS.md)
+    # at every subsegment end: within 2° at every subsegment end, never dropped (0.06–0.10° with
+    # the ball as MuJoCo's sphere, 0.07–0.22° as the mesh it was before; BENCHMARKS.md)
     seen = []
     spec = root / "examples" / "hands" / "allegro" / "sphere_servo.toml"
     errors = closed_loop(spec, tmp_path, progress=lambda s, e: seen.append(e))

@@ -74,14 +74,38 @@ impl Dim for Dynamic {
 macro_rules! with_dim {
     ($n:expr, |$d:ident| $body:expr) => {
         match $n {
-            2 => { let $d = $crate::grasp::ellipsoid::Fixed::<2>; $body }
-            3 => { let $d = $crate::grasp::ellipsoid::Fixed::<3>; $body }
-            4 => { let $d = $crate::grasp::ellipsoid::Fixed::<4>; $body }
-            5 => { let $d = $crate::grasp::ellipsoid::Fixed::<5>; $body }
-            6 => { let $d = $crate::grasp::ellipsoid::Fixed::<6>; $body }
-            7 => { let $d = $crate::grasp::ellipsoid::Fixed::<7>; $body }
-            8 => { let $d = $crate::grasp::ellipsoid::Fixed::<8>; $body }
-            n => { let $d = $crate::grasp::ellipsoid::Dynamic(n); $body }
+            2 => {
+                let $d = $crate::grasp::ellipsoid::Fixed::<2>;
+                $body
+            }
+            3 => {
+                let $d = $crate::grasp::ellipsoid::Fixed::<3>;
+                $body
+            }
+            4 => {
+                let $d = $crate::grasp::ellipsoid::Fixed::<4>;
+                $body
+            }
+            5 => {
+                let $d = $crate::grasp::ellipsoid::Fixed::<5>;
+                $body
+            }
+            6 => {
+                let $d = $crate::grasp::ellipsoid::Fixed::<6>;
+                $body
+            }
+            7 => {
+                let $d = $crate::grasp::ellipsoid::Fixed::<7>;
+                $body
+            }
+            8 => {
+                let $d = $crate::grasp::ellipsoid::Fixed::<8>;
+                $body
+            }
+            n => {
+                let $d = $crate::grasp::ellipsoid::Dynamic(n);
+                $body
+            }
         }
     };
 }

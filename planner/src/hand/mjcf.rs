@@ -1,7 +1,8 @@
 //! Export of a hand and its trajectory to MuJoCo: an MJCF model (`hand.xml`) and the actuator
 //! targets over time (`targets.csv`), replayed by `examples/replay/mujoco_replay.py`.
 //!
-//! **The model.** The object is a free body whose mesh is `c(u, v)` sampled over the chart (the
+//! **The model.** The object is a free body: MuJoCo's exact `sphere` or `ellipsoid` where the
+//! chart lies on one ([`ObjectShape`]), otherwise a mesh of `c(u, v)` sampled over the chart (the
 //! spec's `u` range, each end ring closed by a flat cap), checked convex — MuJoCo collides with
 //! a mesh's convex hull, so a non-convex object is refused with where it is concave. Every
 //! fingertip is a sphere of the spec's `radius` ([`tip_radius`]) on three slide joints with
@@ -38,7 +39,10 @@ use nalgebra::Vector3;
 use std::fmt::Write;
 
 mod chains;
+mod object;
 mod shapes;
+
+pub use object::{ObjectShape, ON_QUADRIC};
 
 /// The sphere radius for point fingers (`radius = 0`), as a fraction of the object's size.
 const POINT_TIP: f64 = 0.002;
@@ -180,16 +184,17 @@ fn rest(traj: &Trajectory, i: usize, extra: f64) -> [f64; 3] {
 /// The MJCF model of the hand's object and fingertips (see the module docs), with the
 /// fingertips where the trajectory starts.
 pub fn model_xml(model: &HandModel, traj: &Trajectory) -> Result<String, HandError> {
-    let (vs, faces) = check_convex(model)?;
+    let object = ObjectShape::of(model)?;
     let h = &model.hand;
     let kv = 2.0 * (h.stiffness * TIP_MASS).sqrt();
     let mut x = String::new();
     let w = &mut x;
-    header_xml(model, &vs, &faces, w);
+    header_xml(model, &object, w);
     let _ = writeln!(w, "  <worldbody>");
     let _ = writeln!(
         w,
-        "    <light pos=\"0 0 6\" dir=\"0 0 -1\"/>\n    <body name=\"object\">\n      <freejoint name=\"object\"/>\n      <geom name=\"object\" type=\"mesh\" mesh=\"object\" mass=\"{}\" rgba=\"0.9 0.8 0.6 1\"/>\n    </body>",
+        "    <light pos=\"0 0 6\" dir=\"0 0 -1\"/>\n    <body name=\"object\">\n      <freejoint name=\"object\"/>\n      <geom name=\"object\" {} mass=\"{}\" rgba=\"0.9 0.8 0.6 1\"/>\n    </body>",
+        object.geom_attributes(),
         num(object_mass(model))
     );
     let chained = chains::chains(model).is_some();
@@ -226,8 +231,8 @@ pub fn model_xml(model: &HandModel, traj: &Trajectory) -> Result<String, HandErr
 }
 
 /// The banner, compiler, options (the spec's load as gravity on the object's mass), contact
-/// defaults (the spec's μ, a soft finger's torsion) and the object's mesh.
-fn header_xml(model: &HandModel, vs: &[[f64; 3]], faces: &[[usize; 3]], w: &mut String) {
+/// defaults (the spec's μ, a soft finger's torsion) and the object's mesh where it is one.
+fn header_xml(model: &HandModel, object: &ObjectShape, w: &mut String) {
     let h = &model.hand;
     let mu = h.mu;
     let (condim, torsion) = match h.model {
@@ -242,8 +247,9 @@ fn header_xml(model: &HandModel, vs: &[[f64; 3]], faces: &[[usize; 3]], w: &mut 
     };
     let _ = writeln!(
         w,
-        "<!-- strata: MuJoCo model of hand `{}` (object mesh from c(u, v), {drive}); generated, do not edit -->",
-        h.name
+        "<!-- strata: MuJoCo model of hand `{}` ({}, {drive}); generated, do not edit -->",
+        h.name,
+        object.describe()
     );
     let _ = writeln!(w, "<mujoco model=\"{}\">", crate::xml::escape(&h.name));
     let _ = writeln!(w, "  <compiler angle=\"radian\"/>");
@@ -266,18 +272,25 @@ fn header_xml(model: &HandModel, vs: &[[f64; 3]], faces: &[[usize; 3]], w: &mut 
         w,
         "  <default><geom condim=\"{condim}\" friction=\"{friction}\" solref=\"0.002 1\" solimp=\"0.95 0.99 0.0001\"/></default>"
     );
-    let verts: Vec<String> = vs.iter().map(|v| vec3(*v)).collect();
-    let tris: Vec<String> = faces
-        .iter()
-        .map(|f| format!("{} {} {}", f[0], f[1], f[2]))
-        .collect();
-    let _ = writeln!(
-        w,
-        "  <asset>\n    <mesh name=\"object\" vertex=\"{}\" face=\"{}\"/>",
-        verts.join(" "),
-        tris.join(" ")
-    );
-    shapes::assets_xml(model, w);
+    let mut assets = String::new();
+    if let ObjectShape::Mesh((vs, faces)) = object {
+        let verts: Vec<String> = vs.iter().map(|v| vec3(*v)).collect();
+        let tris: Vec<String> = faces
+            .iter()
+            .map(|f| format!("{} {} {}", f[0], f[1], f[2]))
+            .collect();
+        let _ = writeln!(
+            assets,
+            "    <mesh name=\"object\" vertex=\"{}\" face=\"{}\"/>",
+            verts.join(" "),
+            tris.join(" ")
+        );
+    }
+    shapes::assets_xml(model, &mut assets);
+    if assets.is_empty() {
+        return;
+    }
+    let _ = write!(w, "  <asset>\n{assets}");
     let _ = writeln!(w, "  </asset>");
 }
 
