@@ -107,8 +107,8 @@ fn the_ellipsoid_is_held_through_its_turn_in_mujoco() {
 fn the_egg_on_its_urdf_finger_chains_is_held_in_mujoco() {
     // the same egg with its fingers read from examples/specs/seed3_finger.urdf: the MJCF model
     // has the finger chains (links colliding with the egg, fingertip servos through the
-    // chain) instead of Cartesian fingertips. It drifts more than they do (3.6° at the end
-    // against 0.2°, measured: the fingertip spheres turn with their links; BENCHMARKS.md)
+    // chain) instead of Cartesian fingertips. Measured 0.07–0.27° at the subsegment ends
+    // (0.03–0.07° on Cartesian fingertips; BENCHMARKS.md, "A finer mesh for every other object")
     let Some(py) = mujoco_python() else {
         return;
     };

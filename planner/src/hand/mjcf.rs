@@ -57,8 +57,11 @@ pub fn tip_radius(model: &HandModel, i: usize) -> f64 {
     POINT_TIP * vs.iter().map(|v| dot(*v, *v).sqrt()).fold(0.0, f64::max)
 }
 
-/// Mesh resolution over `(u, v)`.
-const MESH: (usize, usize) = (40, 64);
+/// Mesh resolution over `(u, v)` (a non-quadric object's). At 80 × 128 a face is within
+/// 0.25 of the sag of the 40 × 64 grid's (which left the egg's faces ~10⁻³ of its size inside
+/// its surface): the egg on its joint servos ended 0.95° → 0.78° off, on its chains 0.32° →
+/// 0.27°, on its fingertip servos 0.061° → 0.028°, each replay as fast (BENCHMARKS.md).
+const MESH: (usize, usize) = (80, 128);
 
 /// Mass of the object and of each fingertip (model units).
 const OBJECT_MASS: f64 = 1.0;
@@ -419,8 +422,12 @@ pub fn targets_csv(model: &HandModel, plan: &HandPlan, traj: &Trajectory) -> Str
     let joint_targets = servo.map(|_| super::joint_space::joint_space(model, traj));
     header.extend(["px", "py", "pz", "qw", "qx", "qy", "qz"].map(String::from));
     let mut out = crate::csv::line(&header) + "\n";
-    let extra = |i: usize| tip_radius(model, i) - model.hand.fingers[i].radius;
-    let start: Vec<[f64; 3]> = (0..nf).map(|i| rest(traj, i, extra(i))).collect();
+    // each finger's model sphere beyond its planned radius (a point finger's is sized by the
+    // object's mesh: made once, not per sample)
+    let extra: Vec<f64> = (0..nf)
+        .map(|i| tip_radius(model, i) - model.hand.fingers[i].radius)
+        .collect();
+    let start: Vec<[f64; 3]> = (0..nf).map(|i| rest(traj, i, extra[i])).collect();
     for (s, x) in traj.samples.iter().enumerate() {
         let sub = x
             .segment
@@ -428,7 +435,7 @@ pub fn targets_csv(model: &HandModel, plan: &HandPlan, traj: &Trajectory) -> Str
         let mut row = vec![format!("{}", x.time), sub.to_string()];
         for (i, c) in start.iter().enumerate() {
             // chain fingertips are servoed from the world origin, Cartesian ones from rest
-            let p = centre(traj, s, i, extra(i));
+            let p = centre(traj, s, i, extra[i]);
             let from = if chained { [0.0; 3] } else { *c };
             row.extend((0..3).map(|k| format!("{}", p[k] - from[k])));
             row.push(u8::from(x.contact[i]).to_string());
