@@ -184,13 +184,16 @@ fn mujoco_gets_the_exact_sphere_or_ellipsoid_where_the_object_is_one() {
         }
         other => panic!("{other:?}"),
     }
-    // the egg, the cube and a sphere dented by one part in a million stay meshes
+    // the egg, the cube, a sphere dented by one part in a million and a dome (the upper half
+    // of the ball's chart: it lies on the sphere, but is not all of it) stay meshes
     let dented =
         r#""a * (1 + 1e-6 * cos(3 * v)) * cos(u) * cos(v)", "a * cos(u) * sin(v)", "a * sin(u)""#;
+    let dome = r#""a * cos(0.75 + u / 2) * cos(v)", "a * cos(0.75 + u / 2) * sin(v)", "a * sin(0.75 + u / 2)""#;
     for (file, surface) in [
         ("specs/egg_hand.toml", None),
         ("specs/cube_hand.toml", None),
         ("hands/allegro/sphere.toml", Some(dented)),
+        ("hands/allegro/sphere.toml", Some(dome)),
     ] {
         let shape = mujoco_shape(file, surface);
         assert!(matches!(shape, ObjectShape::Mesh(_)), "{file}: {shape:?}");

@@ -11,10 +11,10 @@
 //!
 //! The test is a fit: the axis-aligned quadric `A x² + B y² + C z² + D x + E y + F z = 1`
 //! by least squares through the chart's points on the mesh grid and on a second, interleaved
-//! grid, accepted where every point's `Σ ((p − c)_k / a_k)² − 1` is within [`ON_QUADRIC`]. Where
-//! the chart covers only part of the quadric (a sphere without its poles), the primitive
-//! closes it round where the mesh would close it with flat caps; the plan touches only the
-//! chart.
+//! grid, accepted where every point's `Σ ((p − c)_k / a_k)² − 1` is within [`ON_QUADRIC`] and
+//! the chart reaches within 5 % of both ends of every axis (a dome stays a mesh). Where the
+//! chart leaves out a little of the quadric (a sphere without its poles), the primitive closes
+//! it round where the mesh would close it with flat caps; the plan touches only the chart.
 
 use super::{check_convex, num, vec3, Mesh};
 use crate::hand::model::{HandError, HandModel};
@@ -143,5 +143,19 @@ fn quadric(model: &HandModel) -> Option<([f64; 3], [f64; 3])> {
         let s: f64 = (0..3).map(|k| ((p[k] - centre[k]) / axes[k]).powi(2)).sum();
         (s - 1.0).abs() <= ON_QUADRIC
     };
-    points.iter().all(on).then_some((centre, axes))
+    // the chart must reach both ends of every axis (within `COVERS` of it): a dome's chart
+    // lies on a sphere too, and the whole sphere is not that object
+    let covers = (0..3).all(|k| {
+        let (lo, hi) = points
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
+                (l.min(p[k] - centre[k]), h.max(p[k] - centre[k]))
+            });
+        lo <= -COVERS * axes[k] && hi >= COVERS * axes[k]
+    });
+    (covers && points.iter().all(on)).then_some((centre, axes))
 }
+
+/// How far along each semi-axis, both ways, the chart must reach for the object to be the
+/// whole quadric (the Allegro ball's chart, `u ∈ [−1.5, 1.5]`, reaches 0.9975 of its radius).
+const COVERS: f64 = 0.95;
