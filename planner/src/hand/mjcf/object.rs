@@ -124,7 +124,7 @@ fn quadric(model: &HandModel) -> Option<([f64; 3], [f64; 3])> {
         .solve(&DVector::from_element(points.len(), 1.0), 1e-14)
         .ok()?;
     let square = [coef[0], coef[1], coef[2]];
-    if square.iter().any(|a| !(*a > 0.0)) {
+    if square.iter().any(|a| a.is_nan() || *a <= 0.0) {
         return None;
     }
     // a centre at the origin to rounding is written as the origin (no `-0.000000000`)
@@ -135,7 +135,7 @@ fn quadric(model: &HandModel) -> Option<([f64; 3], [f64; 3])> {
         + (0..3)
             .map(|k| square[k] * centre[k] * centre[k])
             .sum::<f64>();
-    if !(scale > 0.0) {
+    if scale.is_nan() || scale <= 0.0 {
         return None;
     }
     let axes = square.map(|a| (scale / a).sqrt());
