@@ -30,6 +30,14 @@ fn main() {
             .system(format!("specs/{s}.toml"))
             .degree(*k)
     }));
+    // a real hand from its URDF, generated as a user's build.rs would (into its own folder:
+    // the module is named by the spec's file, `sphere.rs`)
+    configs.push(
+        lie_codegen::Config::new()
+            .system("hands/allegro/sphere.toml")
+            .out_dir(out.join("allegro")),
+    );
+    std::fs::create_dir_all(out.join("allegro")).expect("creating OUT_DIR/allegro");
     for config in configs {
         if let Err(e) = config.compile() {
             // the located message was already printed as cargo::error=

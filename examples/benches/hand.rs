@@ -17,7 +17,8 @@ fn hands(c: &mut Criterion) {
         .warm_up_time(std::time::Duration::from_millis(500))
         .measurement_time(std::time::Duration::from_secs(2));
     for (spec, strata, ext) in strata_examples::generated_stratified() {
-        if !spec.contains("hand") {
+        // the seed's hands (the Allegro has its own group below)
+        if !spec.starts_with("specs/") || !spec.contains("hand") {
             continue;
         }
         let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(spec);
@@ -109,8 +110,8 @@ fn hands(c: &mut Criterion) {
     g.finish();
 }
 
-/// The Allegro hand from its URDF (examples/hands/allegro/sphere.toml): its 2π plan (traced)
-/// and the plan's joint trajectory at 50 samples a second (4 881 samples: inverse kinematics
+/// The Allegro hand from its URDF (examples/hands/allegro/sphere.toml): its 2π plan (traced),
+/// run time and generated (`strata_examples::allegro_sphere`), and the plan's joint trajectory at 50 samples a second (4 881 samples: inverse kinematics
 /// one after another, then the links', fingers' and palm's clearances on every core).
 fn allegro(c: &mut Criterion) {
     let mut g = c.benchmark_group("hand");
@@ -123,6 +124,15 @@ fn allegro(c: &mut Criterion) {
     g.bench_function("allegro_sphere/plan", |b| {
         b.iter(|| {
             p.plan_with(&task, &p.settings(), &mut HandData::new(), &mut |_, _| {})
+                .unwrap()
+        })
+    });
+    // the same plan from the module build.rs generates (chains, Jacobians and surface as code)
+    let generated = strata_examples::allegro_sphere::planner();
+    g.bench_function("allegro_sphere/plan/generated", |b| {
+        b.iter(|| {
+            generated
+                .plan_with(&task, &p.settings(), &mut HandData::new(), &mut |_, _| {})
                 .unwrap()
         })
     });

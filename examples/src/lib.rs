@@ -1,6 +1,7 @@
 //! Example systems for strata, each with a module generated at build time by `lie-codegen`
 //! from the spec in `examples/specs/` (see `build.rs`) — the flow a user follows for a new
-//! robot. Each module is a complete planner: a unit struct implementing
+//! robot; `allegro_sphere` is a real hand's, from `examples/hands/allegro/sphere.toml` and the
+//! hand's URDF. Each module is a complete planner: a unit struct implementing
 //! [`lie_core::eval::SystemEval`] (for stratified specs and hands also the extended system and
 //! `layout()`, for hands the geometry, `hand()` and `task()`), `DEGREE`, `FINGERPRINT` and
 //! `planner()`.
@@ -36,18 +37,18 @@ macro_rules! generated {
 }
 
 macro_rules! generated_stratified {
-    ($($name:ident => $ty:ident, $ety:ident);* $(;)?) => {
+    ($($name:ident => $ty:ident, $ety:ident, $spec:literal, $file:literal);* $(;)?) => {
         $(
             #[allow(missing_docs)]
             pub mod $name {
-                include!(concat!(env!("OUT_DIR"), "/", stringify!($name), ".rs"));
+                include!(concat!(env!("OUT_DIR"), $file));
             }
         )*
         /// Every stratified example and hand: its spec path, the generated strata (all strata's
         /// fields and the constraints) and the generated stratified extended system.
         pub fn generated_stratified() -> Vec<(&'static str, Box<dyn SystemEval>, Box<dyn SystemEval>)> {
             vec![$((
-                concat!("specs/", stringify!($name), ".toml"),
+                $spec,
                 Box::new($name::$ty) as Box<dyn SystemEval>,
                 Box::new($name::$ety) as Box<dyn SystemEval>,
             )),*]
@@ -56,9 +57,10 @@ macro_rules! generated_stratified {
 }
 
 generated_stratified!(
-    biped => Biped, BipedExtended;
-    egg_hand => EggHand, EggHandExtended;
-    ellipsoid_hand => EllipsoidHand, EllipsoidHandExtended;
+    biped => Biped, BipedExtended, "specs/biped.toml", "/biped.rs";
+    egg_hand => EggHand, EggHandExtended, "specs/egg_hand.toml", "/egg_hand.rs";
+    ellipsoid_hand => EllipsoidHand, EllipsoidHandExtended, "specs/ellipsoid_hand.toml", "/ellipsoid_hand.rs";
+    allegro_sphere => AllegroSphere, AllegroSphereExtended, "hands/allegro/sphere.toml", "/allegro/sphere.rs";
 );
 
 /// The car with two trailers generated with brackets to degree 3 only (5 extended fields;

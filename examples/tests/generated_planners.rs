@@ -83,6 +83,39 @@ fn a_generated_hand_planner_matches_the_run_time_one() {
 }
 
 #[test]
+fn the_allegro_from_its_urdf_generated_by_build_rs_plans_like_the_run_time_one() {
+    // a real hand's module (examples/build.rs, from hands/allegro/sphere.toml and its URDF):
+    // its chains, Jacobians and surface as code give the run-time planner's plan, and the
+    // traced joints of every segment end (inverse kinematics on the generated chains)
+    let generated = strata_examples::allegro_sphere::planner();
+    assert_eq!(
+        generated.fingerprint(),
+        Some(strata_examples::allegro_sphere::FINGERPRINT)
+    );
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("hands/allegro/sphere.toml");
+    let run_time = planner::hand::HandPlanner::from_file(&path).unwrap();
+    let task = run_time.task().unwrap();
+    let (a, b) = (
+        generated.plan(&task).unwrap(),
+        run_time.plan(&task).unwrap(),
+    );
+    assert_eq!(a.segments.len(), b.segments.len());
+    assert!(
+        (a.mu_max - b.mu_max).abs() < 1e-9,
+        "{} vs {}",
+        a.mu_max,
+        b.mu_max
+    );
+    assert!(a.rotation_error < 1e-10 && b.rotation_error < 1e-10);
+    assert_eq!(a.frames.len(), b.frames.len());
+    for (k, (fa, fb)) in a.frames.iter().zip(&b.frames).enumerate() {
+        for (ja, jb) in fa.joints.iter().flatten().zip(fb.joints.iter().flatten()) {
+            assert!((ja - jb).abs() < 1e-9, "frame {k}: {ja} vs {jb}");
+        }
+    }
+}
+
+#[test]
 fn the_generated_surface_point_has_the_charts_bits() {
     // the generated geometry's `surface_point` (the point's nodes alone) against its own
     // chart and against the run-time tapes, bit for bit
