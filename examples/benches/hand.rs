@@ -111,8 +111,9 @@ fn hands(c: &mut Criterion) {
 }
 
 /// The Allegro hand from its URDF (examples/hands/allegro/sphere.toml): its 2π plan (traced),
-/// run time and generated (`strata_examples::allegro_sphere`), and the plan's joint trajectory at 50 samples a second (4 881 samples: inverse kinematics
-/// one after another, then the links', fingers' and palm's clearances on every core).
+/// run time and generated (`strata_examples::allegro_sphere`), and the plan's joint trajectory
+/// at 50 samples a second (4 881 samples: inverse kinematics one after another, then the
+/// links', fingers' and palm's clearances on every core).
 fn allegro(c: &mut Criterion) {
     let mut g = c.benchmark_group("hand");
     g.sample_size(10)

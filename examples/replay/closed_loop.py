@@ -15,17 +15,7 @@ feedback_targets); `--load-gain 0` turns the estimate off.
     python examples/replay/closed_loop.py examples/specs/egg_hand.toml out/closed_loop [--rate 50] [--gain 1] [--load-gain 8]
 """
 import mujoco, numpy as np, strata  # noqa: E401
-
-
-def object_size(m):
-    """The object's size in MuJoCo model `m`: its own mesh's farthest vertex (the hand's hulls
-    are meshes too), or a sphere's or ellipsoid's bounding radius."""
-    geom = m.geom("object").id
-    if m.geom_type[geom] != mujoco.mjtGeom.mjGEOM_MESH:
-        return float(m.geom_rbound[geom])
-    mesh = m.geom_dataid[geom]
-    start, count = m.mesh_vertadr[mesh], m.mesh_vertnum[mesh]
-    return float(np.max(np.linalg.norm(m.mesh_vert[start:start + count], axis=1)))
+from mujoco_replay import object_size  # the one object size (perturb.py takes it from here)
 
 
 class LoadEstimate:

@@ -35,6 +35,17 @@ def angle_between(q1, q2):
     return math.degrees(2.0 * math.acos(min(1.0, d)))
 
 
+def object_size(model):
+    """The object's size in MuJoCo model `model`: its own mesh's farthest vertex (the hand's
+    hulls are meshes too), or its sphere's or ellipsoid's bounding radius."""
+    geom = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "object")
+    if model.geom_type[geom] != mujoco.mjtGeom.mjGEOM_MESH:
+        return float(model.geom_rbound[geom])
+    mesh = model.geom_dataid[geom]
+    start, count = model.mesh_vertadr[mesh], model.mesh_vertnum[mesh]
+    return float(np.max(np.linalg.norm(model.mesh_vert[start:start + count], axis=1)))
+
+
 def replay(directory, gravity=None, settle=0.5):
     model = mujoco.MjModel.from_xml_path(os.path.join(directory, "hand.xml"))
     if gravity is not None:
@@ -58,14 +69,7 @@ def replay(directory, gravity=None, settle=0.5):
     object_body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "object")
     object_geom = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "object")
     finger_geoms = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f) for f in fingers]
-    # the object's own mesh (the hand's hulls are meshes too), or its sphere's or ellipsoid's
-    # bounding radius
-    if model.geom_type[object_geom] == mujoco.mjtGeom.mjGEOM_MESH:
-        mesh = model.geom_dataid[object_geom]
-        start, count = model.mesh_vertadr[mesh], model.mesh_vertnum[mesh]
-        size = float(np.max(np.linalg.norm(model.mesh_vert[start:start + count], axis=1)))
-    else:
-        size = float(model.geom_rbound[object_geom])
+    size = object_size(model)
     time = rows[:, col["time"]]
     plan_q = rows[:, [col[c] for c in ("qw", "qx", "qy", "qz")]]
     plan_p = rows[:, [col[c] for c in ("px", "py", "pz")]]

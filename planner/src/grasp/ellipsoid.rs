@@ -73,35 +73,14 @@ impl Dim for Dynamic {
 /// [`Dynamic`] one otherwise (each arm a copy of `body`, compiled for its dimension).
 macro_rules! with_dim {
     ($n:expr, |$d:ident| $body:expr) => {
+        $crate::grasp::ellipsoid::with_dim!(@arms $n, $d, $body, 2 3 4 5 6 7 8)
+    };
+    (@arms $n:expr, $d:ident, $body:expr, $($k:literal)*) => {
         match $n {
-            2 => {
-                let $d = $crate::grasp::ellipsoid::Fixed::<2>;
+            $($k => {
+                let $d = $crate::grasp::ellipsoid::Fixed::<$k>;
                 $body
-            }
-            3 => {
-                let $d = $crate::grasp::ellipsoid::Fixed::<3>;
-                $body
-            }
-            4 => {
-                let $d = $crate::grasp::ellipsoid::Fixed::<4>;
-                $body
-            }
-            5 => {
-                let $d = $crate::grasp::ellipsoid::Fixed::<5>;
-                $body
-            }
-            6 => {
-                let $d = $crate::grasp::ellipsoid::Fixed::<6>;
-                $body
-            }
-            7 => {
-                let $d = $crate::grasp::ellipsoid::Fixed::<7>;
-                $body
-            }
-            8 => {
-                let $d = $crate::grasp::ellipsoid::Fixed::<8>;
-                $body
-            }
+            })*
             n => {
                 let $d = $crate::grasp::ellipsoid::Dynamic(n);
                 $body
